@@ -1,0 +1,7 @@
+add_library(mavoid_world terrain.cpp world.cpp city.cpp)
+target_include_directories(mavoid_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mavoid_world PUBLIC mavoid_geometry PRIVATE fmt::fmt)
+target_compile_options(mavoid_world PRIVATE ${MAVOID_WARNINGS})
+
+set(MAVOID_TEST_LIBS mavoid_world fmt::fmt)
+mavoid_test(world_test terrain_test.cpp world_test.cpp city_test.cpp)
