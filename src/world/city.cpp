@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "mavoid/geometry/random.hpp"
+
 #include <fmt/format.h>
 
 namespace mavoid::world {
@@ -22,20 +24,11 @@ std::string validate(const CityParams& p) {
   return {};
 }
 
-namespace {
-// Uniform in [0, 1) from the top 53 bits: the same on every platform, unlike
-// std::uniform_real_distribution whose algorithm the standard leaves open.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-// Standard normal by Box-Muller, for the same reason.
-double standard_normal(std::mt19937_64& rng) {
-  const double u1 = 1.0 - uniform01(rng);  // (0, 1]
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * geometry::kPi * u2);
-}
-}  // namespace
+using geometry::standard_normal;
+using geometry::uniform01;
 
 World generate_city(const CityParams& p) {
-  std::mt19937_64 rng(p.seed);
+  geometry::Rng rng(p.seed);
   const double pitch = city_pitch_m(p);
   const double half_street = 0.5 * p.street_width_m;
   std::vector<Building> buildings;

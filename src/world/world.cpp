@@ -136,9 +136,9 @@ thread_local std::vector<std::uint32_t> g_candidates;
 }  // namespace
 
 std::optional<Obstruction> World::segment_obstruction(const Segment2& s, const AltitudeSpan& alt,
-                                                      double margin_m) const {
+                                                      double margin_m, bool include_terrain) const {
   // Terrain first on flat ground (cheap), buildings next.
-  if (terrain_.is_flat()) {
+  if (include_terrain && terrain_.is_flat()) {
     if (alt.low() - margin_m < terrain_.flat_height_m()) return Obstruction{Obstruction::Kind::kTerrain};
   }
   std::vector<std::uint32_t>& cand = g_candidates;
@@ -153,7 +153,7 @@ std::optional<Obstruction> World::segment_obstruction(const Segment2& s, const A
     const double gap = geometry::distance(b.footprint, part);
     if (gap < margin_m || gap == 0.0) return Obstruction{Obstruction::Kind::kBuilding, k};
   }
-  if (!terrain_.is_flat()) {
+  if (include_terrain && !terrain_.is_flat()) {
     if (alt.linear) {
       if (!terrain_.segment_clear(Vec3(s.a.x(), s.a.y(), -alt.start_alt_m),
                                   Vec3(s.b.x(), s.b.y(), -alt.end_alt_m), margin_m))
@@ -172,8 +172,8 @@ std::optional<Obstruction> World::segment_obstruction(const Vec3& a, const Vec3&
 }
 
 std::optional<Obstruction> World::arc_obstruction(const Arc2& arc, const AltitudeSpan& alt,
-                                                  double margin_m) const {
-  if (terrain_.is_flat() && alt.low() - margin_m < terrain_.flat_height_m())
+                                                  double margin_m, bool include_terrain) const {
+  if (include_terrain && terrain_.is_flat() && alt.low() - margin_m < terrain_.flat_height_m())
     return Obstruction{Obstruction::Kind::kTerrain};
   const Box2 box = arc.bounds();
   std::vector<std::uint32_t>& cand = g_candidates;
@@ -185,7 +185,7 @@ std::optional<Obstruction> World::arc_obstruction(const Arc2& arc, const Altitud
     const double gap = geometry::distance(arc, b.footprint);
     if (gap < margin_m || gap == 0.0) return Obstruction{Obstruction::Kind::kBuilding, k};
   }
-  if (!terrain_.is_flat() && terrain_.max_height_in(box) + margin_m > alt.low())
+  if (include_terrain && !terrain_.is_flat() && terrain_.max_height_in(box) + margin_m > alt.low())
     return Obstruction{Obstruction::Kind::kTerrain};
   return std::nullopt;
 }

@@ -5,7 +5,7 @@
 namespace mavoid::geometry {
 
 struct Arc2 {
-  Vec2 center;
+  Vec2 center{Vec2::Zero()};
   double radius_m = 0.0;
   // Angles of points on the circle measured with atan2(east, north), like headings.
   double start_angle_rad = 0.0;

@@ -5,8 +5,8 @@
 namespace mavoid::geometry {
 
 struct Segment2 {
-  Vec2 a;
-  Vec2 b;
+  Vec2 a{Vec2::Zero()};
+  Vec2 b{Vec2::Zero()};
   [[nodiscard]] double length() const { return (b - a).norm(); }
   [[nodiscard]] Vec2 at(double t) const { return a + t * (b - a); }
   [[nodiscard]] Box2 bounds() const {

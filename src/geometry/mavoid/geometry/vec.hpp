@@ -2,6 +2,7 @@
 // Basic vector types and angle helpers. Frame convention (docs/architecture.md): local NED,
 // x = north, y = east, z = down, metres. 2-D vectors are (north, east).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 

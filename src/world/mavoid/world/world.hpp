@@ -67,12 +67,16 @@ class World {
   // when the piece comes closer than margin_m vertically.
   [[nodiscard]] std::optional<Obstruction> segment_obstruction(const Vec3& a, const Vec3& b,
                                                                double margin_m) const;
+  // include_terrain = false skips the terrain: for pieces flown at a height above ground,
+  // whose clearance over the terrain the altitude hold keeps.
   [[nodiscard]] std::optional<Obstruction> segment_obstruction(const geometry::Segment2& s,
                                                                const AltitudeSpan& alt,
-                                                               double margin_m) const;
+                                                               double margin_m,
+                                                               bool include_terrain = true) const;
   [[nodiscard]] std::optional<Obstruction> arc_obstruction(const geometry::Arc2& arc,
                                                            const AltitudeSpan& alt,
-                                                           double margin_m) const;
+                                                           double margin_m,
+                                                           bool include_terrain = true) const;
   [[nodiscard]] bool segment_free(const Vec3& a, const Vec3& b, double margin_m) const {
     return !segment_obstruction(a, b, margin_m).has_value();
   }

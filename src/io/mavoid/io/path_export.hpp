@@ -1,0 +1,76 @@
+#pragma once
+// Planned paths out to files: our own JSON record of a plan, QGroundControl's mission plan
+// and Google Earth's KML.
+//
+// The geodetic exports need a io::LocalFrame. When the world has no origin the `mavoid` CLI
+// passes a default one (it says which in its output), so such files put the city at an
+// arbitrary but fixed place on the globe.
+//
+// Altitudes: the local frame's zero is GeoOrigin::alt_m, an ellipsoidal height. QGroundControl
+// and KML "absolute" expect heights above mean sea level; the geoid undulation (tens of
+// metres) is not applied, so absolute heights are off by it. Relative altitudes are exact.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mavoid/io/geodetic.hpp"
+#include "mavoid/planning/rrt.hpp"
+
+namespace mavoid::io {
+
+// File-format names of the enums (stable: they are part of the formats below).
+const char* status_name(planning::PlanStatus status);  // "found", "no-path-within-budget", ...
+const char* mode_name(planning::AltitudeMode mode);    // "constant-climb", ...
+
+// {"status", "message", "waypoints": [{"north_m", "east_m", "alt_m"}], "raw_waypoints",
+//  "start", "goal", "parameters": {every PlannerParams and FlightConstraints field},
+//  "flight_used": {the FlightConstraints with altitude_m / height_agl_m resolved},
+//  "tree_size", "iterations", "first_path_iteration", "paths_found", "length_m",
+//  "waypoints_before_smoothing", "waypoints_after_smoothing"}
+// with the members of extra (an object) added last; a member of extra replaces one of the
+// same name. NaN and infinity are written as null. Never throws.
+std::string path_json(const planning::PlanResult& result, const planning::PlannerParams& params,
+                      const nlohmann::json& extra = nlohmann::json::object());
+
+// QGroundControl plan file, format of docs.qgroundcontrol.com "Plan File Format" (fileType
+// "Plan", version 1; mission version 2).
+struct QgcPlanOptions {
+  enum class Firmware { kPx4 = 12, kArduPilot = 3 };  // MAV_AUTOPILOT values
+  Firmware firmware = Firmware::kPx4;
+  double cruise_speed_mps = 13.0;  // a small fixed wing's cruise; the paper gives no airspeed
+  double hover_speed_mps = 5.0;    // QGroundControl's default; unused by fixed wings
+  double hold_s = 0.0;             // MAV_CMD_NAV_WAYPOINT param1
+  double acceptance_radius_m = 0.0;  // param2; 0 lets the autopilot choose
+  double pass_radius_m = 0.0;        // param3; 0 passes through the waypoint
+};
+
+// One SimpleItem (MAV_CMD_NAV_WAYPOINT = 16, frame MAV_FRAME_GLOBAL_RELATIVE_ALT = 3) per
+// waypoint, the first included. Home (plannedHomePosition) is the first waypoint; item
+// altitudes are relative to it. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty
+// waypoint list gives a plan with no items (which QGroundControl refuses to load).
+std::string qgc_plan_json(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
+                          const QgcPlanOptions& options = {});
+
+// KML 2.2 (OGC 07-147r2): a LineString through the waypoints and a Placemark per waypoint.
+struct KmlOptions {
+  enum class Altitude {
+    kAbsolute,          // ellipsoidal height of each waypoint (see the note above)
+    kRelativeToGround,  // local altitude minus the terrain's height below (needs terrain)
+  };
+  Altitude altitude = Altitude::kAbsolute;
+  std::string name = "mavoid path";
+  // For kRelativeToGround; null means flat ground at local altitude 0.
+  const world::Terrain* terrain = nullptr;
+};
+
+// Google Earth interpolates relativeToGround lines along the ground, so between waypoints
+// such a line follows the terrain rather than the straight leg flown. Never throws.
+std::string path_kml(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
+                     const KmlOptions& options = {});
+
+// Escapes &, <, >, " and ' for XML text and attributes, and replaces control characters that
+// XML 1.0 forbids with '?'.
+std::string xml_escape(std::string_view text);
+
+}  // namespace mavoid::io

@@ -1,0 +1,221 @@
+#include "mavoid/io/path_export.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace mavoid::io {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+using geometry::Vec3;
+
+// Messages and extra fields may carry bytes that are not UTF-8 (file names); replacing them
+// keeps dump() from throwing.
+std::string dump(const ojson& j, int indent) { return j.dump(indent, ' ', false, ojson::error_handler_t::replace); }
+
+ojson point_json(const Vec3& ned) {
+  return {{"north_m", ned.x()}, {"east_m", ned.y()}, {"alt_m", geometry::altitude_of(ned)}};
+}
+
+ojson points_json(const std::vector<Vec3>& pts) {
+  ojson a = ojson::array();
+  for (const Vec3& p : pts) a.push_back(point_json(p));
+  return a;
+}
+
+void add_flight(ojson& o, const planning::FlightConstraints& c) {
+  o["mode"] = mode_name(c.mode);
+  o["turn_radius_m"] = c.turn_radius_m;
+  o["kappa"] = c.kappa;
+  o["max_turn_rad"] = c.max_turn_rad;
+  o["max_climb_rad"] = c.max_climb_rad;
+  o["max_descent_rad"] = c.max_descent_rad;
+  o["clearance_m"] = c.clearance_m;
+  o["altitude_m"] = c.altitude_m;
+  o["height_agl_m"] = c.height_agl_m;
+}
+
+// Coordinates for KML: lon,lat,alt with 1e-9 deg (0.1 mm) and millimetre resolution.
+std::string kml_coord(const Geodetic& g, double alt_m) {
+  return fmt::format("{:.9f},{:.9f},{:.3f}", g.lon_deg, g.lat_deg, alt_m);
+}
+
+}  // namespace
+
+const char* status_name(planning::PlanStatus status) {
+  switch (status) {
+    case planning::PlanStatus::kFound: return "found";
+    case planning::PlanStatus::kNoPathWithinBudget: return "no-path-within-budget";
+    case planning::PlanStatus::kStartInvalid: return "start-invalid";
+    case planning::PlanStatus::kGoalInvalid: return "goal-invalid";
+    case planning::PlanStatus::kInvalidParameters: return "invalid-parameters";
+  }
+  return "unknown";
+}
+
+const char* mode_name(planning::AltitudeMode mode) {
+  switch (mode) {
+    case planning::AltitudeMode::kConstantClimb: return "constant-climb";
+    case planning::AltitudeMode::kConstantAltitude: return "constant-altitude";
+    case planning::AltitudeMode::kConstantHeight: return "constant-height";
+  }
+  return "unknown";
+}
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        // XML 1.0 §2.2 allows only tab, newline and carriage return below 0x20.
+        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') {
+          out += '?';
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out;
+}
+
+std::string path_json(const planning::PlanResult& r, const planning::PlannerParams& params,
+                      const nlohmann::json& extra) {
+  try {
+    ojson j;
+    j["status"] = status_name(r.status);
+    j["message"] = r.message;
+    j["waypoints"] = points_json(r.waypoints);
+    j["raw_waypoints"] = points_json(r.raw_waypoints);
+    j["start"] = point_json(r.start);
+    j["goal"] = point_json(r.goal);
+    ojson p;
+    p["step_m"] = params.step_m;
+    p["goal_bias"] = params.goal_bias;
+    p["max_iterations"] = params.max_iterations;
+    p["anytime"] = params.anytime;
+    p["smooth"] = params.smooth;
+    add_flight(p, params.flight);
+    j["parameters"] = std::move(p);
+    ojson used;
+    add_flight(used, r.flight);
+    j["flight_used"] = std::move(used);
+    j["tree_size"] = r.tree.size();
+    j["iterations"] = r.iterations;
+    j["first_path_iteration"] = r.first_path_iteration;
+    j["paths_found"] = r.paths_found;
+    j["length_m"] = r.length_m;
+    j["waypoints_before_smoothing"] = r.raw_waypoints.size();
+    j["waypoints_after_smoothing"] = r.waypoints.size();
+    if (extra.is_object()) {
+      for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = ojson(it.value());
+    } else if (!extra.is_null()) {
+      j["extra"] = ojson(extra);
+    }
+    return dump(j, 2) + "\n";
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const QgcPlanOptions& o) {
+  try {
+    ojson items = ojson::array();
+    ojson home = ojson::array({0.0, 0.0, 0.0});
+    if (!waypoints.empty()) {
+      const Geodetic h = frame.to_geodetic(waypoints.front());
+      home = ojson::array({h.lat_deg, h.lon_deg, h.alt_m});
+      for (std::size_t i = 0; i < waypoints.size(); ++i) {
+        const Geodetic g = frame.to_geodetic(waypoints[i]);
+        // Geodetic height difference, not the local z difference: the autopilot measures
+        // height along its own vertical, and the tangent plane drops below it with distance.
+        const double rel_alt_m = g.alt_m - h.alt_m;
+        ojson item;
+        item["AMSLAltAboveTerrain"] = nullptr;
+        item["Altitude"] = rel_alt_m;
+        item["AltitudeMode"] = 1;  // relative to home
+        item["autoContinue"] = true;
+        item["command"] = 16;  // MAV_CMD_NAV_WAYPOINT
+        item["doJumpId"] = i + 1;
+        item["frame"] = 3;  // MAV_FRAME_GLOBAL_RELATIVE_ALT
+        // param4 is the yaw angle; NaN (keep the current heading) is written as null.
+        item["params"] = ojson::array({o.hold_s, o.acceptance_radius_m, o.pass_radius_m, nullptr, g.lat_deg,
+                                       g.lon_deg, rel_alt_m});
+        item["type"] = "SimpleItem";
+        items.push_back(std::move(item));
+      }
+    }
+    ojson mission;
+    mission["cruiseSpeed"] = o.cruise_speed_mps;
+    mission["firmwareType"] = static_cast<int>(o.firmware);
+    mission["globalPlanAltitudeMode"] = 1;
+    mission["hoverSpeed"] = o.hover_speed_mps;
+    mission["items"] = std::move(items);
+    mission["plannedHomePosition"] = std::move(home);
+    mission["vehicleType"] = 1;  // MAV_TYPE_FIXED_WING
+    mission["version"] = 2;
+    ojson plan;
+    plan["fileType"] = "Plan";
+    plan["geoFence"] = {{"circles", ojson::array()}, {"polygons", ojson::array()}, {"version", 2}};
+    plan["groundStation"] = "QGroundControl";
+    plan["mission"] = std::move(mission);
+    plan["rallyPoints"] = {{"points", ojson::array()}, {"version", 2}};
+    plan["version"] = 1;
+    return dump(plan, 4) + "\n";
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::string path_kml(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const KmlOptions& o) {
+  try {
+    const bool relative = o.altitude == KmlOptions::Altitude::kRelativeToGround;
+    const char* mode = relative ? "relativeToGround" : "absolute";
+    auto alt_of = [&](const Vec3& ned, const Geodetic& g) {
+      if (!relative) return g.alt_m;
+      const double ground = o.terrain != nullptr ? o.terrain->height_at(geometry::horizontal(ned)) : 0.0;
+      return geometry::altitude_of(ned) - ground;
+    };
+    std::string coords;
+    std::string marks;
+    for (std::size_t i = 0; i < waypoints.size(); ++i) {
+      const Geodetic g = frame.to_geodetic(waypoints[i]);
+      const std::string c = kml_coord(g, alt_of(waypoints[i], g));
+      coords += (i == 0 ? "" : " ") + c;
+      marks += fmt::format(
+          "    <Placemark>\n      <name>WP {}</name>\n      <description>north {:.1f} m, east {:.1f} m, "
+          "altitude {:.1f} m</description>\n      <styleUrl>#waypoint</styleUrl>\n      <Point>\n"
+          "        <altitudeMode>{}</altitudeMode>\n        <coordinates>{}</coordinates>\n      </Point>\n"
+          "    </Placemark>\n",
+          i + 1, waypoints[i].x(), waypoints[i].y(), geometry::altitude_of(waypoints[i]), mode, c);
+    }
+    std::string out;
+    out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    out += "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n";
+    out += fmt::format("    <name>{}</name>\n", xml_escape(o.name));
+    // KML colours are aabbggrr.
+    out += "    <Style id=\"path\">\n      <LineStyle>\n        <color>ff0c59e8</color>\n"
+           "        <width>3</width>\n      </LineStyle>\n    </Style>\n";
+    out += "    <Style id=\"waypoint\">\n      <IconStyle>\n        <scale>0.6</scale>\n"
+           "      </IconStyle>\n    </Style>\n";
+    out += fmt::format(
+        "    <Placemark>\n      <name>{}</name>\n      <styleUrl>#path</styleUrl>\n      <LineString>\n"
+        "        <tessellate>0</tessellate>\n        <altitudeMode>{}</altitudeMode>\n"
+        "        <coordinates>{}</coordinates>\n      </LineString>\n    </Placemark>\n",
+        xml_escape(o.name), mode, coords);
+    out += marks;
+    out += "  </Document>\n</kml>\n";
+    return out;
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+}  // namespace mavoid::io

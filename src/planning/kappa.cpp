@@ -1,0 +1,140 @@
+#include "mavoid/planning/kappa.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mavoid::planning {
+
+using geometry::cross2;
+using geometry::heading_of;
+using geometry::kPi;
+using geometry::right_normal;
+using geometry::wrap_two_pi;
+
+namespace {
+constexpr double kStraightRad = 1e-9;
+
+struct CornerFrame {
+  double phi = 0.0;    // turn angle
+  double turn = 1.0;   // +1 right (clockwise seen from above), -1 left
+  Vec2 bisector;       // unit, into the turn
+  Vec2 n_in;           // unit normals of the legs, into the turn
+  Vec2 n_out;
+};
+
+CornerFrame frame_of(const Vec2& q_in, const Vec2& q_out) {
+  CornerFrame f;
+  f.phi = std::acos(std::clamp(q_in.dot(q_out), -1.0, 1.0));
+  f.turn = cross2(q_in, q_out) >= 0.0 ? 1.0 : -1.0;
+  f.n_in = f.turn * right_normal(q_in);
+  f.n_out = f.turn * right_normal(q_out);
+  const Vec2 b = q_out - q_in;
+  f.bisector = b.norm() > 1e-12 ? Vec2(b.normalized()) : f.n_in;
+  return f;
+}
+
+// Geometry of the three circles; `extent` is s, `centre_p` C_p, the others C_i and C_{i+1}.
+struct Circles {
+  double extent = 0.0;
+  Vec2 c_prev, c_p, c_next;
+};
+
+Circles circles_of(const Vec2& w, const Vec2& q_in, const Vec2& q_out, const CornerFrame& f,
+                   double r, double kappa) {
+  Circles c;
+  const Vec2 p = w + f.bisector * kappa_point_offset_m(f.phi, r, kappa);
+  c.c_p = p + f.bisector * r;
+  // C_{i+1}: radius r, centre r outside the outgoing leg, externally tangent to C_p; it meets
+  // the leg kappa_extent_m from w (the closed form, so that both agree to the last bit).
+  c.extent = kappa_extent_m(f.phi, r, kappa);
+  c.c_next = w + c.extent * q_out - r * f.n_out;
+  c.c_prev = w - c.extent * q_in - r * f.n_in;  // mirror image across the bisector
+  return c;
+}
+
+Arc2 arc_between(const Vec2& centre, double r, const Vec2& from, const Vec2& to, double turn) {
+  const double a0 = heading_of(from - centre);
+  const double a1 = heading_of(to - centre);
+  const double sweep = turn > 0.0 ? wrap_two_pi(a1 - a0) : -wrap_two_pi(a0 - a1);
+  // A sweep within rounding of a full circle is an empty arc.
+  const double clean = std::abs(std::abs(sweep) - 2.0 * kPi) < 1e-9 ? 0.0 : sweep;
+  return Arc2{centre, r, a0, clean};
+}
+}  // namespace
+
+double kappa_point_offset_m(double phi, double r, double kappa) {
+  // Eq. 1: |w_i p| = kappa R (1 / cos(phi / 2) - 1).
+  return kappa * r * (1.0 / std::cos(0.5 * phi) - 1.0);
+}
+
+double kappa_extent_m(double phi, double r, double kappa) {
+  if (phi < kStraightRad) return 0.0;
+  // In the frame of the outgoing leg, C_p's centre lies at d_par along it and d_perp inside.
+  const double dist_c = kappa_point_offset_m(phi, r, kappa) + r;  // |w - c_p| along bisector
+  const double d_par = dist_c * std::sin(0.5 * phi);
+  const double d_perp = dist_c * std::cos(0.5 * phi);
+  return d_par + std::sqrt(std::max(0.0, 4.0 * r * r - (r + d_perp) * (r + d_perp)));
+}
+
+double Corner::length_m() const {
+  double len = 0.0;
+  for (int i = 0; i < arc_count; ++i) len += arcs[static_cast<std::size_t>(i)].length();
+  return len;
+}
+
+Corner kappa_corner(const Vec2& w, const Vec2& q_in, const Vec2& q_out, double r, double kappa) {
+  Corner corner;
+  const CornerFrame f = frame_of(q_in, q_out);
+  corner.turn_angle_rad = f.phi;
+  if (f.phi < kStraightRad) {
+    corner.entry = corner.exit = w;
+    return corner;
+  }
+  const Circles c = circles_of(w, q_in, q_out, f, r, kappa);
+  corner.extent_m = c.extent;
+  corner.entry = w - c.extent * q_in;
+  corner.exit = w + c.extent * q_out;
+  const Vec2 m1 = 0.5 * (c.c_prev + c.c_p);
+  const Vec2 m2 = 0.5 * (c.c_p + c.c_next);
+  const Arc2 first = arc_between(c.c_prev, r, corner.entry, m1, -f.turn);
+  const Arc2 middle = arc_between(c.c_p, r, m1, m2, f.turn);
+  const Arc2 last = arc_between(c.c_next, r, m2, corner.exit, -f.turn);
+  // At kappa = 1 the outer circles touch the legs where C_p does: their arcs are empty.
+  if (std::abs(first.sweep_rad) * r < 1e-9 && std::abs(last.sweep_rad) * r < 1e-9) {
+    corner.arc_count = 1;
+    corner.arcs[0] = arc_between(c.c_p, r, corner.entry, corner.exit, f.turn);
+  } else {
+    corner.arc_count = 3;
+    corner.arcs = {first, middle, last};
+  }
+  return corner;
+}
+
+std::vector<FlownPiece> flown_path(const std::vector<Vec3>& waypoints, double r, double kappa) {
+  std::vector<FlownPiece> pieces;
+  if (waypoints.size() < 2) return pieces;
+  Vec2 cursor = geometry::horizontal(waypoints.front());
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const Vec2 w = geometry::horizontal(waypoints[i]);
+    const Vec2 prev = geometry::horizontal(waypoints[i - 1]);
+    if (i + 1 == waypoints.size()) {
+      pieces.push_back({false, {cursor, w}, {}});
+      break;
+    }
+    const Vec2 next = geometry::horizontal(waypoints[i + 1]);
+    if ((w - prev).norm() < 1e-9 || (next - w).norm() < 1e-9) {
+      pieces.push_back({false, {cursor, w}, {}});
+      cursor = w;
+      continue;
+    }
+    const Corner corner = kappa_corner(w, (w - prev).normalized(), (next - w).normalized(), r, kappa);
+    pieces.push_back({false, {cursor, corner.entry}, {}});
+    for (int k = 0; k < corner.arc_count; ++k) {
+      pieces.push_back({true, {}, corner.arcs[static_cast<std::size_t>(k)]});
+    }
+    cursor = corner.exit;
+  }
+  return pieces;
+}
+
+}  // namespace mavoid::planning
