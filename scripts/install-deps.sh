@@ -13,6 +13,10 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
 )
 
+# The test-data fetch script needs npm and python3; use the machine's own when it has them.
+command -v npm > /dev/null || packages+=(npm)
+command -v python3 > /dev/null || packages+=(python3)
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

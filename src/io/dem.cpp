@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fmt/format.h>
 #include <memory>
 #include <mutex>
@@ -222,7 +223,13 @@ struct Source {
 std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source& out) {
   gdal.clear();
   out.path = path;
-  out.ds.reset(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return fmt::format("{}: no such file", path);
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0) {
+    return fmt::format("{}: empty file", path);
+  }
+  out.ds.reset(GDALDataset::Open(path.c_str(),
+                                 GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
   if (!out.ds) return fmt::format("{}: cannot read as a raster{}", path, gdal.suffix());
   GDALDataset& ds = *out.ds;
   if (ds.GetRasterXSize() <= 0 || ds.GetRasterYSize() <= 0) {
@@ -285,6 +292,7 @@ std::string build_mosaic(std::vector<Source>& sources, const std::string& names,
   args.AddString("bilinear");
   std::unique_ptr<GDALBuildVRTOptions, decltype(&GDALBuildVRTOptionsFree)> options(
       GDALBuildVRTOptionsNew(args.List(), nullptr), &GDALBuildVRTOptionsFree);
+  if (!options) return fmt::format("{}: bad mosaic options{}", names, gdal.suffix());
   gdal.clear();
   int usage_error = 0;
   out.reset(GDALDataset::FromHandle(GDALBuildVRT("", static_cast<int>(handles.size()),
@@ -310,6 +318,14 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
   const std::string names = join_paths(paths);
   if (!(spacing_m >= 0.0) || !std::isfinite(spacing_m)) {
     result.error = fmt::format("{}: spacing_m must be >= 0 (0 = native), got {}", names, spacing_m);
+    return result;
+  }
+  if (origin && (!(std::abs(origin->lat_deg) <= 90.0) || !(std::abs(origin->lon_deg) <= 180.0) ||
+                 !std::isfinite(origin->alt_m))) {
+    result.error = fmt::format(
+        "{}: origin ({}, {}, {}) is not a position (lat_deg in [-90, 90], lon_deg in "
+        "[-180, 180], finite alt_m)",
+        names, origin->lat_deg, origin->lon_deg, origin->alt_m);
     return result;
   }
   register_gdal_once();
@@ -396,6 +412,10 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
     }
     std::unique_ptr<GDALWarpAppOptions, decltype(&GDALWarpAppOptionsFree)> options(
         GDALWarpAppOptionsNew(args.List(), nullptr), &GDALWarpAppOptionsFree);
+    if (!options) {
+      result.error = fmt::format("{}: bad warp options{}", names, gdal.suffix());
+      return result;
+    }
     GDALDatasetH in_handle = GDALDataset::ToHandle(input);
     gdal.clear();
     int usage_error = 0;

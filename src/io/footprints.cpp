@@ -10,6 +10,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <memory>
 #include <mutex>
@@ -221,9 +222,27 @@ FootprintLoadResult load_footprints(const std::string& path,
                                params.metres_per_level);
     return result;
   }
+  if (origin && (!(std::abs(origin->lat_deg) <= 90.0) || !(std::abs(origin->lon_deg) <= 180.0) ||
+                 !std::isfinite(origin->alt_m))) {
+    result.error = fmt::format(
+        "{}: origin ({}, {}, {}) is not a position (lat_deg in [-90, 90], lon_deg in "
+        "[-180, 180], finite alt_m)",
+        path, origin->lat_deg, origin->lon_deg, origin->alt_m);
+    return result;
+  }
   register_gdal_once();
   GdalErrorCapture gdal;
-  GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    result.error = fmt::format("{}: no such file", path);
+    return result;
+  }
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0) {
+    result.error = fmt::format("{}: empty file", path);
+    return result;
+  }
+  GDALDatasetUniquePtr ds(GDALDataset::Open(
+      path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
   if (!ds) {
     result.error = fmt::format("{}: cannot read as a vector file{}", path, gdal.suffix());
     return result;

@@ -1,6 +1,7 @@
 // Tests of the GDAL/OGR and GeographicLib readers: small files the tests write themselves,
 // then the real data sets of scripts/fetch-test-data.sh (skipped when not fetched).
 #include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 
@@ -317,12 +318,14 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   const DemLoadResult b = load_dem({empty}, std::nullopt, 0.0);
   EXPECT_FALSE(b.ok());
   EXPECT_NE(b.error.find(empty), std::string::npos) << b.error;
+  EXPECT_NE(b.error.find("empty file"), std::string::npos) << b.error;
 
   const std::string garbage = dir.file("garbage.tif");
   write_text(garbage, "this is not a raster\n");
   const DemLoadResult c = load_dem({garbage}, std::nullopt, 0.0);
   EXPECT_FALSE(c.ok());
   EXPECT_NE(c.error.find(garbage), std::string::npos) << c.error;
+  EXPECT_NE(c.error.find("GDAL: "), std::string::npos) << c.error;
 
   const std::string nan_path = dir.file("nan.tif");
   std::vector<float> values(16, 3.0F);
@@ -465,6 +468,41 @@ TEST(LoadFootprints, OriginDefaultsToTheCentreOfTheFootprints) {
   EXPECT_DOUBLE_EQ(res.buildings[0].top_alt_m, 10.0);
 }
 
+TEST(LoadFootprints, GeoPackageInWebMercatorMatchesTheGeoJson) {
+  TempDir dir;
+  const std::string geojson = dir.file("one.geojson");
+  write_text(geojson, feature_collection({polygon_feature(R"("building":"yes","height":"9.5 m")",
+                                                          square(47.0, 9.0, 15.0))}));
+  const std::string gpkg = dir.file("one.gpkg");
+  {
+    GDALAllRegister();
+    GDALDatasetUniquePtr src(
+        GDALDataset::Open(geojson.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+    ASSERT_TRUE(src);
+    const char* argv[] = {"-f", "GPKG", "-t_srs", "EPSG:3857", nullptr};
+    GDALVectorTranslateOptions* options =
+        GDALVectorTranslateOptionsNew(const_cast<char**>(argv), nullptr);
+    GDALDatasetH src_handle = GDALDataset::ToHandle(src.get());
+    GDALDatasetUniquePtr out(GDALDataset::FromHandle(
+        GDALVectorTranslate(gpkg.c_str(), nullptr, 1, &src_handle, options, nullptr)));
+    GDALVectorTranslateOptionsFree(options);
+    ASSERT_TRUE(out);
+  }
+  const world::GeoOrigin origin{47.0, 9.0, 0.0};
+  const FootprintLoadResult a = load_footprints(geojson, origin, nullptr, {});
+  const FootprintLoadResult b = load_footprints(gpkg, origin, nullptr, {});
+  ASSERT_TRUE(a.ok()) << a.error;
+  ASSERT_TRUE(b.ok()) << b.error;
+  ASSERT_EQ(a.buildings.size(), 1U);
+  ASSERT_EQ(b.buildings.size(), 1U);
+  EXPECT_DOUBLE_EQ(b.buildings[0].top_alt_m, 9.5);
+  ASSERT_EQ(b.buildings[0].footprint.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_LT((a.buildings[0].footprint.vertices[i] - b.buildings[0].footprint.vertices[i]).norm(),
+              1e-3);
+  }
+}
+
 TEST(LoadFootprints, BadInputGivesErrorsNamingTheFileOrField) {
   TempDir dir;
   const std::string missing = dir.file("none.geojson");
@@ -555,6 +593,9 @@ TEST(RealData, VolcanoAsciiGrid) {
   EXPECT_DOUBLE_EQ(*hi, 195.0);
   EXPECT_DOUBLE_EQ(g.at(0, 0), 103.0);  // first value of the JSON, its north-west post
   EXPECT_TRUE(res.warnings.empty());
+  EXPECT_EQ(world::validate(g), "");
+  const world::Terrain terrain = world::Terrain::from_grid(g);
+  EXPECT_DOUBLE_EQ(terrain.height_at(Vec2(605.0, 5.0)), 103.0);
 }
 
 TEST(RealData, SanFranciscoTilesMosaicAndWarp) {
@@ -578,6 +619,7 @@ TEST(RealData, SanFranciscoTilesMosaicAndWarp) {
   EXPECT_LT(*hi, 300.0);
   EXPECT_GT(*hi, 50.0);
   for (double h : g.heights_m) ASSERT_TRUE(std::isfinite(h));
+  EXPECT_EQ(world::validate(g), "");
   // Both tiles have a nodata frame on their northern (and the western tile on its east and
   // west) edges; the mosaic covers the inner one and crops the outer.
   EXPECT_FALSE(res.warnings.empty());

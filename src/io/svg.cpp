@@ -179,6 +179,7 @@ double colour_bar(std::string& out, double x, double y, const char* id, const st
   }
   if (ticks.empty()) ticks.push_back(range.lo);
   for (double t : ticks) {
+    if (std::abs(t) < 1e-9 * step) t = 0.0;  // no "-0" label
     const double ty = top + bar_h * (1.0 - range.t(t));
     out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#333\" stroke-width=\"0.8\"/>"
                        "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"legend\">{:g}</text>\n",
@@ -206,10 +207,12 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
   v.y0 = margin + title_h;
   const double legend_x = v.x0 + v.width_px + 28.0;
   const double width = legend_x + legend_w + margin;
-  const double height = std::max(v.y0 + v.height_px + margin, v.y0 + 640.0);
+  const double scale_bar_h = 44.0;
+  const double height = std::max(v.y0 + v.height_px + scale_bar_h + margin, v.y0 + 700.0);
 
   // The altitude that constant-altitude flight holds, for the overfly shading.
-  std::optional<double> flight_alt;
+  // NaN when the aircraft flies no single altitude (a plain double: GCC 12 -O3 misreads optional here).
+  double flight_alt = std::numeric_limits<double>::quiet_NaN();
   if (flight.mode == planning::AltitudeMode::kConstantAltitude) {
     if (flight.altitude_m != 0.0) {
       flight_alt = flight.altitude_m;
@@ -218,11 +221,10 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
     } else {
       flight_alt = geometry::altitude_of(r.start);
     }
-    if (!std::isfinite(*flight_alt)) flight_alt.reset();
   }
   const double clearance = std::isfinite(flight.clearance_m) ? flight.clearance_m : 0.0;
   auto overflown = [&](const world::Building& b) {
-    return flight_alt.has_value() && b.top_alt_m + clearance < *flight_alt;
+    return std::isfinite(flight_alt) && b.top_alt_m + clearance < flight_alt;
   };
 
   Range roofs;
@@ -261,7 +263,7 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
     if (!r.found() && !r.message.empty()) summary += " \u2014 " + r.message;
     out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"summary\">{}</text>\n", margin, ty + 38.0, xml_escape(summary));
     std::string params = fmt::format("{}", mode_name(flight.mode));
-    if (flight_alt) params += fmt::format(" at {:.1f} m", *flight_alt);
+    if (std::isfinite(flight_alt)) params += fmt::format(" at {:.1f} m", flight_alt);
     params += fmt::format(", turn radius {:g} m, \u03ba = {:g}, clearance {:g} m, {} buildings", flight.turn_radius_m,
                           flight.kappa, flight.clearance_m, w.buildings().size());
     out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"params\">{}</text>\n", margin, ty + 58.0, xml_escape(params));
@@ -273,14 +275,12 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
   // that relief reads without a second legend for slope.
   Range terrain_range;
   if (!w.terrain().is_flat()) {
-    const world::HeightGrid& g = w.terrain().grid();
-    const std::size_t cap = std::max<std::size_t>(opt.max_terrain_cells, 2);
-    auto cells = [&](double extent, double spacing) {
-      const double n = std::ceil(extent / std::max(spacing, 1e-9));
-      return std::clamp<std::size_t>(std::isfinite(n) ? static_cast<std::size_t>(std::min(n, 1e6)) : cap, 2, cap);
-    };
-    const std::size_t nc = cells(size.y(), g.spacing_east_m);
-    const std::size_t nr = cells(size.x(), g.spacing_north_m);
+    // Sampled finer than the posts when the cap allows: the surface is bilinear between them,
+    // and posts drawn as flat squares look blockier than the terrain is.
+    const double cap = static_cast<double>(std::max<std::size_t>(opt.max_terrain_cells, 2));
+    const double longer = std::max(size.x(), size.y());
+    const std::size_t nc = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(cap * size.y() / longer)));
+    const std::size_t nr = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(cap * size.x() / longer)));
     const double ce = size.y() / static_cast<double>(nc);
     const double cn = size.x() / static_cast<double>(nr);
     std::vector<double> h(nr * nc);
@@ -310,8 +310,10 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
         const Vec3 normal = Vec3(-dzde, -dzdn, 1.0).normalized();
         double shade = normal.dot(light) / light.z();
         if (!std::isfinite(shade)) shade = 1.0;
-        const double f = std::clamp(0.7 + 0.3 * shade, 0.6, 1.12);
-        Rgb c = ramp(kTerrainRamp, terrain_range.t(hij));
+        // Quantised (64 height bands, 128 shade levels) so that runs of equal colour merge
+        // into one rect: a 200 x 200 raster shrinks about twofold with no visible banding.
+        const double f = std::round(128.0 * std::clamp(0.7 + 0.3 * shade, 0.6, 1.12)) / 128.0;
+        Rgb c = ramp(kTerrainRamp, std::round(64.0 * terrain_range.t(hij)) / 64.0);
         c = {c.r * f, c.g * f, c.b * f};
         const std::string colour = hex(c);
         if (colour != run_colour) {
@@ -408,6 +410,11 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
     }
   }
 
+  out += "</g>\n";  // map
+  out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\" stroke-width=\"1\"/>\n",
+                     v.x0, v.y0, v.width_px, v.height_px);
+
+  // Waypoints and markers outside the clip, so that labels at the map's edge stay whole.
   if (!r.waypoints.empty()) {
     out += "<g id=\"waypoints\">\n";
     for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
@@ -432,19 +439,15 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
   };
   marker(r.start, kStartColour, "start");
   marker(r.goal, kGoalColour, "goal");
-  out += "</g>\n";  // map
-  out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\" stroke-width=\"1\"/>\n",
-                     v.x0, v.y0, v.width_px, v.height_px);
 
-  // Scale bar, bottom left inside the map: about a quarter of the map's width.
+  // Scale bar below the map's bottom-left corner (inside it would hide a start placed in the
+  // corner, as the paper's city runs have): about a quarter of the map's width.
   {
     const double len_m = nice_at_most(0.25 * size.y());
     const double len_px = len_m * v.scale;
-    const double bx = v.x0 + 16.0;
-    const double by = v.y0 + v.height_px - 20.0;
+    const double bx = v.x0;
+    const double by = v.y0 + v.height_px + 30.0;
     out += "<g id=\"scale-bar\">\n";
-    out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"34\" fill=\"#ffffff\" fill-opacity=\"0.85\" rx=\"3\"/>\n",
-                       bx - 8.0, by - 22.0, len_px + 16.0 + 40.0);
     out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"6\" fill=\"#222\"/>"
                        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"6\" fill=\"#ffffff\" stroke=\"#222\" stroke-width=\"1\"/>\n",
                        bx, by, 0.5 * len_px, bx + 0.5 * len_px, by, 0.5 * len_px);
@@ -454,10 +457,10 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
     out += "</g>\n";
   }
 
-  // North arrow, top right inside the map.
+  // North arrow at the head of the legend column, clear of the map.
   {
-    const double ax = v.x0 + v.width_px - 30.0;
-    const double ay = v.y0 + 18.0;
+    const double ax = legend_x + 20.0;
+    const double ay = v.y0 + 2.0;
     out += "<g id=\"north-arrow\">\n";
     out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"19\" fill=\"#ffffff\" fill-opacity=\"0.85\"/>\n", ax, ay + 16.0);
     out += fmt::format("<path d=\"M {0:.1f} {1:.1f} L {2:.1f} {3:.1f} L {0:.1f} {4:.1f} Z\" fill=\"#222\"/>"
@@ -470,7 +473,7 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
   // Legend.
   out += "<g id=\"legend\">\n";
   {
-    double ly = v.y0 + 6.0;
+    double ly = v.y0 + 64.0;
     const double sx = legend_x;
     const double tx = legend_x + 40.0;
     out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"legend-head\">Legend</text>\n", sx, ly + 8.0);
@@ -509,7 +512,7 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
                         sx, ly - 7.0, light),
             fmt::format("below flight altitude ({})", overflown_count));
       out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"params\">roof + {:g} m clearance under {:.1f} m</text>\n", tx,
-                         ly - 4.0, clearance, *flight_alt);
+                         ly - 4.0, clearance, flight_alt);
       ly += 16.0;
     }
     ly += 14.0;

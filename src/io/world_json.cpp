@@ -5,7 +5,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -420,7 +422,7 @@ WorldReadResult read_world_json(const std::string& text, const std::string& file
     json root;
     try {
       root = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
       // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 7: ...".
       std::string what = e.what();
       if (const auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != std::string::npos)

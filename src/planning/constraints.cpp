@@ -80,6 +80,8 @@ bool PathRules::corner_ok(const Vec3& prev, const Vec3& w, const Vec3& next, dou
   const double len_in = in.norm();
   const double len_out = out.norm();
   if (len_in < 1e-9 || len_out < 1e-9) return false;
+  // The turn limit first: it is cheap and rejects most candidates.
+  if (in.dot(out) < std::cos(c_.max_turn_rad) * len_in * len_out) return false;
   const Corner corner = kappa_corner(w2, in / len_in, out / len_out, c_.turn_radius_m, c_.kappa);
   if (extent) *extent = corner.extent_m;
   if (corner.turn_angle_rad > c_.max_turn_rad) return false;

@@ -69,10 +69,19 @@ double kappa_point_offset_m(double phi, double r, double kappa) {
 
 double kappa_extent_m(double phi, double r, double kappa) {
   if (phi < kStraightRad) return 0.0;
-  // In the frame of the outgoing leg, C_p's centre lies at d_par along it and d_perp inside.
-  const double dist_c = kappa_point_offset_m(phi, r, kappa) + r;  // |w - c_p| along bisector
-  const double d_par = dist_c * std::sin(0.5 * phi);
-  const double d_perp = dist_c * std::cos(0.5 * phi);
+  return kappa_extent_from_cos_m(std::cos(phi), r, kappa);
+}
+
+double kappa_extent_from_cos_m(double cos_phi, double r, double kappa) {
+  // Half-angle identities avoid acos in the planner's inner loop.
+  const double c = std::clamp(cos_phi, -1.0, 1.0);
+  const double cos_half = std::sqrt(0.5 * (1.0 + c));
+  const double sin_half = std::sqrt(0.5 * (1.0 - c));
+  if (sin_half < 0.5 * kStraightRad) return 0.0;
+  // In the frame of the outgoing leg, C_p's centre lies d_par along it and d_perp inside.
+  const double dist_c = kappa * r * (1.0 / cos_half - 1.0) + r;  // |w - c_p|, eq. 1 plus R
+  const double d_par = dist_c * sin_half;
+  const double d_perp = dist_c * cos_half;
   return d_par + std::sqrt(std::max(0.0, 4.0 * r * r - (r + d_perp) * (r + d_perp)));
 }
 

@@ -98,7 +98,7 @@ class Tree {
       if (n.parent >= 0) {
         const double c = n.heading.dot(dir) / len;
         if (c < cos_limit) continue;
-        const double s = rules.extent_m(std::acos(std::clamp(c, -1.0, 1.0)));
+        const double s = rules.extent_from_cos_m(c);
         if (s > n.budget_m || s > std::min(step_m, len)) continue;
       }
       best = d2;
@@ -188,7 +188,9 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     return result;
   }
 
-  const double step = params.step_m > 0.0 ? params.step_m : fc.turn_radius_m;
+  // A leg of two turn radii holds a 90 deg fillet at each end (extent R tan 45 = R), and in
+  // the paper's city it halves the iterations of a one-radius step (docs/benchmarks.md).
+  const double step = params.step_m > 0.0 ? params.step_m : 2.0 * fc.turn_radius_m;
   const bool planar = fc.mode != AltitudeMode::kConstantClimb;
   const world::WorldBounds& wb = world.bounds();
   Tree tree;
@@ -196,10 +198,14 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
   tree.nodes.push_back({start, -1, Vec2::Zero(), std::numeric_limits<double>::infinity(), 0.0});
 
   double best_length = std::numeric_limits<double>::infinity();
+  bool improved = false;
+  const double cos_turn_limit = std::cos(fc.max_turn_rad);
   auto try_goal = [&](std::int32_t i) {
     const Tree::Node& n = tree.nodes[static_cast<std::size_t>(i)];
     if (n.cost_m + (goal - n.p).norm() >= best_length) return;
-    if ((horizontal(goal) - horizontal(n.p)).norm() < 1e-6) return;
+    const Vec2 to_goal = horizontal(goal) - horizontal(n.p);
+    if (to_goal.norm() < 1e-6) return;
+    if (n.parent >= 0 && n.heading.dot(to_goal) < cos_turn_limit * to_goal.norm()) return;
     double s = 0.0;
     if (!tree.corner_fits(i, goal, rules, &s)) return;
     if (!rules.leg_ok(n.p, goal)) return;
@@ -208,6 +214,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     raw.push_back(goal);
     ++result.paths_found;
     std::vector<Vec3> flown = params.smooth ? smooth_path(world, raw, fc) : raw;
+    if (params.anytime && params.smooth) flown = tighten_path(world, flown, fc);
     const double len = path_length_m(flown);
     if (len < best_length) {
       if (result.waypoints.empty()) {
@@ -215,6 +222,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
         if (budget.on_first_path) budget.on_first_path();
       }
       best_length = len;
+      improved = true;
       result.raw_waypoints = std::move(raw);
       result.waypoints = std::move(flown);
     }
@@ -258,12 +266,19 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     if (cost + (goal - extend).norm() >= best_length) continue;  // cannot lead to a shorter path
     // Steps 4-5: the new edge, and the kappa-corner it makes at x_near, must be clear.
     if (!rules.waypoint_ok(extend)) continue;
+    if (!rules.leg_ok(near.p, extend)) continue;
     double s_near = 0.0;
     if (!tree.corner_fits(near_i, extend, rules, &s_near)) continue;
-    if (!rules.leg_ok(near.p, extend)) continue;
     tree.nodes.push_back({extend, near_i, dir / dist, len - s_near, cost});
     // Step 6.
     try_goal(static_cast<std::int32_t>(tree.nodes.size() - 1));
+    if (improved && params.anytime) {
+      // Anytime RRT (Ferguson and Stentz, IROS 2006): after each better path, grow a new tree
+      // restricted to nodes that could still beat it, since the old tree's branches cannot be
+      // rewired. The picture shows the last tree.
+      tree.nodes.resize(1);
+      improved = false;
+    }
   }
   if (result.iterations > 0) --result.iterations;
 
@@ -278,6 +293,32 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
   result.status = PlanStatus::kFound;
   result.length_m = path_length_m(result.waypoints);
   return result;
+}
+
+std::vector<Vec3> tighten_path(const world::World& world, const std::vector<Vec3>& path,
+                               const FlightConstraints& flight) {
+  const PathRules rules(world, flight);
+  std::vector<Vec3> w = path;
+  if (w.size() < 3 || rules.check(w)) return w;
+  // Pull each interior waypoint part of the way towards the midpoint of its neighbours while
+  // the whole path stays valid; a few passes converge, each move shortening both legs.
+  for (int pass = 0; pass < 6; ++pass) {
+    bool moved = false;
+    for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+      const Vec3 mid = rules.on_surface(0.5 * (w[i - 1] + w[i + 1]));
+      for (double alpha : {0.5, 0.25, 0.1}) {
+        const Vec3 old = w[i];
+        w[i] = rules.on_surface(old + alpha * (mid - old));
+        if ((w[i] - old).norm() > 0.05 && !rules.check(w)) {
+          moved = true;
+          break;
+        }
+        w[i] = old;
+      }
+    }
+    if (!moved) break;
+  }
+  return smooth_path(world, w, flight);
 }
 
 std::vector<Vec3> smooth_path(const world::World& world, const std::vector<Vec3>& w,

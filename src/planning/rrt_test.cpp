@@ -150,7 +150,7 @@ TEST(Rrt, AnytimeModeApproachesTheShortestPath) {
     const VisibilityResult best = shortest_path_at_altitude(w, {0, 0}, {800, 800}, 50.0, p.flight.clearance_m);
     ASSERT_TRUE(best.found);
     EXPECT_GE(r.length_m, best.length_m - 1e-6);  // no path beats the visibility graph
-    EXPECT_LE(r.length_m, 1.25 * best.length_m) << "seed " << seed;
+    EXPECT_LE(r.length_m, 1.15 * best.length_m) << "seed " << seed;
     ++checked;
   }
   EXPECT_EQ(checked, 5);

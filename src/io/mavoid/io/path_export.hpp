@@ -10,6 +10,7 @@
 // and KML "absolute" expect heights above mean sea level; the geoid undulation (tens of
 // metres) is not applied, so absolute heights are off by it. Relative altitudes are exact.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>

@@ -54,6 +54,9 @@ class PathRules {
   [[nodiscard]] double extent_m(double turn_angle_rad) const {
     return kappa_extent_m(turn_angle_rad, c_.turn_radius_m, c_.kappa);
   }
+  [[nodiscard]] double extent_from_cos_m(double cos_turn_angle) const {
+    return kappa_extent_from_cos_m(cos_turn_angle, c_.turn_radius_m, c_.kappa);
+  }
   [[nodiscard]] bool waypoint_ok(const Vec3& p) const;
   // The straight leg a->b: obstacles, slope (or terrain grade in height mode).
   [[nodiscard]] bool leg_ok(const Vec3& a, const Vec3& b) const;

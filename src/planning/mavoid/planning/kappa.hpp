@@ -28,6 +28,8 @@ struct Corner {
 
 // Distance from w_i along each leg at which the kappa-trajectory meets it.
 double kappa_extent_m(double turn_angle_rad, double turn_radius_m, double kappa);
+// The same from the cosine of the turn angle (the dot product of the unit leg directions).
+double kappa_extent_from_cos_m(double cos_turn_angle, double turn_radius_m, double kappa);
 // Eq. 1: distance from w_i to p(kappa) along the bisector.
 double kappa_point_offset_m(double turn_angle_rad, double turn_radius_m, double kappa);
 

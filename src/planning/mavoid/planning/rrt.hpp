@@ -13,7 +13,7 @@ namespace mavoid::planning {
 
 struct PlannerParams {
   FlightConstraints flight;       // turn radius, kappa, slope limits, clearance, altitude mode
-  double step_m = 0.0;            // fixed extension step (§III.B step 3); 0 = turn_radius_m
+  double step_m = 0.0;            // fixed extension step (§III.B step 3); 0 = 2 x turn_radius_m
   double goal_bias = 0.05;        // probability of sampling the goal (§III.B step 1)
   std::size_t max_iterations = 200000;
   bool anytime = false;           // keep improving until the budget ends; return the shortest
@@ -67,6 +67,11 @@ PlanResult plan_path(const world::World& world, const Vec3& start_ned, const Vec
 // §III.D: drop waypoints that a direct edge can skip while every constraint still holds.
 std::vector<Vec3> smooth_path(const world::World& world, const std::vector<Vec3>& waypoints,
                               const FlightConstraints& flight);
+
+// Anytime mode's extra smoothing: moves interior waypoints towards their neighbours' midpoint
+// while every rule still holds, then smooths again. Never lengthens the path.
+std::vector<Vec3> tighten_path(const world::World& world, const std::vector<Vec3>& waypoints,
+                               const FlightConstraints& flight);
 
 double path_length_m(const std::vector<Vec3>& waypoints);
 

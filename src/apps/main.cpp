@@ -1,0 +1,23 @@
+// The mavoid command-line program. Each subcommand is a thin edge over the layers below:
+// it parses and validates input, runs a pure algorithm, and writes files atomically.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "plan_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mavoid: obstacle avoidance for small fixed-wing aircraft (Saunders et al. 2005)"};
+  app.require_subcommand(1);
+  mavoid::apps::PlanOptions plan;
+  CLI::App* plan_cmd = app.add_subcommand("plan", "plan a waypoint path with the a priori RRT planner (paper §III)");
+  mavoid::apps::add_plan_options(*plan_cmd, plan);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*plan_cmd) return mavoid::apps::run_plan(plan);
+  return 2;
+}

@@ -1,0 +1,346 @@
+#include "plan_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "mavoid/io/atomic_file.hpp"
+#include "mavoid/io/dem.hpp"
+#include "mavoid/io/footprints.hpp"
+#include "mavoid/io/geodetic.hpp"
+#include "mavoid/io/path_export.hpp"
+#include "mavoid/io/svg.hpp"
+#include "mavoid/io/world_json.hpp"
+
+namespace mavoid::apps {
+
+namespace fs = std::filesystem;
+using geometry::deg_to_rad;
+using geometry::Vec3;
+
+namespace {
+
+// BYU campus, Provo, Utah, where the paper flew (§VII): the origin of generated cities, so that
+// their waypoints can be written as GPS coordinates.
+constexpr world::GeoOrigin kDefaultOrigin{40.2466, -111.6493, 1400.0};
+
+std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t min_n, std::size_t max_n) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) return std::nullopt;
+      out.push_back(v);
+    } catch (...) {
+      return std::nullopt;
+    }
+  }
+  if (out.size() < min_n || out.size() > max_n) return std::nullopt;
+  return out;
+}
+
+struct BadInput {
+  std::string message;
+};
+
+Vec3 parse_point(const std::string& text, const char* option) {
+  const auto v = parse_numbers(text, 3, 3);
+  if (!v) throw BadInput{fmt::format("{} '{}': expected N,E,ALT in metres, three finite numbers", option, text)};
+  return geometry::ned_from((*v)[0], (*v)[1], (*v)[2]);
+}
+
+}  // namespace
+
+void add_world_options(CLI::App& app, WorldOptions& o) {
+  app.add_option("--world", o.world_file, "world file (JSON, as written to OUT/world.json)");
+  app.add_option("--dem", o.dem_files, "terrain raster read by GDAL (GeoTIFF, ESRI ASCII grid, ...); repeat for adjacent tiles");
+  app.add_option("--buildings", o.buildings_file, "building footprints read by GDAL/OGR (GeoJSON, GeoPackage, OSM)");
+  app.add_option("--origin", o.origin, "WGS-84 origin of the local frame, LAT,LON[,ALT] in degrees and metres");
+  app.add_option("--dem-spacing", o.dem_spacing_m, "resample the DEM to this post spacing in metres (0 = native)");
+  app.add_option("--default-building-height", o.default_building_height_m,
+                 "height of footprints with neither a height nor a levels attribute, m")->capture_default_str();
+  world::CityParams& c = o.city;
+  app.add_option("--street-width", c.street_width_m, "generated city: street width, m")->capture_default_str();
+  app.add_option("--building-width", c.building_width_m, "generated city: building width, m")->capture_default_str();
+  app.add_option("--blocks", c.blocks_per_side, "generated city: blocks per side")->capture_default_str();
+  app.add_option("--mean-height", c.mean_height_m, "generated city: mean building height, m")->capture_default_str();
+  app.add_option("--height-sd", c.height_sd_m, "generated city: building height standard deviation, m")->capture_default_str();
+  app.add_option("--built-fraction", c.built_fraction, "generated city: fraction of blocks built, 0..1")->capture_default_str();
+  app.add_option("--city-seed", c.seed, "generated city: seed")->capture_default_str();
+}
+
+void add_plan_options(CLI::App& app, PlanOptions& o) {
+  add_world_options(app, o.world);
+  planning::PlannerParams& p = o.planner;
+  app.add_option("--start", o.start, "start N,E,ALT in metres (default: the city's south-west intersection at 50 m)");
+  app.add_option("--goal", o.goal, "goal N,E,ALT in metres (default: the city's north-east intersection at 50 m)");
+  app.add_option("--mode", o.mode, "altitude mode (§III.D)")
+      ->check(CLI::IsMember({"constant-climb", "constant-altitude", "constant-height"}))->capture_default_str();
+  app.add_option("--turn-radius", p.flight.turn_radius_m, "minimum turn radius, m")->capture_default_str();
+  app.add_option("--kappa", p.flight.kappa, "kappa of the corner trajectories, 0 (over the waypoint) to 1 (fillet)")->capture_default_str();
+  app.add_option("--max-turn", o.max_turn_deg, "largest heading change at a waypoint, deg (default 114.6)");
+  app.add_option("--max-climb", o.max_climb_deg, "steepest climb, deg (default 14.9)");
+  app.add_option("--max-descent", o.max_descent_deg, "steepest descent, deg (default 14.9)");
+  app.add_option("--clearance", p.flight.clearance_m, "margin kept from obstacles round every leg and corner, m")->capture_default_str();
+  app.add_option("--altitude", p.flight.altitude_m, "constant-altitude mode: altitude, m (default: the start's)");
+  app.add_option("--height-agl", p.flight.height_agl_m, "constant-height mode: height above ground, m (default: the start's)");
+  app.add_option("--step", p.step_m, "RRT step, m (default: two turn radii)");
+  app.add_option("--goal-bias", p.goal_bias, "probability of sampling the goal")->capture_default_str();
+  app.add_option("--max-iterations", p.max_iterations, "iteration budget")->capture_default_str();
+  app.add_option("--seed", o.seed, "planner seed")->capture_default_str();
+  app.add_option("--time-limit", o.time_limit_s, "time budget, s")->capture_default_str();
+  app.add_flag("--anytime", p.anytime, "keep improving until the budget ends; return the shortest path found");
+  app.add_flag("--no-smooth", [&p](std::int64_t) { p.smooth = false; }, "skip path smoothing (§III.D)");
+  app.add_option("--out", o.out_dir, "output folder")->capture_default_str();
+  app.add_flag("--quiet", o.quiet, "print nothing but errors");
+}
+
+LoadedWorld load_world(const WorldOptions& o) {
+  LoadedWorld out;
+  std::optional<world::GeoOrigin> origin;
+  if (!o.origin.empty()) {
+    const auto v = parse_numbers(o.origin, 2, 3);
+    if (!v || std::abs((*v)[0]) > 90.0 || std::abs((*v)[1]) > 180.0) {
+      out.error = fmt::format("--origin '{}': expected LAT,LON[,ALT] with |LAT| <= 90 and |LON| <= 180", o.origin);
+      return out;
+    }
+    origin = world::GeoOrigin{(*v)[0], (*v)[1], v->size() > 2 ? (*v)[2] : 0.0};
+  }
+  if (!o.world_file.empty()) {
+    if (!o.dem_files.empty() || !o.buildings_file.empty()) {
+      out.error = "--world cannot be combined with --dem or --buildings";
+      return out;
+    }
+    io::WorldReadResult r = io::load_world_file(o.world_file);
+    if (!r.error.empty()) {
+      out.error = r.error;
+      return out;
+    }
+    if (!r.dem_paths.empty()) {
+      // The world file refers to rasters: load them, relative to the world file's folder.
+      std::vector<std::string> paths;
+      for (const std::string& p : r.dem_paths)
+        paths.push_back(fs::path(p).is_absolute() ? p : (fs::path(o.world_file).parent_path() / p).string());
+      io::DemLoadResult dem = io::load_dem(paths, r.world->origin() ? r.world->origin() : origin, 0.0);
+      if (!dem.error.empty()) {
+        out.error = fmt::format("{}: terrain.paths: {}", o.world_file, dem.error);
+        return out;
+      }
+      world::World w(r.world->bounds(), world::Terrain::from_grid(std::move(*dem.grid)), r.world->buildings(),
+                     dem.origin ? dem.origin : r.world->origin());
+      if (std::string why = world::validate(w); !why.empty()) {
+        out.error = fmt::format("{}: {}", o.world_file, why);
+        return out;
+      }
+      out.world = std::move(w);
+    } else {
+      out.world = std::move(r.world);
+    }
+    out.generator = r.generator;
+    return out;
+  }
+  if (!o.dem_files.empty() || !o.buildings_file.empty()) {
+    world::Terrain terrain = world::Terrain::flat();
+    if (!o.dem_files.empty()) {
+      io::DemLoadResult dem = io::load_dem(o.dem_files, origin, o.dem_spacing_m);
+      if (!dem.error.empty()) {
+        out.error = dem.error;
+        return out;
+      }
+      for (const std::string& w : dem.warnings) out.notes.push_back(w);
+      terrain = world::Terrain::from_grid(std::move(*dem.grid));
+      if (dem.origin) origin = dem.origin;
+    }
+    std::vector<world::Building> buildings;
+    if (!o.buildings_file.empty()) {
+      io::FootprintImportParams fp;
+      fp.default_height_m = o.default_building_height_m;
+      io::FootprintLoadResult f = io::load_footprints(o.buildings_file, origin, &terrain, fp);
+      if (!f.error.empty()) {
+        out.error = f.error;
+        return out;
+      }
+      for (const std::string& w : f.warnings) out.notes.push_back(w);
+      if (f.origin) origin = f.origin;
+      buildings = std::move(f.buildings);
+    }
+    // Bounds: the terrain's extent, else the footprints' with a margin of 200 m round them.
+    world::WorldBounds bounds;
+    double top = 0.0;
+    for (const world::Building& b : buildings) top = std::max(top, b.top_alt_m);
+    if (!terrain.is_flat()) {
+      bounds.horizontal = terrain.extent();
+      bounds.min_alt_m = terrain.min_height_in(bounds.horizontal);
+      top = std::max(top, terrain.max_height_in(bounds.horizontal));
+    } else {
+      for (const world::Building& b : buildings) bounds.horizontal.extend(b.footprint.bounds());
+      bounds.horizontal = bounds.horizontal.inflated(200.0);
+      bounds.min_alt_m = 0.0;
+    }
+    bounds.max_alt_m = top + 300.0;
+    world::World w(bounds, std::move(terrain), std::move(buildings), origin);
+    if (std::string why = world::validate(w); !why.empty()) {
+      out.error = why;
+      return out;
+    }
+    out.world = std::move(w);
+    return out;
+  }
+  if (std::string why = world::validate(o.city); !why.empty()) {
+    out.error = "city: " + why;
+    return out;
+  }
+  world::World city = world::generate_city(o.city);
+  out.world = world::World(city.bounds(), city.terrain(), city.buildings(), origin ? origin : kDefaultOrigin);
+  out.generator = o.city;
+  return out;
+}
+
+namespace {
+
+// Writes every file into a fresh folder beside the target, then swaps it into place, so that
+// an interrupted run never leaves a folder that looks complete.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::string& target) : target_(fs::absolute(target)) {
+    staging_ = target_;
+    staging_ += fmt::format(".tmp-{}", ::getpid());
+    std::error_code ec;
+    fs::remove_all(staging_, ec);
+    fs::create_directories(staging_, ec);
+    if (ec) throw BadInput{fmt::format("--out {}: cannot create {}: {}", target, staging_.string(), ec.message())};
+  }
+  ~OutputFolder() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(staging_, ec);
+  }
+  void write(const std::string& name, const std::string& content) {
+    std::string error;
+    if (!io::write_file_atomically((staging_ / name).string(), content, &error))
+      throw BadInput{fmt::format("--out {}: {}", target_.string(), error)};
+  }
+  void commit() {
+    std::error_code ec;
+    fs::path old = target_;
+    old += fmt::format(".old-{}", ::getpid());
+    const bool had = fs::exists(target_);
+    if (had) fs::rename(target_, old, ec);
+    if (ec) throw BadInput{fmt::format("--out {}: cannot replace it: {}", target_.string(), ec.message())};
+    fs::rename(staging_, target_, ec);
+    if (ec) throw BadInput{fmt::format("--out {}: cannot move the results into place: {}", target_.string(), ec.message())};
+    committed_ = true;
+    if (had) fs::remove_all(old, ec);
+  }
+
+ private:
+  fs::path target_;
+  fs::path staging_;
+  bool committed_ = false;
+};
+
+}  // namespace
+
+int run_plan(const PlanOptions& o) {
+  try {
+    LoadedWorld lw = load_world(o.world);
+    if (!lw.error.empty()) {
+      std::cerr << "mavoid plan: " << lw.error << "\n";
+      return 2;
+    }
+    const world::World& w = *lw.world;
+    if (!o.quiet)
+      for (const std::string& n : lw.notes) std::cerr << "mavoid plan: note: " << n << "\n";
+
+    planning::PlannerParams params = o.planner;
+    if (o.mode == "constant-climb") params.flight.mode = planning::AltitudeMode::kConstantClimb;
+    else if (o.mode == "constant-height") params.flight.mode = planning::AltitudeMode::kConstantHeight;
+    else params.flight.mode = planning::AltitudeMode::kConstantAltitude;
+    if (o.max_turn_deg != 0.0) params.flight.max_turn_rad = deg_to_rad(o.max_turn_deg);
+    if (o.max_climb_deg != 0.0) params.flight.max_climb_rad = deg_to_rad(o.max_climb_deg);
+    if (o.max_descent_deg != 0.0) params.flight.max_descent_rad = deg_to_rad(o.max_descent_deg);
+    if (!(o.time_limit_s > 0.0) || !std::isfinite(o.time_limit_s)) {
+      std::cerr << fmt::format("mavoid plan: --time-limit {} is out of range: must be > 0 s\n", o.time_limit_s);
+      return 2;
+    }
+    if (std::string why = planning::validate(params); !why.empty()) {
+      std::cerr << "mavoid plan: " << why << "\n";
+      return 2;
+    }
+
+    Vec3 start, goal;
+    if (!o.start.empty()) {
+      start = parse_point(o.start, "--start");
+    } else if (lw.generator) {
+      start = geometry::ned_from(0, 0, 50);
+    } else {
+      throw BadInput{"--start is required unless the world is a generated city"};
+    }
+    if (!o.goal.empty()) {
+      goal = parse_point(o.goal, "--goal");
+    } else if (lw.generator) {
+      const double far = lw.generator->blocks_per_side * world::city_pitch_m(*lw.generator);
+      goal = geometry::ned_from(far, far, 50);
+    } else {
+      throw BadInput{"--goal is required unless the world is a generated city"};
+    }
+
+    OutputFolder out(o.out_dir);
+    geometry::Rng rng(o.seed);
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point t0 = Clock::now();
+    const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
+    double first_path_s = -1.0;
+    planning::PlanBudget budget{[&] { return Clock::now() >= deadline; },
+                                [&] { first_path_s = std::chrono::duration<double>(Clock::now() - t0).count(); }};
+    const planning::PlanResult result = planning::plan_path(w, start, goal, params, rng, budget);
+    const double planning_s = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
+    const io::LocalFrame frame(origin);
+    nlohmann::json extra;
+    extra["planning_time_s"] = planning_s;
+    extra["time_to_first_path_s"] = first_path_s >= 0.0 ? nlohmann::json(first_path_s) : nlohmann::json(nullptr);
+    extra["seed"] = o.seed;
+    extra["time_limit_s"] = o.time_limit_s;
+    extra["world"] = o.world.world_file.empty() ? (lw.generator ? "generated city" : "imported") : o.world.world_file;
+    extra["origin"] = {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}};
+    out.write("world.json", io::world_to_json(w, lw.generator));
+    out.write("path.json", io::path_json(result, params, extra));
+    io::SvgOptions svg;
+    svg.title = fmt::format("mavoid plan: {}", planning::to_string(result.status));
+    out.write("plan.svg", io::render_plan_svg(w, result, result.flight, svg));
+    if (result.found()) {
+      out.write("path.plan", io::qgc_plan_json(result.waypoints, frame));
+      out.write("path.kml", io::path_kml(result.waypoints, frame));
+    }
+    out.commit();
+    if (!o.quiet) {
+      if (result.found()) {
+        std::cout << fmt::format("found a path: {} waypoints ({} before smoothing), {:.1f} m, in {:.2f} ms; tree of {} nodes\n",
+                                 result.waypoints.size(), result.raw_waypoints.size(), result.length_m,
+                                 1e3 * planning_s, result.tree.size());
+      } else {
+        std::cout << fmt::format("{}: {}\n", planning::to_string(result.status), result.message);
+      }
+      std::cout << "wrote " << fs::absolute(o.out_dir).string() << "/{world.json,path.json,plan.svg"
+                << (result.found() ? ",path.plan,path.kml" : "") << "}\n";
+    }
+    if (result.status == planning::PlanStatus::kInvalidParameters) return 2;
+    return result.found() ? 0 : 1;
+  } catch (const BadInput& e) {
+    std::cerr << "mavoid plan: " << e.message << "\n";
+    return 2;
+  }
+}
+
+}  // namespace mavoid::apps

@@ -1,0 +1,56 @@
+#pragma once
+// `mavoid plan`: the a priori planner of paper §III from the command line.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "mavoid/planning/rrt.hpp"
+#include "mavoid/world/city.hpp"
+
+namespace mavoid::apps {
+
+// Where the world comes from, as given on the command line (shared with later commands).
+struct WorldOptions {
+  std::string world_file;                 // --world
+  std::vector<std::string> dem_files;     // --dem (repeatable: adjacent tiles)
+  std::string buildings_file;             // --buildings (GeoJSON, GeoPackage, OSM)
+  std::string origin;                     // --origin LAT,LON[,ALT]
+  double dem_spacing_m = 0.0;
+  double default_building_height_m = 10.0;
+  world::CityParams city;                 // --street-width ... --city-seed
+};
+
+struct PlanOptions {
+  WorldOptions world;
+  std::string start;  // N,E,ALT
+  std::string goal;
+  std::string mode = "constant-altitude";
+  double max_turn_deg = 0.0;
+  double max_climb_deg = 0.0;
+  double max_descent_deg = 0.0;
+  planning::PlannerParams planner;
+  std::uint64_t seed = 1;
+  double time_limit_s = 1.0;
+  std::string out_dir = "out/plan";
+  bool quiet = false;
+};
+
+void add_world_options(CLI::App& app, WorldOptions& o);
+void add_plan_options(CLI::App& app, PlanOptions& o);
+
+// Exit codes: 0 path found; 1 no path (start or goal invalid, or none within the budget);
+// 2 bad input (options or files), with a message on stderr naming what and where.
+int run_plan(const PlanOptions& o);
+
+// A world built from WorldOptions, or the reason it could not be.
+struct LoadedWorld {
+  std::optional<world::World> world;
+  std::optional<world::CityParams> generator;  // set when the world is a generated city
+  std::string error;
+  std::vector<std::string> notes;
+};
+LoadedWorld load_world(const WorldOptions& o);
+
+}  // namespace mavoid::apps
