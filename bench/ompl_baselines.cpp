@@ -1,7 +1,11 @@
 #include "ompl_baselines.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <memory>
 
 #include <fmt/format.h>
@@ -38,8 +42,6 @@ const char* to_string(OmplPlanner p) {
   return "?";
 }
 
-void quiet_ompl() { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); }
-
 namespace {
 
 // Frame: OMPL's x is north, y is east, and SE2 yaw (from x towards y) is the heading. A
@@ -54,98 +56,177 @@ Vec2 xy_of(const ob::State* s, bool se2) {
   return {q->values[0], q->values[1]};
 }
 
-// OMPL 1.5.2's Dubins word solver (src/ompl/base/spaces/src/DubinsStateSpace.cpp, BSD licence,
-// Mark Moll), ported with its self-check assertions left out. Those assertions test absolute
-// residuals after mod2pi() has snapped an angle within 1e-7 of zero to zero, so a long
-// straight piece (p of a few turn radii or more) fails them and Debian's build, which keeps
-// assert(), aborts the process. Same formulas and same choice, hence the same paths.
-namespace dubins_port {
+// Shortest Dubins path between two SE(2) states: our own implementation, written from the
+// geometry of Dubins (1957), "On curves of minimal length with a constraint on average
+// curvature...", Amer. J. Math. 79, and Shkel and Lumelsky (2001), "Classification of the
+// Dubins set", Robotics and Autonomous Systems 34: the shortest path is one of the six words
+// LSL, RSR, RSL, LSR, RLR, LRL. Each end has a left and a right turning circle of radius rho;
+// a CSC word runs along the outer (same turn direction) or inner (opposite directions, centre
+// distance >= 2 rho) tangent between a start circle and a goal circle, and a CCC word along a
+// third circle tangent to both (centre distance <= 4 rho). We do not call OMPL's
+// DubinsStateSpace::dubins() because Debian's libompl 1.5.2 is built with assert() enabled
+// and one of its internal self-check assertions fires on long straight pieces, aborting the
+// process. dubins_self_check() below compares this solver with OMPL's on short motions.
+// Units: everything inside is in units of rho; LEFT is counter-clockwise in the x-y plane
+// (yaw, measured from +x towards +y, increases), as in OMPL's DubinsStateSpace.
+namespace dubins {
 constexpr double kTwoPi = 2.0 * geometry::kPi;
-constexpr double kEps = 1e-6;
-constexpr double kZero = -1e-7;
 using Path = ob::DubinsStateSpace::DubinsPath;
-const auto& kType = ob::DubinsStateSpace::dubinsPathType;
+const auto& kType = ob::DubinsStateSpace::dubinsPathType;  // 0 LSL, 1 RSR, 2 RSL, 3 LSR, 4 RLR, 5 LRL
 
-double mod2pi(double x) {
-  if (x < 0 && x > kZero) return 0;
-  double xm = x - kTwoPi * std::floor(x / kTwoPi);
-  if (kTwoPi - xm < .5 * kEps) xm = 0.;
-  return xm;
+struct P2 {
+  double x = 0, y = 0;
+};
+P2 operator+(P2 a, P2 b) { return {a.x + b.x, a.y + b.y}; }
+P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
+P2 operator*(double s, P2 a) { return {s * a.x, s * a.y}; }
+double norm(P2 a) { return std::hypot(a.x, a.y); }
+P2 dir(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
+// Unit right normal of the direction at yaw: the direction turned clockwise by 90 degrees.
+P2 right_of(double yaw) { return {std::sin(yaw), -std::cos(yaw)}; }
+// The yaw whose right normal is the unit vector r.
+double yaw_with_right(P2 r) { return std::atan2(r.x, -r.y); }
+
+// An angle in [0, 2 pi); a turn within 1e-9 rad of a full circle is taken as none, so that
+// rounding does not turn a zero-length arc into a full loop.
+double turn(double a) {
+  double m = std::fmod(a, kTwoPi);
+  if (m < 0) m += kTwoPi;
+  if (m >= kTwoPi - 1e-9) m = 0;
+  return m;
 }
-Path lsl(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = 2. + d * d - 2. * (ca * cb + sa * sb - d * (sa - sb));
-  if (tmp < kZero) return {};
-  const double theta = std::atan2(cb - ca, d + sa - sb);
-  return {kType[0], mod2pi(-alpha + theta), std::sqrt(std::max(tmp, 0.)), mod2pi(beta - theta)};
+
+struct Pose {
+  P2 p;
+  double yaw = 0;
+};
+// Centre of the turning circle on side s (+1 left, -1 right) of a pose, radius 1.
+P2 centre(const Pose& q, double s) { return q.p - s * right_of(q.yaw); }
+
+constexpr double kNone = std::numeric_limits<double>::infinity();
+
+// CSC with first turn a and last turn b (+1 left, -1 right). The straight piece has yaw phi
+// and joins the tangent points c1 + a r(phi) and c2 + b r(phi), with r the right normal, so
+// c2 - c1 = L dir(phi) + (a - b) r(phi).
+Path csc(const Pose& s1, const Pose& s2, double a, double b, int type) {
+  const P2 c1 = centre(s1, a), c2 = centre(s2, b);
+  const P2 d = c2 - c1;
+  const double dist = norm(d);
+  double len = 0, phi = 0;
+  if (a == b) {  // outer tangent: parallel to the centre line
+    len = dist;
+    phi = dist > 1e-12 ? std::atan2(d.y, d.x) : s1.yaw;
+  } else {  // inner tangent: crosses the centre line, needs dist >= 2
+    if (dist < 2.0) return {kType[type], 0, kNone, 0};
+    len = std::sqrt(std::max(dist * dist - 4.0, 0.0));
+    // d = L dir(phi) + 2a r(phi), and r(phi) lies 90 degrees clockwise of dir(phi).
+    phi = std::atan2(d.y, d.x) + std::atan2(2.0 * a, len);
+  }
+  return {kType[type], turn(a * (phi - s1.yaw)), len, turn(b * (s2.yaw - phi))};
 }
-Path rsr(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = 2. + d * d - 2. * (ca * cb + sa * sb - d * (sb - sa));
-  if (tmp < kZero) return {};
-  const double theta = std::atan2(ca - cb, d - sa + sb);
-  return {kType[1], mod2pi(alpha - theta), std::sqrt(std::max(tmp, 0.)), mod2pi(-beta + theta)};
-}
-Path rsl(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = d * d - 2. + 2. * (ca * cb + sa * sb - d * (sa + sb));
-  if (tmp < kZero) return {};
-  const double p = std::sqrt(std::max(tmp, 0.));
-  const double theta = std::atan2(ca + cb, d - sa - sb) - std::atan2(2., p);
-  return {kType[2], mod2pi(alpha - theta), p, mod2pi(beta - theta)};
-}
-Path lsr(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = -2. + d * d + 2. * (ca * cb + sa * sb + d * (sa + sb));
-  if (tmp < kZero) return {};
-  const double p = std::sqrt(std::max(tmp, 0.));
-  const double theta = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2., p);
-  return {kType[3], mod2pi(-alpha + theta), p, mod2pi(-beta + theta)};
-}
-Path rlr(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = .125 * (6. - d * d + 2. * (ca * cb + sa * sb + d * (sa - sb)));
-  if (!(std::abs(tmp) < 1.)) return {};
-  const double p = kTwoPi - std::acos(tmp);
-  const double theta = std::atan2(ca - cb, d - sa + sb);
-  const double t = mod2pi(alpha - theta + .5 * p);
-  return {kType[4], t, p, mod2pi(alpha - beta - t + p)};
-}
-Path lrl(double d, double alpha, double beta) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
-  const double tmp = .125 * (6. - d * d + 2. * (ca * cb + sa * sb - d * (sa - sb)));
-  if (!(std::abs(tmp) < 1.)) return {};
-  const double p = kTwoPi - std::acos(tmp);
-  const double theta = std::atan2(-ca + cb, d + sa - sb);
-  const double t = mod2pi(-alpha + theta + .5 * p);
-  return {kType[5], t, p, mod2pi(beta - alpha - t + p)};
-}
-Path solve(double d, double alpha, double beta) {
-  if (d < kEps && std::abs(alpha - beta) < kEps) return {kType[0], 0, d, 0};
-  Path best = lsl(d, alpha, beta);
-  for (Path (*word)(double, double, double) : {rsr, rsl, lsr, rlr, lrl}) {
-    const Path candidate = word(d, alpha, beta);
-    if (candidate.length() < best.length()) best = candidate;
+
+// CCC with outer turns a and middle turn -a: the middle circle's centre c3 lies 2 from both
+// c1 and c2 (so dist <= 4), on either side of the centre line; the shorter is returned.
+Path ccc(const Pose& s1, const Pose& s2, double a, int type) {
+  const P2 c1 = centre(s1, a), c2 = centre(s2, a);
+  const P2 d = c2 - c1;
+  const double dist = norm(d);
+  Path best{kType[type], 0, kNone, 0};
+  if (dist > 4.0) return best;
+  const P2 u = dist > 1e-12 ? (1.0 / dist) * d : P2{1, 0};
+  const P2 perp{-u.y, u.x};
+  const double h = std::sqrt(std::max(4.0 - 0.25 * dist * dist, 0.0));
+  for (double side : {1.0, -1.0}) {
+    const P2 c3 = c1 + 0.5 * d + (side * h) * perp;
+    // Tangent points are midpoints of the centre pairs; on a circle with turn a, the point
+    // c + a r(yaw) has heading yaw.
+    const double phi1 = yaw_with_right(0.5 * a * (c3 - c1));
+    const double phi2 = yaw_with_right(0.5 * a * (c3 - c2));
+    const Path cand{kType[type], turn(a * (phi1 - s1.yaw)), turn(a * (phi1 - phi2)), turn(a * (s2.yaw - phi2))};
+    if (cand.length() < best.length()) best = cand;
   }
   return best;
 }
-// The shortest path from s1 to s2 in units of rho, as DubinsStateSpace::dubins() gives it.
-Path between(const ob::State* state1, const ob::State* state2, double rho) {
-  const auto* s1 = state1->as<ob::SE2StateSpace::StateType>();
-  const auto* s2 = state2->as<ob::SE2StateSpace::StateType>();
-  const double dx = s2->getX() - s1->getX(), dy = s2->getY() - s1->getY();
-  const double th = std::atan2(dy, dx);
-  return solve(std::sqrt(dx * dx + dy * dy) / rho, mod2pi(s1->getYaw() - th), mod2pi(s2->getYaw() - th));
-}
-}  // namespace dubins_port
 
-// DubinsStateSpace with distance and interpolation through the ported solver; everything
+// The shortest path from state1 to state2 (SE(2) states), piece lengths in units of rho.
+Path between(const ob::State* state1, const ob::State* state2, double rho) {
+  const auto* q1 = state1->as<ob::SE2StateSpace::StateType>();
+  const auto* q2 = state2->as<ob::SE2StateSpace::StateType>();
+  const Pose s1{{q1->getX() / rho, q1->getY() / rho}, q1->getYaw()};
+  const Pose s2{{q2->getX() / rho, q2->getY() / rho}, q2->getYaw()};
+  const Path words[6] = {csc(s1, s2, 1, 1, 0),  csc(s1, s2, -1, -1, 1), csc(s1, s2, -1, 1, 2),
+                         csc(s1, s2, 1, -1, 3), ccc(s1, s2, -1, 4),     ccc(s1, s2, 1, 5)};
+  Path best = words[0];
+  for (const Path& w : words)
+    if (w.length() < best.length()) best = w;
+  return best;
+}
+
+// The pose reached by flying path from (x, y, yaw), in metres.
+Pose fly(Pose q, const Path& path, double rho) {
+  q.p = (1.0 / rho) * q.p;
+  for (int k = 0; k < 3; ++k) {
+    const double t = path.length_[k];
+    if (path.type_[k] == ob::DubinsStateSpace::DUBINS_STRAIGHT) {
+      q.p = q.p + t * dir(q.yaw);
+    } else {
+      const double s = path.type_[k] == ob::DubinsStateSpace::DUBINS_LEFT ? 1.0 : -1.0;
+      const P2 c = centre(q, s);
+      q.yaw += s * t;
+      q.p = c + s * right_of(q.yaw);
+    }
+  }
+  q.p = rho * q.p;
+  return q;
+}
+}  // namespace dubins
+
+// Compares dubins::between with OMPL's DubinsStateSpace::distance on 2000 random state pairs
+// less than 3 rho apart (short enough that OMPL's assertions hold), and checks that flying
+// each of our paths from the first state ends at the second. Prints the first failure.
+bool dubins_self_check() {
+  constexpr double kRho = 50.0;
+  constexpr int kPairs = 2000;
+  const auto space = std::make_shared<ob::DubinsStateSpace>(kRho);
+  ob::ScopedState<ob::SE2StateSpace> a(space), b(space);
+  geometry::Rng rng(20010101);
+  double worst_len = 0, worst_end = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    const double x = geometry::uniform(rng, -200, 200), y = geometry::uniform(rng, -200, 200);
+    const double r = geometry::uniform(rng, 0, 3.0 * kRho), bearing = geometry::uniform(rng, -geometry::kPi, geometry::kPi);
+    a->setXY(x, y);
+    a->setYaw(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+    b->setXY(x + r * std::cos(bearing), y + r * std::sin(bearing));
+    b->setYaw(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+    const dubins::Path ours = dubins::between(a.get(), b.get(), kRho);
+    const double len_err = std::abs(ours.length() - space->distance(a.get(), b.get()) / kRho);
+    const dubins::Pose end = dubins::fly({{a->getX(), a->getY()}, a->getYaw()}, ours, kRho);
+    const double pos_err = std::hypot(end.p.x - b->getX(), end.p.y - b->getY()) / kRho;
+    const double yaw_err = std::abs(std::remainder(end.yaw - b->getYaw(), 2.0 * geometry::kPi));
+    worst_len = std::max(worst_len, len_err);
+    worst_end = std::max({worst_end, pos_err, yaw_err});
+    if (!(len_err <= 1e-6) || !(pos_err <= 1e-6) || !(yaw_err <= 1e-6)) {
+      std::fprintf(stderr,
+                   "Dubins self-check failed on pair %d: (%.9g, %.9g, %.9g) -> (%.9g, %.9g, %.9g), word %d%d%d, "
+                   "ours %.12g rho, OMPL %.12g rho, end off by %.3g rho / %.3g rad\n",
+                   i, a->getX(), a->getY(), a->getYaw(), b->getX(), b->getY(), b->getYaw(),
+                   static_cast<int>(ours.type_[0]), static_cast<int>(ours.type_[1]), static_cast<int>(ours.type_[2]),
+                   ours.length(), space->distance(a.get(), b.get()) / kRho, pos_err, yaw_err);
+      return false;
+    }
+  }
+  std::fprintf(stderr, "Dubins self-check passed: %d pairs, length within %.2g rho of OMPL, ends within %.2g\n", kPairs,
+               worst_len, worst_end);
+  return true;
+}
+
+// DubinsStateSpace with distance and interpolation through our solver above; everything
 // else (sampling bounds, SO(2) wrapping, the interpolation along a path) is OMPL's own.
 class GuardedDubinsSpace final : public ob::DubinsStateSpace {
  public:
   explicit GuardedDubinsSpace(double rho) : ob::DubinsStateSpace(rho) {}
   double distance(const ob::State* a, const ob::State* b) const override {
-    return rho_ * dubins_port::between(a, b, rho_).length();
+    return rho_ * dubins::between(a, b, rho_).length();
   }
   void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
     if (t >= 1.) {
@@ -156,7 +237,7 @@ class GuardedDubinsSpace final : public ob::DubinsStateSpace {
       if (from != state) copyState(state, from);
       return;
     }
-    ob::DubinsStateSpace::interpolate(from, dubins_port::between(from, to, rho_), t, state);
+    ob::DubinsStateSpace::interpolate(from, dubins::between(from, to, rho_), t, state);
   }
 };
 
@@ -219,7 +300,7 @@ class ExactMotionValidator final : public ob::MotionValidator {
   // (a frame or turn-direction mistake here would silently check the wrong curve).
   [[nodiscard]] std::vector<planning::FlownPiece> dubins_pieces(const ob::State* s1, const ob::State* s2) const {
     const double rho = p_.turn_radius_m;
-    const ob::DubinsStateSpace::DubinsPath path = dubins_port::between(s1, s2, rho);
+    const ob::DubinsStateSpace::DubinsPath path = dubins::between(s1, s2, rho);
     const auto* q1 = s1->as<ob::SE2StateSpace::StateType>();
     Vec2 p(q1->getX(), q1->getY());
     double heading = q1->getYaw();
@@ -335,6 +416,17 @@ class SeededRrt final : public og::RRT {
 };
 
 }  // namespace
+
+// Called first by mavoid_bench_planner's main(), so it doubles as the start-up check of the
+// Dubins solver that the Dubins baseline flies: a wrong solver aborts the whole benchmark.
+void quiet_ompl() {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  static const bool dubins_ok = dubins_self_check();
+  if (!dubins_ok) {
+    std::fputs("mavoid_bench_planner: aborting, our Dubins solver disagrees with OMPL's (see above)\n", stderr);
+    std::exit(3);
+  }
+}
 
 OmplResult run_ompl(const world::World& world, const Vec2& start, const Vec2& goal, OmplPlanner which,
                     const OmplParams& params, std::uint32_t seed) {

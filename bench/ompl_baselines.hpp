@@ -27,9 +27,9 @@ struct OmplParams {
   double goal_threshold_m = 1.0; // horizontal distance to the goal point; heading is free
   double start_heading_rad = 0.0;  // Dubins only: heading at the start, from north to east
   // The validator rejects unchecked a motion whose end points lie further apart than this: a
-  // backstop only, since the planners' range keeps motions to range_m. (The abort of
-  // Debian's 1.5.2 dubins() on long straight pieces is avoided by a port of its solver
-  // without the assertions, see ompl_baselines.cpp.)
+  // backstop only, since the planners' range keeps motions to range_m. (Debian's 1.5.2
+  // dubins() aborts on long straight pieces, so distances and motions use our own Dubins
+  // solver, checked against OMPL's at start-up; see ompl_baselines.cpp.)
   double max_motion_m = 1000.0;
 };
 

@@ -39,6 +39,8 @@ TEST(Polygon, ContainsAndDistanceForConcaveFootprint) {
   EXPECT_TRUE(intersects(wall, Segment2{{-50, 50}, {50, 50.5}}));
   const Polygon2 bowtie{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}};
   EXPECT_FALSE(is_simple(bowtie));
+  const Polygon2 folded{{{0, 0}, {10, 10}, {20, 20}}};
+  EXPECT_FALSE(is_simple(folded));
 }
 
 TEST(Arc, BoundsAndCoverage) {

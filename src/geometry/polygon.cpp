@@ -86,7 +86,8 @@ bool is_simple(const Polygon2& poly) {
       if (intersects(poly.edge(i), poly.edge(j))) return false;
     }
   }
-  return true;
+  // Adjacent edges folding back onto each other enclose nothing: not a footprint.
+  return std::abs(poly.signed_area()) > 1e-9;
 }
 
 }  // namespace mavoid::geometry

@@ -42,13 +42,19 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
   auto index = std::make_shared<Index>();
   for (const Building& b : buildings_) {
     building_boxes_.push_back(b.footprint.bounds());
-    index->area.extend(building_boxes_.back());
+    if (building_boxes_.back().min.allFinite() && building_boxes_.back().max.allFinite())
+      index->area.extend(building_boxes_.back());
   }
-  if (!buildings_.empty()) {
+  if (!index->area.empty()) {
     // Cell size: about the mean footprint extent, so that a building spans a few cells.
     double mean_extent = 0.0;
-    for (const Box2& b : building_boxes_) mean_extent += (b.max - b.min).maxCoeff();
-    mean_extent /= static_cast<double>(buildings_.size());
+    std::size_t finite = 0;
+    for (const Box2& b : building_boxes_) {
+      if (!b.min.allFinite() || !b.max.allFinite()) continue;
+      mean_extent += (b.max - b.min).maxCoeff();
+      ++finite;
+    }
+    mean_extent /= static_cast<double>(finite);
     const Vec2 size = index->area.max - index->area.min;
     index->cell_m = std::max({mean_extent, 1.0, size.maxCoeff() / 1024.0});
     index->cols = std::max(1, static_cast<int>(std::ceil(size.x() / index->cell_m)));
@@ -56,6 +62,9 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
     const std::size_t n_cells = static_cast<std::size_t>(index->cols) * static_cast<std::size_t>(index->rows);
     std::vector<std::uint32_t> counts(n_cells + 1, 0);
     auto for_cells = [&](const Box2& b, auto&& fn) {
+      // A non-finite footprint (which validate() reports) is left out of the index rather
+      // than cast to a cell number.
+      if (!b.min.allFinite() || !b.max.allFinite()) return;
       for (int c = index->col_of(b.min.x()); c <= index->col_of(b.max.x()); ++c)
         for (int r = index->row_of(b.min.y()); r <= index->row_of(b.max.y()); ++r)
           fn(static_cast<std::size_t>(c) * static_cast<std::size_t>(index->rows) + static_cast<std::size_t>(r));
@@ -74,7 +83,7 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
 
 void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out) const {
   out.clear();
-  if (buildings_.empty() || !box.overlaps(index_->area)) return;
+  if (index_->cols == 0 || !box.overlaps(index_->area)) return;
   const Index& ix = *index_;
   for (int c = ix.col_of(box.min.x()); c <= ix.col_of(box.max.x()); ++c)
     for (int r = ix.row_of(box.min.y()); r <= ix.row_of(box.max.y()); ++r)
@@ -85,7 +94,7 @@ void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out) cons
 
 void World::candidates_along(const Segment2& s, double margin_m, std::vector<std::uint32_t>& out) const {
   out.clear();
-  if (buildings_.empty()) return;
+  if (index_->cols == 0) return;
   const Box2 box = s.bounds().inflated(margin_m);
   if (!box.overlaps(index_->area)) return;
   const Index& ix = *index_;
