@@ -18,8 +18,11 @@ option(MAVOID_BENCH "Build the benchmarks (Google Benchmark, OMPL baseline)" ON)
 option(MAVOID_TESTS "Build the unit tests" ON)
 
 # Warnings are errors in the project's own code; third-party headers come in as SYSTEM.
-# -Wno-restrict: GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
-set(MAVOID_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict -Werror)
+set(MAVOID_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
+  list(APPEND MAVOID_WARNINGS -Wno-restrict)
+endif()
 if(MAVOID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

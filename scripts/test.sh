@@ -13,21 +13,22 @@ scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and unit tests"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_SANITIZE=ON -DMAVOID_BENCH=OFF > /dev/null
-cmake --build build-asan -j "$jobs" > /dev/null
+quietly() { "$@" > build-step.log 2>&1 || { tail -40 build-step.log; exit 1; }; rm -f build-step.log; }
+quietly cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_SANITIZE=ON -DMAVOID_BENCH=OFF
+quietly cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
 
 echo "== libFuzzer targets (${MAVOID_FUZZ_SECONDS:-20} s each)"
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_FUZZ=ON \
-  -DMAVOID_TESTS=OFF -DMAVOID_BENCH=OFF > /dev/null
-cmake --build build-fuzz -j "$jobs" --target fuzz_world_json fuzz_dem fuzz_footprints > /dev/null
+CC=clang CXX=clang++ quietly cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_FUZZ=ON \
+  -DMAVOID_TESTS=OFF -DMAVOID_BENCH=OFF
+quietly cmake --build build-fuzz -j "$jobs" --target fuzz_world_json fuzz_dem fuzz_footprints
 for target in world_json dem footprints; do
   work=$(mktemp -d)
   cp fuzz/corpus/"$target"/* "$work"/
   build-fuzz/bin/fuzz_"$target" -max_total_time="${MAVOID_FUZZ_SECONDS:-20}" -rss_limit_mb=4096 \
     "$work" > build-fuzz/fuzz_"$target".log 2>&1 || { tail -40 build-fuzz/fuzz_"$target".log; exit 1; }
-  echo "fuzz_$target: $(grep -c . "$work"/* /dev/null | wc -l) corpus files, no crash"
+  echo "fuzz_$target: $(grep -E '^Done [0-9]+ runs' build-fuzz/fuzz_"$target".log | tail -1), $(ls "$work" | wc -l) corpus files, no crash"
   rm -rf "$work"
 done
 

@@ -86,6 +86,12 @@ bool PathRules::corner_ok(const Vec3& prev, const Vec3& w, const Vec3& next, dou
   if (extent) *extent = corner.extent_m;
   if (corner.turn_angle_rad > c_.max_turn_rad) return false;
   if (corner.arc_count == 0) return true;
+  // The map ends at the bounds: what lies beyond is unknown, so the flown corner stays inside.
+  const geometry::Box2& area = world_.bounds().horizontal;
+  for (int k = 0; k < corner.arc_count; ++k) {
+    const geometry::Box2 b = corner.arcs[static_cast<std::size_t>(k)].bounds();
+    if (!area.contains(b.min) || !area.contains(b.max)) return false;
+  }
   // Altitude over the corner: within the legs' altitudes where the corner meets them.
   AltitudeSpan span;
   bool include_terrain = true;
@@ -126,7 +132,7 @@ std::optional<Violation> PathRules::check(const std::vector<Vec3>& w) const {
       const Vec2 b = horizontal(w[i + 1]) - horizontal(w[i]);
       const double phi = (a.norm() > 0 && b.norm() > 0) ? std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) : 0.0;
       if (phi > c_.max_turn_rad) return Violation{K::kTurnTooSharp, i, fmt::format("turn of {:.1f} deg at waypoint {} exceeds the limit", geometry::rad_to_deg(phi), i)};
-      return Violation{K::kCornerBlocked, i, fmt::format("the kappa-trajectory round waypoint {} {} meets an obstacle", i, at(w[i]))};
+      return Violation{K::kCornerBlocked, i, fmt::format("the kappa-trajectory round waypoint {} {} meets an obstacle or leaves the bounds", i, at(w[i]))};
     }
   }
   for (std::size_t i = 0; i + 1 < w.size(); ++i) {

@@ -21,6 +21,10 @@ struct World::Index {
   int rows = 0;  // along east
   std::vector<std::uint32_t> cell_start;  // CSR layout: cell i owns [start[i], start[i+1])
   std::vector<std::uint32_t> items;
+  // Lowest base and highest top of the buildings in each cell: a flight level above every roof
+  // in a cell skips the cell without touching its buildings.
+  std::vector<double> cell_low;
+  std::vector<double> cell_high;
 
   [[nodiscard]] int col_of(double north) const {
     return std::clamp(static_cast<int>(std::floor((north - area.min.x()) / cell_m)), 0, cols - 1);
@@ -29,8 +33,9 @@ struct World::Index {
     return std::clamp(static_cast<int>(std::floor((east - area.min.y()) / cell_m)), 0, rows - 1);
   }
   template <class Fn>
-  void visit_cell(int c, int r, Fn&& fn) const {
+  void visit_cell(int c, int r, double low, double high, Fn&& fn) const {
     const std::size_t i = static_cast<std::size_t>(c) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(r);
+    if (cell_high[i] < low || cell_low[i] > high) return;
     for (std::uint32_t k = cell_start[i]; k < cell_start[i + 1]; ++k) fn(items[k]);
   }
 };
@@ -74,25 +79,32 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
     index->cell_start = counts;
     index->items.resize(counts[n_cells]);
     std::vector<std::uint32_t> fill(counts.begin(), counts.end() - 1);
+    index->cell_low.assign(n_cells, std::numeric_limits<double>::infinity());
+    index->cell_high.assign(n_cells, -std::numeric_limits<double>::infinity());
     for (std::uint32_t k = 0; k < building_boxes_.size(); ++k) {
-      for_cells(building_boxes_[k], [&](std::size_t i) { index->items[fill[i]++] = k; });
+      for_cells(building_boxes_[k], [&](std::size_t i) {
+        index->items[fill[i]++] = k;
+        index->cell_low[i] = std::min(index->cell_low[i], buildings_[k].base_alt_m);
+        index->cell_high[i] = std::max(index->cell_high[i], buildings_[k].top_alt_m);
+      });
     }
   }
   index_ = std::move(index);
 }
 
-void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out) const {
+void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out, double low, double high) const {
   out.clear();
   if (index_->cols == 0 || !box.overlaps(index_->area)) return;
   const Index& ix = *index_;
   for (int c = ix.col_of(box.min.x()); c <= ix.col_of(box.max.x()); ++c)
     for (int r = ix.row_of(box.min.y()); r <= ix.row_of(box.max.y()); ++r)
-      ix.visit_cell(c, r, [&](std::uint32_t k) { out.push_back(k); });
+      ix.visit_cell(c, r, low, high, [&](std::uint32_t k) { out.push_back(k); });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
-void World::candidates_along(const Segment2& s, double margin_m, std::vector<std::uint32_t>& out) const {
+void World::candidates_along(const Segment2& s, double margin_m, double low, double high,
+                             std::vector<std::uint32_t>& out) const {
   out.clear();
   if (index_->cols == 0) return;
   const Box2 box = s.bounds().inflated(margin_m);
@@ -117,7 +129,7 @@ void World::candidates_along(const Segment2& s, double margin_m, std::vector<std
     }
     if (e_lo > e_hi) continue;
     for (int r = ix.row_of(e_lo); r <= ix.row_of(e_hi); ++r)
-      ix.visit_cell(c, r, [&](std::uint32_t k) { out.push_back(k); });
+      ix.visit_cell(c, r, low, high, [&](std::uint32_t k) { out.push_back(k); });
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -151,7 +163,7 @@ std::optional<Obstruction> World::segment_obstruction(const Segment2& s, const A
     if (alt.low() - margin_m < terrain_.flat_height_m()) return Obstruction{Obstruction::Kind::kTerrain};
   }
   std::vector<std::uint32_t>& cand = g_candidates;
-  candidates_along(s, margin_m, cand);
+  candidates_along(s, margin_m, alt.low() - margin_m, alt.high() + margin_m, cand);
   for (std::uint32_t k : cand) {
     const Building& b = buildings_[k];
     if (alt.low() > b.top_alt_m + margin_m || alt.high() < b.base_alt_m - margin_m) continue;
@@ -186,7 +198,7 @@ std::optional<Obstruction> World::arc_obstruction(const Arc2& arc, const Altitud
     return Obstruction{Obstruction::Kind::kTerrain};
   const Box2 box = arc.bounds();
   std::vector<std::uint32_t>& cand = g_candidates;
-  candidates_in(box.inflated(margin_m), cand);
+  candidates_in(box.inflated(margin_m), cand, alt.low() - margin_m, alt.high() + margin_m);
   for (std::uint32_t k : cand) {
     const Building& b = buildings_[k];
     if (alt.low() > b.top_alt_m + margin_m || alt.high() < b.base_alt_m - margin_m) continue;

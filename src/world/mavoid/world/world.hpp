@@ -96,11 +96,13 @@ class World {
 
  private:
   struct Index;
-  // Buildings whose grown bounds might meet the region swept by s widened by margin_m,
-  // each once, sorted.
-  void candidates_along(const geometry::Segment2& s, double margin_m,
-                        std::vector<std::uint32_t>& out) const;
-  void candidates_in(const Box2& box, std::vector<std::uint32_t>& out) const;
+  // Buildings whose grown bounds might meet the region swept by s widened by margin_m, each
+  // once, sorted; cells holding nothing between alt_low_m and alt_high_m are skipped.
+  void candidates_along(const geometry::Segment2& s, double margin_m, double alt_low_m,
+                        double alt_high_m, std::vector<std::uint32_t>& out) const;
+  void candidates_in(const Box2& box, std::vector<std::uint32_t>& out, double alt_low_m = -kHuge,
+                     double alt_high_m = kHuge) const;
+  static constexpr double kHuge = 1e300;
 
   WorldBounds bounds_;
   Terrain terrain_ = Terrain::flat();
