@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   clang libclang-rt-14-dev            # libFuzzer targets and the sanitizer build
   libgtest-dev libgmock-dev libbenchmark-dev
-  libeigen3-dev libnanoflann-dev
+  libeigen3-dev
   libgdal-dev gdal-bin libgeographiclib-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libyaml-cpp-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev

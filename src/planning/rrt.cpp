@@ -300,24 +300,48 @@ std::vector<Vec3> tighten_path(const world::World& world, const std::vector<Vec3
   const PathRules rules(world, flight);
   std::vector<Vec3> w = path;
   if (w.size() < 3 || rules.check(w)) return w;
-  // Pull each interior waypoint part of the way towards the midpoint of its neighbours while
-  // the whole path stays valid; a few passes converge, each move shortening both legs.
-  for (int pass = 0; pass < 6; ++pass) {
-    bool moved = false;
-    for (std::size_t i = 1; i + 1 < w.size(); ++i) {
-      const Vec3 mid = rules.on_surface(0.5 * (w[i - 1] + w[i + 1]));
-      for (double alpha : {0.5, 0.25, 0.1}) {
-        const Vec3 old = w[i];
-        w[i] = rules.on_surface(old + alpha * (mid - old));
-        if ((w[i] - old).norm() > 0.05 && !rules.check(w)) {
-          moved = true;
+  // Pull: move each interior waypoint part of the way towards the midpoint of its neighbours.
+  auto pull = [&] {
+    for (int pass = 0; pass < 8; ++pass) {
+      bool moved = false;
+      for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+        const Vec3 mid = rules.on_surface(0.5 * (w[i - 1] + w[i + 1]));
+        for (double alpha : {0.5, 0.25, 0.1}) {
+          const Vec3 old = w[i];
+          w[i] = rules.on_surface(old + alpha * (mid - old));
+          if ((w[i] - old).norm() > 0.05 && !rules.check(w)) {
+            moved = true;
+            break;
+          }
+          w[i] = old;
+        }
+      }
+      if (!moved) break;
+    }
+  };
+  // Chamfer: replace a waypoint by two points on its legs (one step of Chaikin's corner
+  // cutting), so that one sharp corner becomes two gentler ones that can pass closer to an
+  // obstacle; then pull again.
+  auto chamfer = [&] {
+    bool cut = false;
+    for (std::size_t i = 1; i + 1 < w.size() && w.size() < 64; ++i) {
+      for (double t : {0.3, 0.15}) {
+        std::vector<Vec3> trial(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(i));
+        trial.push_back(rules.on_surface(w[i] + t * (w[i - 1] - w[i])));
+        trial.push_back(rules.on_surface(w[i] + t * (w[i + 1] - w[i])));
+        trial.insert(trial.end(), w.begin() + static_cast<std::ptrdiff_t>(i + 1), w.end());
+        if (!rules.check(trial)) {
+          w = std::move(trial);
+          ++i;
+          cut = true;
           break;
         }
-        w[i] = old;
       }
     }
-    if (!moved) break;
-  }
+    return cut;
+  };
+  pull();
+  for (int round = 0; round < 3 && chamfer(); ++round) pull();
   return smooth_path(world, w, flight);
 }
 
