@@ -21,7 +21,7 @@ struct OmplParams {
   double turn_radius_m = 50.0;   // paper §VI.B
   double altitude_m = 50.0;
   double clearance_m = 5.0;      // = planning::FlightConstraints::clearance_m
-  double range_m = 50.0;         // = our step_m default (the turn radius)
+  double range_m = 100.0;        // = our step_m default (two turn radii)
   double goal_bias = 0.05;       // = our PlannerParams::goal_bias
   double time_limit_s = 1.0;
   double goal_threshold_m = 1.0; // horizontal distance to the goal point; heading is free

@@ -15,49 +15,13 @@
 #include <mutex>
 #include <utility>
 
+#include "gdal_support.hpp"
+
 namespace mavoid::io {
 namespace {
 
-// Collects GDAL's messages while alive instead of letting its default handler print them.
-// The handler stack is per thread (cpl_error.cpp), so concurrent loads do not mix messages.
-class GdalErrorCapture {
- public:
-  GdalErrorCapture() {
-    CPLErrorReset();
-    CPLPushErrorHandlerEx(&GdalErrorCapture::handle, this);
-  }
-  ~GdalErrorCapture() { CPLPopErrorHandler(); }
-  GdalErrorCapture(const GdalErrorCapture&) = delete;
-  GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
-
-  // The last failure message, or the last warning when nothing failed, as " (GDAL: ...)".
-  [[nodiscard]] std::string suffix() const {
-    const std::string& m = last_error_.empty() ? last_warning_ : last_error_;
-    return m.empty() ? std::string() : " (GDAL: " + m + ")";
-  }
-  void clear() {
-    last_error_.clear();
-    last_warning_.clear();
-  }
-
- private:
-  static void CPL_STDCALL handle(CPLErr level, CPLErrorNum /*code*/, const char* message) {
-    auto* self = static_cast<GdalErrorCapture*>(CPLGetErrorHandlerUserData());
-    if (self == nullptr || message == nullptr) return;
-    if (level >= CE_Failure) {
-      self->last_error_ = message;
-    } else if (level == CE_Warning) {
-      self->last_warning_ = message;
-    }
-  }
-  std::string last_error_;
-  std::string last_warning_;
-};
-
-void register_gdal_once() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
+using detail::GdalErrorCapture;
+using detail::register_gdal_once;
 
 // A raster read into memory: band 1 as doubles, validity per cell, north-up geotransform.
 struct Raster {

@@ -21,44 +21,13 @@
 #include "mavoid/geometry/polygon.hpp"
 #include "mavoid/io/geodetic.hpp"
 
+#include "gdal_support.hpp"
+
 namespace mavoid::io {
 namespace {
 
-// Collects GDAL's messages while alive instead of letting its default handler print them.
-// The handler stack is per thread (cpl_error.cpp), so concurrent loads do not mix messages.
-class GdalErrorCapture {
- public:
-  GdalErrorCapture() {
-    CPLErrorReset();
-    CPLPushErrorHandlerEx(&GdalErrorCapture::handle, this);
-  }
-  ~GdalErrorCapture() { CPLPopErrorHandler(); }
-  GdalErrorCapture(const GdalErrorCapture&) = delete;
-  GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
-
-  [[nodiscard]] std::string suffix() const {
-    return last_error_.empty() ? std::string() : " (GDAL: " + last_error_ + ")";
-  }
-  [[nodiscard]] const std::set<std::string>& warnings() const { return warnings_; }
-
- private:
-  static void CPL_STDCALL handle(CPLErr level, CPLErrorNum /*code*/, const char* message) {
-    auto* self = static_cast<GdalErrorCapture*>(CPLGetErrorHandlerUserData());
-    if (self == nullptr || message == nullptr) return;
-    if (level >= CE_Failure) {
-      self->last_error_ = message;
-    } else if (level == CE_Warning && self->warnings_.size() < 20) {
-      self->warnings_.insert(message);
-    }
-  }
-  std::string last_error_;
-  std::set<std::string> warnings_;
-};
-
-void register_gdal_once() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
+using detail::GdalErrorCapture;
+using detail::register_gdal_once;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())) != 0) s.remove_prefix(1);
@@ -244,7 +213,7 @@ FootprintLoadResult load_footprints(const std::string& path,
   GDALDatasetUniquePtr ds(GDALDataset::Open(
       path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
   if (!ds) {
-    result.error = fmt::format("{}: cannot read as a vector file{}", path, gdal.suffix());
+    result.error = fmt::format("{}: cannot read as a vector file{}", path, gdal.error_suffix());
     return result;
   }
   if (ds->GetLayerCount() == 0) {
@@ -270,7 +239,7 @@ FootprintLoadResult load_footprints(const std::string& path,
       info.to_wgs84.reset(OGRCreateCoordinateTransformation(srs, &wgs84));
       if (!info.to_wgs84) {
         result.error = fmt::format("{}: layer {}: no transformation from its CRS to WGS-84{}",
-                                   path, layer->GetName(), gdal.suffix());
+                                   path, layer->GetName(), gdal.error_suffix());
         return result;
       }
       info.geographic = true;

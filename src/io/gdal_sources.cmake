@@ -4,6 +4,7 @@
 # ${GeographicLib_INCLUDE_DIRS} after find_package(GeographicLib) with
 # /usr/share/cmake/geographiclib on CMAKE_MODULE_PATH).
 list(APPEND MAVOID_IO_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/gdal_support.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geodetic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dem.cpp
   ${CMAKE_CURRENT_LIST_DIR}/footprints.cpp)

@@ -1,0 +1,47 @@
+#include "gdal_support.hpp"
+
+#include <gdal.h>
+
+#include <mutex>
+
+namespace mavoid::io::detail {
+
+GdalErrorCapture::GdalErrorCapture() {
+  CPLErrorReset();
+  CPLPushErrorHandlerEx(&GdalErrorCapture::handle, this);
+}
+
+GdalErrorCapture::~GdalErrorCapture() { CPLPopErrorHandler(); }
+
+std::string GdalErrorCapture::suffix() const {
+  const std::string& m = last_error_.empty() ? last_warning_ : last_error_;
+  return m.empty() ? std::string() : " (GDAL: " + m + ")";
+}
+
+std::string GdalErrorCapture::error_suffix() const {
+  return last_error_.empty() ? std::string() : " (GDAL: " + last_error_ + ")";
+}
+
+void GdalErrorCapture::clear() {
+  last_error_.clear();
+  last_warning_.clear();
+  warnings_.clear();
+}
+
+void CPL_STDCALL GdalErrorCapture::handle(CPLErr level, CPLErrorNum /*code*/, const char* message) {
+  auto* self = static_cast<GdalErrorCapture*>(CPLGetErrorHandlerUserData());
+  if (self == nullptr || message == nullptr) return;
+  if (level >= CE_Failure) {
+    self->last_error_ = message;
+  } else if (level == CE_Warning) {
+    self->last_warning_ = message;
+    if (self->warnings_.size() < 20) self->warnings_.insert(message);
+  }
+}
+
+void register_gdal_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+}  // namespace mavoid::io::detail
