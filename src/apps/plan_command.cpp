@@ -276,6 +276,7 @@ int run_plan(const PlanOptions& o) {
       std::cerr << "mavoid plan: " << why << "\n";
       return 2;
     }
+    params.step_m = planning::step_used_m(params);  // so that path.json records the step used
 
     Vec3 start, goal;
     if (!o.start.empty()) {
@@ -320,7 +321,9 @@ int run_plan(const PlanOptions& o) {
     svg.title = fmt::format("mavoid plan: {}", planning::to_string(result.status));
     out.write("plan.svg", io::render_plan_svg(w, result, result.flight, svg));
     if (result.found()) {
-      out.write("path.plan", io::qgc_plan_json(result.waypoints, frame));
+      io::QgcPlanOptions qgc;
+      qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(result.waypoints.front()));
+      out.write("path.plan", io::qgc_plan_json(result.waypoints, frame, qgc));
       out.write("path.kml", io::path_kml(result.waypoints, frame));
     }
     out.commit();

@@ -39,6 +39,24 @@ Polygon2 make_rectangle(const Vec2& lo, const Vec2& hi) {
   return Polygon2{{{lo.x(), lo.y()}, {hi.x(), lo.y()}, {hi.x(), hi.y()}, {lo.x(), hi.y()}}};
 }
 
+namespace {
+// Crossing-number test; points on the boundary may come out either way, which suits callers
+// that also measure the distance to every edge.
+bool strictly_inside(const Polygon2& poly, const Vec2& p) {
+  const std::size_t n = poly.size();
+  bool inside = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = poly.vertices[i];
+    const Vec2& b = poly.vertices[j];
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (p.x() < x_cross) inside = !inside;
+    }
+  }
+  return inside;
+}
+}  // namespace
+
 bool contains(const Polygon2& poly, const Vec2& p) {
   const std::size_t n = poly.size();
   if (n < 3) return false;
@@ -64,7 +82,7 @@ double distance(const Polygon2& poly, const Vec2& p) {
 
 double distance(const Polygon2& poly, const Segment2& s) {
   if (poly.size() == 0) return std::numeric_limits<double>::infinity();
-  if (contains(poly, s.a)) return 0.0;
+  if (poly.size() >= 3 && strictly_inside(poly, s.a)) return 0.0;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     best = std::min(best, distance(poly.edge(i), s));

@@ -444,16 +444,17 @@ TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
   EXPECT_TRUE(first["params"][3].is_null());
   EXPECT_NEAR(first["params"][4].get<double>(), kProvo.lat_deg, 1e-9);
   EXPECT_NEAR(first["params"][5].get<double>(), kProvo.lon_deg, 1e-9);
-  EXPECT_NEAR(first["Altitude"].get<double>(), 0.0, 1e-9);  // home is the first waypoint
+  // Home is the launch point on the ground (local altitude 0) below the first waypoint.
+  EXPECT_NEAR(first["Altitude"].get<double>(), 80.0, 1e-6);
   EXPECT_NEAR(m["plannedHomePosition"][0].get<double>(), kProvo.lat_deg, 1e-9);
-  EXPECT_NEAR(m["plannedHomePosition"][2].get<double>(), kProvo.alt_m + 80.0, 1e-6);
+  EXPECT_NEAR(m["plannedHomePosition"][2].get<double>(), kProvo.alt_m, 1e-6);
   // 100 m north: 100 m / 111.0 km per degree at 40 deg latitude (WGS-84 meridian arc).
   const json& second = m["items"][1];
   EXPECT_NEAR(second["params"][4].get<double>() - kProvo.lat_deg, 0.0009, 0.00002);
   EXPECT_NEAR(second["params"][5].get<double>(), kProvo.lon_deg, 1e-9);
   EXPECT_EQ(second["doJumpId"], 2);
-  // The last waypoint is 10 m above home (less the tangent plane's drop at 720 m, ~4 cm).
-  EXPECT_NEAR(m["items"][4]["Altitude"].get<double>(), 10.0, 0.1);
+  // The last waypoint is 90 m above home (less the tangent plane's drop at 720 m, ~4 cm).
+  EXPECT_NEAR(m["items"][4]["Altitude"].get<double>(), 90.0, 0.1);
   EXPECT_EQ(m["items"][4]["params"][6], m["items"][4]["Altitude"]);
 }
 

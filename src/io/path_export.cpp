@@ -130,7 +130,8 @@ std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& 
     ojson items = ojson::array();
     ojson home = ojson::array({0.0, 0.0, 0.0});
     if (!waypoints.empty()) {
-      const Geodetic h = frame.to_geodetic(waypoints.front());
+      const Vec3 launch(waypoints.front().x(), waypoints.front().y(), -o.home_alt_m);
+      const Geodetic h = frame.to_geodetic(launch);
       home = ojson::array({h.lat_deg, h.lon_deg, h.alt_m});
       for (std::size_t i = 0; i < waypoints.size(); ++i) {
         const Geodetic g = frame.to_geodetic(waypoints[i]);

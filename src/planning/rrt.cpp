@@ -188,9 +188,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     return result;
   }
 
-  // A leg of two turn radii holds a 90 deg fillet at each end (extent R tan 45 = R), and in
-  // the paper's city it halves the iterations of a one-radius step (docs/benchmarks.md).
-  const double step = params.step_m > 0.0 ? params.step_m : 2.0 * fc.turn_radius_m;
+  const double step = step_used_m(params);
   const bool planar = fc.mode != AltitudeMode::kConstantClimb;
   const world::WorldBounds& wb = world.bounds();
   Tree tree;

@@ -44,11 +44,15 @@ struct QgcPlanOptions {
   double hold_s = 0.0;             // MAV_CMD_NAV_WAYPOINT param1
   double acceptance_radius_m = 0.0;  // param2; 0 lets the autopilot choose
   double pass_radius_m = 0.0;        // param3; 0 passes through the waypoint
+  // Local altitude of the launch point, straight below the first waypoint: the home that the
+  // autopilot measures relative altitudes from (the ground, not the first waypoint, so that a
+  // path planned at 50 m is flown 50 m above the launch point).
+  double home_alt_m = 0.0;
 };
 
 // One SimpleItem (MAV_CMD_NAV_WAYPOINT = 16, frame MAV_FRAME_GLOBAL_RELATIVE_ALT = 3) per
-// waypoint, the first included. Home (plannedHomePosition) is the first waypoint; item
-// altitudes are relative to it. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty
+// waypoint, the first included. Home (plannedHomePosition) is the launch point below the first
+// waypoint at options.home_alt_m; item altitudes are relative to it. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty
 // waypoint list gives a plan with no items (which QGroundControl refuses to load).
 std::string qgc_plan_json(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
                           const QgcPlanOptions& options = {});

@@ -20,6 +20,13 @@ struct PlannerParams {
   bool smooth = true;             // §III.D path smoothing
 };
 
+// The step used: step_m, or two turn radii when step_m is 0. A leg of two turn radii holds a
+// 90 deg fillet at each end (extent R tan 45 deg = R); in the paper's city it also halves the
+// iterations of a one-radius step (docs/paper-readings.md).
+inline double step_used_m(const PlannerParams& p) {
+  return p.step_m > 0.0 ? p.step_m : 2.0 * p.flight.turn_radius_m;
+}
+
 // Why a parameters struct cannot be used (field and allowed range), or empty.
 std::string validate(const PlannerParams& params);
 
