@@ -4,6 +4,7 @@
 
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/constraints.hpp"
+#include "mavoid/planning/rrt.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace {
@@ -70,6 +71,19 @@ void corner_ok(benchmark::State& state) {
   }
 }
 BENCHMARK(corner_ok);
+
+// One first-path plan corner to corner through the paper city, a new planner seed each time:
+// the unit the profile in docs/benchmarks.md is taken over.
+void plan_paper_city(benchmark::State& state) {
+  const world::World& w = paper_city();
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    geometry::Rng rng(seed++);
+    benchmark::DoNotOptimize(planning::plan_path(w, geometry::ned_from(0, 0, 50), geometry::ned_from(800, 800, 50),
+                                                 planning::PlannerParams{}, rng));
+  }
+}
+BENCHMARK(plan_paper_city)->Iterations(20);
 
 }  // namespace
 
