@@ -164,7 +164,10 @@ Run run_baseline(const world::World& w, const Vec2& goal, bench::OmplPlanner whi
   bench::OmplParams op;
   op.altitude_m = kAltitudeM;
   op.time_limit_s = kTimeLimitS;
-  op.start_heading_rad = geometry::heading_of(goal);  // facing the goal
+  // North, along the street that leaves the start intersection. Facing the goal (45 deg) at
+  // the city's corner leaves no room to turn onto a street with a 50 m radius and 5 m
+  // clearance: the baseline then fails two runs in three for want of a first motion.
+  op.start_heading_rad = 0.0;
   const bench::OmplResult r = bench::run_ompl(w, Vec2::Zero(), goal, which, op, seed);
   too_long += r.motions_too_long;
   Run run;
