@@ -329,7 +329,7 @@ int run_plan(const PlanOptions& o) {
     out.commit();
     if (!o.quiet) {
       if (result.found()) {
-        std::cout << fmt::format("found a path: {} waypoints ({} before smoothing), {:.1f} m, in {:.2f} ms; tree of {} nodes\n",
+        std::cout << fmt::format("found a path: {} waypoints (the tree's path had {}), {:.1f} m, in {:.2f} ms; tree of {} nodes\n",
                                  result.waypoints.size(), result.raw_waypoints.size(), result.length_m,
                                  1e3 * planning_s, result.tree.size());
       } else {
