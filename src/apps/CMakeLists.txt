@@ -17,6 +17,7 @@ endif()
 # End-to-end tests of the program as a user runs it.
 if(MAVOID_TESTS)
   add_test(NAME cli.plan_default_city COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
-           -DOUT=${CMAKE_BINARY_DIR}/cli-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+           -DOUT=${CMAKE_BINARY_DIR}/cli-test -DDATA=${CMAKE_SOURCE_DIR}/test-data
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
   set_tests_properties(cli.plan_default_city PROPERTIES LABELS cli)
 endif()

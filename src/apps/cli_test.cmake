@@ -42,3 +42,24 @@ execute_process(COMMAND ${MAVOID} plan --start 1,2 --out ${OUT}/badpoint RESULT_
 if(NOT rc EQUAL 2 OR NOT err MATCHES "--start")
   message(FATAL_ERROR "malformed --start: exit ${rc}, stderr '${err}'")
 endif()
+
+# A DEM read through GDAL, planned at constant height (skipped when the data is not fetched).
+if(EXISTS ${DATA}/volcano.asc)
+  execute_process(COMMAND ${MAVOID} plan --dem ${DATA}/volcano.asc --mode constant-height --start 50,50,150
+                  --goal 550,800,150 --turn-radius 30 --max-climb 30 --max-descent 30 --out ${OUT}/volcano --quiet
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT EXISTS ${OUT}/volcano/path.plan)
+    message(FATAL_ERROR "mavoid plan over the volcano DEM exited ${rc}")
+  endif()
+  file(READ ${OUT}/volcano/path.json path_json)
+  string(JSON mode GET "${path_json}" parameters mode)
+  if(NOT mode STREQUAL "constant-height")
+    message(FATAL_ERROR "volcano path.json: mode ${mode}")
+  endif()
+endif()
+file(WRITE ${OUT}/empty.asc "")
+execute_process(COMMAND ${MAVOID} plan --dem ${OUT}/empty.asc --start 1,1,100 --goal 2,2,100 --out ${OUT}/emptydem
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "empty.asc" OR EXISTS ${OUT}/emptydem)
+  message(FATAL_ERROR "empty DEM: exit ${rc}, stderr '${err}'")
+endif()
