@@ -91,6 +91,8 @@ void add_plan_options(CLI::App& app, PlanOptions& o) {
   app.add_option("--max-turn", o.max_turn_deg, "largest heading change at a waypoint, deg (default 114.6)");
   app.add_option("--max-climb", o.max_climb_deg, "steepest climb, deg (default 14.9)");
   app.add_option("--max-descent", o.max_descent_deg, "steepest descent, deg (default 14.9)");
+  app.add_option("--start-heading", o.start_heading_deg,
+                 "heading at the start, deg from north towards east (default: none, the first leg is free)");
   app.add_option("--clearance", p.flight.clearance_m, "margin kept from obstacles round every leg and corner, m")->capture_default_str();
   app.add_option("--altitude", p.flight.altitude_m, "constant-altitude mode: altitude, m (default: the start's)");
   app.add_option("--height-agl", p.flight.height_agl_m, "constant-height mode: height above ground, m (default: the start's)");
@@ -268,6 +270,10 @@ int run_plan(const PlanOptions& o) {
     if (o.max_turn_deg != 0.0) params.flight.max_turn_rad = deg_to_rad(o.max_turn_deg);
     if (o.max_climb_deg != 0.0) params.flight.max_climb_rad = deg_to_rad(o.max_climb_deg);
     if (o.max_descent_deg != 0.0) params.flight.max_descent_rad = deg_to_rad(o.max_descent_deg);
+    if (o.start_heading_deg) {
+      if (!std::isfinite(*o.start_heading_deg)) throw BadInput{"--start-heading: expected a finite angle in degrees"};
+      params.flight.start_heading_rad = deg_to_rad(*o.start_heading_deg);
+    }
     if (!(o.time_limit_s > 0.0) || !std::isfinite(o.time_limit_s)) {
       std::cerr << fmt::format("mavoid plan: --time-limit {} is out of range: must be > 0 s\n", o.time_limit_s);
       return 2;

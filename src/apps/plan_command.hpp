@@ -30,6 +30,7 @@ struct PlanOptions {
   double max_turn_deg = 0.0;
   double max_climb_deg = 0.0;
   double max_descent_deg = 0.0;
+  std::optional<double> start_heading_deg;
   planning::PlannerParams planner;
   std::uint64_t seed = 1;
   double time_limit_s = 1.0;

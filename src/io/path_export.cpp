@@ -35,6 +35,7 @@ void add_flight(ojson& o, const planning::FlightConstraints& c) {
   o["clearance_m"] = c.clearance_m;
   o["altitude_m"] = c.altitude_m;
   o["height_agl_m"] = c.height_agl_m;
+  o["start_heading_rad"] = c.has_start_heading() ? ojson(c.start_heading_rad) : ojson(nullptr);
 }
 
 // Coordinates for KML: lon,lat,alt with 1e-9 deg (0.1 mm) and millimetre resolution.

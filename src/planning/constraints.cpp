@@ -32,6 +32,7 @@ std::string validate(const FlightConstraints& c) {
   if (!(c.clearance_m >= 0.0) || !std::isfinite(c.clearance_m)) return bad("clearance_m", c.clearance_m, "must be >= 0");
   if (!std::isfinite(c.altitude_m)) return bad("altitude_m", c.altitude_m, "must be finite");
   if (!(c.height_agl_m >= 0.0) || !std::isfinite(c.height_agl_m)) return bad("height_agl_m", c.height_agl_m, "must be >= 0");
+  if (std::isinf(c.start_heading_rad)) return bad("start_heading_rad", c.start_heading_rad, "finite, or NaN for none");
   return {};
 }
 
@@ -126,9 +127,11 @@ std::optional<Violation> PathRules::check(const std::vector<Vec3>& w) const {
       return Violation{K::kOffSurface, i, fmt::format("waypoint {} {} is off the {} surface", i, at(w[i]), to_string(c_.mode))};
   }
   std::vector<double> extent(w.size(), 0.0);
-  for (std::size_t i = 1; i + 1 < w.size(); ++i) {
-    if (!corner_ok(w[i - 1], w[i], w[i + 1], &extent[i])) {
-      const Vec2 a = horizontal(w[i]) - horizontal(w[i - 1]);
+  const std::size_t first_corner = c_.has_start_heading() ? 0 : 1;
+  for (std::size_t i = first_corner; i + 1 < w.size(); ++i) {
+    const Vec3 prev = i == 0 ? before_start(w[0]) : w[i - 1];
+    if (!corner_ok(prev, w[i], w[i + 1], &extent[i])) {
+      const Vec2 a = horizontal(w[i]) - horizontal(prev);
       const Vec2 b = horizontal(w[i + 1]) - horizontal(w[i]);
       const double phi = (a.norm() > 0 && b.norm() > 0) ? std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) : 0.0;
       if (phi > c_.max_turn_rad) return Violation{K::kTurnTooSharp, i, fmt::format("turn of {:.1f} deg at waypoint {} exceeds the limit", geometry::rad_to_deg(phi), i)};

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -76,11 +77,13 @@ class Tree {
   struct Node {
     Vec3 p;
     std::int32_t parent;
-    Vec2 heading;      // unit horizontal direction of the incoming leg; zero at the root
+    Vec2 heading;      // unit horizontal direction of the incoming leg; zero at a free root
+    bool cornered;     // has an incoming direction, so legs from here make a corner
     double budget_m;   // length of the incoming leg left for the corner at this node
     double cost_m;     // path length from the root
   };
   std::vector<Node> nodes;
+  Vec3 before_root = Vec3::Zero();  // the virtual point before a root with a start heading
 
   // §III.B step 2: nearest node in Cartesian distance among those from which a leg towards
   // `target` respects the turn-angle limit and leaves room for the kappa-corner.
@@ -95,7 +98,7 @@ class Tree {
       const Vec2 dir = horizontal(target) - horizontal(n.p);
       const double len = dir.norm();
       if (len < 1e-6) continue;
-      if (n.parent >= 0) {
+      if (n.cornered) {
         const double c = n.heading.dot(dir) / len;
         if (c < cos_limit) continue;
         const double s = rules.extent_from_cos_m(c);
@@ -111,10 +114,11 @@ class Tree {
   [[nodiscard]] bool corner_fits(std::int32_t i, const Vec3& to, const PathRules& rules, double* extent) const {
     const Node& n = nodes[static_cast<std::size_t>(i)];
     *extent = 0.0;
-    if (n.parent < 0) return true;
+    if (!n.cornered) return true;
     const double len = (horizontal(to) - horizontal(n.p)).norm();
     double s = 0.0;
-    if (!rules.corner_ok(nodes[static_cast<std::size_t>(n.parent)].p, n.p, to, &s)) return false;
+    const Vec3& prev = n.parent >= 0 ? nodes[static_cast<std::size_t>(n.parent)].p : before_root;
+    if (!rules.corner_ok(prev, n.p, to, &s)) return false;
     if (s > n.budget_m || s > len) return false;
     *extent = s;
     return true;
@@ -193,7 +197,13 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
   const world::WorldBounds& wb = world.bounds();
   Tree tree;
   tree.nodes.reserve(1024);
-  tree.nodes.push_back({start, -1, Vec2::Zero(), std::numeric_limits<double>::infinity(), 0.0});
+  if (fc.has_start_heading()) {
+    tree.nodes.push_back({start, -1, geometry::unit_from_heading(fc.start_heading_rad), true,
+                          std::numeric_limits<double>::infinity(), 0.0});
+    tree.before_root = rules.before_start(start);
+  } else {
+    tree.nodes.push_back({start, -1, Vec2::Zero(), false, std::numeric_limits<double>::infinity(), 0.0});
+  }
 
   double best_length = std::numeric_limits<double>::infinity();
   bool improved = false;
@@ -203,7 +213,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     if (n.cost_m + (goal - n.p).norm() >= best_length) return;
     const Vec2 to_goal = horizontal(goal) - horizontal(n.p);
     if (to_goal.norm() < 1e-6) return;
-    if (n.parent >= 0 && n.heading.dot(to_goal) < cos_turn_limit * to_goal.norm()) return;
+    if (n.cornered && n.heading.dot(to_goal) < cos_turn_limit * to_goal.norm()) return;
     double s = 0.0;
     if (!tree.corner_fits(i, goal, rules, &s)) return;
     if (!rules.leg_ok(n.p, goal)) return;
@@ -267,7 +277,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     if (!rules.leg_ok(near.p, extend)) continue;
     double s_near = 0.0;
     if (!tree.corner_fits(near_i, extend, rules, &s_near)) continue;
-    tree.nodes.push_back({extend, near_i, dir / dist, len - s_near, cost});
+    tree.nodes.push_back({extend, near_i, dir / dist, true, len - s_near, cost});
     // Step 6.
     try_goal(static_cast<std::int32_t>(tree.nodes.size() - 1));
     if (improved && params.anytime) {
@@ -357,21 +367,29 @@ std::vector<Vec3> smooth_path(const world::World& world, const std::vector<Vec3>
   auto hlen = [](const Vec3& a, const Vec3& b) { return (horizontal(b) - horizontal(a)).norm(); };
   std::vector<double> orig_s(n, 0.0);
   for (std::size_t k = 1; k + 1 < n; ++k) orig_s[k] = extent_at(w[k - 1], w[k], w[k + 1]);
+  if (flight.has_start_heading()) orig_s[0] = extent_at(rules.before_start(w[0]), w[0], w[1]);
 
   // Greedy shortcutting: from each kept waypoint, jump to the farthest later waypoint whose
   // direct leg keeps every rule, with the corners at both ends re-checked for their new
   // neighbours and the leg lengths re-checked for the corners' new extents.
   std::vector<Vec3> out{w[0]};
   double s_prev = 0.0;  // extent of the corner at out[out.size() - 2]
+  // The waypoint before out.back() on the flown track: the virtual one before a start with a
+  // heading (on an incoming leg long enough for any corner), else none at the start.
+  const std::optional<Vec3> before_start =
+      flight.has_start_heading() ? std::optional<Vec3>(rules.before_start(w[0])) : std::nullopt;
+  auto predecessor = [&]() -> std::optional<Vec3> {
+    if (out.size() >= 2) return out[out.size() - 2];
+    return before_start;
+  };
   std::size_t i = 0;
   while (i + 1 < n) {
     std::size_t chosen = i + 1;
     for (std::size_t j = n - 1; j > i + 1; --j) {
       double s_i = 0.0;
-      if (out.size() >= 2) {
-        const Vec3& p = out[out.size() - 2];
-        if (!rules.corner_ok(p, w[i], w[j], &s_i)) continue;
-        if (hlen(p, w[i]) + 1e-9 < s_prev + s_i) continue;
+      if (const std::optional<Vec3> p = predecessor()) {
+        if (!rules.corner_ok(*p, w[i], w[j], &s_i)) continue;
+        if (hlen(*p, w[i]) + 1e-9 < s_prev + s_i) continue;
       }
       double s_j = 0.0;
       if (j + 1 < n) {
@@ -383,7 +401,8 @@ std::vector<Vec3> smooth_path(const world::World& world, const std::vector<Vec3>
       chosen = j;
       break;
     }
-    s_prev = out.size() >= 2 ? extent_at(out[out.size() - 2], w[i], w[chosen]) : 0.0;
+    const std::optional<Vec3> p = predecessor();
+    s_prev = p ? extent_at(*p, w[i], w[chosen]) : 0.0;
     out.push_back(w[chosen]);
     i = chosen;
   }

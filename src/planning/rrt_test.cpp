@@ -181,3 +181,39 @@ TEST(Rrt, ConstantHeightFollowsTerrainOverAHill) {
   const auto v = PathRules(w, r.flight).check(r.waypoints);
   EXPECT_FALSE(v) << v->message;
 }
+
+// Property: with a start heading, the start's corner obeys the same rules as every other,
+// so the first leg leaves within the turn the aircraft can fly from that heading.
+TEST(Rrt, StartHeadingShapesTheFirstLegOverManySeeds) {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    PlannerParams p = paper_params();
+    p.flight.start_heading_rad = 0.0;  // north, up the street leaving the corner
+    geometry::Rng rng(seed);
+    const PlanResult r = plan_path(w, ned_from(0, 0, 50), ned_from(800, 800, 50), p, rng);
+    if (!r.found()) continue;
+    ++found;
+    const PathRules rules(w, r.flight);
+    const auto v = rules.check(r.waypoints);
+    EXPECT_FALSE(v) << "seed " << seed << ": " << v->message;
+    // The first corner's fillet starts R tan(phi / 2) south of (0, 0) on the virtual
+    // approach, and the map ends 15 m south: so phi <= 2 atan(15 / 50), 33.4 deg.
+    const Vec3 d = r.waypoints[1] - r.waypoints[0];
+    EXPECT_LE(std::abs(std::atan2(d.y(), d.x())), 2.0 * std::atan(15.0 / 50.0) + 1e-9) << "seed " << seed;
+  }
+  EXPECT_GE(found, 28);
+  // The same path without the heading breaks the rule when a heading is imposed afterwards,
+  // for some seed: the check does see the start corner.
+  bool some_violation = false;
+  for (std::uint64_t seed = 1; seed <= 30 && !some_violation; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    geometry::Rng rng(seed);
+    const PlanResult r = plan_path(w, ned_from(0, 0, 50), ned_from(800, 800, 50), paper_params(), rng);
+    if (!r.found()) continue;
+    FlightConstraints with_heading = r.flight;
+    with_heading.start_heading_rad = geometry::deg_to_rad(-90.0);  // west, out of the map
+    some_violation = PathRules(w, with_heading).check(r.waypoints).has_value();
+  }
+  EXPECT_TRUE(some_violation);
+}

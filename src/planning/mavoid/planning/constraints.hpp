@@ -3,6 +3,8 @@
 // obstacles by the margin, turn and slope limits, and legs long enough to hold the corners at
 // both of their ends. One implementation serves the planner, the smoother, the tests and the
 // baseline planners of the benchmark, so that all are judged by the same exact test.
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +31,12 @@ struct FlightConstraints {
   double clearance_m = 5.0;      // margin for tracking error round every leg and corner
   double altitude_m = 0.0;       // for kConstantAltitude (0 = the start's altitude)
   double height_agl_m = 0.0;     // for kConstantHeight (0 = the start's height above ground)
+  // Heading at the start, from north towards east; NaN leaves the first leg free. With a
+  // heading the start is a waypoint reached on that heading: its kappa-corner is checked like
+  // any other (the incoming leg is taken as long and clear), so the first leg cannot leave at
+  // a turn the aircraft could not fly.
+  double start_heading_rad = std::numeric_limits<double>::quiet_NaN();
+  [[nodiscard]] bool has_start_heading() const { return !std::isnan(start_heading_rad); }
 };
 
 std::string validate(const FlightConstraints& c);
@@ -66,6 +74,13 @@ class PathRules {
                                double* extent = nullptr) const;
   // Every rule over a whole path; the first violation found, if any.
   [[nodiscard]] std::optional<Violation> check(const std::vector<Vec3>& waypoints) const;
+
+  // A point on the aircraft's track before a start with a heading (a virtual incoming leg
+  // longer than any corner needs), for the start's corner.
+  [[nodiscard]] Vec3 before_start(const Vec3& start) const {
+    const Vec2 back = -10.0 * c_.turn_radius_m * geometry::unit_from_heading(c_.start_heading_rad);
+    return {start.x() + back.x(), start.y() + back.y(), start.z()};
+  }
 
   // The point placed on the mode's surface (altitude plane or height above terrain).
   [[nodiscard]] Vec3 on_surface(const Vec3& p) const;
