@@ -54,6 +54,7 @@ struct Config {
   bool ompl = true;     // OMPL baselines plan at constant altitude only
   bool anytime = false;
   bool headline = false;
+  bool start_heading_north = false;  // ours with the Dubins baseline's start heading
   int cities = 0;
   int seeds = 0;
 };
@@ -123,9 +124,10 @@ std::string num(double v, int digits) {
 }
 
 Run run_ours(const world::World& w, const Vec2& goal, planning::AltitudeMode mode, bool anytime,
-             std::uint64_t city_seed, std::uint32_t seed, double vis_length) {
+             std::uint64_t city_seed, std::uint32_t seed, double vis_length, bool start_heading_north = false) {
   planning::PlannerParams pp;
   pp.flight.mode = mode;
+  if (start_heading_north) pp.flight.start_heading_rad = 0.0;
   pp.flight.altitude_m = kAltitudeM;
   pp.anytime = anytime;
   geometry::Rng rng(seed);
@@ -283,6 +285,9 @@ std::vector<Config> make_configs(const Options& o) {
   Config* climb = add("paper city, constant-climb mode", 30.0, 1.0, false);
   climb->mode = planning::AltitudeMode::kConstantClimb;
   climb->ompl = false;
+  Config* north = add("paper city, ours starting heading north like the Dubins baseline", 30.0, 1.0, false);
+  north->start_heading_north = true;
+  north->ompl = false;
   return out;
 }
 
@@ -325,7 +330,7 @@ int main(int argc, char** argv) {
           if (s.ompl) {
             s.runs.push_back(run_baseline(w, goal, s.which, cp.seed, seed, s.motions_too_long));
           } else if (!s.anytime) {
-            s.runs.push_back(run_ours(w, goal, c.mode, false, cp.seed, seed, 0.0));
+            s.runs.push_back(run_ours(w, goal, c.mode, false, cp.seed, seed, 0.0, c.start_heading_north));
           } else if (si <= o.anytime_seeds) {
             s.runs.push_back(run_ours(w, goal, c.mode, true, cp.seed, seed, vis_length));
           }
