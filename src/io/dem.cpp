@@ -284,12 +284,8 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
     result.error = fmt::format("{}: spacing_m must be >= 0 (0 = native), got {}", names, spacing_m);
     return result;
   }
-  if (origin && (!(std::abs(origin->lat_deg) <= 90.0) || !(std::abs(origin->lon_deg) <= 180.0) ||
-                 !std::isfinite(origin->alt_m))) {
-    result.error = fmt::format(
-        "{}: origin ({}, {}, {}) is not a position (lat_deg in [-90, 90], lon_deg in "
-        "[-180, 180], finite alt_m)",
-        names, origin->lat_deg, origin->lon_deg, origin->alt_m);
+  if (std::string why = detail::origin_problem(origin, names); !why.empty()) {
+    result.error = why;
     return result;
   }
   register_gdal_once();

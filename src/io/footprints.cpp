@@ -191,12 +191,8 @@ FootprintLoadResult load_footprints(const std::string& path,
                                params.metres_per_level);
     return result;
   }
-  if (origin && (!(std::abs(origin->lat_deg) <= 90.0) || !(std::abs(origin->lon_deg) <= 180.0) ||
-                 !std::isfinite(origin->alt_m))) {
-    result.error = fmt::format(
-        "{}: origin ({}, {}, {}) is not a position (lat_deg in [-90, 90], lon_deg in "
-        "[-180, 180], finite alt_m)",
-        path, origin->lat_deg, origin->lon_deg, origin->alt_m);
+  if (std::string why = detail::origin_problem(origin, path); !why.empty()) {
+    result.error = why;
     return result;
   }
   register_gdal_once();

@@ -2,7 +2,10 @@
 
 #include <gdal.h>
 
+#include <cmath>
 #include <mutex>
+
+#include <fmt/format.h>
 
 namespace mavoid::io::detail {
 
@@ -37,6 +40,15 @@ void CPL_STDCALL GdalErrorCapture::handle(CPLErr level, CPLErrorNum /*code*/, co
     self->last_warning_ = message;
     if (self->warnings_.size() < 20) self->warnings_.insert(message);
   }
+}
+
+std::string origin_problem(const std::optional<world::GeoOrigin>& origin, const std::string& what) {
+  if (!origin || (std::abs(origin->lat_deg) <= 90.0 && std::abs(origin->lon_deg) <= 180.0 &&
+                  std::isfinite(origin->alt_m)))
+    return {};
+  return fmt::format("{}: origin ({}, {}, {}) is not a position (lat_deg in [-90, 90], lon_deg in "
+                     "[-180, 180], finite alt_m)",
+                     what, origin->lat_deg, origin->lon_deg, origin->alt_m);
 }
 
 void register_gdal_once() {

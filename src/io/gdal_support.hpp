@@ -2,8 +2,11 @@
 // Private to the io layer: what the GDAL readers share.
 #include <cpl_error.h>
 
+#include <optional>
 #include <set>
 #include <string>
+
+#include "mavoid/world/world.hpp"
 
 namespace mavoid::io::detail {
 
@@ -33,5 +36,8 @@ class GdalErrorCapture {
 
 // GDALAllRegister(), once per process.
 void register_gdal_once();
+
+// Why an origin cannot tie a file to the globe, prefixed by `what` (a file name), or empty.
+std::string origin_problem(const std::optional<world::GeoOrigin>& origin, const std::string& what);
 
 }  // namespace mavoid::io::detail

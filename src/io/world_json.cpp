@@ -244,7 +244,7 @@ world::HeightGrid read_grid(const json& j, const std::string& path) {
   return g;
 }
 
-// Returns the terrain; fills dem_paths for a "dem" terrain (whose placeholder is flat).
+// Returns the terrain; fills dem_paths for a "dem" terrain (flat until the caller loads the rasters).
 world::Terrain read_terrain(const json& j, const std::string& path, std::vector<std::string>& dem_paths) {
   expect_object(j, path);
   const std::string type = text(require(j, path, "type"), member_path(path, "type"));

@@ -34,8 +34,8 @@ std::string world_to_json(const world::World& world,
                           const std::optional<world::CityParams>& generator = std::nullopt);
 
 struct WorldReadResult {
-  // Set on success. For a "dem" terrain the world has flat terrain at 0 as a placeholder and
-  // has not been checked against any terrain: the caller loads dem_paths with io::load_dem,
+  // Set on success. For a "dem" terrain the world has flat terrain at 0, standing in until
+  // the caller loads the rasters, and has not been checked against any terrain: the caller loads dem_paths with io::load_dem,
   // builds World(bounds, Terrain::from_grid(grid), buildings, origin) and calls
   // world::validate on it.
   std::optional<world::World> world;
