@@ -1,5 +1,6 @@
 // Tests of the GDAL/OGR and GeographicLib readers: small files the tests write themselves,
 // then the real data sets of scripts/fetch-test-data.sh (skipped when not fetched).
+#include <unistd.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
@@ -34,8 +35,8 @@ class TempDir {
   TempDir() {
     static std::atomic<int> counter{0};
     path_ = fs::temp_directory_path() /
-            fmt::format("mavoid_gdal_io_test_{}_{}",
-                        ::testing::UnitTest::GetInstance()->random_seed(), counter++);
+            // The process id keeps apart the tests that ctest runs at once, each in a process.
+            fmt::format("mavoid_gdal_io_test_{}_{}", ::getpid(), counter++);
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
