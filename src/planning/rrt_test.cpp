@@ -107,13 +107,17 @@ TEST(Rrt, InvalidEndpointsSayWhatAndWhere) {
   EXPECT_NE(r.message.find("kappa"), std::string::npos);
 }
 
-TEST(Rrt, ImpossibleCityReportsNoPathWithinBudget) {
-  // Streets of 10 m with every block above the flight altitude: no 50 m-radius turn fits.
+// Streets of 10 m with every block above the flight altitude: no 50 m-radius turn fits.
+world::World impossible_city() {
   world::CityParams c = paper_city(1);
   c.street_width_m = 10.0;
   c.mean_height_m = 500.0;
   c.height_sd_m = 0.0;
-  const world::World w = world::generate_city(c);
+  return world::generate_city(c);
+}
+
+TEST(Rrt, ImpossibleCityReportsNoPathWithinBudget) {
+  const world::World w = impossible_city();
   PlannerParams p = paper_params();
   p.max_iterations = 3000;
   geometry::Rng rng(1);
@@ -123,11 +127,7 @@ TEST(Rrt, ImpossibleCityReportsNoPathWithinBudget) {
 }
 
 TEST(Rrt, BudgetCallbackStopsThePlanner) {
-  world::CityParams c = paper_city(1);
-  c.street_width_m = 10.0;
-  c.mean_height_m = 500.0;
-  c.height_sd_m = 0.0;
-  const world::World w = world::generate_city(c);
+  const world::World w = impossible_city();
   PlannerParams p = paper_params();
   int calls = 0;
   PlanBudget budget{[&] { return ++calls >= 10; }, nullptr};
