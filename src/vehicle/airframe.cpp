@@ -1,0 +1,296 @@
+#include "mavoid/vehicle/airframe.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace mavoid::vehicle {
+
+Airframe zagi_airframe() {
+  // Source: R. W. Beard and T. W. McLain, "Small Unmanned Aircraft: Theory and Practice",
+  // Princeton University Press, 2012, appendix E, table E.1 (physical parameters) and table
+  // E.2 (aerodynamic coefficients) for the Zagi flying wing.
+  Airframe a;
+  a.name = "zagi";
+  a.source = "Beard & McLain, Small Unmanned Aircraft (2012), appendix E, tables E.1 and E.2";
+
+  a.mass_kg = 1.56;
+  a.jx_kgm2 = 0.1147;
+  a.jy_kgm2 = 0.0576;
+  a.jz_kgm2 = 0.1712;
+  a.jxz_kgm2 = 0.0015;
+
+  a.wing_area_m2 = 0.2589;
+  a.wingspan_m = 1.4224;
+  a.chord_m = 0.3302;
+  a.air_density_kgm3 = 1.2682;
+  a.oswald_efficiency = 0.9;
+
+  a.prop_area_m2 = 0.0314;
+  a.c_prop = 1.0;
+  a.k_motor = 20.0;
+  a.k_tp = 0.0;
+  a.k_omega = 0.0;
+
+  a.c_l0 = 0.09167;
+  a.c_l_alpha = 3.5016;
+  a.c_l_q = 2.8932;
+  a.c_l_delta_e = 0.2724;
+  a.c_d0 = 0.01631;
+  a.c_d_alpha = 0.2108;
+  a.c_d_q = 0.0;
+  a.c_d_delta_e = 0.3045;
+  a.c_d_p = 0.0254;
+  a.c_m0 = -0.02338;
+  a.c_m_alpha = -0.5675;
+  a.c_m_q = -1.3990;
+  a.c_m_delta_e = -0.3254;
+  a.m_blend = 50.0;
+  a.alpha0_rad = 0.4712;
+  a.epsilon = 0.1592;
+
+  a.c_y0 = 0.0;
+  a.c_y_beta = -0.07359;
+  a.c_y_p = 0.0;
+  a.c_y_r = 0.0;
+  a.c_y_delta_a = 0.0;
+  a.c_y_delta_r = 0.0;
+  a.c_ell0 = 0.0;
+  a.c_ell_beta = -0.02854;
+  a.c_ell_p = -0.3209;
+  a.c_ell_r = 0.03066;
+  a.c_ell_delta_a = 0.1682;
+  a.c_ell_delta_r = 0.0;
+  a.c_n0 = 0.0;
+  // Two independent transcriptions of table E.2 give +0.00040 (the positive, weathercock-
+  // stable sign). Either way it is about 600 times smaller than the Aerosonde's 0.25: too weak
+  // to turn the nose with the flight path in a banked turn without a rudder
+  // (docs/flight-simulation.md).
+  a.c_n_beta = 0.00040;
+  a.c_n_p = -0.01297;
+  a.c_n_r = -0.00434;
+  a.c_n_delta_a = -0.00328;
+  a.c_n_delta_r = 0.0;
+
+  // The tables give no deflection limits: +-30 deg on the elevons' elevator and aileron
+  // channels is our choice (typical of hobby servos on a Zagi). A flying wing has no rudder.
+  a.elevator_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  a.aileron_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  a.rudder_limit_rad = 0.0;
+  a.has_rudder = false;
+
+  // Envelope. The 9..25 m/s first asked for cannot be trimmed with these numbers (level
+  // flight, our trim): below 10.6 m/s it needs more than 30 deg of up-elevator (C_m_alpha and
+  // C_m_delta_e are both small), and above 21.5 m/s more than full throttle, since eq. 4.18's
+  // thrust 0.5 rho S_prop C_prop ((k_motor delta_t)^2 - Va^2) vanishes near k_motor = 20 m/s.
+  // 12..20 m/s leaves 6 deg of elevator at the low end (trim -23.6 deg) and 9 % throttle at
+  // the high end (0.91). Turns of 30 m radius trim across it, but only with 30..45 deg of
+  // sideslip (see c_n_beta above), and 50 m ones need more than full throttle at 20 m/s.
+  a.min_airspeed_mps = 12.0;
+  a.max_airspeed_mps = 20.0;
+  return a;
+}
+
+Airframe aerosonde_airframe() {
+  // Source: Beard and McLain, "Small Unmanned Aircraft" (2012), appendix E, the Aerosonde
+  // UAV's physical parameters and aerodynamic coefficients (the airframe of the book's own
+  // simulation project).
+  Airframe a;
+  a.name = "aerosonde";
+  a.source = "Beard & McLain, Small Unmanned Aircraft (2012), appendix E (Aerosonde UAV)";
+  a.mass_kg = 13.5;
+  a.jx_kgm2 = 0.8244;
+  a.jy_kgm2 = 1.135;
+  a.jz_kgm2 = 1.759;
+  a.jxz_kgm2 = 0.1204;
+  a.wing_area_m2 = 0.55;
+  a.wingspan_m = 2.8956;
+  a.chord_m = 0.18994;
+  a.air_density_kgm3 = 1.2682;
+  a.oswald_efficiency = 0.9;
+  a.prop_area_m2 = 0.2027;
+  a.c_prop = 1.0;
+  a.k_motor = 80.0;
+  a.k_tp = 0.0;
+  a.k_omega = 0.0;
+  a.c_l0 = 0.28;
+  a.c_l_alpha = 3.45;
+  a.c_l_q = 0.0;
+  a.c_l_delta_e = -0.36;
+  a.c_d0 = 0.03;
+  a.c_d_alpha = 0.30;
+  a.c_d_q = 0.0;
+  a.c_d_delta_e = 0.0;
+  a.c_d_p = 0.0437;
+  a.c_m0 = -0.02338;
+  a.c_m_alpha = -0.38;
+  a.c_m_q = -3.6;
+  a.c_m_delta_e = -0.5;
+  a.m_blend = 50.0;
+  a.alpha0_rad = 0.4712;
+  a.epsilon = 0.1592;
+  a.c_y0 = 0.0;
+  a.c_y_beta = -0.98;
+  a.c_y_p = 0.0;
+  a.c_y_r = 0.0;
+  a.c_y_delta_a = 0.0;
+  a.c_y_delta_r = -0.17;
+  a.c_ell0 = 0.0;
+  a.c_ell_beta = -0.12;
+  a.c_ell_p = -0.26;
+  a.c_ell_r = 0.14;
+  a.c_ell_delta_a = 0.08;
+  a.c_ell_delta_r = 0.105;
+  a.c_n0 = 0.0;
+  a.c_n_beta = 0.25;
+  a.c_n_p = 0.022;
+  a.c_n_r = -0.35;
+  a.c_n_delta_a = 0.06;
+  a.c_n_delta_r = -0.032;
+  // No limits in the table: +-30 deg on every surface is our choice.
+  a.elevator_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  a.aileron_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  a.rudder_limit_rad = 30.0 * std::numbers::pi / 180.0;
+  a.has_rudder = true;
+  // Envelope: what our trim can hold in level flight, rounded inward to whole m/s. Below
+  // 14.5 m/s no angle of attack short of stall gives the lift (the last trim, at 14.49 m/s,
+  // needs alpha = 23.5 deg, where the blending of eq. 4.10 towards the flat plate flattens
+  // C_L, with -20.5 deg of elevator); the only equilibria left are post-stall, at alpha above
+  // 60 deg and far beyond the elevator limit. Above 75.6 m/s it needs more than full throttle
+  // (eq. 4.18's thrust vanishes near k_motor = 80 m/s). 15..75 m/s leaves alpha 20.9 deg and
+  // elevator -18.6 deg at the low end and throttle 0.99 at the high end. At 17 m/s it trims at
+  // alpha 15.3 deg, elevator -14.3 deg, throttle 0.23; 50 m radius turns trim from 15.5 m/s.
+  a.min_airspeed_mps = 15.0;
+  a.max_airspeed_mps = 75.0;
+  return a;
+}
+
+namespace {
+
+struct Field {
+  const char* name;
+  double value;
+};
+
+std::string out_of_range(const Airframe& a, const char* field, double value, const char* range) {
+  return fmt::format("airframe '{}': {} = {} is out of range (must be {})", a.name, field, value,
+                     range);
+}
+
+}  // namespace
+
+std::string validate(const Airframe& a) {
+  const Field fields[] = {
+      {"mass_kg", a.mass_kg},
+      {"jx_kgm2", a.jx_kgm2},
+      {"jy_kgm2", a.jy_kgm2},
+      {"jz_kgm2", a.jz_kgm2},
+      {"jxz_kgm2", a.jxz_kgm2},
+      {"wing_area_m2", a.wing_area_m2},
+      {"wingspan_m", a.wingspan_m},
+      {"chord_m", a.chord_m},
+      {"air_density_kgm3", a.air_density_kgm3},
+      {"oswald_efficiency", a.oswald_efficiency},
+      {"prop_area_m2", a.prop_area_m2},
+      {"c_prop", a.c_prop},
+      {"k_motor", a.k_motor},
+      {"k_tp", a.k_tp},
+      {"k_omega", a.k_omega},
+      {"c_l0", a.c_l0},
+      {"c_l_alpha", a.c_l_alpha},
+      {"c_l_q", a.c_l_q},
+      {"c_l_delta_e", a.c_l_delta_e},
+      {"c_d0", a.c_d0},
+      {"c_d_alpha", a.c_d_alpha},
+      {"c_d_q", a.c_d_q},
+      {"c_d_delta_e", a.c_d_delta_e},
+      {"c_d_p", a.c_d_p},
+      {"c_m0", a.c_m0},
+      {"c_m_alpha", a.c_m_alpha},
+      {"c_m_q", a.c_m_q},
+      {"c_m_delta_e", a.c_m_delta_e},
+      {"m_blend", a.m_blend},
+      {"alpha0_rad", a.alpha0_rad},
+      {"epsilon", a.epsilon},
+      {"c_y0", a.c_y0},
+      {"c_y_beta", a.c_y_beta},
+      {"c_y_p", a.c_y_p},
+      {"c_y_r", a.c_y_r},
+      {"c_y_delta_a", a.c_y_delta_a},
+      {"c_y_delta_r", a.c_y_delta_r},
+      {"c_ell0", a.c_ell0},
+      {"c_ell_beta", a.c_ell_beta},
+      {"c_ell_p", a.c_ell_p},
+      {"c_ell_r", a.c_ell_r},
+      {"c_ell_delta_a", a.c_ell_delta_a},
+      {"c_ell_delta_r", a.c_ell_delta_r},
+      {"c_n0", a.c_n0},
+      {"c_n_beta", a.c_n_beta},
+      {"c_n_p", a.c_n_p},
+      {"c_n_r", a.c_n_r},
+      {"c_n_delta_a", a.c_n_delta_a},
+      {"c_n_delta_r", a.c_n_delta_r},
+      {"elevator_limit_rad", a.elevator_limit_rad},
+      {"aileron_limit_rad", a.aileron_limit_rad},
+      {"rudder_limit_rad", a.rudder_limit_rad},
+      {"min_airspeed_mps", a.min_airspeed_mps},
+      {"max_airspeed_mps", a.max_airspeed_mps},
+  };
+  for (const Field& f : fields) {
+    if (!std::isfinite(f.value)) return out_of_range(a, f.name, f.value, "finite");
+  }
+
+  const Field positive[] = {
+      {"mass_kg", a.mass_kg},           {"jx_kgm2", a.jx_kgm2},
+      {"jy_kgm2", a.jy_kgm2},           {"jz_kgm2", a.jz_kgm2},
+      {"wing_area_m2", a.wing_area_m2}, {"wingspan_m", a.wingspan_m},
+      {"chord_m", a.chord_m},           {"air_density_kgm3", a.air_density_kgm3},
+  };
+  for (const Field& f : positive) {
+    if (!(f.value > 0.0)) return out_of_range(a, f.name, f.value, "> 0");
+  }
+  if (!(a.oswald_efficiency > 0.0 && a.oswald_efficiency <= 1.0)) {
+    return out_of_range(a, "oswald_efficiency", a.oswald_efficiency, "> 0 and <= 1");
+  }
+  const Field non_negative[] = {
+      {"prop_area_m2", a.prop_area_m2},
+      {"c_prop", a.c_prop},
+      {"k_motor", a.k_motor},
+      {"m_blend", a.m_blend},
+  };
+  for (const Field& f : non_negative) {
+    if (!(f.value >= 0.0)) return out_of_range(a, f.name, f.value, ">= 0");
+  }
+  constexpr double kHalfPi = std::numbers::pi / 2.0;
+  if (!(a.alpha0_rad > 0.0 && a.alpha0_rad < kHalfPi)) {
+    return out_of_range(a, "alpha0_rad", a.alpha0_rad, "> 0 and < pi/2");
+  }
+  const Field limits[] = {
+      {"elevator_limit_rad", a.elevator_limit_rad},
+      {"aileron_limit_rad", a.aileron_limit_rad},
+      {"rudder_limit_rad", a.rudder_limit_rad},
+  };
+  for (const Field& f : limits) {
+    if (!(f.value >= 0.0 && f.value <= kHalfPi)) {
+      return out_of_range(a, f.name, f.value, "in [0, pi/2]");
+    }
+  }
+  if (!(a.min_airspeed_mps > 0.0)) {
+    return out_of_range(a, "min_airspeed_mps", a.min_airspeed_mps, "> 0");
+  }
+  if (!(a.max_airspeed_mps > a.min_airspeed_mps)) {
+    return fmt::format("airframe '{}': max_airspeed_mps = {} is out of range (must be > "
+                       "min_airspeed_mps = {})",
+                       a.name, a.max_airspeed_mps, a.min_airspeed_mps);
+  }
+  const double jxz_sq = a.jxz_kgm2 * a.jxz_kgm2;
+  if (!(a.jx_kgm2 * a.jz_kgm2 > jxz_sq)) {
+    return fmt::format("airframe '{}': jxz_kgm2 = {} is out of range (must have jxz_kgm2^2 = {} "
+                       "< jx_kgm2 * jz_kgm2 = {})",
+                       a.name, a.jxz_kgm2, jxz_sq, a.jx_kgm2 * a.jz_kgm2);
+  }
+  return {};
+}
+
+}  // namespace mavoid::vehicle

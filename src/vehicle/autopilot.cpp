@@ -1,0 +1,202 @@
+#include "mavoid/vehicle/autopilot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mavoid/vehicle/airframe.hpp"
+#include "mavoid/vehicle/guidance_model.hpp"
+#include "mavoid/vehicle/rigid_body.hpp"
+
+namespace mavoid::vehicle {
+
+namespace {
+constexpr double kGravity = 9.81;
+double sign(double v) { return v >= 0.0 ? 1.0 : -1.0; }
+}  // namespace
+
+std::string validate(const AutopilotParams& p) {
+  auto check = [](const char* field, double v, double lo, double hi, bool open_lo) -> std::string {
+    const bool ok = std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi;
+    if (ok) return {};
+    return fmt::format("autopilot.{} = {} is out of range {}{}, {}]", field, v, open_lo ? "(" : "[", lo, hi);
+  };
+  const double deg = geometry::kPi / 180.0;
+  for (const std::string& m : {
+           check("airspeed_mps", p.airspeed_mps, 0.0, 60.0, true),
+           check("roll_limit_rad", p.roll_limit_rad, 0.0, 80.0 * deg, true),
+           check("pitch_limit_rad", p.pitch_limit_rad, 0.0, 45.0 * deg, true),
+           check("roll_error_max_rad", p.roll_error_max_rad, 0.0, 90.0 * deg, true),
+           check("roll_damping", p.roll_damping, 0.0, 5.0, true),
+           check("course_bandwidth_separation", p.course_bandwidth_separation, 1.0, 100.0, false),
+           check("course_damping", p.course_damping, 0.0, 5.0, true),
+           check("pitch_error_max_rad", p.pitch_error_max_rad, 0.0, 45.0 * deg, true),
+           check("pitch_damping", p.pitch_damping, 0.0, 5.0, true),
+           check("altitude_bandwidth_separation", p.altitude_bandwidth_separation, 1.0, 100.0, false),
+           check("altitude_damping", p.altitude_damping, 0.0, 5.0, true),
+           check("airspeed_natural_freq_radps", p.airspeed_natural_freq_radps, 0.0, 50.0, true),
+           check("airspeed_damping", p.airspeed_damping, 0.0, 5.0, true),
+           check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
+           check("follower.course_inf_rad", p.follower.course_inf_rad, 0.0, 90.0 * deg, true),
+           check("follower.k_line_per_m", p.follower.k_line_per_m, 0.0, 10.0, true),
+           check("follower.k_orbit", p.follower.k_orbit, 0.0, 100.0, true),
+       }) {
+    if (!m.empty()) return m;
+  }
+  if (p.follower.course_inf_rad >= geometry::kPi / 2.0)
+    return "autopilot.follower.course_inf_rad must be below 90 deg (Nelson et al. 2007)";
+  return {};
+}
+
+// Successive loop closure, Beard and McLain §6.3-6.4: each outer loop's bandwidth is a
+// factor W below the loop inside it; the innermost gains come from the actuator limit and the
+// largest error that should just saturate it.
+AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& tf,
+                            const ControlSurfaces& trim, double trim_pitch_rad, const Airframe& a) {
+  AutopilotGains g;
+  g.trim = trim;
+  g.trim_pitch_rad = trim_pitch_rad;
+  const double lift_coefficient =
+      2.0 * a.mass_kg * kGravity / (a.air_density_kgm3 * p.airspeed_mps * p.airspeed_mps * a.wing_area_m2);
+  g.alpha_per_load_rad = lift_coefficient / a.c_l_alpha;
+  g.aileron_limit_rad = a.aileron_limit_rad;
+  g.elevator_limit_rad = a.elevator_limit_rad;
+  const double va = p.airspeed_mps;
+  // Roll attitude hold (eqs. 6.6-6.8).
+  g.kp_roll = a.aileron_limit_rad / p.roll_error_max_rad * sign(tf.a_phi2);
+  const double wn_roll = std::sqrt(std::abs(tf.a_phi2) * a.aileron_limit_rad / p.roll_error_max_rad);
+  g.kd_roll = (2.0 * p.roll_damping * wn_roll - tf.a_phi1) / tf.a_phi2;
+  g.ki_roll = 0.0;
+  // Course hold (eqs. 6.12-6.13), designed at groundspeed = airspeed.
+  const double wn_course = wn_roll / p.course_bandwidth_separation;
+  g.kp_course = 2.0 * p.course_damping * wn_course * va / kGravity;
+  g.ki_course = wn_course * wn_course * va / kGravity;
+  // Pitch attitude hold (eqs. 6.21-6.24).
+  g.kp_pitch = a.elevator_limit_rad / p.pitch_error_max_rad * sign(tf.a_theta3);
+  const double wn_pitch = std::sqrt(tf.a_theta2 + a.elevator_limit_rad / p.pitch_error_max_rad * std::abs(tf.a_theta3));
+  g.kd_pitch = (2.0 * p.pitch_damping * wn_pitch - tf.a_theta1) / tf.a_theta3;
+  g.pitch_dc_gain = g.kp_pitch * tf.a_theta3 / (tf.a_theta2 + g.kp_pitch * tf.a_theta3);
+  // Altitude from pitch (eqs. 6.26-6.27).
+  const double wn_alt = wn_pitch / p.altitude_bandwidth_separation;
+  g.ki_altitude = wn_alt * wn_alt / (g.pitch_dc_gain * va);
+  g.kp_altitude = 2.0 * p.altitude_damping * wn_alt / (g.pitch_dc_gain * va);
+  // Airspeed with throttle (eqs. 6.38-6.39).
+  const double wn_v = p.airspeed_natural_freq_radps;
+  g.ki_throttle = wn_v * wn_v / tf.a_v2;
+  g.kp_throttle = (2.0 * p.airspeed_damping * wn_v - tf.a_v1) / tf.a_v2;
+  return g;
+}
+
+AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& gp) {
+  // The guidance model closes roll, airspeed and altitude itself (eqs. 5-6); only the
+  // course loop is the autopilot's, placed W_chi below the roll response.
+  AutopilotGains g;
+  const double wn_course = gp.alpha_roll_per_s / p.course_bandwidth_separation;
+  g.kp_course = 2.0 * p.course_damping * wn_course * p.airspeed_mps / kGravity;
+  g.ki_course = wn_course * wn_course * p.airspeed_mps / kGravity;
+  g.trim.throttle = 0.5;
+  return g;
+}
+
+Autopilot::Autopilot(const AutopilotParams& params, const AutopilotGains& gains)
+    : p_(params), g_(gains), follower_(params.follower) {}
+
+std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
+                                    const planning::FlightConstraints& flight) {
+  flight_ = flight;
+  if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0))
+    return "constant-height flight needs a positive height above ground";
+  const std::string error = manager_.load(waypoints, flight.turn_radius_m, flight.kappa,
+                                          flight.has_start_heading() ? flight.start_heading_rad
+                                                                     : std::numeric_limits<double>::quiet_NaN());
+  status_ = {};
+  course_integral_ = altitude_integral_ = throttle_integral_ = 0.0;
+  return error;
+}
+
+ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
+  const NavigationEstimate& e = nav_.update(r, dt_s);
+  const Vec2 p = e.position_ned_m.head<2>();
+  status_.switches += static_cast<std::uint32_t>(manager_.update(p, p_.switch_lead_s * e.groundspeed_mps()));
+
+  // What to follow: the current piece, or after the last waypoint an orbit round it.
+  FollowPath path;
+  double gradient = 0.0;
+  double altitude_cmd = e.altitude_m();
+  if (!manager_.pieces().empty()) {
+    if (!manager_.finished()) {
+      const ManagedPiece& piece = manager_.current();
+      path = piece.path;
+      altitude_cmd = manager_.altitude_cmd_m(p, &gradient);
+      status_.leg = piece.leg;
+      status_.corner_piece = piece.corner_piece;
+    } else {
+      const ManagedPiece& last = manager_.pieces().back();
+      path.kind = PathKind::kOrbit;
+      path.center_ne_m = last.end_ne_m;
+      path.radius_m = flight_.turn_radius_m;
+      path.orbit_direction = 1;
+      altitude_cmd = last.end_alt_m;
+      status_.finished = true;
+      status_.corner_piece = -1;
+    }
+  }
+  status_.path_kind = path.kind;
+  if (flight_.mode == planning::AltitudeMode::kConstantHeight && e.agl_valid) {
+    // §III.D constant height above ground: hold the rangefinder's height, not the map's.
+    altitude_cmd = e.altitude_m() + (flight_.height_agl_m - e.agl_m);
+    gradient = 0.0;
+  }
+  const FollowCommand fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+
+  ActuatorCommands out;
+  // Course hold -> roll command (PI with anti-windup, plus the orbit's feed-forward bank).
+  const double course_error = geometry::wrap_pi(fc.course_cmd_rad - e.course_rad());
+  double roll_cmd = fc.roll_ff_rad + g_.kp_course * course_error + g_.ki_course * course_integral_;
+  const double roll_limited = std::clamp(roll_cmd, -p_.roll_limit_rad, p_.roll_limit_rad);
+  if (roll_limited == roll_cmd) course_integral_ += course_error * dt_s;
+  roll_cmd = roll_limited;
+  // Roll hold -> aileron.
+  const double aileron = std::clamp(
+      g_.trim.aileron_rad + g_.kp_roll * (roll_cmd - e.roll_rad) - g_.kd_roll * e.body_rates_radps.x(),
+      -g_.aileron_limit_rad, g_.aileron_limit_rad);
+  // Altitude hold -> pitch command, with the climb along the leg as feed-forward.
+  const double climb_ff = gradient * e.groundspeed_mps();
+  const double altitude_error = altitude_cmd - e.altitude_m();
+  const double gamma_ff = std::asin(std::clamp(climb_ff / std::max(e.airspeed_mps, 1.0), -0.9, 0.9));
+  const double bank = std::min(std::abs(e.roll_rad), 1.2);
+  const double turn_ff = g_.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0);
+  double pitch_cmd = g_.trim_pitch_rad + gamma_ff + turn_ff + g_.kp_altitude * altitude_error +
+                     g_.ki_altitude * altitude_integral_;
+  const double pitch_limited = std::clamp(pitch_cmd, -p_.pitch_limit_rad, p_.pitch_limit_rad);
+  if (pitch_limited == pitch_cmd) altitude_integral_ += altitude_error * dt_s;
+  pitch_cmd = pitch_limited;
+  // Pitch hold -> elevator.
+  const double elevator = std::clamp(
+      g_.trim.elevator_rad + g_.kp_pitch * (pitch_cmd - e.pitch_rad) - g_.kd_pitch * e.body_rates_radps.y(),
+      -g_.elevator_limit_rad, g_.elevator_limit_rad);
+  // Airspeed hold -> throttle.
+  const double airspeed_error = p_.airspeed_mps - e.airspeed_mps;
+  double throttle = g_.trim.throttle + g_.kp_throttle * airspeed_error + g_.ki_throttle * throttle_integral_;
+  const double throttle_limited = std::clamp(throttle, 0.0, 1.0);
+  if (throttle_limited == throttle) throttle_integral_ += airspeed_error * dt_s;
+  throttle = throttle_limited;
+
+  out.surfaces = {elevator, aileron, 0.0, throttle};
+  out.roll_cmd_rad = roll_cmd;
+  out.pitch_cmd_rad = pitch_cmd;
+  out.airspeed_cmd_mps = p_.airspeed_mps;
+  out.altitude_cmd_m = altitude_cmd;
+  out.climb_rate_cmd_mps = climb_ff;
+
+  status_.cross_track_m = fc.cross_track_m;
+  status_.altitude_error_m = altitude_error;
+  status_.course_cmd_rad = fc.course_cmd_rad;
+  status_.roll_cmd_rad = roll_cmd;
+  status_.pitch_cmd_rad = pitch_cmd;
+  status_.altitude_cmd_m = altitude_cmd;
+  return out;
+}
+
+}  // namespace mavoid::vehicle

@@ -1,0 +1,107 @@
+#pragma once
+// The autopilot: successive loop closure after Beard and McLain, "Small Unmanned Aircraft"
+// ch. 6 (roll, course, pitch, altitude and airspeed loops with saturation limits), the
+// vector-field path follower of ch. 10 (Nelson, Barber, McLain and Beard, "Vector field path
+// following for miniature air vehicles", IEEE T-RO 23(3), 2007), and the path manager that flies
+// the kappa-trajectory corners of paper §III.C with half-plane switching. It reads only
+// SensorReadings through its navigation filter: it does not know whether it flies in simulation.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mavoid/planning/constraints.hpp"
+#include "mavoid/vehicle/navigation.hpp"
+#include "mavoid/vehicle/path_follower.hpp"
+#include "mavoid/vehicle/path_manager.hpp"
+#include "mavoid/vehicle/state.hpp"
+
+namespace mavoid::vehicle {
+
+// What a user tunes. Loop gains are designed from these and the airframe (design_gains).
+struct AutopilotParams {
+  double airspeed_mps = 20.0;
+  double roll_limit_rad = 55.0 * 3.14159265358979323846 / 180.0;
+  double pitch_limit_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double roll_error_max_rad = 30.0 * 3.14159265358979323846 / 180.0;   // e_phi^max (§6.3.1)
+  double roll_damping = 0.9;                                           // zeta_phi
+  double course_bandwidth_separation = 8.0;                            // W_chi (§6.3.2)
+  double course_damping = 1.0;
+  double pitch_error_max_rad = 10.0 * 3.14159265358979323846 / 180.0;  // e_theta^max (§6.4.1)
+  double pitch_damping = 0.7;
+  double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
+  double altitude_damping = 1.0;
+  double airspeed_natural_freq_radps = 1.0;                            // throttle loop (§6.4.4)
+  double airspeed_damping = 1.0;
+  // Pieces switch this many seconds of groundspeed before their end half-plane, so the bank
+  // for the next piece is building as it begins (turn anticipation).
+  double switch_lead_s = 0.3;
+  PathFollowerParams follower;
+};
+
+std::string validate(const AutopilotParams& p);
+
+// The gains of every loop; designed once before flight, from the airframe's transfer functions
+// (6-DOF) or the guidance model's time constants.
+struct AutopilotGains {
+  double kp_roll = 0, kd_roll = 0, ki_roll = 0;
+  double kp_course = 0, ki_course = 0;
+  double kp_pitch = 0, kd_pitch = 0, pitch_dc_gain = 1;
+  double kp_altitude = 0, ki_altitude = 0;
+  double kp_throttle = 0, ki_throttle = 0;
+  ControlSurfaces trim;                // feed-forward surfaces
+  double trim_pitch_rad = 0.0;         // pitch of trimmed level flight (feed-forward)
+  // Angle of attack per unit load factor at trim (C_L,trim / C_L,alpha): a bank of phi needs
+  // (1/cos phi - 1) times this much more pitch to hold altitude (feed-forward).
+  double alpha_per_load_rad = 0.0;
+  double elevator_limit_rad = 0, aileron_limit_rad = 0;
+};
+
+struct TransferFunctions;  // rigid_body.hpp
+struct Airframe;
+struct GuidanceParams;
+AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& tf,
+                            const ControlSurfaces& trim, double trim_pitch_rad,
+                            const Airframe& airframe);
+AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& g);
+
+// What the autopilot reports each step, for telemetry and events.
+struct AutopilotStatus {
+  std::size_t leg = 0;             // index of the waypoint the aircraft flies towards
+  PathKind path_kind = PathKind::kLine;
+  int corner_piece = -1;           // -1 on a leg, else 0..2 within a corner's arcs
+  bool finished = false;           // past the last waypoint
+  double cross_track_m = 0.0;      // signed horizontal distance from the followed path
+  double altitude_error_m = 0.0;   // commanded minus estimated altitude
+  double course_cmd_rad = 0.0;
+  double roll_cmd_rad = 0.0;
+  double pitch_cmd_rad = 0.0;
+  double altitude_cmd_m = 0.0;
+  std::uint32_t switches = 0;      // count of path-manager transitions so far
+};
+
+class Autopilot {
+ public:
+  Autopilot(const AutopilotParams& params, const AutopilotGains& gains);
+  // A waypoint mission (NED) flown with the planner's constraints: turn radius and kappa of
+  // the corners, altitude mode and its target. The first waypoint is where the aircraft
+  // starts; legs run between consecutive waypoints.
+  std::string load_mission(const std::vector<Vec3>& waypoints,
+                           const planning::FlightConstraints& flight);
+  ActuatorCommands update(const SensorReadings& sensors, double dt_s);
+  [[nodiscard]] const AutopilotStatus& status() const { return status_; }
+  [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
+  [[nodiscard]] const PathManager& manager() const { return manager_; }
+
+ private:
+  AutopilotParams p_;
+  AutopilotGains g_;
+  Navigator nav_;
+  PathManager manager_;
+  PathFollower follower_;
+  planning::FlightConstraints flight_;
+  AutopilotStatus status_;
+  // integrator states
+  double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
+};
+
+}  // namespace mavoid::vehicle
