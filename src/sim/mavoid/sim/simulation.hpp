@@ -1,0 +1,156 @@
+#pragma once
+// The simulation loop (paper §II and §VI.A): a deterministic fixed-step loop that samples the
+// sensors from the true state, runs the autopilot on the readings, steps the wind and the
+// aircraft model, and watches for collisions with the world and the clearance to it. No
+// clocks, files or threads here: running in real time is the caller's pacing of step().
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mavoid/planning/constraints.hpp"
+#include "mavoid/vehicle/airframe.hpp"
+#include "mavoid/vehicle/autopilot.hpp"
+#include "mavoid/vehicle/guidance_model.hpp"
+#include "mavoid/vehicle/model.hpp"
+#include "mavoid/vehicle/sensors.hpp"
+#include "mavoid/vehicle/wind.hpp"
+#include "mavoid/world/world.hpp"
+
+namespace mavoid::sim {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+// What to fly: waypoints (NED) with the constraints they were planned under (turn radius,
+// kappa, altitude mode and target). The aircraft starts at the first waypoint heading along
+// the first leg unless start_heading_rad in flight is set.
+struct Mission {
+  std::vector<Vec3> waypoints;
+  planning::FlightConstraints flight;
+};
+
+struct SimParams {
+  double dt_s = 0.01;                 // 100 Hz
+  double max_time_s = 0.0;            // 0: three times the path length at airspeed, plus 60 s
+  double telemetry_period_s = 0.1;    // one telemetry row every this many seconds (0: every step)
+  double clearance_period_s = 0.1;    // clearance to the world sampled this often
+  double clearance_search_m = 100.0;  // clearance beyond this reports this
+  bool stop_on_collision = true;
+  std::uint64_t seed = 1;
+  vehicle::ModelKind model = vehicle::ModelKind::kSixDof;
+  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // the Zagi cannot hold a banked turn (docs)
+  vehicle::GuidanceParams guidance;
+  vehicle::WindParams wind;
+  vehicle::SensorParams sensors;
+  vehicle::AutopilotParams autopilot;
+};
+
+std::string validate(const SimParams& p);
+
+struct TelemetrySample {
+  double t_s = 0.0;
+  Vec3 position_ned_m{Vec3::Zero()};
+  double airspeed_mps = 0.0, groundspeed_mps = 0.0, course_rad = 0.0, heading_rad = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0, climb_rate_mps = 0.0, throttle = 0.0;
+  double cross_track_m = 0.0;         // true horizontal distance from the piece being flown
+  double altitude_cmd_m = 0.0;
+  double course_cmd_rad = 0.0, roll_cmd_rad = 0.0;
+  std::size_t active_waypoint = 0;
+  vehicle::PathKind path_kind = vehicle::PathKind::kLine;
+  double clearance_m = 0.0;           // last sampled distance to the nearest obstacle
+  double terrain_height_m = 0.0;      // ground altitude under the aircraft
+  Vec3 wind_ned_mps{Vec3::Zero()};
+};
+
+enum class EventKind { kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout };
+const char* to_string(EventKind kind);
+
+struct Event {
+  double t_s = 0.0;
+  EventKind kind = EventKind::kStart;
+  Vec3 position_ned_m{Vec3::Zero()};
+  std::size_t waypoint = 0;   // the waypoint flown towards after the event
+  std::string detail;         // human-readable: which piece, which obstacle, ...
+};
+
+struct Collision {
+  double t_s = 0.0;
+  Vec3 position_ned_m{Vec3::Zero()};
+  std::string obstacle;  // "building 12" or "terrain"
+};
+
+struct FlightSummary {
+  bool completed = false;           // flew past the last waypoint
+  bool collided = false;
+  std::optional<Collision> collision;
+  double min_clearance_m = 0.0;     // over the sampled clearances
+  double min_clearance_t_s = 0.0;
+  Vec3 min_clearance_position_ned_m{Vec3::Zero()};
+  double max_cross_track_m = 0.0;   // from the kappa-trajectory pieces, after the first piece
+  double rms_cross_track_m = 0.0;
+  double max_navigation_error_m = 0.0;  // horizontal, the autopilot's estimate against the truth
+  double flight_time_s = 0.0;
+  double distance_flown_m = 0.0;
+  std::size_t waypoints_reached = 0;
+  std::string end_reason;           // "finished", "collision", "timeout"
+};
+
+enum class SimStatus { kOk, kBadInput, kTrimFailed };
+
+struct FlightResult {
+  SimStatus status = SimStatus::kOk;
+  std::string message;
+  std::vector<TelemetrySample> telemetry;
+  std::vector<Event> events;
+  FlightSummary summary;
+  std::vector<planning::FlownPiece> planned_trajectory;  // the kappa-trajectory of the mission
+};
+
+class Simulation {
+ public:
+  // world is the truth the simulator knows (the aircraft's code never sees it).
+  Simulation(const world::World& world, Mission mission, SimParams params);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  // Trims and places the aircraft; empty string or the reason it cannot start.
+  std::string init();
+  // One fixed step; false once the flight has ended (finished, collision, timeout).
+  bool step();
+  [[nodiscard]] bool done() const { return done_; }
+  [[nodiscard]] double time_s() const;
+  [[nodiscard]] const vehicle::AircraftState& truth() const;
+  [[nodiscard]] const vehicle::Autopilot& autopilot() const { return *autopilot_; }
+  [[nodiscard]] const FlightResult& result() const { return result_; }
+  // Moves the result out once done (the summary is final then).
+  FlightResult take_result();
+
+ private:
+  void record_telemetry(const vehicle::AircraftState& s);
+  void finish(const std::string& reason, EventKind kind);
+  const world::World& world_;
+  Mission mission_;
+  SimParams params_;
+  std::unique_ptr<vehicle::AircraftModel> model_;
+  std::unique_ptr<vehicle::Autopilot> autopilot_;
+  std::unique_ptr<vehicle::WindModel> wind_;
+  std::unique_ptr<vehicle::SensorSuite> sensors_;
+  FlightResult result_;
+  bool done_ = false;
+  std::uint64_t steps_ = 0;
+  double max_time_s_ = 0.0;
+  double next_telemetry_s_ = 0.0, next_clearance_s_ = 0.0;
+  double last_clearance_m_ = 0.0;
+  double cross_track_sq_sum_ = 0.0;
+  std::uint64_t cross_track_count_ = 0;
+  std::size_t last_piece_ = 0;
+  Vec3 last_position_{Vec3::Zero()};
+  vehicle::ActuatorCommands last_commands_;
+};
+
+// Runs a whole flight.
+FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params);
+
+}  // namespace mavoid::sim

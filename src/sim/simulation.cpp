@@ -1,0 +1,289 @@
+#include "mavoid/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mavoid/vehicle/rigid_body.hpp"
+
+namespace mavoid::sim {
+
+namespace {
+// Independent random streams drawn from the experiment seed (geometry::derive_seed).
+constexpr std::uint64_t kWindStream = 1;
+constexpr std::uint64_t kSensorStream = 2;
+
+std::string describe(const world::World& world, const world::Obstruction& o) {
+  if (o.kind == world::Obstruction::Kind::kTerrain) return "terrain";
+  if (o.kind == world::Obstruction::Kind::kOutOfBounds) return "map edge";
+  const auto& b = world.buildings()[o.building_index];
+  return fmt::format("building {} (roof {:.1f} m)", b.id.empty() ? std::to_string(o.building_index) : b.id,
+                     b.top_alt_m);
+}
+}  // namespace
+
+const char* to_string(EventKind kind) {
+  switch (kind) {
+    case EventKind::kStart: return "start";
+    case EventKind::kWaypointSwitch: return "waypoint";
+    case EventKind::kPieceSwitch: return "piece";
+    case EventKind::kCollision: return "collision";
+    case EventKind::kFinished: return "finished";
+    case EventKind::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+std::string validate(const SimParams& p) {
+  if (!(std::isfinite(p.dt_s) && p.dt_s > 0.0 && p.dt_s <= 0.1))
+    return fmt::format("sim.dt_s = {} is out of range (0, 0.1]", p.dt_s);
+  if (!(std::isfinite(p.max_time_s) && p.max_time_s >= 0.0 && p.max_time_s <= 1e6))
+    return fmt::format("sim.max_time_s = {} is out of range [0, 1e6]", p.max_time_s);
+  if (!(std::isfinite(p.telemetry_period_s) && p.telemetry_period_s >= 0.0 && p.telemetry_period_s <= 60.0))
+    return fmt::format("sim.telemetry_period_s = {} is out of range [0, 60]", p.telemetry_period_s);
+  if (!(std::isfinite(p.clearance_period_s) && p.clearance_period_s >= 0.0 && p.clearance_period_s <= 60.0))
+    return fmt::format("sim.clearance_period_s = {} is out of range [0, 60]", p.clearance_period_s);
+  if (!(std::isfinite(p.clearance_search_m) && p.clearance_search_m > 0.0))
+    return fmt::format("sim.clearance_search_m = {} must be positive", p.clearance_search_m);
+  if (std::string m = vehicle::validate(p.wind); !m.empty()) return m;
+  if (std::string m = vehicle::validate(p.sensors); !m.empty()) return m;
+  if (std::string m = vehicle::validate(p.autopilot); !m.empty()) return m;
+  if (p.model == vehicle::ModelKind::kSixDof) {
+    if (std::string m = vehicle::validate(p.airframe); !m.empty()) return m;
+  } else if (std::string m = vehicle::validate(p.guidance); !m.empty()) {
+    return m;
+  }
+  return {};
+}
+
+Simulation::Simulation(const world::World& world, Mission mission, SimParams params)
+    : world_(world), mission_(std::move(mission)), params_(std::move(params)) {}
+
+Simulation::~Simulation() = default;
+
+double Simulation::time_s() const { return model_ ? model_->state().time_s : 0.0; }
+const vehicle::AircraftState& Simulation::truth() const { return model_->state(); }
+
+std::string Simulation::init() {
+  auto fail = [&](SimStatus status, std::string message) {
+    result_.status = status;
+    result_.message = message;
+    done_ = true;
+    return message;
+  };
+  if (std::string m = validate(params_); !m.empty()) return fail(SimStatus::kBadInput, m);
+  if (std::string m = planning::validate(mission_.flight); !m.empty()) return fail(SimStatus::kBadInput, m);
+  if (mission_.waypoints.size() < 2) return fail(SimStatus::kBadInput, "a mission needs at least two waypoints");
+  for (const Vec3& w : mission_.waypoints) {
+    if (!w.allFinite()) return fail(SimStatus::kBadInput, "a mission waypoint is not finite");
+  }
+  planning::FlightConstraints& flight = mission_.flight;
+  if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0)) {
+    const Vec3& w0 = mission_.waypoints.front();
+    flight.height_agl_m = geometry::altitude_of(w0) - world_.terrain().height_at(geometry::horizontal(w0));
+    if (!(flight.height_agl_m > 0.0))
+      return fail(SimStatus::kBadInput, "constant-height mission: the first waypoint is not above the terrain");
+  }
+
+  // The model, and the autopilot's gains designed for it.
+  const double airspeed = params_.autopilot.airspeed_mps;
+  vehicle::AutopilotGains gains;
+  if (params_.model == vehicle::ModelKind::kSixDof) {
+    const vehicle::TrimResult trim = vehicle::compute_trim(params_.airframe, {airspeed, 0.0, 0.0});
+    if (!trim.ok)
+      return fail(SimStatus::kTrimFailed,
+                  fmt::format("no trim for airframe '{}' at {} m/s: {}", params_.airframe.name, airspeed, trim.message));
+    const vehicle::TransferFunctions tf = vehicle::transfer_functions(params_.airframe, trim);
+    gains = vehicle::design_gains(params_.autopilot, tf, trim.surfaces, trim.pitch_rad, params_.airframe);
+    model_ = std::make_unique<vehicle::RigidBodyModel>(params_.airframe);
+  } else {
+    gains = vehicle::design_gains(params_.autopilot, params_.guidance);
+    model_ = std::make_unique<vehicle::GuidanceModel>(params_.guidance);
+  }
+  autopilot_ = std::make_unique<vehicle::Autopilot>(params_.autopilot, gains);
+  if (std::string m = autopilot_->load_mission(mission_.waypoints, flight); !m.empty())
+    return fail(SimStatus::kBadInput, m);
+  const auto& pieces = autopilot_->manager().pieces();
+  if (pieces.empty()) return fail(SimStatus::kBadInput, "the mission has no path to fly");
+
+  // The trajectory the autopilot will fly, for reports.
+  double total_length = 0.0;
+  for (const auto& piece : pieces) {
+    planning::FlownPiece fp;
+    fp.is_arc = piece.is_arc;
+    fp.segment = piece.segment;
+    fp.arc = piece.arc;
+    result_.planned_trajectory.push_back(fp);
+    total_length += piece.length_m;
+  }
+
+  // Start on the first piece, on its course, at its altitude.
+  const auto& first = pieces.front();
+  vehicle::InitialCondition ic;
+  ic.position_ned_m = {first.start_ne_m.x(), first.start_ne_m.y(), -first.start_alt_m};
+  ic.course_rad = first.is_arc
+                      ? geometry::heading_of((first.arc.sweep_rad >= 0 ? 1.0 : -1.0) *
+                                             Vec2{-std::sin(first.arc.start_angle_rad), std::cos(first.arc.start_angle_rad)})
+                      : geometry::heading_of(first.path.direction_ne);
+  ic.airspeed_mps = airspeed;
+  wind_ = std::make_unique<vehicle::WindModel>(params_.wind, geometry::derive_seed(params_.seed, kWindStream));
+  sensors_ = std::make_unique<vehicle::SensorSuite>(params_.sensors, geometry::derive_seed(params_.seed, kSensorStream));
+  if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
+    return fail(SimStatus::kTrimFailed, m);
+
+  max_time_s_ = params_.max_time_s > 0.0 ? params_.max_time_s : 3.0 * total_length / airspeed + 60.0;
+  last_position_ = model_->state().position_ned_m;
+  last_clearance_m_ = world_.clearance_m(last_position_, params_.clearance_search_m);
+  result_.summary.min_clearance_m = last_clearance_m_;
+  result_.summary.min_clearance_position_ned_m = last_position_;
+  result_.events.push_back({0.0, EventKind::kStart, last_position_, first.leg,
+                            fmt::format("{} model, {:.1f} m/s, {} pieces", vehicle::to_string(model_->kind()),
+                                        airspeed, pieces.size())});
+  record_telemetry(model_->state());
+  next_telemetry_s_ = params_.telemetry_period_s;
+  next_clearance_s_ = params_.clearance_period_s;
+  last_piece_ = autopilot_->manager().index();
+  return {};
+}
+
+bool Simulation::step() {
+  if (done_) return false;
+  const vehicle::AircraftState& truth = model_->state();
+  const double terrain = world_.terrain().height_at(geometry::horizontal(truth.position_ned_m));
+  const vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
+  last_commands_ = autopilot_->update(readings, params_.dt_s);
+  const Vec3 wind = wind_->step(params_.dt_s, truth.airspeed_mps, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
+  model_->step(last_commands_, wind, params_.dt_s);
+  ++steps_;
+  const vehicle::AircraftState& s = model_->state();
+  const double t = s.time_s;
+  FlightSummary& summary = result_.summary;
+  summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
+
+  // Path-manager transitions.
+  const vehicle::PathManager& manager = autopilot_->manager();
+  while (last_piece_ < manager.index()) {
+    const auto& ended = manager.pieces()[last_piece_];
+    ++last_piece_;
+    const bool leg_done = last_piece_ >= manager.pieces().size() || manager.pieces()[last_piece_].leg != ended.leg;
+    if (leg_done) {
+      summary.waypoints_reached = ended.leg;
+      result_.events.push_back({t, EventKind::kWaypointSwitch, s.position_ned_m,
+                                last_piece_ < manager.pieces().size() ? manager.pieces()[last_piece_].leg : ended.leg,
+                                fmt::format("reached waypoint {}", ended.leg)});
+    }
+    if (last_piece_ < manager.pieces().size()) {
+      const auto& next = manager.pieces()[last_piece_];
+      result_.events.push_back({t, EventKind::kPieceSwitch, s.position_ned_m, next.leg,
+                                next.is_arc ? fmt::format("corner arc {} ({} turn, radius {:.0f} m)",
+                                                          next.corner_piece, next.arc.sweep_rad > 0 ? "right" : "left",
+                                                          next.arc.radius_m)
+                                            : std::string("straight leg")});
+    }
+  }
+
+  // Truth tracking error from the kappa-trajectory piece being flown.
+  if (!manager.finished()) {
+    const double e = manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
+    summary.max_cross_track_m = std::max(summary.max_cross_track_m, e);
+    cross_track_sq_sum_ += e * e;
+    ++cross_track_count_;
+  }
+
+  summary.max_navigation_error_m = std::max(
+      summary.max_navigation_error_m,
+      (autopilot_->estimate().position_ned_m.head<2>() - s.position_ned_m.head<2>()).norm());
+
+  // Collisions: the straight piece flown over the step against buildings and terrain.
+  if (auto hit = world_.segment_obstruction(last_position_, s.position_ned_m, 0.0);
+      hit && hit->kind != world::Obstruction::Kind::kOutOfBounds) {
+    summary.collided = true;
+    summary.collision = Collision{t, s.position_ned_m, describe(world_, *hit)};
+    result_.events.push_back({t, EventKind::kCollision, s.position_ned_m, autopilot_->status().leg,
+                              fmt::format("hit {}", summary.collision->obstacle)});
+    if (params_.stop_on_collision) {
+      last_position_ = s.position_ned_m;
+      finish("collision", EventKind::kCollision);
+      return false;
+    }
+  }
+  last_position_ = s.position_ned_m;
+
+  if (t + 1e-9 >= next_clearance_s_) {
+    last_clearance_m_ = world_.clearance_m(s.position_ned_m, params_.clearance_search_m);
+    if (last_clearance_m_ < summary.min_clearance_m) {
+      summary.min_clearance_m = last_clearance_m_;
+      summary.min_clearance_t_s = t;
+      summary.min_clearance_position_ned_m = s.position_ned_m;
+    }
+    next_clearance_s_ += params_.clearance_period_s;
+  }
+  if (t + 1e-9 >= next_telemetry_s_) {
+    record_telemetry(s);
+    next_telemetry_s_ += params_.telemetry_period_s;
+  }
+  if (manager.finished()) {
+    summary.completed = true;
+    summary.waypoints_reached = mission_.waypoints.size() - 1;
+    finish("finished", EventKind::kFinished);
+    return false;
+  }
+  if (t >= max_time_s_) {
+    finish("timeout", EventKind::kTimeout);
+    return false;
+  }
+  return true;
+}
+
+void Simulation::record_telemetry(const vehicle::AircraftState& s) {
+  TelemetrySample row;
+  row.t_s = s.time_s;
+  row.position_ned_m = s.position_ned_m;
+  row.airspeed_mps = s.airspeed_mps;
+  row.groundspeed_mps = s.groundspeed_mps();
+  row.course_rad = s.course_rad();
+  row.heading_rad = s.yaw_rad;
+  row.roll_rad = s.roll_rad;
+  row.pitch_rad = s.pitch_rad;
+  row.climb_rate_mps = s.climb_rate_mps();
+  row.throttle = s.throttle;
+  const vehicle::AutopilotStatus& st = autopilot_->status();
+  const vehicle::PathManager& manager = autopilot_->manager();
+  row.cross_track_m = manager.finished() ? 0.0 : manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
+  // Before the autopilot's first step its command is the first piece's altitude.
+  row.altitude_cmd_m = steps_ == 0 ? manager.pieces().front().start_alt_m : st.altitude_cmd_m;
+  row.course_cmd_rad = st.course_cmd_rad;
+  row.roll_cmd_rad = st.roll_cmd_rad;
+  row.active_waypoint = manager.finished() ? mission_.waypoints.size() - 1 : manager.current().leg;
+  row.path_kind = st.path_kind;
+  row.clearance_m = last_clearance_m_;
+  row.terrain_height_m = world_.terrain().height_at(geometry::horizontal(s.position_ned_m));
+  row.wind_ned_mps = s.wind_ned_mps;
+  result_.telemetry.push_back(row);
+}
+
+void Simulation::finish(const std::string& reason, EventKind kind) {
+  done_ = true;
+  const vehicle::AircraftState& s = model_->state();
+  FlightSummary& summary = result_.summary;
+  summary.end_reason = reason;
+  summary.flight_time_s = s.time_s;
+  summary.rms_cross_track_m =
+      cross_track_count_ > 0 ? std::sqrt(cross_track_sq_sum_ / static_cast<double>(cross_track_count_)) : 0.0;
+  if (kind != EventKind::kCollision)
+    result_.events.push_back({s.time_s, kind, s.position_ned_m, autopilot_->status().leg, reason});
+  if (result_.telemetry.empty() || result_.telemetry.back().t_s < s.time_s) record_telemetry(s);
+}
+
+FlightResult Simulation::take_result() { return std::move(result_); }
+
+FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params) {
+  Simulation sim(world, mission, params);
+  if (!sim.init().empty()) return sim.take_result();
+  while (sim.step()) {
+  }
+  return sim.take_result();
+}
+
+}  // namespace mavoid::sim

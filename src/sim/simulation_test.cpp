@@ -1,0 +1,208 @@
+// The simulation loop end to end: planned paths flown through random cities, with and without
+// wind, by both models; determinism by seed; collisions found and located.
+#include <gtest/gtest.h>
+
+#include "mavoid/planning/rrt.hpp"
+#include "mavoid/sim/simulation.hpp"
+#include "mavoid/world/city.hpp"
+
+namespace mavoid::sim {
+namespace {
+
+using geometry::ned_from;
+
+world::CityParams paper_city(std::uint64_t seed) {
+  world::CityParams c;  // §VI.B: 30 m streets, 10 x 10 blocks
+  c.seed = seed;
+  return c;
+}
+
+// Plans corner to corner at 50 m through a city (the paper's case) and returns the mission.
+std::optional<Mission> plan_mission(const world::World& w, std::uint64_t seed) {
+  planning::PlannerParams p;
+  p.flight.altitude_m = 50.0;
+  p.max_iterations = 20000;
+  geometry::Rng rng(seed);
+  const planning::PlanResult r = planning::plan_path(w, ned_from(0, 0, 50), ned_from(800, 800, 50), p, rng);
+  if (r.status != planning::PlanStatus::kFound) return std::nullopt;
+  return Mission{r.waypoints, p.flight};
+}
+
+SimParams guidance_params(std::uint64_t seed) {
+  SimParams s;
+  s.model = vehicle::ModelKind::kGuidance;
+  s.seed = seed;
+  return s;
+}
+
+// Sensors without noise: the autopilot's estimate is the truth, so what remains of the
+// cross-track error is the autopilot's tracking alone.
+SimParams perfect_sensors(SimParams s) {
+  vehicle::SensorParams& p = s.sensors;
+  p.gps_sigma_ne_m = p.gps_sigma_d_m = p.gps_velocity_sigma_mps = 0.0;
+  p.gyro_sigma_radps = p.attitude_sigma_rad = p.pitot_sigma_pa = p.baro_sigma_pa = p.rangefinder_sigma_m = 0.0;
+  return s;
+}
+
+void expect_clean_flight(const FlightResult& r, const std::string& what) {
+  ASSERT_EQ(r.status, SimStatus::kOk) << what << ": " << r.message;
+  EXPECT_FALSE(r.summary.collided) << what << ": hit " << (r.summary.collision ? r.summary.collision->obstacle : "")
+                                   << " at t = " << (r.summary.collision ? r.summary.collision->t_s : 0.0);
+  EXPECT_TRUE(r.summary.completed) << what << ": " << r.summary.end_reason;
+  EXPECT_GT(r.summary.min_clearance_m, 0.0) << what;
+}
+
+// §VI-VII: planned paths through random cities are flown without collision; the planner's
+// 5 m clearance covers the tracking error.
+TEST(Simulation, PlannedPathsThroughRandomCitiesAreFlownWithoutCollision) {
+  int flown = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    const auto mission = plan_mission(w, seed);
+    if (!mission) continue;
+    ++flown;
+    const FlightResult r = fly(w, *mission, guidance_params(seed));
+    expect_clean_flight(r, "city " + std::to_string(seed));
+    // The tracking error alone stays well inside the planner's 5 m clearance; with the GPS's
+    // drift (Beard and McLain's Gauss-Markov model: about 2 m in 100 s) it may not.
+    const FlightResult exact = fly(w, *mission, perfect_sensors(guidance_params(seed)));
+    expect_clean_flight(exact, "city " + std::to_string(seed) + ", perfect sensors");
+    EXPECT_LT(exact.summary.max_cross_track_m, 3.5) << "city " << seed;
+    EXPECT_LT(exact.summary.max_navigation_error_m, 0.5);  // dead reckoning between 5 Hz fixes
+    EXPECT_GT(r.summary.max_navigation_error_m, 0.0);
+  }
+  EXPECT_GE(flown, 10);
+}
+
+// §VII.A: wind of about 30 % of airspeed, with gusts.
+TEST(Simulation, PlannedPathsAreFlownInThirtyPercentWindWithGusts) {
+  int flown = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    const auto mission = plan_mission(w, seed);
+    if (!mission) continue;
+    ++flown;
+    SimParams p = guidance_params(seed);
+    const double heading = 2.0 * geometry::kPi * static_cast<double>(seed) / 12.0;
+    const double wind = 0.3 * p.autopilot.airspeed_mps;
+    p.wind.steady_ned_mps = {wind * std::cos(heading), wind * std::sin(heading), 0.0};
+    p.wind.gusts.enabled = true;
+    const FlightResult r = fly(w, *mission, p);
+    expect_clean_flight(r, "windy city " + std::to_string(seed));
+  }
+  EXPECT_GE(flown, 10);
+}
+
+TEST(Simulation, SixDofFliesAPlannedPathThroughTheCityInWind) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    const auto mission = plan_mission(w, seed);
+    ASSERT_TRUE(mission.has_value());
+    SimParams p;
+    p.seed = seed;
+    const FlightResult calm = fly(w, *mission, p);
+    expect_clean_flight(calm, "6-DOF city " + std::to_string(seed));
+    p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};
+    p.wind.gusts.enabled = true;
+    const FlightResult windy = fly(w, *mission, p);
+    expect_clean_flight(windy, "6-DOF windy city " + std::to_string(seed));
+  }
+}
+
+TEST(Simulation, TheSameSeedGivesTheSameFlightAndAnotherSeedAnother) {
+  const world::World w = world::generate_city(paper_city(4));
+  const auto mission = plan_mission(w, 4);
+  ASSERT_TRUE(mission.has_value());
+  SimParams p = guidance_params(11);
+  p.wind.steady_ned_mps = {2, 2, 0};
+  p.wind.gusts.enabled = true;
+  const FlightResult a = fly(w, *mission, p);
+  const FlightResult b = fly(w, *mission, p);
+  ASSERT_EQ(a.telemetry.size(), b.telemetry.size());
+  for (std::size_t i = 0; i < a.telemetry.size(); ++i)
+    ASSERT_EQ(a.telemetry[i].position_ned_m, b.telemetry[i].position_ned_m) << i;
+  p.seed = 12;
+  const FlightResult c = fly(w, *mission, p);
+  bool differs = false;
+  for (std::size_t i = 0; i < std::min(a.telemetry.size(), c.telemetry.size()); ++i)
+    differs = differs || a.telemetry[i].position_ned_m != c.telemetry[i].position_ned_m;
+  EXPECT_TRUE(differs);
+}
+
+TEST(Simulation, ACollisionIsReportedWithWhereAndWhen) {
+  // One 40 m tall building across a straight path at 30 m.
+  world::Building b;
+  b.footprint = geometry::make_rectangle({380, -20}, {420, 20});
+  b.top_alt_m = 40;
+  b.id = "the tower";
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-200, -200});
+  bounds.horizontal.extend(Vec2{1200, 200});
+  const world::World w(bounds, world::Terrain::flat(), {b});
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 30), ned_from(1000, 0, 30)};
+  const FlightResult r = fly(w, m, guidance_params(1));
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  ASSERT_TRUE(r.summary.collided);
+  ASSERT_TRUE(r.summary.collision.has_value());
+  EXPECT_NE(r.summary.collision->obstacle.find("the tower"), std::string::npos);
+  EXPECT_NEAR(r.summary.collision->position_ned_m.x(), 380.0, 1.0);  // at the south face
+  EXPECT_NEAR(r.summary.collision->t_s, 380.0 / vehicle::AutopilotParams{}.airspeed_mps, 0.5);
+  EXPECT_EQ(r.summary.end_reason, "collision");
+  EXPECT_FALSE(r.summary.completed);
+  bool event = false;
+  for (const Event& e : r.events) event = event || e.kind == EventKind::kCollision;
+  EXPECT_TRUE(event);
+  // Flying on through it when asked: the flight completes but stays marked as collided.
+  SimParams on = guidance_params(1);
+  on.stop_on_collision = false;
+  const FlightResult through = fly(w, m, on);
+  EXPECT_TRUE(through.summary.collided);
+  EXPECT_TRUE(through.summary.completed);
+}
+
+TEST(Simulation, EventsNameEveryWaypointAndTelemetryIsPeriodic) {
+  const world::World w = world::generate_city(paper_city(2));
+  const auto mission = plan_mission(w, 2);
+  ASSERT_TRUE(mission.has_value());
+  const FlightResult r = fly(w, *mission, guidance_params(2));
+  ASSERT_TRUE(r.summary.completed);
+  std::vector<std::size_t> reached;
+  for (const Event& e : r.events)
+    if (e.kind == EventKind::kWaypointSwitch) reached.push_back(e.waypoint);
+  // One switch per waypoint after the start (the last one ends the flight).
+  EXPECT_EQ(reached.size(), mission->waypoints.size() - 1);
+  EXPECT_EQ(r.summary.waypoints_reached, mission->waypoints.size() - 1);
+  ASSERT_GT(r.telemetry.size(), 10u);
+  for (std::size_t i = 1; i + 1 < r.telemetry.size(); ++i)
+    EXPECT_NEAR(r.telemetry[i].t_s - r.telemetry[i - 1].t_s, 0.1, 1e-6);
+  EXPECT_EQ(r.events.back().kind, EventKind::kFinished);
+}
+
+TEST(Simulation, BadParametersAreRejectedWithTheField) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 50), ned_from(800, 0, 50)};
+  SimParams p = guidance_params(1);
+  p.dt_s = 0.5;
+  FlightResult r = fly(w, m, p);
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+  EXPECT_NE(r.message.find("sim.dt_s"), std::string::npos);
+  m.waypoints.pop_back();
+  r = fly(w, m, guidance_params(1));
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+}
+
+TEST(Simulation, ARunEndsByTimeoutWhenTheBudgetIsShort) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 50), ned_from(800, 0, 50)};
+  SimParams p = guidance_params(1);
+  p.max_time_s = 5.0;
+  const FlightResult r = fly(w, m, p);
+  EXPECT_EQ(r.summary.end_reason, "timeout");
+  EXPECT_NEAR(r.summary.flight_time_s, 5.0, 0.011);
+}
+
+}  // namespace
+}  // namespace mavoid::sim
