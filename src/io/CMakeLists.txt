@@ -1,11 +1,15 @@
+find_package(yaml-cpp REQUIRED)  # Debian 12: libyaml-cpp-dev 0.7, imported target yaml-cpp
+
 add_library(mavoid_io
   gdal_support.cpp geodetic.cpp dem.cpp footprints.cpp          # GDAL/OGR and GeographicLib
-  world_json.cpp atomic_file.cpp path_export.cpp svg.cpp)      # files written and read
+  world_json.cpp atomic_file.cpp path_export.cpp svg.cpp       # files written and read
+  scenario.cpp                                                 # scenario and airframe files (YAML)
+  flight_report.cpp flight_svg.cpp)                            # a simulated flight out to files
 target_include_directories(mavoid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Debian 12 ships GeographicLib with a find module only, no imported target.
 target_include_directories(mavoid_io SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(mavoid_io PUBLIC mavoid_planning nlohmann_json::nlohmann_json
-                      ${GeographicLib_LIBRARIES} PRIVATE GDAL::GDAL fmt::fmt)
+target_link_libraries(mavoid_io PUBLIC mavoid_planning mavoid_sim nlohmann_json::nlohmann_json
+                      ${GeographicLib_LIBRARIES} PRIVATE GDAL::GDAL fmt::fmt yaml-cpp)
 target_compile_options(mavoid_io PRIVATE ${MAVOID_WARNINGS})
 
 # gdal_io_test writes its own small rasters through GDAL, and reads the real data that
@@ -14,4 +18,13 @@ set(MAVOID_TEST_LIBS mavoid_io GDAL::GDAL fmt::fmt)
 mavoid_test(io_test gdal_io_test.cpp export_test.cpp)
 if(TARGET io_test)
   target_compile_definitions(io_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
+endif()
+
+# flight_io_test: scenario and airframe files, flight reports and pictures. It reads the shipped
+# scenarios/ and airframes/ from the source tree; FlightResults are made by hand, so it does not
+# depend on the simulator's behaviour.
+set(MAVOID_TEST_LIBS mavoid_io fmt::fmt)
+mavoid_test(flight_io_test flight_io_test.cpp)
+if(TARGET flight_io_test)
+  target_compile_definitions(flight_io_test PRIVATE MAVOID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -1,0 +1,161 @@
+#include "mavoid/io/flight_report.hpp"
+
+#include <cmath>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "mavoid/planning/rrt.hpp"
+
+namespace mavoid::io {
+
+namespace {
+
+using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;
+using geometry::rad_to_deg;
+
+ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+
+ojson point(double t_s, const Vec3& ned) {
+  ojson o;
+  o["t_s"] = number(t_s);
+  o["north_m"] = number(ned.x());
+  o["east_m"] = number(ned.y());
+  o["alt_m"] = number(-ned.z());
+  return o;
+}
+
+// Fixed decimals; a non-finite value is an empty cell, and "-0.000" is written "0.000".
+void cell(std::string& out, double v, int decimals) {
+  if (!std::isfinite(v)) return;
+  std::string s = fmt::format("{:.{}f}", v, decimals);
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  out += s;
+}
+
+std::string dump(const ojson& j) { return j.dump(-1, ' ', false, ojson::error_handler_t::replace); }
+
+}  // namespace
+
+// The simulator's own names, so that the files and its messages agree.
+const char* event_name(sim::EventKind kind) { return sim::to_string(kind); }
+
+const char* sim_status_name(sim::SimStatus status) {
+  switch (status) {
+    case sim::SimStatus::kOk: return "ok";
+    case sim::SimStatus::kBadInput: return "bad-input";
+    case sim::SimStatus::kTrimFailed: return "trim-failed";
+  }
+  return "unknown";
+}
+
+const char* path_kind_name(vehicle::PathKind kind) {
+  switch (kind) {
+    case vehicle::PathKind::kLine: return "line";
+    case vehicle::PathKind::kOrbit: return "orbit";
+  }
+  return "unknown";
+}
+
+FlightInfo flight_info(const Scenario& s, const std::vector<Vec3>& waypoints) {
+  FlightInfo i;
+  i.scenario = s.name;
+  i.model = model_name(s.sim.model);
+  i.seed = s.seed;
+  i.airspeed_mps = s.sim.autopilot.airspeed_mps;
+  i.wind_steady_ned_mps = s.sim.wind.steady_ned_mps;
+  i.gusts = s.sim.wind.gusts.enabled;
+  i.gusts_preset = s.gusts;
+  i.dt_s = s.sim.dt_s;
+  i.planned_path_length_m = waypoints.size() > 1 ? planning::path_length_m(waypoints) : 0.0;
+  i.waypoint_count = waypoints.size();
+  return i;
+}
+
+std::string telemetry_csv(const sim::FlightResult& r) {
+  std::string out =
+      "t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,pitch_deg,climb_rate_mps,"
+      "throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,clearance_m,terrain_m,wind_n_mps,wind_e_mps,"
+      "wind_d_mps\n";
+  out.reserve(out.size() + r.telemetry.size() * 180);
+  for (const sim::TelemetrySample& s : r.telemetry) {
+    const double values[] = {s.t_s, s.position_ned_m.x(), s.position_ned_m.y(), -s.position_ned_m.z(), s.airspeed_mps,
+                             s.groundspeed_mps, rad_to_deg(s.course_rad), rad_to_deg(s.heading_rad), rad_to_deg(s.roll_rad),
+                             rad_to_deg(s.pitch_rad), s.climb_rate_mps, s.throttle, s.cross_track_m, s.altitude_cmd_m};
+    const int decimals[] = {3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 4, 3, 3};
+    for (std::size_t k = 0; k < std::size(values); ++k) {
+      cell(out, values[k], decimals[k]);
+      out += ',';
+    }
+    out += fmt::format("{},{},", s.active_waypoint, path_kind_name(s.path_kind));
+    cell(out, s.clearance_m, 3);
+    out += ',';
+    cell(out, s.terrain_height_m, 3);
+    for (int k = 0; k < 3; ++k) {
+      out += ',';
+      cell(out, s.wind_ned_mps[k], 3);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string events_jsonl(const sim::FlightResult& r) {
+  std::string out;
+  for (const sim::Event& e : r.events) {
+    ojson o;
+    o["t_s"] = number(e.t_s);
+    o["event"] = event_name(e.kind);
+    o["north_m"] = number(e.position_ned_m.x());
+    o["east_m"] = number(e.position_ned_m.y());
+    o["alt_m"] = number(-e.position_ned_m.z());
+    o["waypoint"] = e.waypoint;
+    o["detail"] = e.detail;
+    out += dump(o);
+    out += '\n';
+  }
+  return out;
+}
+
+nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) {
+  const sim::FlightSummary& s = r.summary;
+  ojson o;
+  o["scenario"] = info.scenario;
+  o["model"] = info.model;
+  o["seed"] = info.seed;
+  o["airspeed_mps"] = number(info.airspeed_mps);
+  o["wind_steady_ned_mps"] = ojson::array({number(info.wind_steady_ned_mps.x()), number(info.wind_steady_ned_mps.y()),
+                                           number(info.wind_steady_ned_mps.z())});
+  o["gusts"] = info.gusts;
+  o["gusts_preset"] = info.gusts_preset.empty() ? (info.gusts ? "on" : "off") : info.gusts_preset;
+  o["dt_s"] = number(info.dt_s);
+  o["planned_path_length_m"] = number(info.planned_path_length_m);
+  o["waypoint_count"] = info.waypoint_count;
+  o["status"] = sim_status_name(r.status);
+  o["message"] = r.message;
+  o["completed"] = s.completed;
+  o["end_reason"] = s.end_reason;
+  o["collided"] = s.collided;
+  if (s.collision) {
+    ojson c = point(s.collision->t_s, s.collision->position_ned_m);
+    c["obstacle"] = s.collision->obstacle;
+    o["collision"] = c;
+  } else {
+    o["collision"] = nullptr;
+  }
+  o["min_clearance_m"] = number(s.min_clearance_m);
+  o["min_clearance_at"] = point(s.min_clearance_t_s, s.min_clearance_position_ned_m);
+  o["max_cross_track_m"] = number(s.max_cross_track_m);
+  o["rms_cross_track_m"] = number(s.rms_cross_track_m);
+  o["flight_time_s"] = number(s.flight_time_s);
+  o["distance_flown_m"] = number(s.distance_flown_m);
+  o["waypoints_reached"] = s.waypoints_reached;
+  o["telemetry_samples"] = r.telemetry.size();
+  o["events"] = r.events.size();
+  // Round-trip through text: the caller gets a plain json (its keys sorted on output), and
+  // any string that is not UTF-8 has been replaced rather than left to throw on dump.
+  return json::parse(dump(o));
+}
+
+}  // namespace mavoid::io
