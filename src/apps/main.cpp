@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "fly_command.hpp"
 #include "plan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,10 @@ int main(int argc, char** argv) {
   mavoid::apps::PlanOptions plan;
   CLI::App* plan_cmd = app.add_subcommand("plan", "plan a waypoint path with the a priori RRT planner (paper §III)");
   mavoid::apps::add_plan_options(*plan_cmd, plan);
+  mavoid::apps::FlyOptions fly;
+  CLI::App* fly_cmd = app.add_subcommand(
+      "fly", "fly a path in the simulator: 6-DOF or guidance model, wind, sensors, autopilot (paper §II, §VI.A)");
+  mavoid::apps::add_fly_options(*fly_cmd, fly);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,5 +24,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*plan_cmd) return mavoid::apps::run_plan(plan);
+  if (*fly_cmd) return mavoid::apps::run_fly(fly, *fly_cmd);
   return 2;
 }

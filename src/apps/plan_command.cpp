@@ -1,5 +1,7 @@
 #include "plan_command.hpp"
 
+#include "cli_support.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -26,38 +28,6 @@ using geometry::deg_to_rad;
 using geometry::Vec3;
 
 namespace {
-
-// BYU campus, Provo, Utah, where the paper flew (§VII): the origin of generated cities, so that
-// their waypoints can be written as GPS coordinates.
-constexpr world::GeoOrigin kDefaultOrigin{40.2466, -111.6493, 1400.0};
-
-std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t min_n, std::size_t max_n) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(v)) return std::nullopt;
-      out.push_back(v);
-    } catch (...) {
-      return std::nullopt;
-    }
-  }
-  if (out.size() < min_n || out.size() > max_n) return std::nullopt;
-  return out;
-}
-
-struct BadInput {
-  std::string message;
-};
-
-Vec3 parse_point(const std::string& text, const char* option) {
-  const auto v = parse_numbers(text, 3, 3);
-  if (!v) throw BadInput{fmt::format("{} '{}': expected N,E,ALT in metres, three finite numbers", option, text)};
-  return geometry::ned_from((*v)[0], (*v)[1], (*v)[2]);
-}
 
 }  // namespace
 
@@ -210,47 +180,22 @@ LoadedWorld load_world(const WorldOptions& o) {
 
 namespace {
 
-// Writes every file into a fresh folder beside the target, then swaps it into place, so that
-// an interrupted run never leaves a folder that looks complete.
-class OutputFolder {
- public:
-  explicit OutputFolder(const std::string& target) : target_(fs::absolute(target)) {
-    staging_ = target_;
-    staging_ += fmt::format(".tmp-{}", ::getpid());
-    std::error_code ec;
-    fs::remove_all(staging_, ec);
-    fs::create_directories(staging_, ec);
-    if (ec) throw BadInput{fmt::format("--out {}: cannot create {}: {}", target, staging_.string(), ec.message())};
-  }
-  ~OutputFolder() {
-    std::error_code ec;
-    if (!committed_) fs::remove_all(staging_, ec);
-  }
-  void write(const std::string& name, const std::string& content) {
-    std::string error;
-    if (!io::write_file_atomically((staging_ / name).string(), content, &error))
-      throw BadInput{fmt::format("--out {}: {}", target_.string(), error)};
-  }
-  void commit() {
-    std::error_code ec;
-    fs::path old = target_;
-    old += fmt::format(".old-{}", ::getpid());
-    const bool had = fs::exists(target_);
-    if (had) fs::rename(target_, old, ec);
-    if (ec) throw BadInput{fmt::format("--out {}: cannot replace it: {}", target_.string(), ec.message())};
-    fs::rename(staging_, target_, ec);
-    if (ec) throw BadInput{fmt::format("--out {}: cannot move the results into place: {}", target_.string(), ec.message())};
-    committed_ = true;
-    if (had) fs::remove_all(old, ec);
-  }
-
- private:
-  fs::path target_;
-  fs::path staging_;
-  bool committed_ = false;
-};
 
 }  // namespace
+
+TimedPlan plan_within(const world::World& w, const Vec3& start, const Vec3& goal,
+                      const planning::PlannerParams& params, std::uint64_t seed, double time_limit_s) {
+  geometry::Rng rng(seed);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
+  TimedPlan out;
+  planning::PlanBudget budget{[&] { return Clock::now() >= deadline; },
+                              [&] { out.first_path_s = std::chrono::duration<double>(Clock::now() - t0).count(); }};
+  out.result = planning::plan_path(w, start, goal, params, rng, budget);
+  out.planning_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
 
 int run_plan(const PlanOptions& o) {
   try {
@@ -302,15 +247,10 @@ int run_plan(const PlanOptions& o) {
     }
 
     OutputFolder out(o.out_dir);
-    geometry::Rng rng(o.seed);
-    using Clock = std::chrono::steady_clock;
-    const Clock::time_point t0 = Clock::now();
-    const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
-    double first_path_s = -1.0;
-    planning::PlanBudget budget{[&] { return Clock::now() >= deadline; },
-                                [&] { first_path_s = std::chrono::duration<double>(Clock::now() - t0).count(); }};
-    const planning::PlanResult result = planning::plan_path(w, start, goal, params, rng, budget);
-    const double planning_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const TimedPlan timed = plan_within(w, start, goal, params, o.seed, o.time_limit_s);
+    const planning::PlanResult& result = timed.result;
+    const double planning_s = timed.planning_s;
+    const double first_path_s = timed.first_path_s;
 
     const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
     const io::LocalFrame frame(origin);

@@ -45,6 +45,15 @@ void add_plan_options(CLI::App& app, PlanOptions& o);
 // 2 bad input (options or files), with a message on stderr naming what and where.
 int run_plan(const PlanOptions& o);
 
+// The planner run against the wall clock: a time budget, and when the first path came.
+struct TimedPlan {
+  planning::PlanResult result;
+  double planning_s = 0.0;
+  double first_path_s = -1.0;  // -1: no path
+};
+TimedPlan plan_within(const world::World& w, const geometry::Vec3& start, const geometry::Vec3& goal,
+                      const planning::PlannerParams& params, std::uint64_t seed, double time_limit_s);
+
 // A world built from WorldOptions, or the reason it could not be.
 struct LoadedWorld {
   std::optional<world::World> world;

@@ -1,0 +1,321 @@
+#include "fly_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "mavoid/io/flight_report.hpp"
+#include "mavoid/io/geodetic.hpp"
+#include "mavoid/io/path_export.hpp"
+#include "mavoid/io/scenario.hpp"
+#include "mavoid/io/svg.hpp"
+#include "mavoid/io/world_json.hpp"
+#include "mavoid/sim/simulation.hpp"
+#include "mavoid/vehicle/wind.hpp"
+
+namespace mavoid::apps {
+
+namespace fs = std::filesystem;
+using geometry::deg_to_rad;
+using geometry::Vec3;
+
+namespace {
+
+bool given(const CLI::App& cmd, const char* name) { return cmd.count(name) > 0; }
+
+// The scenario's world source as the world options of the command line.
+WorldOptions world_options_of(const io::Scenario& sc) {
+  WorldOptions w;
+  switch (sc.world_kind) {
+    case io::Scenario::WorldKind::kFile: w.world_file = sc.world_file; break;
+    case io::Scenario::WorldKind::kCity: w.city = sc.city.value_or(world::CityParams{}); break;
+    case io::Scenario::WorldKind::kImport:
+      w.dem_files = sc.dem_paths;
+      w.buildings_file = sc.buildings_file;
+      break;
+  }
+  if (sc.origin) w.origin = fmt::format("{},{},{}", sc.origin->lat_deg, sc.origin->lon_deg, sc.origin->alt_m);
+  w.dem_spacing_m = sc.dem_spacing_m;
+  w.default_building_height_m = sc.default_building_height_m;
+  return w;
+}
+
+// Options given on the command line replace the scenario's values.
+void apply_world_overrides(WorldOptions& w, const WorldOptions& cli, const CLI::App& cmd) {
+  if (given(cmd, "--world") || given(cmd, "--dem") || given(cmd, "--buildings")) {
+    w.world_file.clear();
+    w.dem_files.clear();
+    w.buildings_file.clear();
+    w.world_file = cli.world_file;
+    w.dem_files = cli.dem_files;
+    w.buildings_file = cli.buildings_file;
+  }
+  if (given(cmd, "--origin")) w.origin = cli.origin;
+  if (given(cmd, "--dem-spacing")) w.dem_spacing_m = cli.dem_spacing_m;
+  if (given(cmd, "--default-building-height")) w.default_building_height_m = cli.default_building_height_m;
+  world::CityParams& c = w.city;
+  const world::CityParams& k = cli.city;
+  if (given(cmd, "--street-width")) c.street_width_m = k.street_width_m;
+  if (given(cmd, "--building-width")) c.building_width_m = k.building_width_m;
+  if (given(cmd, "--blocks")) c.blocks_per_side = k.blocks_per_side;
+  if (given(cmd, "--mean-height")) c.mean_height_m = k.mean_height_m;
+  if (given(cmd, "--height-sd")) c.height_sd_m = k.height_sd_m;
+  if (given(cmd, "--built-fraction")) c.built_fraction = k.built_fraction;
+  if (given(cmd, "--city-seed")) c.seed = k.seed;
+}
+
+void apply_plan_overrides(io::Scenario& sc, const PlanOptions& o, const CLI::App& cmd) {
+  planning::FlightConstraints& f = sc.flight;
+  if (given(cmd, "--start")) sc.start = parse_point(o.start, "--start");
+  if (given(cmd, "--goal")) sc.goal = parse_point(o.goal, "--goal");
+  if (given(cmd, "--mode")) {
+    f.mode = o.mode == "constant-climb"    ? planning::AltitudeMode::kConstantClimb
+             : o.mode == "constant-height" ? planning::AltitudeMode::kConstantHeight
+                                           : planning::AltitudeMode::kConstantAltitude;
+  }
+  if (given(cmd, "--turn-radius")) f.turn_radius_m = o.planner.flight.turn_radius_m;
+  if (given(cmd, "--kappa")) f.kappa = o.planner.flight.kappa;
+  if (given(cmd, "--max-turn")) f.max_turn_rad = deg_to_rad(o.max_turn_deg);
+  if (given(cmd, "--max-climb")) f.max_climb_rad = deg_to_rad(o.max_climb_deg);
+  if (given(cmd, "--max-descent")) f.max_descent_rad = deg_to_rad(o.max_descent_deg);
+  if (given(cmd, "--start-heading")) {
+    if (!std::isfinite(*o.start_heading_deg)) throw BadInput{"--start-heading: expected a finite angle in degrees"};
+    f.start_heading_rad = deg_to_rad(*o.start_heading_deg);
+  }
+  if (given(cmd, "--clearance")) f.clearance_m = o.planner.flight.clearance_m;
+  if (given(cmd, "--altitude")) f.altitude_m = o.planner.flight.altitude_m;
+  if (given(cmd, "--height-agl")) f.height_agl_m = o.planner.flight.height_agl_m;
+  planning::PlannerParams& p = sc.planner;
+  if (given(cmd, "--step")) p.step_m = o.planner.step_m;
+  if (given(cmd, "--goal-bias")) p.goal_bias = o.planner.goal_bias;
+  if (given(cmd, "--max-iterations")) p.max_iterations = o.planner.max_iterations;
+  if (given(cmd, "--anytime")) p.anytime = o.planner.anytime;
+  if (given(cmd, "--no-smooth")) p.smooth = false;
+  if (given(cmd, "--time-limit")) sc.planner_time_limit_s = o.time_limit_s;
+  if (given(cmd, "--seed")) {
+    // One seed reproduces the whole experiment: the plan and the flight's wind and sensors.
+    sc.seed = o.seed;
+    sc.planner_seed = o.seed;
+    sc.sim.seed = o.seed;
+  }
+  p.flight = f;
+}
+
+std::vector<Vec3> parse_waypoints(const std::string& text) {
+  std::vector<Vec3> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ':')) out.push_back(parse_point(item, "--waypoints"));
+  if (out.size() < 2) throw BadInput{fmt::format("--waypoints '{}': expected at least two N,E,ALT points separated by ':'", text)};
+  return out;
+}
+
+void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& cmd) {
+  sim::SimParams& s = sc.sim;
+  if (given(cmd, "--model")) s.model = o.model == "guidance" ? vehicle::ModelKind::kGuidance : vehicle::ModelKind::kSixDof;
+  if (given(cmd, "--wind")) {
+    const auto v = parse_numbers(o.wind, 3, 3);
+    if (!v) throw BadInput{fmt::format("--wind '{}': expected N,E,D in m/s, three finite numbers", o.wind)};
+    s.wind.steady_ned_mps = {(*v)[0], (*v)[1], (*v)[2]};
+  }
+  if (given(cmd, "--gusts")) {
+    if (o.gusts == "off") {
+      s.wind.gusts.enabled = false;
+    } else {
+      bool ok = false;
+      const double alt = sc.flight.altitude_m > 0.0 ? sc.flight.altitude_m : 50.0;
+      s.wind.gusts = vehicle::dryden_preset(o.gusts, alt, &ok);
+      if (!ok) throw BadInput{fmt::format("--gusts '{}': expected light, moderate or off", o.gusts)};
+    }
+    sc.gusts = o.gusts;
+  }
+  if (given(cmd, "--airframe")) {
+    if (o.airframe == "aerosonde") {
+      s.airframe = vehicle::aerosonde_airframe();
+    } else if (o.airframe == "zagi") {
+      s.airframe = vehicle::zagi_airframe();
+    } else {
+      const io::AirframeLoad a = io::load_airframe(o.airframe);
+      if (!a.ok()) throw BadInput{"--airframe: " + a.error};
+      s.airframe = *a.airframe;
+    }
+    sc.airframe = o.airframe;
+  }
+  if (o.airspeed_mps) s.autopilot.airspeed_mps = *o.airspeed_mps;
+  if (o.max_time_s) s.max_time_s = *o.max_time_s;
+  if (o.telemetry_rate_hz) {
+    if (!(*o.telemetry_rate_hz > 0.0 && *o.telemetry_rate_hz <= 1000.0))
+      throw BadInput{fmt::format("--telemetry-rate {} is out of range (0, 1000] Hz", *o.telemetry_rate_hz)};
+    s.telemetry_period_s = 1.0 / *o.telemetry_rate_hz;
+  }
+  if (o.real_time) sc.real_time = true;
+  if (s.model == vehicle::ModelKind::kSixDof &&
+      !(s.autopilot.airspeed_mps >= s.airframe.min_airspeed_mps && s.autopilot.airspeed_mps <= s.airframe.max_airspeed_mps))
+    throw BadInput{fmt::format("airspeed {} m/s is outside the envelope [{}, {}] m/s of airframe '{}'",
+                               s.autopilot.airspeed_mps, s.airframe.min_airspeed_mps, s.airframe.max_airspeed_mps,
+                               s.airframe.name)};
+}
+
+// Steps the simulation, paced by the wall clock when asked (the only clock in the flight).
+sim::FlightResult run_simulation(const world::World& w, const sim::Mission& m, const sim::SimParams& p, bool real_time) {
+  if (!real_time) return sim::fly(w, m, p);
+  sim::Simulation simulation(w, m, p);
+  if (!simulation.init().empty()) return simulation.take_result();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (simulation.step()) {
+    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                           std::chrono::duration<double>(simulation.time_s())));
+  }
+  return simulation.take_result();
+}
+
+}  // namespace
+
+void add_fly_options(CLI::App& app, FlyOptions& o) {
+  o.plan.out_dir = "out/fly";
+  add_plan_options(app, o.plan);
+  app.add_option("--scenario", o.scenario_file, "scenario file (YAML, scenarios/*.yaml); options given here override it");
+  app.add_option("--waypoints", o.waypoints, "fly these waypoints instead of planning: N,E,ALT:N,E,ALT:... (m)");
+  app.add_option("--model", o.model, "aircraft model: the 6-DOF rigid body or the guidance model of eqs. 2-6")
+      ->check(CLI::IsMember({"6dof", "guidance"}));
+  app.add_option("--wind", o.wind, "steady wind N,E,D in m/s (the direction it blows towards)");
+  app.add_option("--gusts", o.gusts, "Dryden gusts (Beard and McLain Table 4.1): light, moderate or off")
+      ->expected(0, 1)->default_str("light");
+  app.add_option("--airspeed", o.airspeed_mps, "commanded airspeed, m/s (default 20)");
+  app.add_option("--airframe", o.airframe, "aerosonde, zagi, or an airframe file (airframes/*.yaml)");
+  app.add_option("--max-time", o.max_time_s, "stop the flight after this many simulated seconds (default: 3 x the path at airspeed + 60 s)");
+  app.add_option("--telemetry-rate", o.telemetry_rate_hz, "telemetry rows per simulated second (default 10)");
+  app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
+}
+
+int run_fly(const FlyOptions& o, const CLI::App& cmd) {
+  try {
+    // The scenario: a file, or the paper's city planned corner to corner.
+    io::Scenario sc;
+    if (!o.scenario_file.empty()) {
+      io::ScenarioLoad load = io::load_scenario(o.scenario_file);
+      if (!load.ok()) throw BadInput{load.error};
+      sc = std::move(*load.scenario);
+    } else {
+      sc.name = "default";
+      sc.world_kind = io::Scenario::WorldKind::kCity;
+      sc.city = world::CityParams{};
+      sc.flight.altitude_m = 50.0;
+      sc.planner.max_iterations = o.plan.planner.max_iterations;
+    }
+    WorldOptions world_options = world_options_of(sc);
+    apply_world_overrides(world_options, o.plan.world, cmd);
+    apply_plan_overrides(sc, o.plan, cmd);
+    apply_sim_overrides(sc, o, cmd);
+    if (!o.waypoints.empty()) sc.waypoints = parse_waypoints(o.waypoints);
+    if (std::string why = planning::validate(sc.planner); !why.empty()) throw BadInput{why};
+    if (!(sc.planner_time_limit_s > 0.0) || !std::isfinite(sc.planner_time_limit_s))
+      throw BadInput{fmt::format("--time-limit {} is out of range: must be > 0 s", sc.planner_time_limit_s)};
+    if (std::string why = sim::validate(sc.sim); !why.empty()) throw BadInput{why};
+
+    LoadedWorld lw = load_world(world_options);
+    if (!lw.error.empty()) throw BadInput{lw.error};
+    const world::World& w = *lw.world;
+    if (!o.plan.quiet)
+      for (const std::string& n : lw.notes) std::cerr << "mavoid fly: note: " << n << "\n";
+    if (sc.sim.model == vehicle::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
+      std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
+                   " it cannot hold a banked turn (docs/flight-simulation.md)\n";
+
+    OutputFolder out(o.plan.out_dir);
+    out.write("world.json", io::world_to_json(w, lw.generator));
+    const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
+    const io::LocalFrame frame(origin);
+
+    // The mission: given waypoints, or a plan from start to goal.
+    sim::Mission mission;
+    mission.flight = sc.flight;
+    std::optional<planning::PlanResult> plan;
+    if (!sc.waypoints.empty()) {
+      mission.waypoints = sc.waypoints;
+    } else {
+      Vec3 start, goal;
+      if (sc.start) start = *sc.start;
+      else if (lw.generator) start = geometry::ned_from(0, 0, 50);
+      else throw BadInput{"--start is required unless the world is a generated city"};
+      if (sc.goal) goal = *sc.goal;
+      else if (lw.generator) {
+        const double far = lw.generator->blocks_per_side * world::city_pitch_m(*lw.generator);
+        goal = geometry::ned_from(far, far, 50);
+      } else {
+        throw BadInput{"--goal is required unless the world is a generated city"};
+      }
+      const TimedPlan timed = plan_within(w, start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);
+      plan = timed.result;
+      nlohmann::json extra;
+      extra["planning_time_s"] = timed.planning_s;
+      extra["seed"] = sc.planner_seed;
+      extra["scenario"] = sc.name;
+      out.write("path.json", io::path_json(*plan, sc.planner, extra));
+      io::SvgOptions svg;
+      svg.title = fmt::format("mavoid fly: plan {}", planning::to_string(plan->status));
+      out.write("plan.svg", io::render_plan_svg(w, *plan, plan->flight, svg));
+      if (!plan->found()) {
+        out.commit();
+        std::cout << fmt::format("{}: {}\nno flight: nothing to fly\n", planning::to_string(plan->status), plan->message);
+        return plan->status == planning::PlanStatus::kInvalidParameters ? 2 : 1;
+      }
+      mission.waypoints = plan->waypoints;
+      mission.flight = plan->flight;  // the altitude and height targets the planner resolved
+    }
+    io::QgcPlanOptions qgc;
+    qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(mission.waypoints.front()));
+    out.write("path.plan", io::qgc_plan_json(mission.waypoints, frame, qgc));
+
+    const auto wall0 = std::chrono::steady_clock::now();
+    const sim::FlightResult result = run_simulation(w, mission, sc.sim, sc.real_time);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (result.status != sim::SimStatus::kOk) throw BadInput{result.message};
+
+    io::FlightInfo info = io::flight_info(sc, mission.waypoints);
+    nlohmann::json summary = io::summary_json(result, info);
+    summary["wall_time_s"] = wall_s;
+    summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
+    summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
+    out.write("telemetry.csv", io::telemetry_csv(result));
+    out.write("events.jsonl", io::events_jsonl(result));
+    out.write("summary.json", summary.dump(2) + "\n");
+    io::GroundTrackOptions track;
+    track.title = fmt::format("mavoid fly: {}", sc.name);
+    if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude) {
+      track.flight_altitude_m = geometry::altitude_of(mission.waypoints.front());
+      track.clearance_m = mission.flight.clearance_m;
+    }
+    track.info = info;
+    out.write("ground_track.svg", io::render_ground_track_svg(w, result, mission.waypoints, track));
+    io::AltitudeProfileOptions profile;
+    profile.title = fmt::format("mavoid fly: {} (altitude)", sc.name);
+    profile.info = info;
+    out.write("altitude_profile.svg", io::render_altitude_profile_svg(w, result, mission.waypoints, profile));
+    out.commit();
+
+    if (!o.plan.quiet) {
+      const sim::FlightSummary& s = result.summary;
+      std::cout << fmt::format("flew {} waypoints with the {} model: {}, {:.1f} s, {:.0f} m; min clearance {:.1f} m, max cross-track {:.1f} m{}\n",
+                               mission.waypoints.size(), vehicle::to_string(sc.sim.model), s.end_reason, s.flight_time_s,
+                               s.distance_flown_m, s.min_clearance_m, s.max_cross_track_m,
+                               s.collision ? fmt::format("; COLLISION with {} at t = {:.1f} s", s.collision->obstacle, s.collision->t_s) : "");
+      std::cout << "wrote " << out.target().string()
+                << "/{world.json," << (plan ? "path.json,plan.svg," : "")
+                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg}\n";
+    }
+    return 0;
+  } catch (const BadInput& e) {
+    std::cerr << "mavoid fly: " << e.message << "\n";
+    return 2;
+  }
+}
+
+}  // namespace mavoid::apps

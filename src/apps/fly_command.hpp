@@ -1,0 +1,35 @@
+#pragma once
+// `mavoid fly`: the simulator of paper §II and §VI.A from the command line. A scenario file,
+// or the world and planning options of `mavoid plan`, or waypoints given directly; the flight
+// goes to an output folder as telemetry, events, a summary and pictures.
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "plan_command.hpp"
+
+namespace mavoid::apps {
+
+struct FlyOptions {
+  PlanOptions plan;              // world and planner options, with the same spellings
+  std::string scenario_file;     // --scenario
+  std::string waypoints;         // --waypoints N,E,ALT:N,E,ALT:...
+  std::string model;             // --model 6dof|guidance
+  std::string wind;              // --wind N,E,D (m/s)
+  std::string gusts;             // --gusts [light|moderate|off]
+  std::optional<double> airspeed_mps;
+  std::string airframe;          // --airframe aerosonde|zagi|FILE
+  std::optional<double> max_time_s;
+  std::optional<double> telemetry_rate_hz;
+  bool real_time = false;
+};
+
+void add_fly_options(CLI::App& app, FlyOptions& o);
+
+// Exit codes: 0 the flight ran (its outcome, collision or not, is in summary.json); 1 no path
+// was found to fly; 2 bad input (options or files), or an aircraft that cannot be trimmed.
+// cmd is the parsed subcommand: options given on the command line override the scenario's.
+int run_fly(const FlyOptions& o, const CLI::App& cmd);
+
+}  // namespace mavoid::apps
