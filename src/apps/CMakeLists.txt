@@ -20,4 +20,8 @@ if(MAVOID_TESTS)
            -DOUT=${CMAKE_BINARY_DIR}/cli-test -DDATA=${CMAKE_SOURCE_DIR}/test-data
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
   set_tests_properties(cli.plan_default_city PROPERTIES LABELS cli)
+  add_test(NAME cli.fly COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
+           -DOUT=${CMAKE_BINARY_DIR}/cli-fly-test -DDATA=${CMAKE_SOURCE_DIR}/test-data -DSOURCE=${CMAKE_SOURCE_DIR}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fly_test.cmake)
+  set_tests_properties(cli.fly PROPERTIES LABELS cli TIMEOUT 120)
 endif()

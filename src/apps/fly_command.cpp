@@ -229,6 +229,17 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
                    " it cannot hold a banked turn (docs/flight-simulation.md)\n";
 
+    {
+      // A turn radius tighter than the aircraft can hold downwind, 5 deg inside its bank limit.
+      const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
+      const double needed = vehicle::turn_radius_needed_m(sc.sim.autopilot.airspeed_mps, wind,
+                                                          sc.sim.autopilot.roll_limit_rad - deg_to_rad(5.0));
+      if (sc.flight.turn_radius_m < needed && !o.plan.quiet)
+        std::cerr << fmt::format("mavoid fly: note: turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold "
+                                 "at {:.0f} m/s in {:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it\n",
+                                 sc.flight.turn_radius_m, needed, sc.sim.autopilot.airspeed_mps, wind,
+                                 geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad) - 5.0, std::ceil(needed));
+    }
     OutputFolder out(o.plan.out_dir);
     out.write("world.json", io::world_to_json(w, lw.generator));
     const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
@@ -299,6 +310,12 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     profile.title = fmt::format("mavoid fly: {} (altitude)", sc.name);
     profile.info = info;
     out.write("altitude_profile.svg", io::render_altitude_profile_svg(w, result, mission.waypoints, profile));
+    io::ReportPage page;
+    page.title = fmt::format("mavoid fly: {}", sc.name);
+    page.pictures = {"ground_track.svg", "altitude_profile.svg", plan ? "plan.svg" : ""};
+    page.data_files = {"summary.json", "telemetry.csv", "events.jsonl", "path.plan", "world.json"};
+    if (plan) page.data_files.push_back("path.json");
+    out.write("report.html", io::report_html(summary, page));
     out.commit();
 
     if (!o.plan.quiet) {
@@ -309,7 +326,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                s.collision ? fmt::format("; COLLISION with {} at t = {:.1f} s", s.collision->obstacle, s.collision->t_s) : "");
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
-                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg}\n";
+                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html}\n";
     }
     return 0;
   } catch (const BadInput& e) {

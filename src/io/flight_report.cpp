@@ -158,4 +158,57 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   return json::parse(dump(o));
 }
 
+namespace {
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string html_value(const nlohmann::json& v) {
+  if (v.is_number_float()) return fmt::format("{:.3f}", v.get<double>());
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  return html_escape(v.dump());
+}
+}  // namespace
+
+std::string report_html(const nlohmann::json& summary, const ReportPage& page) {
+  std::string out = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" +
+                    html_escape(page.title) + "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1300px}"
+                    "table{border-collapse:collapse}td{padding:2px 12px;border-bottom:1px solid #ddd}"
+                    "td:first-child{color:#555}.bad{color:#b00020;font-weight:bold}img{max-width:100%;"
+                    "border:1px solid #ccc;margin:1em 0}</style></head><body>\n<h1>" + html_escape(page.title) + "</h1>\n";
+  const bool collided = summary.contains("collided") && summary["collided"].is_boolean() && summary["collided"].get<bool>();
+  out += collided ? "<p class=\"bad\">The aircraft collided (see the collision row and the red cross).</p>\n"
+                  : "<p>No collision.</p>\n";
+  out += "<table>\n";
+  if (summary.is_object()) {
+    for (const auto& [key, value] : summary.items()) {
+      const bool highlight = key == "collided" && collided;
+      out += fmt::format("<tr><td>{}</td><td{}>{}</td></tr>\n", html_escape(key), highlight ? " class=\"bad\"" : "",
+                         html_value(value));
+    }
+  }
+  out += "</table>\n";
+  for (const std::string& picture : page.pictures) {
+    if (picture.empty()) continue;
+    out += fmt::format("<h2>{0}</h2>\n<a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a>\n", html_escape(picture));
+  }
+  if (!page.data_files.empty()) {
+    out += "<h2>Data</h2>\n<ul>\n";
+    for (const std::string& f : page.data_files) out += fmt::format("<li><a href=\"{0}\">{0}</a></li>\n", html_escape(f));
+    out += "</ul>\n";
+  }
+  out += "</body></html>\n";
+  return out;
+}
+
 }  // namespace mavoid::io

@@ -18,8 +18,9 @@ world::CityParams paper_city(std::uint64_t seed) {
 }
 
 // Plans corner to corner at 50 m through a city (the paper's case) and returns the mission.
-std::optional<Mission> plan_mission(const world::World& w, std::uint64_t seed) {
+std::optional<Mission> plan_mission(const world::World& w, std::uint64_t seed, double turn_radius_m = 50.0) {
   planning::PlannerParams p;
+  p.flight.turn_radius_m = turn_radius_m;
   p.flight.altitude_m = 50.0;
   p.max_iterations = 20000;
   geometry::Rng rng(seed);
@@ -74,12 +75,20 @@ TEST(Simulation, PlannedPathsThroughRandomCitiesAreFlownWithoutCollision) {
   EXPECT_GE(flown, 10);
 }
 
+// The turn radius a plan needs in 30 % wind: downwind the groundspeed is 1.3 airspeeds (20 m/s
+// and 6 m/s: 60 m at 50 deg of bank, against 50 m in still air).
+double windy_turn_radius_m() {
+  const vehicle::AutopilotParams ap;
+  return std::ceil(vehicle::turn_radius_needed_m(ap.airspeed_mps, 0.3 * ap.airspeed_mps,
+                                                 ap.roll_limit_rad - geometry::deg_to_rad(5.0)));
+}
+
 // §VII.A: wind of about 30 % of airspeed, with gusts.
 TEST(Simulation, PlannedPathsAreFlownInThirtyPercentWindWithGusts) {
   int flown = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const world::World w = world::generate_city(paper_city(seed));
-    const auto mission = plan_mission(w, seed);
+    const auto mission = plan_mission(w, seed, windy_turn_radius_m());
     if (!mission) continue;
     ++flown;
     SimParams p = guidance_params(seed);
@@ -93,20 +102,33 @@ TEST(Simulation, PlannedPathsAreFlownInThirtyPercentWindWithGusts) {
   EXPECT_GE(flown, 10);
 }
 
-TEST(Simulation, SixDofFliesAPlannedPathThroughTheCityInWind) {
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+// The 6-DOF Aerosonde through 20 random cities: calm with the paper's 50 m turn radius, and in
+// 30 % wind with gusts on a plan whose turn radius covers the downwind groundspeed.
+TEST(Simulation, SixDofFliesPlannedPathsThroughCitiesCalmAndInWind) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const world::World w = world::generate_city(paper_city(seed));
-    const auto mission = plan_mission(w, seed);
-    ASSERT_TRUE(mission.has_value());
     SimParams p;
     p.seed = seed;
-    const FlightResult calm = fly(w, *mission, p);
+    const auto calm_mission = plan_mission(w, seed);
+    ASSERT_TRUE(calm_mission.has_value());
+    const FlightResult calm = fly(w, *calm_mission, p);
     expect_clean_flight(calm, "6-DOF city " + std::to_string(seed));
-    p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};
+    const auto windy_mission = plan_mission(w, seed, windy_turn_radius_m());
+    ASSERT_TRUE(windy_mission.has_value());
+    const double heading = 2.0 * geometry::kPi * static_cast<double>(seed) / 20.0;
+    const double wind = 0.3 * p.autopilot.airspeed_mps;
+    p.wind.steady_ned_mps = {wind * std::cos(heading), wind * std::sin(heading), 0.0};
     p.wind.gusts.enabled = true;
-    const FlightResult windy = fly(w, *mission, p);
+    const FlightResult windy = fly(w, *windy_mission, p);
     expect_clean_flight(windy, "6-DOF windy city " + std::to_string(seed));
   }
+}
+
+TEST(Simulation, TurnRadiusNeededCoversTheDownwindGroundspeed) {
+  // 20 m/s + 6 m/s downwind at 50 deg: 26^2 / (9.81 tan 50 deg) = 57.8 m.
+  EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, 6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
+  EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, -6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
+  EXPECT_EQ(windy_turn_radius_m(), 58.0);
 }
 
 TEST(Simulation, TheSameSeedGivesTheSameFlightAndAnotherSeedAnother) {

@@ -49,6 +49,11 @@ std::string validate(const AutopilotParams& p) {
   return {};
 }
 
+double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad) {
+  const double groundspeed = airspeed_mps + std::abs(wind_speed_mps);
+  return groundspeed * groundspeed / (kGravity * std::tan(bank_rad));
+}
+
 // Successive loop closure, Beard and McLain §6.3-6.4: each outer loop's bandwidth is a
 // factor W below the loop inside it; the innermost gains come from the actuator limit and the
 // largest error that should just saturate it.
@@ -183,7 +188,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   if (throttle_limited == throttle) throttle_integral_ += airspeed_error * dt_s;
   throttle = throttle_limited;
 
-  out.surfaces = {elevator, aileron, 0.0, throttle};
+  out.surfaces = {elevator, aileron, g_.trim.rudder_rad, throttle};
   out.roll_cmd_rad = roll_cmd;
   out.pitch_cmd_rad = pitch_cmd;
   out.airspeed_cmd_mps = p_.airspeed_mps;

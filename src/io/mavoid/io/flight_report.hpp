@@ -63,6 +63,15 @@ std::string events_jsonl(const sim::FlightResult& result);
 // Non-finite numbers are null.
 nlohmann::json summary_json(const sim::FlightResult& result, const FlightInfo& info);
 
+// report.html: one page that a browser opens, with the flight's summary as a table and the
+// pictures written beside it (file names relative to the page; empty names are left out).
+struct ReportPage {
+  std::string title;
+  std::vector<std::string> pictures;   // e.g. ground_track.svg, altitude_profile.svg, plan.svg
+  std::vector<std::string> data_files; // e.g. telemetry.csv, events.jsonl, summary.json
+};
+std::string report_html(const nlohmann::json& summary, const ReportPage& page);
+
 struct GroundTrackOptions {
   double map_size_px = 1000.0;         // the map's longer side
   double margin_px = 40.0;

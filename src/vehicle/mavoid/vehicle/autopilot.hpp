@@ -40,6 +40,12 @@ struct AutopilotParams {
 
 std::string validate(const AutopilotParams& p);
 
+// The tightest circle an aircraft at this airspeed can hold over the ground in a steady wind
+// of this speed at this bank: downwind its groundspeed is airspeed + wind, and a coordinated
+// turn's radius is groundspeed^2 / (g tan bank). Plans through a city must use a turn radius
+// at least this (docs/flight-simulation.md, "Wind and the turn radius").
+double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad);
+
 // The gains of every loop; designed once before flight, from the airframe's transfer functions
 // (6-DOF) or the guidance model's time constants.
 struct AutopilotGains {
