@@ -36,6 +36,20 @@ foreach(key min_clearance_m max_cross_track_m flight_time_s)
   endif()
 endforeach()
 
+# A world file and a path written by the first run, flown again as they were planned.
+execute_process(COMMAND ${MAVOID} fly --world ${OUT}/default/world.json --path ${OUT}/default/path.json
+                --out ${OUT}/again --quiet RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR EXISTS ${OUT}/again/path.json OR NOT EXISTS ${OUT}/again/summary.json)
+  message(FATAL_ERROR "mavoid fly --world --path on the first run's files: exit ${rc}")
+endif()
+file(READ ${OUT}/again/summary.json again)
+string(JSON n GET "${again}" waypoint_count)
+file(READ ${OUT}/default/path.json first_path)
+string(JSON n_planned LENGTH "${first_path}" waypoints)
+if(NOT n EQUAL n_planned)
+  message(FATAL_ERROR "--path flew ${n} waypoints, the plan had ${n_planned}")
+endif()
+
 # Every shipped scenario flies (the terrain one needs the fetched elevation1.tif).
 file(GLOB scenarios ${SOURCE}/scenarios/*.yaml)
 list(LENGTH scenarios n)

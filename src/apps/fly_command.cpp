@@ -183,6 +183,8 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   add_plan_options(app, o.plan);
   app.add_option("--scenario", o.scenario_file, "scenario file (YAML, scenarios/*.yaml); options given here override it");
   app.add_option("--waypoints", o.waypoints, "fly these waypoints instead of planning: N,E,ALT:N,E,ALT:... (m)");
+  app.add_option("--path", o.path_file, "fly the path of a path.json written by mavoid plan, with the constraints it was planned under")
+      ->excludes("--waypoints");
   app.add_option("--model", o.model, "aircraft model: the 6-DOF rigid body or the guidance model of eqs. 2-6")
       ->check(CLI::IsMember({"6dof", "guidance"}));
   app.add_option("--wind", o.wind, "steady wind N,E,D in m/s (the direction it blows towards)");
@@ -215,6 +217,12 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     apply_plan_overrides(sc, o.plan, cmd);
     apply_sim_overrides(sc, o, cmd);
     if (!o.waypoints.empty()) sc.waypoints = parse_waypoints(o.waypoints);
+    if (!o.path_file.empty()) {
+      const io::PathRead path = io::read_path_json(o.path_file);
+      if (!path.ok()) throw BadInput{"--path " + path.error};
+      sc.waypoints = path.waypoints;
+      sc.flight = path.flight;  // fly the corners the planner checked
+    }
     if (std::string why = planning::validate(sc.planner); !why.empty()) throw BadInput{why};
     if (!(sc.planner_time_limit_s > 0.0) || !std::isfinite(sc.planner_time_limit_s))
       throw BadInput{fmt::format("--time-limit {} is out of range: must be > 0 s", sc.planner_time_limit_s)};

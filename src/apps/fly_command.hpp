@@ -15,6 +15,7 @@ struct FlyOptions {
   PlanOptions plan;              // world and planner options, with the same spellings
   std::string scenario_file;     // --scenario
   std::string waypoints;         // --waypoints N,E,ALT:N,E,ALT:...
+  std::string path_file;         // --path path.json (as mavoid plan writes it)
   std::string model;             // --model 6dof|guidance
   std::string wind;              // --wind N,E,D (m/s)
   std::string gusts;             // --gusts [light|moderate|off]

@@ -507,6 +507,39 @@ Vec2 svg_arc_centre(const Vec2& p1, const Vec2& p2, double r, bool large_arc, bo
   return Vec2(coef * h.y(), -coef * h.x()) + 0.5 * (p1 + p2);
 }
 
+
+TEST(PathJson, ReadsBackTheWaypointsAndTheFlightUsed) {
+  planning::PlanResult r;
+  r.status = planning::PlanStatus::kFound;
+  r.waypoints = {geometry::ned_from(0, 0, 50), geometry::ned_from(300, 10, 55), geometry::ned_from(600, 400, 60)};
+  r.flight.mode = planning::AltitudeMode::kConstantClimb;
+  r.flight.turn_radius_m = 62.5;
+  r.flight.kappa = 0.5;
+  r.flight.start_heading_rad = 0.25;
+  planning::PlannerParams params;
+  const io::PathRead back = io::parse_path_json(io::path_json(r, params, {}), "p.json");
+  ASSERT_TRUE(back.ok()) << back.error;
+  ASSERT_EQ(back.waypoints.size(), 3u);
+  EXPECT_NEAR((back.waypoints[1] - r.waypoints[1]).norm(), 0.0, 1e-9);
+  EXPECT_EQ(back.flight.mode, planning::AltitudeMode::kConstantClimb);
+  EXPECT_EQ(back.flight.turn_radius_m, 62.5);
+  EXPECT_EQ(back.flight.kappa, 0.5);
+  EXPECT_EQ(back.flight.start_heading_rad, 0.25);
+}
+
+TEST(PathJson, BadFilesNameTheField) {
+  EXPECT_EQ(io::parse_path_json("[1]", "p.json").error.rfind("p.json: not a JSON object", 0), 0u);
+  EXPECT_NE(io::parse_path_json(R"({"status": "no-path-within-budget", "waypoints": []})", "p.json").error.find("status"),
+            std::string::npos);
+  EXPECT_NE(io::parse_path_json(R"({"waypoints": [{"north_m": 0, "east_m": 0}]})", "p.json").error.find("waypoints[0].alt_m"),
+            std::string::npos);
+  EXPECT_NE(io::parse_path_json(R"({"waypoints": [{"north_m": 0, "east_m": 0, "alt_m": 1}]})", "p.json").error.find("at least 2"),
+            std::string::npos);
+  EXPECT_NE(io::parse_path_json(R"({"waypoints": [{"north_m": 0, "east_m": 0, "alt_m": 1}, {"north_m": 9, "east_m": 0, "alt_m": 1}],
+             "flight_used": {"kappa": 3}})", "p.json").error.find("kappa"), std::string::npos);
+  EXPECT_NE(io::read_path_json("/nonexistent/p.json").error.find("cannot open"), std::string::npos);
+}
+
 }  // namespace
 
 TEST(Svg, WellFormedWithArcsAndEscapedIds) {

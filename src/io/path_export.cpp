@@ -1,5 +1,8 @@
 #include "mavoid/io/path_export.hpp"
 
+#include <fstream>
+#include <sstream>
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -124,6 +127,70 @@ std::string path_json(const planning::PlanResult& r, const planning::PlannerPara
   } catch (const std::exception&) {
     return {};
   }
+}
+
+PathRead parse_path_json(const std::string& text, const std::string& label) {
+  PathRead out;
+  auto fail = [&](const std::string& what) {
+    out = {};
+    out.error = label + ": " + what;
+    return out;
+  };
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return fail("not a JSON object (expected path.json as mavoid plan writes it)");
+  if (j.contains("status") && j["status"] != "found")
+    return fail(fmt::format("status: the plan found no path ({})", j["status"].dump()));
+  if (!j.contains("waypoints") || !j["waypoints"].is_array()) return fail("waypoints: missing or not an array");
+  std::size_t i = 0;
+  for (const auto& w : j["waypoints"]) {
+    for (const char* key : {"north_m", "east_m", "alt_m"}) {
+      if (!w.is_object() || !w.contains(key) || !w[key].is_number() || !std::isfinite(w[key].get<double>()))
+        return fail(fmt::format("waypoints[{}].{}: expected a finite number", i, key));
+    }
+    out.waypoints.push_back(geometry::ned_from(w["north_m"].get<double>(), w["east_m"].get<double>(), w["alt_m"].get<double>()));
+    ++i;
+  }
+  if (out.waypoints.size() < 2) return fail(fmt::format("waypoints: {} given, at least 2 needed", out.waypoints.size()));
+  const char* section = j.contains("flight_used") ? "flight_used" : "parameters";
+  if (j.contains(section) && j[section].is_object()) {
+    const auto& f = j[section];
+    auto number = [&](const char* key, double& into) -> bool {
+      if (!f.contains(key)) return true;
+      if (!f[key].is_number()) return false;
+      into = f[key].get<double>();
+      return true;
+    };
+    planning::FlightConstraints& c = out.flight;
+    for (auto [key, into] : std::initializer_list<std::pair<const char*, double*>>{
+             {"turn_radius_m", &c.turn_radius_m}, {"kappa", &c.kappa}, {"max_turn_rad", &c.max_turn_rad},
+             {"max_climb_rad", &c.max_climb_rad}, {"max_descent_rad", &c.max_descent_rad},
+             {"clearance_m", &c.clearance_m}, {"altitude_m", &c.altitude_m}, {"height_agl_m", &c.height_agl_m}}) {
+      if (!number(key, *into)) return fail(fmt::format("{}.{}: expected a number", section, key));
+    }
+    if (f.contains("start_heading_rad") && f["start_heading_rad"].is_number())
+      c.start_heading_rad = f["start_heading_rad"].get<double>();
+    if (f.contains("mode")) {
+      const std::string mode = f["mode"].is_string() ? f["mode"].get<std::string>() : "";
+      if (mode == mode_name(planning::AltitudeMode::kConstantClimb)) c.mode = planning::AltitudeMode::kConstantClimb;
+      else if (mode == mode_name(planning::AltitudeMode::kConstantHeight)) c.mode = planning::AltitudeMode::kConstantHeight;
+      else if (mode == mode_name(planning::AltitudeMode::kConstantAltitude)) c.mode = planning::AltitudeMode::kConstantAltitude;
+      else return fail(fmt::format("{}.mode: '{}' is not an altitude mode", section, mode));
+    }
+    if (std::string why = planning::validate(c); !why.empty()) return fail(std::string(section) + ": " + why);
+  }
+  return out;
+}
+
+PathRead read_path_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    PathRead out;
+    out.error = path + ": cannot open the file";
+    return out;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_path_json(text.str(), path);
 }
 
 std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const QgcPlanOptions& o) {

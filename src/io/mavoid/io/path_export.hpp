@@ -31,6 +31,17 @@ const char* mode_name(planning::AltitudeMode mode);    // "constant-climb", ...
 //  "waypoints_before_smoothing", "waypoints_after_smoothing"}
 // with the members of extra (an object) added last; a member of extra replaces one of the
 // same name. NaN and infinity are written as null. Never throws.
+// A path read back from path.json: its waypoints and the flight constraints the planner used
+// ("flight_used"), so that the path is flown as it was planned.
+struct PathRead {
+  std::vector<geometry::Vec3> waypoints;
+  planning::FlightConstraints flight;
+  std::string error;  // "<file>: <field>: <what is wrong>"; empty on success
+  [[nodiscard]] bool ok() const { return error.empty(); }
+};
+PathRead parse_path_json(const std::string& text, const std::string& file_label);
+PathRead read_path_json(const std::string& path);
+
 std::string path_json(const planning::PlanResult& result, const planning::PlannerParams& params,
                       const nlohmann::json& extra = nlohmann::json::object());
 
