@@ -226,5 +226,51 @@ TEST(Simulation, ARunEndsByTimeoutWhenTheBudgetIsShort) {
   EXPECT_NEAR(r.summary.flight_time_s, 5.0, 0.011);
 }
 
+
+// §III.D constant height above ground over rolling terrain (a planned path), both models: the
+// rangefinder's height is held within a few metres and the aircraft never touches the ground.
+TEST(Simulation, ConstantHeightOverRollingTerrainIsHeld) {
+  world::HeightGrid g;
+  g.rows = g.cols = 121;
+  g.spacing_north_m = g.spacing_east_m = 10.0;
+  g.north_of_row0_m = 1100.0;
+  g.east_of_col0_m = -100.0;
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      const double n = g.north_of_row0_m - static_cast<double>(r) * g.spacing_north_m;
+      const double e = g.east_of_col0_m + static_cast<double>(c) * g.spacing_east_m;
+      g.heights_m.push_back(30.0 + 20.0 * std::sin(n / 150.0) * std::cos(e / 200.0));
+    }
+  }
+  const world::Terrain terrain = world::Terrain::from_grid(g);
+  world::WorldBounds bounds;
+  bounds.horizontal = g.extent();
+  bounds.max_alt_m = 400.0;
+  const world::World w(bounds, terrain, {});
+  planning::PlannerParams p;
+  p.flight.mode = planning::AltitudeMode::kConstantHeight;
+  p.flight.height_agl_m = 40.0;
+  p.flight.max_climb_rad = p.flight.max_descent_rad = 0.3;
+  geometry::Rng rng(3);
+  const auto start = ned_from(0, 0, 40.0 + terrain.height_at({0, 0}));
+  const auto goal = ned_from(1000, 1000, 40.0 + terrain.height_at({1000, 1000}));
+  const planning::PlanResult plan = planning::plan_path(w, start, goal, p, rng);
+  ASSERT_EQ(plan.status, planning::PlanStatus::kFound) << plan.message;
+  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+    SimParams sp;
+    sp.model = model;
+    const FlightResult r = fly(w, Mission{plan.waypoints, plan.flight}, sp);
+    expect_clean_flight(r, vehicle::to_string(model));
+    double worst = 0.0;
+    for (std::size_t i = 50; i < r.telemetry.size(); ++i) {  // after the first 5 s
+      const TelemetrySample& t = r.telemetry[i];
+      worst = std::max(worst, std::abs(geometry::altitude_of(t.position_ned_m) - t.terrain_height_m - 40.0));
+    }
+    // The hold sees only the rangefinder, so it lags the ground: on this terrain (up to
+    // 2.7 m/s of rise at 20 m/s) the worst was 4.4 m (guidance model, climb limit 3 m/s).
+    EXPECT_LT(worst, 5.0) << vehicle::to_string(model);
+  }
+}
+
 }  // namespace
 }  // namespace mavoid::sim
