@@ -152,3 +152,13 @@ endif()
 if(hash_a STREQUAL hash_c)
   message(FATAL_ERROR "--seed 3 and --seed 4 gave the same telemetry.csv")
 endif()
+
+# Real time on request: two simulated seconds take two wall-clock seconds.
+execute_process(COMMAND ${MAVOID} fly --waypoints 0,0,50:2000,0,50 --model guidance --max-time 2 --real-time
+                --out ${OUT}/realtime --quiet RESULT_VARIABLE rc)
+file(READ ${OUT}/realtime/summary.json rt)
+string(JSON wall GET "${rt}" wall_time_s)
+string(JSON simulated GET "${rt}" flight_time_s)
+if(NOT rc EQUAL 0 OR wall LESS 1.9 OR simulated GREATER 2.1)
+  message(FATAL_ERROR "--real-time: exit ${rc}, ${simulated} s simulated in ${wall} s of wall time")
+endif()
