@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(mavoid VERSION 0.1.0 LANGUAGES CXX)
 
 # Layers, each a library that depends only on those beneath it (docs/architecture.md):
-#   geometry <- world <- planning <- vehicle <- sim <- io <- apps
+#   geometry <- world <- planning <- reactive <- vehicle <- sim <- io <- apps
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -59,6 +59,7 @@ endfunction()
 add_subdirectory(src/geometry)
 add_subdirectory(src/world)
 add_subdirectory(src/planning)
+add_subdirectory(src/reactive)
 add_subdirectory(src/vehicle)
 add_subdirectory(src/sim)
 add_subdirectory(src/io)

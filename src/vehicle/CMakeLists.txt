@@ -5,7 +5,7 @@ add_library(mavoid_vehicle
   laser.cpp                                          # the virtual laser ranger (simulated)
   navigation.cpp autopilot.cpp path_manager.cpp path_follower.cpp)  # flight code
 target_include_directories(mavoid_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_vehicle PUBLIC mavoid_planning PRIVATE fmt::fmt)
+target_link_libraries(mavoid_vehicle PUBLIC mavoid_reactive PRIVATE fmt::fmt)
 target_compile_options(mavoid_vehicle PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_vehicle fmt::fmt)

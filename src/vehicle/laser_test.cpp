@@ -50,6 +50,22 @@ TEST(Laser, BeamDirectionFollowsGimbalAndAttitude) {
   EXPECT_LT((dir(0, 0, 0, 30, 0) - Vec3(std::cos(deg_to_rad(30)), 0, -0.5)).norm(), 1e-12);  // nose up
 }
 
+// The aircraft's side (reactive::gimbal_angles_to, eqs. 8-10) and the sensor's side agree: the
+// angles computed for a point send the beam through it, over random attitudes.
+TEST(Laser, GimbalAnglesForAPointSendTheBeamThroughIt) {
+  geometry::Rng rng(11);
+  for (int i = 0; i < 500; ++i) {
+    const double roll = geometry::uniform(rng, -0.8, 0.8), pitch = geometry::uniform(rng, -0.4, 0.4),
+                 yaw = geometry::uniform(rng, -geometry::kPi, geometry::kPi);
+    const Vec3 from = ned_from(geometry::uniform(rng, -100, 100), geometry::uniform(rng, -100, 100), 60);
+    const Vec3 target = ned_from(geometry::uniform(rng, -300, 300), geometry::uniform(rng, -300, 300),
+                                 geometry::uniform(rng, 0, 100));
+    const GimbalCommand g = reactive::gimbal_angles_to(target, from, roll, pitch, yaw);
+    const Vec3 d = laser_direction_ned(g, roll, pitch, yaw);
+    EXPECT_LT((from + (target - from).norm() * d - target).norm(), 1e-6) << i;
+  }
+}
+
 TEST(Laser, RangesTheWallAheadTheGroundBelowAndNothingBeyondRange) {
   const world::World w = one_box(100, 30);
   LaserRanger laser(exact(), 1);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mavoid/geometry/random.hpp"
+#include "mavoid/reactive/scan_geometry.hpp"
 #include "mavoid/vehicle/state.hpp"
 #include "mavoid/world/world.hpp"
 
@@ -30,11 +31,9 @@ struct LaserParams {
 std::string validate(const LaserParams& p);
 
 // Gimbal angles relative to the body axes: azimuth positive to the right of the nose,
-// elevation positive up (paper-notes §2, the corrected eqs. 8-10).
-struct GimbalCommand {
-  double azimuth_rad = 0.0;
-  double elevation_rad = 0.0;
-};
+// elevation positive up; the aircraft computes them with reactive::gimbal_angles_to (the
+// corrected eqs. 8-10).
+using GimbalCommand = reactive::GimbalAngles;
 
 struct LaserShot {
   double t_s = 0.0;
