@@ -24,6 +24,7 @@ namespace mavoid::apps {
 
 namespace fs = std::filesystem;
 using geometry::deg_to_rad;
+using geometry::Vec2;
 using geometry::Vec3;
 
 namespace {
@@ -148,7 +149,11 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     }
     sc.airframe = o.airframe;
   }
-  if (o.airspeed_mps) s.autopilot.airspeed_mps = *o.airspeed_mps;
+  if (o.airspeed_mps) {
+    if (!(*o.airspeed_mps > 0.0 && *o.airspeed_mps <= 60.0))
+      throw BadInput{fmt::format("--airspeed {} is out of range (0, 60] m/s", *o.airspeed_mps)};
+    s.autopilot.airspeed_mps = *o.airspeed_mps;
+  }
   if (o.max_time_s) s.max_time_s = *o.max_time_s;
   if (o.telemetry_rate_hz) {
     if (!(*o.telemetry_rate_hz > 0.0 && *o.telemetry_rate_hz <= 1000.0))
@@ -176,6 +181,29 @@ sim::FlightResult run_simulation(const world::World& w, const sim::Mission& m, c
   return simulation.take_result();
 }
 
+// A path given by hand (--waypoints, --path, a scenario's) gets the planner's rules: a turn,
+// slope or leg the aircraft cannot fly is bad input; an obstacle in the way is only a note,
+// since flying into one is how a collision is studied.
+void check_given_path(const world::World& w, const sim::Mission& m, bool quiet) {
+  world::WorldBounds everywhere;
+  everywhere.horizontal.extend(Vec2{-1e7, -1e7});
+  everywhere.horizontal.extend(Vec2{1e7, 1e7});
+  everywhere.min_alt_m = -1e5;
+  everywhere.max_alt_m = 1e5;
+  const world::World empty(everywhere, world::Terrain::flat(-1e5), {});
+  if (m.flight.mode != planning::AltitudeMode::kConstantHeight) {
+    const planning::PathRules geometric(empty, m.flight);
+    if (const auto v = geometric.check(m.waypoints)) {
+      using Kind = planning::Violation::Kind;
+      if (v->kind == Kind::kTurnTooSharp || v->kind == Kind::kSlopeTooSteep || v->kind == Kind::kLegTooShort)
+        throw BadInput{fmt::format("the path cannot be flown: {}", v->message)};
+    }
+  }
+  const planning::PathRules rules(w, m.flight);
+  if (const auto v = rules.check(m.waypoints); v && !quiet)
+    std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << v->message << "\n";
+}
+
 }  // namespace
 
 void add_fly_options(CLI::App& app, FlyOptions& o) {
@@ -188,7 +216,8 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_option("--model", o.model, "aircraft model: the 6-DOF rigid body or the guidance model of eqs. 2-6")
       ->check(CLI::IsMember({"6dof", "guidance"}));
   app.add_option("--wind", o.wind, "steady wind N,E,D in m/s (the direction it blows towards)");
-  app.add_option("--gusts", o.gusts, "Dryden gusts (Beard and McLain Table 4.1): light, moderate or off")
+  app.add_option("--gusts", o.gusts, "Dryden gusts (Beard and McLain Table 4.1): light, moderate or off; "
+                 "--gusts alone is light (default: the scenario's, else off)")
       ->expected(0, 1)->default_str("light");
   app.add_option("--airspeed", o.airspeed_mps, "commanded airspeed, m/s (default 20)");
   app.add_option("--airframe", o.airframe, "aerosonde, zagi, or an airframe file (airframes/*.yaml)");
@@ -216,7 +245,17 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     apply_world_overrides(world_options, o.plan.world, cmd);
     apply_plan_overrides(sc, o.plan, cmd);
     apply_sim_overrides(sc, o, cmd);
-    if (!o.waypoints.empty()) sc.waypoints = parse_waypoints(o.waypoints);
+    if (!o.waypoints.empty()) {
+      sc.waypoints = parse_waypoints(o.waypoints);
+      if (!given(cmd, "--mode")) {
+        // Waypoints at different altitudes are a climbing path unless a mode says otherwise.
+        bool level = true;
+        for (const Vec3& p : sc.waypoints) level = level && p.z() == sc.waypoints.front().z();
+        sc.flight.mode = level ? planning::AltitudeMode::kConstantAltitude : planning::AltitudeMode::kConstantClimb;
+      }
+      if (!given(cmd, "--altitude")) sc.flight.altitude_m = 0.0;   // the waypoints' own
+      if (!given(cmd, "--height-agl")) sc.flight.height_agl_m = 0.0;
+    }
     if (!o.path_file.empty()) {
       const io::PathRead path = io::read_path_json(o.path_file);
       if (!path.ok()) throw BadInput{"--path " + path.error};
@@ -233,6 +272,8 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     const world::World& w = *lw.world;
     if (!o.plan.quiet)
       for (const std::string& n : lw.notes) std::cerr << "mavoid fly: note: " << n << "\n";
+    if (sc.sim.model == vehicle::ModelKind::kGuidance && given(cmd, "--airframe") && !o.plan.quiet)
+      std::cerr << "mavoid fly: note: --airframe is not used by the guidance model (aircraft.guidance sets its responses)\n";
     if (sc.sim.model == vehicle::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
       std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
                    " it cannot hold a banked turn (docs/flight-simulation.md)\n";
@@ -289,6 +330,15 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       mission.waypoints = plan->waypoints;
       mission.flight = plan->flight;  // the altitude and height targets the planner resolved
     }
+    if (!plan) {
+      // As the planner does: 0 means the first waypoint's altitude (or height above ground).
+      const Vec3& first = mission.waypoints.front();
+      if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude && mission.flight.altitude_m == 0.0)
+        mission.flight.altitude_m = geometry::altitude_of(first);
+      if (mission.flight.mode == planning::AltitudeMode::kConstantHeight && mission.flight.height_agl_m == 0.0)
+        mission.flight.height_agl_m = geometry::altitude_of(first) - w.terrain().height_at(geometry::horizontal(first));
+      check_given_path(w, mission, o.plan.quiet);
+    }
     io::QgcPlanOptions qgc;
     qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(mission.waypoints.front()));
     out.write("path.plan", io::qgc_plan_json(mission.waypoints, frame, qgc));
@@ -305,7 +355,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
     out.write("telemetry.csv", io::telemetry_csv(result));
     out.write("events.jsonl", io::events_jsonl(result));
-    out.write("summary.json", summary.dump(2) + "\n");
+    out.write("summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     io::GroundTrackOptions track;
     track.title = fmt::format("mavoid fly: {}", sc.name);
     if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude) {
@@ -339,6 +389,10 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     return 0;
   } catch (const BadInput& e) {
     std::cerr << "mavoid fly: " << e.message << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    // Nothing below should throw; if something does, fail cleanly rather than abort.
+    std::cerr << "mavoid fly: " << e.what() << "\n";
     return 2;
   }
 }

@@ -95,6 +95,15 @@ std::string Simulation::init() {
       return fail(SimStatus::kTrimFailed,
                   fmt::format("no trim for airframe '{}' at {} m/s: {}", params_.airframe.name, airspeed, trim.message));
     const vehicle::TransferFunctions tf = vehicle::transfer_functions(params_.airframe, trim);
+    // The gains divide by the control effectiveness of aileron, elevator and throttle.
+    for (const auto& [name, value] : {std::pair{"a_phi2 (roll per aileron)", tf.a_phi2},
+                                      std::pair{"a_theta3 (pitch per elevator)", tf.a_theta3},
+                                      std::pair{"a_V2 (airspeed per throttle)", tf.a_v2}}) {
+      if (!std::isfinite(value) || std::abs(value) < 1e-9)
+        return fail(SimStatus::kBadInput,
+                    fmt::format("airframe '{}': {} is {} at trim: the autopilot cannot be designed for it",
+                                params_.airframe.name, name, value));
+    }
     gains = vehicle::design_gains(params_.autopilot, tf, trim.surfaces, trim.pitch_rad, params_.airframe);
     model_ = std::make_unique<vehicle::RigidBodyModel>(params_.airframe);
   } else {
@@ -132,7 +141,9 @@ std::string Simulation::init() {
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
     return fail(SimStatus::kTrimFailed, m);
 
-  max_time_s_ = params_.max_time_s > 0.0 ? params_.max_time_s : 3.0 * total_length / airspeed + 60.0;
+  // Default budget: three times the trajectory at the slowest groundspeed the wind allows.
+  const double slowest = std::max(airspeed - params_.wind.steady_ned_mps.head<2>().norm(), 0.25 * airspeed);
+  max_time_s_ = params_.max_time_s > 0.0 ? params_.max_time_s : 3.0 * total_length / slowest + 60.0;
   last_position_ = model_->state().position_ned_m;
   last_clearance_m_ = world_.clearance_m(last_position_, params_.clearance_search_m);
   result_.summary.min_clearance_m = last_clearance_m_;

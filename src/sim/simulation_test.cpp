@@ -47,6 +47,18 @@ SimParams perfect_sensors(SimParams s) {
 
 void expect_clean_flight(const FlightResult& r, const std::string& what) {
   ASSERT_EQ(r.status, SimStatus::kOk) << what << ": " << r.message;
+  // It flew the whole trajectory: ended at its end, after as long as the trajectory takes.
+  ASSERT_FALSE(r.telemetry.empty()) << what;
+  ASSERT_FALSE(r.planned_trajectory.empty()) << what;
+  const planning::FlownPiece& last = r.planned_trajectory.back();
+  const Vec2 end = last.is_arc ? last.arc.end() : last.segment.b;
+  // (it stops on the half-plane through the end, off it sideways by no more than it strays)
+  EXPECT_LT((r.telemetry.back().position_ned_m.head<2>() - end).norm(),
+            r.summary.max_cross_track_m + r.summary.max_navigation_error_m + 1.0) << what;
+  double length = 0.0;
+  for (const auto& piece : r.planned_trajectory) length += piece.length_m();
+  EXPECT_GT(r.summary.distance_flown_m, 0.97 * length) << what;
+  EXPECT_GT(r.summary.flight_time_s, 0.97 * length / 30.0) << what;  // no faster than 30 m/s over the ground
   EXPECT_FALSE(r.summary.collided) << what << ": hit " << (r.summary.collision ? r.summary.collision->obstacle : "")
                                    << " at t = " << (r.summary.collision ? r.summary.collision->t_s : 0.0);
   EXPECT_TRUE(r.summary.completed) << what << ": " << r.summary.end_reason;
@@ -199,6 +211,38 @@ TEST(Simulation, EventsNameEveryWaypointAndTelemetryIsPeriodic) {
   for (std::size_t i = 1; i + 1 < r.telemetry.size(); ++i)
     EXPECT_NEAR(r.telemetry[i].t_s - r.telemetry[i - 1].t_s, 0.1, 1e-6);
   EXPECT_EQ(r.events.back().kind, EventKind::kFinished);
+}
+
+TEST(Simulation, MissionsThatCannotBeFlownAreRejected) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission u_turn;  // a 180 deg turn has no kappa-corner
+  u_turn.waypoints = {ned_from(0, 0, 50), ned_from(500, 0, 50), ned_from(0, 0, 50)};
+  FlightResult r = fly(w, u_turn, guidance_params(1));
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+  EXPECT_NE(r.message.find("waypoint 1"), std::string::npos) << r.message;
+  Mission hairpin;  // a 179.9 deg turn whose corner is far longer than its legs
+  hairpin.waypoints = {ned_from(0, 0, 50), ned_from(500, 0, 50), ned_from(0, 1, 50)};
+  r = fly(w, hairpin, guidance_params(1));
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+  Mission headwind;
+  headwind.waypoints = {ned_from(0, 0, 50), ned_from(800, 0, 50)};
+  SimParams p = guidance_params(1);
+  p.wind.steady_ned_mps = {-25.0, 0.0, 0.0};
+  r = fly(w, headwind, p);
+  EXPECT_EQ(r.status, SimStatus::kTrimFailed);
+  EXPECT_NE(r.message.find("headwind"), std::string::npos) << r.message;
+}
+
+TEST(Simulation, AnAirframeWithoutRollControlIsRejected) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 50), ned_from(800, 0, 50)};
+  SimParams p;
+  p.airframe.c_ell_delta_a = 0.0;
+  p.airframe.c_n_delta_a = 0.0;
+  const FlightResult r = fly(w, m, p);
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+  EXPECT_NE(r.message.find("a_phi2"), std::string::npos) << r.message;
 }
 
 TEST(Simulation, BadParametersAreRejectedWithTheField) {

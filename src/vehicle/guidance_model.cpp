@@ -54,6 +54,10 @@ std::string GuidanceModel::reset(const InitialCondition& ic, const Vec3& wind_ne
   if (std::abs(cross) >= air_horizontal)
     return fmt::format("the crosswind of {:.1f} m/s is at least the airspeed: no heading holds the course", std::abs(cross));
   heading_rad_ = geometry::wrap_pi(ic.course_rad - std::asin(cross / air_horizontal));
+  const double groundspeed = air_horizontal * std::cos(heading_rad_ - ic.course_rad) + along.dot(wind);
+  if (groundspeed <= 0.1)
+    return fmt::format("a headwind of {:.1f} m/s against {:.1f} m/s of airspeed: the aircraft cannot make way along its course",
+                       -along.dot(wind), ic.airspeed_mps);
   state_ = {};
   update_outputs(wind_ned_mps);
   return {};

@@ -96,6 +96,12 @@ std::string PathManager::load(const std::vector<Vec3>& waypoints_in, double r, d
     const Vec2 next = geometry::horizontal(w[i + 1]);
     const Vec2 dir_out = (next - here).normalized();
     const planning::Corner corner = planning::kappa_corner(here, dir_in, dir_out, r, kappa);
+    const double leg_out = (next - here).norm();
+    const double room_in = leg_length - (cursor - prev).norm();  // what the previous corner left
+    if (!std::isfinite(corner.extent_m) || corner.extent_m > room_in + 1e-6 || corner.extent_m > leg_out + 1e-6)
+      return fmt::format("the corner at waypoint {} ({:.0f} deg turn) needs {:.0f} m of each leg at a {:.0f} m turn radius, "
+                         "but its legs leave {:.0f} m and {:.0f} m",
+                         i - offset, geometry::rad_to_deg(corner.turn_angle_rad), corner.extent_m, r, room_in, leg_out);
     if (corner.arc_count == 0) {  // straight through
       push_line(cursor, here, cursor_alt, geometry::altitude_of(w[i]), dir_in, i);
       cursor = here;
@@ -137,7 +143,9 @@ int PathManager::update(const Vec2& p, double lead_m) {
   int switches = 0;
   while (index_ < pieces_.size()) {
     const ManagedPiece& piece = pieces_[index_];
-    if ((p - piece.end_ne_m).dot(piece.end_normal) < -lead_m) break;
+    // No anticipation at the last waypoint: the flight ends there, not before it.
+    const double lead = index_ + 1 < pieces_.size() ? lead_m : 0.0;
+    if ((p - piece.end_ne_m).dot(piece.end_normal) < -lead) break;
     ++index_;
     ++switches;
   }

@@ -33,7 +33,7 @@ struct Mission {
 
 struct SimParams {
   double dt_s = 0.01;                 // 100 Hz
-  double max_time_s = 0.0;            // 0: three times the path length at airspeed, plus 60 s
+  double max_time_s = 0.0;            // 0: three times the path at the slowest groundspeed, plus 60 s
   double telemetry_period_s = 0.1;    // one telemetry row every this many seconds (0: every step)
   double clearance_period_s = 0.1;    // clearance to the world sampled this often
   double clearance_search_m = 100.0;  // clearance beyond this reports this
@@ -88,7 +88,7 @@ struct FlightSummary {
   double min_clearance_m = 0.0;     // over the sampled clearances
   double min_clearance_t_s = 0.0;
   Vec3 min_clearance_position_ned_m{Vec3::Zero()};
-  double max_cross_track_m = 0.0;   // from the kappa-trajectory pieces, after the first piece
+  double max_cross_track_m = 0.0;   // from the kappa-trajectory pieces, over the whole flight
   double rms_cross_track_m = 0.0;
   double max_navigation_error_m = 0.0;  // horizontal, the autopilot's estimate against the truth
   double flight_time_s = 0.0;
