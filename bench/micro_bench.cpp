@@ -2,6 +2,9 @@
 // (§VI.B: 30 m streets, 10 x 10 blocks), for profiling.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <optional>
+
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/constraints.hpp"
 #include "mavoid/planning/rrt.hpp"
@@ -84,6 +87,114 @@ void plan_paper_city(benchmark::State& state) {
   }
 }
 BENCHMARK(plan_paper_city)->Iterations(20);
+
+// Laser-ranger ray casts (400 m beam): the analytic World::raycast against the method it
+// replaced, bisection on the exact segment test (copied here as the baseline), on the same
+// rays.
+std::optional<double> bisection_raycast(const world::World& w, const Vec3& origin, const Vec3& direction,
+                                        double max_range_m) {
+  const Vec3 end = origin + direction * (max_range_m / direction.norm());
+  if (w.segment_free(origin, end, 0.0)) return std::nullopt;
+  if (!w.segment_free(origin, origin, 0.0)) return 0.0;
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (w.segment_free(origin, origin + (end - origin) * mid, 0.0)) lo = mid; else hi = mid;
+  }
+  return hi * max_range_m;
+}
+
+struct Ray {
+  Vec3 origin;
+  Vec3 direction;
+};
+
+// From 50 m altitude anywhere in the paper city outside the buildings, any heading, within
+// 0.3 rad of level.
+const std::vector<Ray>& city_rays() {
+  static const std::vector<Ray> rays = [] {
+    geometry::Rng rng(11);
+    std::vector<Ray> out;
+    const world::World& w = paper_city();
+    const geometry::Box2 box = w.bounds().horizontal;
+    while (out.size() < 1024) {
+      const Vec3 o = geometry::ned_from(geometry::uniform(rng, box.min.x(), box.max.x()),
+                                        geometry::uniform(rng, box.min.y(), box.max.y()), 50.0);
+      if (w.point_obstruction(o, 0.0)) continue;
+      const geometry::Vec2 h = geometry::unit_from_heading(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+      const double pitch = geometry::uniform(rng, -0.3, 0.3);
+      out.push_back({o, Vec3(h.x() * std::cos(pitch), h.y() * std::cos(pitch), -std::sin(pitch))});
+    }
+    return out;
+  }();
+  return rays;
+}
+
+// 200 x 200 posts 5 m apart (1 km square) of rolling hills with small roughness, no buildings.
+const world::World& hills() {
+  static const world::World w = [] {
+    geometry::Rng rng(5);
+    world::HeightGrid g;
+    g.north_of_row0_m = 995.0;
+    g.east_of_col0_m = 0.0;
+    g.spacing_north_m = 5.0;
+    g.spacing_east_m = 5.0;
+    g.rows = 200;
+    g.cols = 200;
+    for (std::size_t r = 0; r < g.rows; ++r) {
+      for (std::size_t c = 0; c < g.cols; ++c) {
+        const double n = 995.0 - 5.0 * static_cast<double>(r);
+        const double e = 5.0 * static_cast<double>(c);
+        g.heights_m.push_back(40.0 + 25.0 * std::sin(n / 130.0) * std::cos(e / 170.0) + geometry::uniform(rng, -1.0, 1.0));
+      }
+    }
+    world::Terrain t = world::Terrain::from_grid(std::move(g));
+    const world::WorldBounds bounds{t.extent(), -100.0, 500.0};
+    return world::World(bounds, std::move(t), {});
+  }();
+  return w;
+}
+
+// 20..80 m above the ground, looking 0.1..0.6 rad down, any heading: most meet the ground.
+const std::vector<Ray>& terrain_rays() {
+  static const std::vector<Ray> rays = [] {
+    geometry::Rng rng(13);
+    std::vector<Ray> out;
+    const world::World& w = hills();
+    const geometry::Box2 box = w.bounds().horizontal;
+    while (out.size() < 1024) {
+      const geometry::Vec2 p(geometry::uniform(rng, box.min.x(), box.max.x()), geometry::uniform(rng, box.min.y(), box.max.y()));
+      const Vec3 o = geometry::ned_from(p.x(), p.y(), w.terrain().height_at(p) + geometry::uniform(rng, 20.0, 80.0));
+      const geometry::Vec2 h = geometry::unit_from_heading(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+      const double pitch = geometry::uniform(rng, 0.1, 0.6);
+      out.push_back({o, Vec3(h.x() * std::cos(pitch), h.y() * std::cos(pitch), std::sin(pitch))});
+    }
+    return out;
+  }();
+  return rays;
+}
+
+template <class Cast>
+void run_rays(benchmark::State& state, const world::World& w, const std::vector<Ray>& rays, Cast cast) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Ray& r = rays[i++ & 1023u];
+    benchmark::DoNotOptimize(cast(w, r.origin, r.direction, 400.0));
+  }
+}
+const auto analytic = [](const world::World& w, const Vec3& o, const Vec3& d, double range) {
+  return w.raycast(o, d, range);
+};
+
+void raycast_city(benchmark::State& state) { run_rays(state, paper_city(), city_rays(), analytic); }
+BENCHMARK(raycast_city);
+void raycast_city_bisection(benchmark::State& state) { run_rays(state, paper_city(), city_rays(), bisection_raycast); }
+BENCHMARK(raycast_city_bisection);
+void raycast_terrain(benchmark::State& state) { run_rays(state, hills(), terrain_rays(), analytic); }
+BENCHMARK(raycast_terrain);
+void raycast_terrain_bisection(benchmark::State& state) { run_rays(state, hills(), terrain_rays(), bisection_raycast); }
+BENCHMARK(raycast_terrain_bisection);
 
 }  // namespace
 

@@ -191,6 +191,125 @@ bool Terrain::segment_clear(const Vec3& a, const Vec3& b, double margin_m) const
   return clear;
 }
 
+namespace {
+// Smallest tau in [0, len] at which g(tau) = a + b tau + c tau^2 goes below zero (g < 0 at
+// tau or just after it), or -1 when g stays >= 0 on [0, len]. Roots by the stable form of the
+// quadratic formula (no cancellation between b and the square root).
+double first_descent(double a, double b, double c, double len) {
+  if (a < 0.0) return 0.0;
+  double t = -1.0;
+  if (c == 0.0) {
+    if (b < 0.0) t = -a / b;
+  } else {
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0) return -1.0;  // no real root: g keeps the sign of g(0) >= 0
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    if (q == 0.0) {
+      t = c < 0.0 ? 0.0 : -1.0;  // b = a = 0: g = c tau^2
+    } else {
+      double r1 = q / c;
+      double r2 = a / q;
+      if (r1 > r2) std::swap(r1, r2);
+      if (c > 0.0) {
+        // Below zero strictly between the roots, which share a sign since g(0) >= 0; a double
+        // root only touches.
+        if (disc > 0.0 && r1 >= 0.0) t = r1;
+      } else {
+        t = r2;  // below zero beyond the larger root; r1 <= 0 <= r2 since g(0) >= 0
+      }
+    }
+  }
+  return (t >= 0.0 && t <= len) ? t : -1.0;
+}
+}  // namespace
+
+std::optional<double> Terrain::raycast(const Vec3& origin, const Vec3& direction,
+                                       double max_range_m) const {
+  const double norm = direction.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm) || !(max_range_m >= 0.0) || !std::isfinite(max_range_m) ||
+      !origin.allFinite())
+    return std::nullopt;
+  const Vec3 d = direction / norm;
+  const double alt0 = geometry::altitude_of(origin);
+  const double climb = -d.z();  // altitude gained per metre along the ray
+  if (is_flat()) {
+    const double t = first_descent(alt0 - flat_height_m_, climb, 0.0, max_range_m);
+    if (t < 0.0) return std::nullopt;
+    return t;
+  }
+  // Walk the cells along the ray in continuous grid coordinates. Along each axis the cells
+  // are: -1 before the first post, 0 .. n-2 between posts, n-1 past the last post. In the
+  // outer ones the surface is the clamped one of height_at: the coordinate freezes at the
+  // border of the nearest patch.
+  const HeightGrid& g = grid_;
+  const GridCoord g0 = to_grid(g, geometry::horizontal(origin));
+  const double du = d.y() / g.spacing_east_m;
+  const double dv = -d.x() / g.spacing_north_m;
+  using Idx = std::ptrdiff_t;
+  const Idx last_u = static_cast<Idx>(g.cols) - 1;
+  const Idx last_v = static_cast<Idx>(g.rows) - 1;
+  const auto cell_of = [](double x, Idx last) -> Idx {
+    if (!(x >= 0.0)) return -1;
+    if (x >= static_cast<double>(last)) return last;
+    return static_cast<Idx>(std::floor(x));
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  // Ray parameter where the coordinate x0 + s dx leaves cell k, or +inf when it never does.
+  const auto next_cross = [inf](double x0, double dx, Idx k, Idx last) {
+    if (dx > 0.0 && k + 1 <= last) return (static_cast<double>(k + 1) - x0) / dx;
+    if (dx < 0.0 && k >= 0) return (static_cast<double>(k) - x0) / dx;
+    return inf;
+  };
+  Idx ku = cell_of(g0.u, last_u);
+  Idx kv = cell_of(g0.v, last_v);
+  double su = next_cross(g0.u, du, ku, last_u);
+  double sv = next_cross(g0.v, dv, kv, last_v);
+  double s_in = 0.0;
+  while (true) {
+    const double s_out = std::min({su, sv, max_range_m});
+    const std::size_t pc = static_cast<std::size_t>(std::clamp<Idx>(ku, 0, last_u - 1));
+    const std::size_t pr = static_cast<std::size_t>(std::clamp<Idx>(kv, 0, last_v - 1));
+    const double alt_in = alt0 + s_in * climb;
+    const double alt_low = std::min(alt_in, alt0 + s_out * climb);
+    const double post_high = std::max({g.at(pr, pc), g.at(pr, pc + 1), g.at(pr + 1, pc), g.at(pr + 1, pc + 1)});
+    // The bilinear patch lies within its posts' range: a ray above the highest post is clear.
+    if (alt_low < post_high) {
+      const Patch p = patch(g, pr, pc);
+      double ul = 0.0;
+      double dul = 0.0;
+      if (ku == last_u) {
+        ul = 1.0;
+      } else if (ku >= 0) {
+        ul = std::clamp(g0.u + s_in * du - static_cast<double>(pc), 0.0, 1.0);
+        dul = du;
+      }
+      double vl = 0.0;
+      double dvl = 0.0;
+      if (kv == last_v) {
+        vl = 1.0;
+      } else if (kv >= 0) {
+        vl = std::clamp(g0.v + s_in * dv - static_cast<double>(pr), 0.0, 1.0);
+        dvl = dv;
+      }
+      // gap(tau) = altitude - surface at s = s_in + tau: the bilinear patch along a line.
+      const double h1 = p.a * dul + p.b * dvl + p.d * (ul * dvl + vl * dul);
+      const double h2 = p.d * dul * dvl;
+      const double tau = first_descent(alt_in - p.at(ul, vl), climb - h1, -h2, s_out - s_in);
+      if (tau >= 0.0) return std::min(s_in + tau, max_range_m);
+    }
+    if (s_out >= max_range_m) return std::nullopt;
+    if (su == s_out) {
+      ku += du > 0.0 ? 1 : -1;
+      su = next_cross(g0.u, du, ku, last_u);
+    }
+    if (sv == s_out) {
+      kv += dv > 0.0 ? 1 : -1;
+      sv = next_cross(g0.v, dv, kv, last_v);
+    }
+    s_in = s_out;
+  }
+}
+
 std::pair<double, double> Terrain::height_range_along(const Vec2& a, const Vec2& b) const {
   if (is_flat()) return {flat_height_m_, flat_height_m_};
   double lo = std::numeric_limits<double>::infinity();

@@ -232,21 +232,169 @@ double World::clearance_m(const Vec3& p, double max_search_m) const {
   return best;
 }
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Parameter range [s_lo, s_hi] narrowed to where o + s d lies in the closed box, padded by
+// pad against rounding; s_lo > s_hi when it never does.
+void clip_to_box(const Vec2& o, const Vec2& d, const Box2& box, double pad, double& s_lo, double& s_hi) {
+  for (int i = 0; i < 2; ++i) {
+    const double lo = box.min[i] - pad;
+    const double hi = box.max[i] + pad;
+    if (d[i] == 0.0) {
+      if (o[i] < lo || o[i] > hi) s_lo = kInf;
+      continue;
+    }
+    double ta = (lo - o[i]) / d[i];
+    double tb = (hi - o[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    s_lo = std::max(s_lo, ta);
+    s_hi = std::min(s_hi, tb);
+  }
+}
+
+// Smallest s in [s_lo, s_hi] at which o + s d meets the closed edge a-b (2-D), or +inf.
+double ray_meets_edge(const Vec2& o, const Vec2& d, const Vec2& a, const Vec2& b, double s_lo, double s_hi) {
+  const Vec2 e = b - a;
+  const Vec2 w = a - o;
+  const double den = geometry::cross2(d, e);
+  const double d_norm = d.norm();
+  if (std::abs(den) > 1e-12 * d_norm * e.norm()) {
+    // o + s d = a + u e.
+    const double s = geometry::cross2(w, e) / den;
+    const double u = geometry::cross2(w, d) / den;
+    constexpr double kEnds = 1e-10;  // a hit through a vertex counts for both of its edges
+    if (u >= -kEnds && u <= 1.0 + kEnds && s >= s_lo && s <= s_hi) return s;
+    return kInf;
+  }
+  // Parallel: only a collinear edge meets the ray, over the span between its ends.
+  if (std::abs(geometry::cross2(d, w)) > 1e-9 * d_norm) return kInf;
+  const double dd = d.squaredNorm();
+  const double sa = w.dot(d) / dd;
+  const double sb = (b - o).dot(d) / dd;
+  const double first = std::max(std::min(sa, sb), s_lo);
+  return first <= std::min(std::max(sa, sb), s_hi) ? first : kInf;
+}
+
+// Smallest s in [s_lo, s_hi] at which the ray o + s d (NED, d unit) is in the closed prism of
+// the building (footprint bounds box), or +inf. The ray is in the altitude band over one
+// parameter interval; within it, it is in the prism first either at the interval's start
+// (inside the footprint there: through the roof or floor, or starting inside) or where its
+// horizontal path first crosses the footprint's boundary (through a wall).
+double ray_meets_prism(const Building& b, const Box2& box, const Vec3& o, const Vec3& d, double s_lo,
+                       double s_hi) {
+  const double alt0 = geometry::altitude_of(o);
+  const double climb = -d.z();
+  if (climb == 0.0) {
+    if (alt0 < b.base_alt_m || alt0 > b.top_alt_m) return kInf;
+  } else {
+    double ta = (b.base_alt_m - alt0) / climb;
+    double tb = (b.top_alt_m - alt0) / climb;
+    if (ta > tb) std::swap(ta, tb);
+    s_lo = std::max(s_lo, ta);
+    s_hi = std::min(s_hi, tb);
+  }
+  if (s_lo > s_hi) return kInf;
+  const Vec2 oh = geometry::horizontal(o);
+  const Vec2 dh = geometry::horizontal(d);
+  // Quick reject by the footprint's bounds (padded against rounding; the pad only widens the
+  // search range, the answer comes from the exact tests below).
+  double box_lo = s_lo;
+  double box_hi = s_hi;
+  clip_to_box(oh, dh, box, 1e-9, box_lo, box_hi);
+  if (box_lo > box_hi) return kInf;
+  if (box_lo <= s_lo && geometry::contains(b.footprint, oh + s_lo * dh)) return s_lo;
+  if (dh.x() == 0.0 && dh.y() == 0.0) return kInf;  // vertical: the footprint point never changes
+  double best = kInf;
+  for (std::size_t i = 0; i < b.footprint.size(); ++i) {
+    const Segment2 e = b.footprint.edge(i);
+    best = std::min(best, ray_meets_edge(oh, dh, e.a, e.b, box_lo, std::min(box_hi, best)));
+  }
+  return best;
+}
+thread_local std::vector<std::uint32_t> g_tested;
+}  // namespace
+
 std::optional<double> World::raycast(const Vec3& origin, const Vec3& direction, double max_range_m) const {
   const double norm = direction.norm();
-  if (!(norm > 0.0) || !(max_range_m > 0.0)) return std::nullopt;
-  const Vec3 end = origin + direction * (max_range_m / norm);
-  // Bisection on the exact segment test: the first contact lies where the prefix of the ray
-  // stops being free. 40 halvings resolve 400 m to well under a micrometre.
-  if (segment_free(origin, end, 0.0)) return std::nullopt;
-  if (!segment_free(origin, origin, 0.0)) return 0.0;
-  double lo = 0.0;
-  double hi = 1.0;
-  for (int i = 0; i < 40; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (segment_free(origin, origin + (end - origin) * mid, 0.0)) lo = mid; else hi = mid;
+  if (!(norm > 0.0) || !std::isfinite(norm) || !(max_range_m > 0.0) || !std::isfinite(max_range_m) ||
+      !origin.allFinite())
+    return std::nullopt;
+  const Vec3 d = direction / norm;
+  const std::optional<double> ground = terrain_.raycast(origin, d, max_range_m);
+  double best = ground ? *ground : max_range_m;
+  bool building_hit = false;
+  if (!index_ || index_->cols == 0) return ground;
+  const Index& ix = *index_;
+  const Vec2 o = geometry::horizontal(origin);
+  const Vec2 dh = geometry::horizontal(d);
+  double s0 = 0.0;
+  double s1 = best;
+  clip_to_box(o, dh, ix.area, 1e-9, s0, s1);
+  if (s0 > s1) return ground;
+
+  // 2-D DDA over the index cells the horizontal path crosses, in order of the ray parameter.
+  // Each building met is tested exactly over the whole ray (once); the walk stops at the
+  // first cell entered beyond the best hit.
+  std::vector<std::uint32_t>& tested = g_tested;
+  tested.clear();
+  const double alt0 = geometry::altitude_of(origin);
+  const double climb = -d.z();
+  const auto visit = [&](int c, int r, double s_in, double s_out) {
+    if (c < 0 || c >= ix.cols || r < 0 || r >= ix.rows) return;
+    const double a_in = alt0 + s_in * climb;
+    const double a_out = alt0 + s_out * climb;
+    ix.visit_cell(c, r, std::min(a_in, a_out) - 1e-9, std::max(a_in, a_out) + 1e-9, [&](std::uint32_t k) {
+      if (std::find(tested.begin(), tested.end(), k) != tested.end()) return;
+      tested.push_back(k);
+      const double s = ray_meets_prism(buildings_[k], building_boxes_[k], origin, d, 0.0, best);
+      if (s <= best) {
+        best = s;
+        building_hit = true;
+      }
+    });
+  };
+  const Vec2 p0 = o + s0 * dh;
+  int c = ix.col_of(p0.x());
+  int r = ix.row_of(p0.y());
+  const int step_c = dh.x() > 0.0 ? 1 : -1;
+  const int step_r = dh.y() > 0.0 ? 1 : -1;
+  // Ray parameter where the path leaves column c (row r), or +inf.
+  const auto next_c = [&](int col) {
+    if (dh.x() == 0.0) return kInf;
+    const double edge = ix.area.min.x() + (dh.x() > 0.0 ? col + 1 : col) * ix.cell_m;
+    return (edge - o.x()) / dh.x();
+  };
+  const auto next_r = [&](int row) {
+    if (dh.y() == 0.0) return kInf;
+    const double edge = ix.area.min.y() + (dh.y() > 0.0 ? row + 1 : row) * ix.cell_m;
+    return (edge - o.y()) / dh.y();
+  };
+  double sc = next_c(c);
+  double sr = next_r(r);
+  double s_in = s0;
+  while (s_in <= best) {
+    const double s_out = std::min({sc, sr, s1});
+    visit(c, r, s_in, s_out);
+    if (s_out >= s1 || best <= s_out) break;
+    if (std::isfinite(sc) && std::isfinite(sr) && std::abs(sc - sr) <= 1e-9 * (1.0 + std::abs(sc))) {
+      // Through (or within rounding of) a cell corner: the diagonal step skips a neighbour the
+      // path may touch.
+      visit(c + step_c, r, s_out, s_out);
+      visit(c, r + step_r, s_out, s_out);
+    }
+    if (sc <= sr) {
+      c += step_c;
+      sc = next_c(c);
+    } else {
+      r += step_r;
+      sr = next_r(r);
+    }
+    if (c < 0 || c >= ix.cols || r < 0 || r >= ix.rows) break;
+    s_in = s_out;
   }
-  return hi * max_range_m;
+  if (building_hit) return best;
+  return ground;
 }
 
 std::string validate(const World& w) {

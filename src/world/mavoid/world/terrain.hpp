@@ -1,6 +1,7 @@
 #pragma once
 // Terrain: flat, or a height field of posts with bilinear interpolation between them.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,15 @@ class Terrain {
   // True when every point of the straight segment a-b (NED) is at least margin_m above the
   // surface. Exact: the surface along the segment is a quadratic within each grid cell.
   [[nodiscard]] bool segment_clear(const Vec3& a, const Vec3& b, double margin_m) const;
+
+  // Distance along the ray from origin (NED) to where it first goes below the surface, or
+  // nullopt when it does not within max_range_m; 0 when the origin is below it. direction
+  // need not be unit length: the distance is in metres, as for World::raycast. A point on
+  // the surface counts as clear (as in segment_clear with margin 0), so a ray that only
+  // touches the surface misses. Outside the grid the surface is the clamped one of
+  // height_at. Exact: within a grid cell the surface along the ray is a quadratic.
+  [[nodiscard]] std::optional<double> raycast(const Vec3& origin, const Vec3& direction,
+                                              double max_range_m) const;
 
   // Bounds of the surface height over a horizontal box (exact for the bilinear surface, whose
   // extremes over a cell lie at its posts).

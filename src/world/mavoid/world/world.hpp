@@ -86,7 +86,11 @@ class World {
   [[nodiscard]] double clearance_m(const Vec3& ned, double max_search_m) const;
 
   // Distance along the ray to the first building or terrain surface, or nullopt within
-  // max_range_m. direction need not be unit length.
+  // max_range_m. direction need not be unit length: the distance is in metres. Exact, with
+  // the contact rules of segment_obstruction at margin 0: a prism is closed (touching a wall
+  // or skimming a roof is a hit; from inside or on it, 0), the terrain is hit only where the
+  // ray goes below it (Terrain::raycast). nullopt also for a zero or non-finite direction,
+  // origin or range.
   [[nodiscard]] std::optional<double> raycast(const Vec3& origin_ned, const Vec3& direction,
                                               double max_range_m) const;
 
