@@ -89,5 +89,17 @@ TEST(Gimbal, BodyRotationIsTheStandardAerospaceOneOverRandomAttitudes) {
   }
 }
 
+TEST(Gimbal, BeamPointIsTheTargetAtItsRange) {
+  geometry::Rng rng(13);
+  for (int i = 0; i < 300; ++i) {
+    const double f = geometry::uniform(rng, -0.8, 0.8), t = geometry::uniform(rng, -0.4, 0.4),
+                 s = geometry::uniform(rng, -kPi, kPi);
+    const Vec3 from{geometry::uniform(rng, -50, 50), geometry::uniform(rng, -50, 50), -60};
+    const Vec3 target{geometry::uniform(rng, -400, 400), geometry::uniform(rng, -400, 400), geometry::uniform(rng, -100, 0)};
+    const GimbalAngles g = gimbal_angles_to(target, from, f, t, s);
+    EXPECT_LT((beam_point_ned(from, g, f, t, s, (target - from).norm()) - target).norm(), 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace mavoid::reactive

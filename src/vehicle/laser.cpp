@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "mavoid/vehicle/wind.hpp"
 
 namespace mavoid::vehicle {
 
@@ -31,10 +30,7 @@ std::string validate(const LaserParams& p) {
 }
 
 Vec3 laser_direction_ned(const GimbalCommand& g, double roll_rad, double pitch_rad, double yaw_rad) {
-  // Body axes: x forward, y right, z down; elevation up is -z.
-  const double ce = std::cos(g.elevation_rad);
-  const Vec3 body{ce * std::cos(g.azimuth_rad), ce * std::sin(g.azimuth_rad), -std::sin(g.elevation_rad)};
-  return body_to_ned(body, roll_rad, pitch_rad, yaw_rad).normalized();
+  return reactive::beam_direction_ned(g, roll_rad, pitch_rad, yaw_rad);
 }
 
 LaserRanger::LaserRanger(const LaserParams& params, std::uint64_t seed) : params_(params), rng_(seed) {}

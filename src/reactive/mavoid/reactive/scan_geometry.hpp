@@ -33,4 +33,12 @@ Vec3 ned_to_body(const Vec3& point_ned, const Vec3& position_ned, double roll_ra
 GimbalAngles gimbal_angles_to(const Vec3& target_ned, const Vec3& position_ned, double roll_rad, double pitch_rad,
                               double yaw_rad);
 
+// The unit beam direction in NED for gimbal angles at an attitude (the inverse of the above).
+Vec3 beam_direction_ned(const GimbalAngles& g, double roll_rad, double pitch_rad, double yaw_rad);
+
+// Where a return of range_m puts the surface the beam met: the aircraft's turning of a range
+// into a point (paper §IV.A), from its own estimate of position and attitude.
+Vec3 beam_point_ned(const Vec3& position_ned, const GimbalAngles& g, double roll_rad, double pitch_rad, double yaw_rad,
+                    double range_m);
+
 }  // namespace mavoid::reactive
