@@ -13,6 +13,7 @@ namespace mavoid::reactive {
 
 struct ScanPoint {
   geometry::Vec3 position_ned_m{geometry::Vec3::Zero()};
+  geometry::Vec3 origin_ned_m{geometry::Vec3::Zero()};  // where the beam was fired from
   double t_s = 0.0;
   bool hit = false;         // false: the end of a beam that returned nothing (a miss)
   std::uint32_t shot = 0;   // the laser shot it came from

@@ -1,0 +1,70 @@
+#pragma once
+// The laser scan scheduler of paper §IV.A, read as paper-notes §5 does. Two algorithms take
+// turns, one per shot:
+//  1. trajectory scan: aim at where the aircraft will be sigma seconds ahead (eq. 7, corrected),
+//     sigma stepping through look-ahead distances from look_ahead_min_m to the laser's range,
+//     skipping points a stored miss already showed free;
+//  2. dimension scan: drop stored points behind the aircraft; leave out points with two hit
+//     neighbours within triangle_width/2 (seen on both sides); take the nearest remaining hit;
+//     if it has one neighbour within triangle_width/2 aim triangle_width/2 beyond it on the other
+//     side, else on a side drawn at random, biased toward the planned path.
+// The gimbal command comes from eqs. 8-10 (corrected), within the gimbal's limits. Aircraft
+// code: it uses the memory it is given and allocates nothing.
+#include <cstdint>
+
+#include "mavoid/geometry/random.hpp"
+#include "mavoid/reactive/point_memory.hpp"
+#include "mavoid/reactive/scan_geometry.hpp"
+
+namespace mavoid::reactive {
+
+struct ScanParams {
+  double triangle_width_m = 35.0;       // §IV.B's triangle_width (Fig. 10: 35 m)
+  double look_ahead_min_m = 60.0;       // nearest trajectory-scan point
+  double laser_range_m = 400.0;         // farthest
+  int look_ahead_steps = 6;             // points per sweep along the predicted trajectory
+  double behind_margin_m = 10.0;        // points this far behind the aircraft are forgotten
+  double revisit_radius_m = 5.0;        // a point this close to a missed beam counts as scanned
+  double path_side_bias = 0.75;         // chance of the planned path's side when no neighbour decides
+  double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
+  double elevation_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
+  double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
+};
+
+// The aircraft as its own navigation estimates it.
+struct AircraftPose {
+  Vec3 position_ned_m{Vec3::Zero()};
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  double airspeed_mps = 0.0;
+};
+
+struct ScanAim {
+  enum class Purpose { kTrajectory, kDimension } purpose = Purpose::kTrajectory;
+  GimbalAngles gimbal;
+  Vec3 target_ned_m{Vec3::Zero()};
+  int side = 0;           // dimension scan: +1 right of the line of sight, -1 left
+  bool clamped = false;   // the target lay outside the gimbal's reach
+};
+
+class ScanScheduler {
+ public:
+  ScanScheduler(const ScanParams& params, std::uint64_t seed);
+  // The next shot. Forgets points behind the aircraft (the only change it makes to memory).
+  // preferred_side: the planned path's side of the nearest obstacle point's line of sight
+  // (+1 right, -1 left, 0 unknown).
+  ScanAim next(const AircraftPose& pose, PointMemory& memory, int preferred_side);
+  // Stores what a shot found: the point hit, or the end of the beam that returned nothing.
+  static void record(const AircraftPose& pose, const GimbalAngles& fired, bool hit, double range_m, double t_s,
+                     std::uint32_t shot, double laser_range_m, PointMemory& memory);
+  [[nodiscard]] const ScanParams& params() const { return params_; }
+
+ private:
+  bool scanned(const Vec3& target, const PointMemory& memory) const;
+  ScanAim aim_at(const Vec3& target, const AircraftPose& pose, ScanAim::Purpose purpose, int side) const;
+  ScanParams params_;
+  geometry::Rng rng_;
+  bool dimension_turn_ = false;
+  int trajectory_step_ = 0;
+};
+
+}  // namespace mavoid::reactive
