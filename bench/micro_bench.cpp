@@ -8,6 +8,7 @@
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/constraints.hpp"
 #include "mavoid/planning/rrt.hpp"
+#include "mavoid/reactive/avoidance.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace {
@@ -197,5 +198,24 @@ void raycast_terrain_bisection(benchmark::State& state) { run_rays(state, hills(
 BENCHMARK(raycast_terrain_bisection);
 
 }  // namespace
+
+
+// The reactive planner's decision (§IV.B, issue target: under 20 us at 100 stored points):
+// points scattered over a 40 m block 60-100 m ahead, a fresh random set per batch.
+void avoidance_decision(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  geometry::Rng rng(21);
+  std::vector<std::vector<geometry::Vec2>> sets(64);
+  for (auto& set : sets)
+    for (std::size_t k = 0; k < n; ++k)
+      set.push_back({geometry::uniform(rng, 60, 100), geometry::uniform(rng, -20, 20)});
+  reactive::AvoidancePlanner planner({90.0, 35.0, 30.0}, n);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& set = sets[i++ & 63u];
+    benchmark::DoNotOptimize(planner.plan({0.0, 0.0}, 0.1, 0.0, set.data(), set.size()));
+  }
+}
+BENCHMARK(avoidance_decision)->Arg(10)->Arg(100)->Arg(1000);
 
 BENCHMARK_MAIN();
