@@ -13,6 +13,8 @@ namespace {
 // Independent random streams drawn from the experiment seed (geometry::derive_seed).
 constexpr std::uint64_t kWindStream = 1;
 constexpr std::uint64_t kSensorStream = 2;
+constexpr std::uint64_t kLaserStream = 3;
+constexpr std::uint64_t kScanStream = 4;
 
 std::string describe(const world::World& world, const world::Obstruction& o) {
   if (o.kind == world::Obstruction::Kind::kTerrain) return "terrain";
@@ -31,6 +33,7 @@ const char* to_string(EventKind kind) {
     case EventKind::kCollision: return "collision";
     case EventKind::kFinished: return "finished";
     case EventKind::kTimeout: return "timeout";
+    case EventKind::kLaserShot: return "laser";
   }
   return "?";
 }
@@ -49,6 +52,11 @@ std::string validate(const SimParams& p) {
   if (std::string m = vehicle::validate(p.wind); !m.empty()) return m;
   if (std::string m = vehicle::validate(p.sensors); !m.empty()) return m;
   if (std::string m = vehicle::validate(p.autopilot); !m.empty()) return m;
+  if (p.laser_enabled) {
+    if (std::string m = vehicle::validate(p.laser); !m.empty()) return m;
+    if (!(p.point_capacity >= 1 && p.point_capacity <= 100000))
+      return fmt::format("sim.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
+  }
   if (p.model == vehicle::ModelKind::kSixDof) {
     if (std::string m = vehicle::validate(p.airframe); !m.empty()) return m;
   } else if (std::string m = vehicle::validate(p.guidance); !m.empty()) {
@@ -138,6 +146,15 @@ std::string Simulation::init() {
   ic.airspeed_mps = airspeed;
   wind_ = std::make_unique<vehicle::WindModel>(params_.wind, geometry::derive_seed(params_.seed, kWindStream));
   sensors_ = std::make_unique<vehicle::SensorSuite>(params_.sensors, geometry::derive_seed(params_.seed, kSensorStream));
+  if (params_.laser_enabled) {
+    laser_ = std::make_unique<vehicle::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
+    reactive::ScanParams scan = params_.scan;
+    scan.laser_range_m = params_.laser.range_max_m;
+    scan.azimuth_limit_rad = params_.laser.azimuth_limit_rad;
+    scan.elevation_min_rad = params_.laser.elevation_min_rad;
+    scan.elevation_max_rad = params_.laser.elevation_max_rad;
+    autopilot_->enable_scanning(scan, params_.point_capacity, geometry::derive_seed(params_.seed, kScanStream));
+  }
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
     return fail(SimStatus::kTrimFailed, m);
 
@@ -162,7 +179,21 @@ bool Simulation::step() {
   if (done_) return false;
   const vehicle::AircraftState& truth = model_->state();
   const double terrain = world_.terrain().height_at(geometry::horizontal(truth.position_ned_m));
-  const vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
+  vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
+  if (laser_ && laser_->due(truth.time_s)) {
+    // The aircraft says where to point; the simulated laser fires there from the true state.
+    const reactive::ScanAim aim = autopilot_->laser_aim();
+    const vehicle::LaserShot shot = laser_->fire(truth, aim.gimbal, world_);
+    readings.laser = {true, truth.time_s, shot.gimbal, shot.hit, shot.range_m, ++laser_shots_};
+    const Vec3 end = shot.origin_ned_m + (shot.hit ? shot.range_m : params_.laser.range_max_m) * shot.direction_ned;
+    result_.events.push_back(
+        {truth.time_s, EventKind::kLaserShot, end, autopilot_->status().leg,
+         fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}",
+                     aim.purpose == reactive::ScanAim::Purpose::kTrajectory ? "trajectory" : "dimension",
+                     geometry::rad_to_deg(shot.gimbal.azimuth_rad), geometry::rad_to_deg(shot.gimbal.elevation_rad),
+                     shot.hit ? fmt::format("hit at {:.1f} m", shot.range_m)
+                              : (shot.dropout ? std::string("dropout") : std::string("nothing within range")))});
+  }
   last_commands_ = autopilot_->update(readings, params_.dt_s);
   const Vec3 wind = wind_->step(params_.dt_s, truth.airspeed_mps, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
   model_->step(last_commands_, wind, params_.dt_s);

@@ -195,6 +195,47 @@ TEST(Simulation, ACollisionIsReportedWithWhereAndWhen) {
   EXPECT_TRUE(through.summary.completed);
 }
 
+// The laser (§IV.A) on a flight at a tower: the aircraft's scheduler aims, the simulated laser
+// fires at 3 Hz, the returns land in the aircraft's memory as points on the tower's face, seen
+// from as far as the laser reaches.
+TEST(Simulation, TheLaserSeesTheTowerAheadFromAsFarAsItReaches) {
+  world::Building b;
+  b.footprint = geometry::make_rectangle({600, -20}, {640, 20});
+  b.top_alt_m = 80;
+  b.id = "tower";
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-200, -300});
+  bounds.horizontal.extend(Vec2{1200, 300});
+  const world::World w(bounds, world::Terrain::flat(), {b});
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 40), ned_from(1000, 0, 40)};
+  SimParams p = guidance_params(3);
+  p.laser_enabled = true;
+  Simulation sim(w, m, p);
+  ASSERT_EQ(sim.init(), "");
+  double first_hit_range = 0.0;
+  while (sim.step()) {
+    const auto* points = sim.autopilot().points();
+    ASSERT_NE(points, nullptr);
+    if (first_hit_range == 0.0) {
+      for (std::size_t i = 0; i < points->size(); ++i)
+        if ((*points)[i].hit) first_hit_range = 600.0 - sim.truth().position_ned_m.x();
+    }
+  }
+  const FlightResult r = sim.take_result();
+  EXPECT_TRUE(r.summary.collided);  // nothing avoids yet: this flight only looks
+  EXPECT_GT(first_hit_range, 300.0);
+  EXPECT_LE(first_hit_range, 400.0 + 1.0);
+  int shots = 0, hits_on_face = 0;
+  for (const Event& e : r.events) {
+    if (e.kind != EventKind::kLaserShot) continue;
+    ++shots;
+    if (e.detail.find("hit") != std::string::npos && std::abs(e.position_ned_m.x() - 600.0) < 2.0) ++hits_on_face;
+  }
+  EXPECT_NEAR(shots, 3.0 * r.summary.flight_time_s, 2.0);
+  EXPECT_GE(hits_on_face, 10);
+}
+
 TEST(Simulation, EventsNameEveryWaypointAndTelemetryIsPeriodic) {
   const world::World w = world::generate_city(paper_city(2));
   const auto mission = plan_mission(w, 2);

@@ -120,8 +120,33 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   return error;
 }
 
+void Autopilot::enable_scanning(const reactive::ScanParams& params, std::size_t capacity, std::uint64_t seed) {
+  scheduler_.emplace(params, seed);
+  memory_.emplace(capacity);
+}
+
+reactive::AircraftPose Autopilot::pose() const {
+  const NavigationEstimate& e = nav_.estimate();
+  reactive::AircraftPose pose;
+  pose.position_ned_m = e.position_ned_m;
+  pose.roll_rad = e.roll_rad;
+  pose.pitch_rad = e.pitch_rad;
+  pose.yaw_rad = e.yaw_rad;
+  pose.airspeed_mps = e.airspeed_mps;
+  return pose;
+}
+
+reactive::ScanAim Autopilot::laser_aim() {
+  if (!scheduler_) return {};
+  return scheduler_->next(pose(), *memory_, 0);
+}
+
 ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   const NavigationEstimate& e = nav_.update(r, dt_s);
+  if (scheduler_ && r.laser.fresh) {
+    reactive::ScanScheduler::record(pose(), r.laser.fired, r.laser.hit, r.laser.range_m, r.laser.t_s, r.laser.shot,
+                                    scheduler_->params().laser_range_m, *memory_);
+  }
   const Vec2 p = e.position_ned_m.head<2>();
   status_.switches += static_cast<std::uint32_t>(manager_.update(p, p_.switch_lead_s * e.groundspeed_mps()));
 

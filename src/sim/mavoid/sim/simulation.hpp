@@ -13,6 +13,7 @@
 #include "mavoid/vehicle/airframe.hpp"
 #include "mavoid/vehicle/autopilot.hpp"
 #include "mavoid/vehicle/guidance_model.hpp"
+#include "mavoid/vehicle/laser.hpp"
 #include "mavoid/vehicle/model.hpp"
 #include "mavoid/vehicle/sensors.hpp"
 #include "mavoid/vehicle/wind.hpp"
@@ -45,6 +46,11 @@ struct SimParams {
   vehicle::WindParams wind;
   vehicle::SensorParams sensors;
   vehicle::AutopilotParams autopilot;
+  // The laser ranger and the aircraft's scan scheduler (paper §IV.A); off unless enabled.
+  bool laser_enabled = false;
+  vehicle::LaserParams laser;
+  reactive::ScanParams scan;
+  std::size_t point_capacity = 256;
 };
 
 std::string validate(const SimParams& p);
@@ -64,7 +70,7 @@ struct TelemetrySample {
   Vec3 wind_ned_mps{Vec3::Zero()};
 };
 
-enum class EventKind { kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout };
+enum class EventKind { kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout, kLaserShot };
 const char* to_string(EventKind kind);
 
 struct Event {
@@ -137,6 +143,8 @@ class Simulation {
   std::unique_ptr<vehicle::Autopilot> autopilot_;
   std::unique_ptr<vehicle::WindModel> wind_;
   std::unique_ptr<vehicle::SensorSuite> sensors_;
+  std::unique_ptr<vehicle::LaserRanger> laser_;
+  std::uint32_t laser_shots_ = 0;
   FlightResult result_;
   bool done_ = false;
   std::uint64_t steps_ = 0;

@@ -6,10 +6,13 @@
 // the kappa-trajectory corners of paper §III.C with half-plane switching. It reads only
 // SensorReadings through its navigation filter: it does not know whether it flies in simulation.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mavoid/planning/constraints.hpp"
+#include "mavoid/reactive/point_memory.hpp"
+#include "mavoid/reactive/scan_scheduler.hpp"
 #include "mavoid/vehicle/navigation.hpp"
 #include "mavoid/vehicle/path_follower.hpp"
 #include "mavoid/vehicle/path_manager.hpp"
@@ -98,6 +101,14 @@ class Autopilot {
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
   [[nodiscard]] const PathManager& manager() const { return manager_; }
 
+  // The laser scan of paper §IV.A: the scheduler and the point memory are the aircraft's. After
+  // enable_scanning, laser_aim() says where to point the beam for the next shot, and update()
+  // stores each fresh return in the memory.
+  void enable_scanning(const reactive::ScanParams& params, std::size_t capacity, std::uint64_t seed);
+  [[nodiscard]] bool scanning() const { return scheduler_.has_value(); }
+  reactive::ScanAim laser_aim();
+  [[nodiscard]] const reactive::PointMemory* points() const { return memory_ ? &*memory_ : nullptr; }
+
  private:
   AutopilotParams p_;
   AutopilotGains g_;
@@ -108,6 +119,9 @@ class Autopilot {
   AutopilotStatus status_;
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
+  std::optional<reactive::ScanScheduler> scheduler_;
+  std::optional<reactive::PointMemory> memory_;
+  [[nodiscard]] reactive::AircraftPose pose() const;
 };
 
 }  // namespace mavoid::vehicle

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mavoid/geometry/random.hpp"
+#include "mavoid/reactive/scan_geometry.hpp"
 #include "mavoid/vehicle/state.hpp"
 
 namespace mavoid::vehicle {
@@ -22,6 +23,17 @@ struct GpsFix {
   Vec3 velocity_ned_mps{Vec3::Zero()};
 };
 
+// A laser return, when one arrived this step: the angles it was fired at (the aircraft's own
+// command, within the gimbal's limits) and the range, or nothing (hit false).
+struct LaserReturn {
+  bool fresh = false;
+  double t_s = 0.0;
+  reactive::GimbalAngles fired;
+  bool hit = false;
+  double range_m = 0.0;
+  std::uint32_t shot = 0;
+};
+
 struct SensorReadings {
   double time_s = 0.0;
   GpsFix gps;                               // the latest fix (fresh marks a new one)
@@ -31,6 +43,7 @@ struct SensorReadings {
   double baro_altitude_m = 0.0;             // above the local origin
   double rangefinder_agl_m = 0.0;           // height above ground, when valid
   bool rangefinder_valid = false;           // false beyond its range
+  LaserReturn laser;                        // the laser ranger's return, when fresh
 };
 
 // Noise levels. Defaults: Beard and McLain Table 7.1 and §7.5 (GPS sigma 0.21 m north and east,
