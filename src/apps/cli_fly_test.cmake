@@ -165,3 +165,13 @@ string(JSON simulated GET "${rt}" flight_time_s)
 if(NOT rc EQUAL 0 OR wall LESS 1.9 OR simulated GREATER 2.1)
   message(FATAL_ERROR "--real-time: exit ${rc}, ${simulated} s simulated in ${wall} s of wall time")
 endif()
+
+# The laser ranger on request: its shots are events.
+execute_process(COMMAND ${MAVOID} fly --waypoints 0,40,30:0,1000,30 --mean-height 100 --height-sd 0 --model guidance
+                --laser-hz 3 --out ${OUT}/laser --quiet RESULT_VARIABLE rc)
+file(STRINGS ${OUT}/laser/events.jsonl shots REGEX "\"event\":\"laser\"")
+list(LENGTH shots n_shots)
+if(NOT rc EQUAL 0 OR n_shots LESS 10)
+  message(FATAL_ERROR "--laser-hz 3: exit ${rc}, ${n_shots} laser events")
+endif()
+expect_bad_input("a laser rate out of range" "--laser-hz.*rate_hz" --laser-hz 0)

@@ -161,6 +161,17 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     s.telemetry_period_s = 1.0 / *o.telemetry_rate_hz;
   }
   if (o.real_time) sc.real_time = true;
+  if (o.laser_hz || o.laser_range_m || o.laser_fixed_forward) {
+    s.laser_enabled = true;
+    s.laser.fixed_forward = o.laser_fixed_forward;
+    if (o.laser_fixed_forward) s.laser.rate_hz = 10.0;
+    if (o.laser_hz) s.laser.rate_hz = *o.laser_hz;
+    if (o.laser_range_m) s.laser.range_max_m = *o.laser_range_m;
+    if (std::string why = vehicle::validate(s.laser); !why.empty()) {
+      const bool rate = why.find("rate_hz") != std::string::npos;
+      throw BadInput{fmt::format("{}: {}", rate ? "--laser-hz" : "--laser-range", why)};
+    }
+  }
   if (s.model == vehicle::ModelKind::kSixDof &&
       !(s.autopilot.airspeed_mps >= s.airframe.min_airspeed_mps && s.autopilot.airspeed_mps <= s.airframe.max_airspeed_mps))
     throw BadInput{fmt::format("airspeed {} m/s is outside the envelope [{}, {}] m/s of airframe '{}'",
@@ -223,6 +234,9 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_option("--airframe", o.airframe, "aerosonde, zagi, or an airframe file (airframes/*.yaml)");
   app.add_option("--max-time", o.max_time_s, "stop the flight after this many simulated seconds (default: 3 x the path at airspeed + 60 s)");
   app.add_option("--telemetry-rate", o.telemetry_rate_hz, "telemetry rows per simulated second (default 10)");
+  app.add_option("--laser-hz", o.laser_hz, "fly with the laser ranger scanning at this rate (paper: 2-3 Hz; shots go to events.jsonl)");
+  app.add_option("--laser-range", o.laser_range_m, "the laser's range limit, m (default 400)");
+  app.add_flag("--laser-fixed", o.laser_fixed_forward, "the laser fixed forward, as on the hardware (10 Hz unless --laser-hz)");
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
 

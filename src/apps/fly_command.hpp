@@ -24,6 +24,9 @@ struct FlyOptions {
   std::optional<double> max_time_s;
   std::optional<double> telemetry_rate_hz;
   bool real_time = false;
+  std::optional<double> laser_hz;       // --laser-hz: turns the laser ranger on (§IV.A)
+  std::optional<double> laser_range_m;  // --laser-range
+  bool laser_fixed_forward = false;     // --laser-fixed: the hardware's fixed-forward mode
 };
 
 void add_fly_options(CLI::App& app, FlyOptions& o);
