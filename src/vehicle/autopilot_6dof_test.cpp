@@ -10,6 +10,8 @@
 // 10 ms steps); the thresholds leave margin above them but fail if a loop degrades materially.
 #include <gtest/gtest.h>
 
+#include "test_readings.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -52,24 +54,7 @@ const Design& design() {
   return d;
 }
 
-// Sensor readings equal to the truth (the 6-DOF counterpart of autopilot_test.cpp's perfect()).
-SensorReadings perfect_readings(const AircraftState& s) {
-  SensorReadings r;
-  r.time_s = s.time_s;
-  r.gps.fresh = true;
-  r.gps.time_s = s.time_s;
-  r.gps.position_ned_m = s.position_ned_m;
-  r.gps.velocity_ned_mps = s.velocity_ned_mps;
-  r.gyro_radps = s.body_rates_radps;
-  r.roll_rad = s.roll_rad;
-  r.pitch_rad = s.pitch_rad;
-  r.yaw_rad = s.yaw_rad;
-  r.airspeed_mps = s.airspeed_mps;
-  r.baro_altitude_m = s.altitude_m();
-  r.rangefinder_agl_m = s.altitude_m();
-  r.rangefinder_valid = true;
-  return r;
-}
+using testing::perfect_readings;
 
 // The loops of Autopilot::update written out one by one (same laws, limits and anti-windup),
 // acting on the true state, so that each can be closed alone round the rigid body.

@@ -2,6 +2,8 @@
 // closed loop with perfect sensors (the sensor models have their own tests).
 #include <gtest/gtest.h>
 
+#include "test_readings.hpp"
+
 #include <cmath>
 
 #include "mavoid/geometry/random.hpp"
@@ -16,23 +18,7 @@ namespace {
 using geometry::deg_to_rad;
 using geometry::kPi;
 
-SensorReadings perfect(const AircraftState& s) {
-  SensorReadings r;
-  r.time_s = s.time_s;
-  r.gps.fresh = true;
-  r.gps.time_s = s.time_s;
-  r.gps.position_ned_m = s.position_ned_m;
-  r.gps.velocity_ned_mps = s.velocity_ned_mps;
-  r.gyro_radps = s.body_rates_radps;
-  r.roll_rad = s.roll_rad;
-  r.pitch_rad = s.pitch_rad;
-  r.yaw_rad = s.yaw_rad;
-  r.airspeed_mps = s.airspeed_mps;
-  r.baro_altitude_m = s.altitude_m();
-  r.rangefinder_agl_m = s.altitude_m();
-  r.rangefinder_valid = true;
-  return r;
-}
+using testing::perfect_readings;
 
 constexpr double kDt = 0.01;
 
@@ -163,7 +149,7 @@ struct Loop {
   void run(double seconds, const std::function<void(const AircraftState&)>& each = {}) {
     const int n = static_cast<int>(std::round(seconds / kDt));
     for (int i = 0; i < n; ++i) {
-      const ActuatorCommands c = autopilot.update(perfect(model.state()), kDt);
+      const ActuatorCommands c = autopilot.update(perfect_readings(model.state()), kDt);
       model.step(c, wind, kDt);
       if (each) each(model.state());
     }
@@ -328,7 +314,7 @@ TEST(Autopilot, ConstantHeightHoldsTheRangefinderHeight) {
   ASSERT_EQ(loop.model.reset({{0, 0, -40}, 0.0, 13.0, 0.0}, Vec3::Zero()), "");
   auto ground = [](double n) { return n < 300 ? 0.0 : 20.0; };
   for (int i = 0; i < 6000; ++i) {
-    SensorReadings r = perfect(loop.model.state());
+    SensorReadings r = perfect_readings(loop.model.state());
     r.rangefinder_agl_m = loop.model.state().altitude_m() - ground(loop.model.state().position_ned_m.x());
     loop.model.step(loop.autopilot.update(r, kDt), Vec3::Zero(), kDt);
   }
