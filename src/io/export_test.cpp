@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "test_temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -33,28 +35,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
-// A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / fmt_name();
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  static std::string fmt_name() {
-    static int counter = 0;
-    return "mavoid_export_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  }
-  fs::path path_;
-};
+using io::testing::TempDir;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

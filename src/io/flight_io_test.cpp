@@ -2,6 +2,8 @@
 // hand here: nothing depends on how the simulator flies.
 #include <gtest/gtest.h>
 
+#include "test_temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -46,25 +48,7 @@ const std::string kMinimal =
     "mission:\n"
     "  waypoints: [[0, 0, 50], [400, 0, 50]]\n";
 
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() / ("mavoid_flight_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path_ / name) << text; }
-
- private:
-  fs::path path_;
-};
+using io::testing::TempDir;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -4,6 +4,8 @@
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
+
+#include "test_temp_dir.hpp"
 #include <ogr_spatialref.h>
 
 #include <algorithm>
@@ -30,27 +32,7 @@ namespace fs = std::filesystem;
 using geometry::Box2;
 using geometry::Vec2;
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            // The process id keeps apart the tests that ctest runs at once, each in a process.
-            fmt::format("mavoid_gdal_io_test_{}_{}", ::getpid(), counter++);
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using io::testing::TempDir;
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
