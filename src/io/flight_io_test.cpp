@@ -760,9 +760,9 @@ TEST(Report, TelemetryCsvHeaderAndValues) {
   EXPECT_EQ(header,
             "t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,pitch_deg,climb_rate_mps,"
             "throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,clearance_m,terrain_m,wind_n_mps,wind_e_mps,"
-            "wind_d_mps");
+            "wind_d_mps,avoiding");
   const std::size_t columns = split(header, ',').size();
-  ASSERT_EQ(columns, 21u);
+  ASSERT_EQ(columns, 22u);
   std::string line;
   std::size_t rows = 0;
   std::vector<std::string> row200;
@@ -823,10 +823,11 @@ TEST(Report, TelemetryCsvWritesNonFiniteAsEmptyCells) {
   EXPECT_FALSE(contains(csv, "inf"));
   const std::string row = csv.substr(csv.find('\n') + 1);
   const std::vector<std::string> cells = split(row.substr(0, row.size() - 1), ',');
-  ASSERT_EQ(cells.size(), 21u);
+  ASSERT_EQ(cells.size(), 22u);
   EXPECT_EQ(cells[12], "");
   EXPECT_EQ(cells[16], "");
   EXPECT_EQ(cells[8], "0.000");  // not "-0.000"
+  EXPECT_EQ(cells[21], "0");  // not avoiding
   EXPECT_EQ(io::telemetry_csv(sim::FlightResult{}).find('\n'), io::telemetry_csv(sim::FlightResult{}).size() - 1);
 }
 

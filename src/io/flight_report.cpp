@@ -14,6 +14,7 @@ namespace {
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
 using geometry::rad_to_deg;
+using geometry::Vec2;
 
 ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
 
@@ -77,7 +78,7 @@ std::string telemetry_csv(const sim::FlightResult& r) {
   std::string out =
       "t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,pitch_deg,climb_rate_mps,"
       "throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,clearance_m,terrain_m,wind_n_mps,wind_e_mps,"
-      "wind_d_mps\n";
+      "wind_d_mps,avoiding\n";
   out.reserve(out.size() + r.telemetry.size() * 180);
   for (const sim::TelemetrySample& s : r.telemetry) {
     const double values[] = {s.t_s, s.position_ned_m.x(), s.position_ned_m.y(), -s.position_ned_m.z(), s.airspeed_mps,
@@ -96,10 +97,69 @@ std::string telemetry_csv(const sim::FlightResult& r) {
       out += ',';
       cell(out, s.wind_ned_mps[k], 3);
     }
-    out += '\n';
+    out += s.avoiding ? ",1\n" : ",0\n";
   }
   return out;
 }
+
+namespace {
+
+ojson ne(const Vec2& v) { return ojson::array({number(v.x()), number(v.y())}); }
+ojson ned_alt(const Vec3& v) { return ojson::array({number(v.x()), number(v.y()), number(-v.z())}); }
+
+// The structured part of a laser or avoidance event: enough to redraw why the aircraft turned.
+void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
+  if (e.record == sim::kNoRecord) return;
+  if (e.kind == sim::EventKind::kLaserShot && e.record < r.laser.size()) {
+    const sim::LaserRecord& l = r.laser[e.record];
+    o["origin_nea_m"] = ned_alt(l.origin_ned_m);
+    o["end_nea_m"] = ned_alt(l.end_ned_m);
+    o["hit"] = l.hit;
+    o["dropout"] = l.dropout;
+    o["scan"] = l.dimension_scan ? "dimension" : "trajectory";
+    o["seen_as"] = vehicle::to_string(l.seen_as);
+  } else if (e.kind == sim::EventKind::kAvoidance && e.record < r.decisions.size()) {
+    const sim::DecisionRecord& d = r.decisions[e.record];
+    o["decision"] = vehicle::to_string(d.decision.kind);
+    o["course_deg"] = number(rad_to_deg(d.decision.course_rad));
+    o["psi_d_deg"] = number(rad_to_deg(d.decision.psi_d_rad));
+    o["points_considered"] = d.decision.points_considered;
+    ojson points = ojson::array();
+    for (const Vec2& p : d.points) points.push_back(ne(p));
+    o["points_ne_m"] = std::move(points);
+    ojson sides = ojson::array();
+    for (const reactive::AvoidanceSide& s : d.sides) {
+      ojson side;
+      side["point"] = s.point;
+      side["side"] = s.side < 0 ? "left" : "right";
+      side["apex_ne_m"] = ne(s.apex);
+      side["end_ne_m"] = ne(s.end);
+      side["crossed"] = s.crossed;
+      side["trackable"] = s.trackable;
+      if (!s.crossed) {
+        side["track_point_ne_m"] = ne(s.track_point);
+        side["cost_m"] = number(s.cost_m);
+        side["case"] = s.case_one ? 1 : 2;
+      }
+      sides.push_back(std::move(side));
+    }
+    o["sides"] = std::move(sides);
+    if (d.decision.has_side) {
+      ojson chosen;
+      chosen["side"] = d.decision.side.side < 0 ? "left" : "right";
+      chosen["apex_ne_m"] = ne(d.decision.side.apex);
+      chosen["end_ne_m"] = ne(d.decision.side.end);
+      chosen["track_point_ne_m"] = ne(d.decision.side.track_point);
+      chosen["cost_m"] = number(d.decision.side.cost_m);
+      chosen["trackable"] = d.decision.side.trackable;
+      o["chosen"] = std::move(chosen);
+    } else {
+      o["chosen"] = nullptr;
+    }
+  }
+}
+
+}  // namespace
 
 std::string events_jsonl(const sim::FlightResult& r) {
   std::string out;
@@ -112,6 +172,7 @@ std::string events_jsonl(const sim::FlightResult& r) {
     o["alt_m"] = number(-e.position_ned_m.z());
     o["waypoint"] = e.waypoint;
     o["detail"] = e.detail;
+    add_record(o, e, r);
     out += dump(o);
     out += '\n';
   }
@@ -151,6 +212,13 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["flight_time_s"] = number(s.flight_time_s);
   o["distance_flown_m"] = number(s.distance_flown_m);
   o["waypoints_reached"] = s.waypoints_reached;
+  o["laser_shots"] = s.laser_shots;
+  o["obstacle_returns"] = s.obstacle_returns;
+  o["avoidances"] = s.avoidances;
+  o["resumes"] = s.resumes;
+  o["untrackable_decisions"] = s.untrackable;
+  o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
+  o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();
   o["events"] = r.events.size();
   // Round-trip through text: the caller gets a plain json (its keys sorted on output), and

@@ -24,7 +24,26 @@ bool inside_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c)
   return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
 }
 
+// A segment is blocked by a triangle when it properly crosses one of its edges or lies inside it.
+bool segment_crosses_triangle(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& l, const Vec2& r) {
+  return segments_meet(p, q, a, l) || segments_meet(p, q, a, r) || segments_meet(p, q, l, r) ||
+         inside_triangle(0.5 * (p + q), a, l, r);
+}
+
 }  // namespace
+
+bool AvoidancePlanner::crosses_triangle(const Vec2& p, const Vec2& q, const Vec2& skip_point) const {
+  const Vec2 u = geometry::unit_from_heading(psi_d_rad_);
+  const Vec2 n = geometry::right_normal(u);
+  const double half_width = 0.5 * params_.triangle_width_m;
+  for (const Vec2& point : kept_) {
+    if ((point - skip_point).squaredNorm() < 1e-12) continue;
+    if (segment_crosses_triangle(p, q, point - params_.triangle_length_m * u, point - half_width * n,
+                                 point + half_width * n))
+      return true;
+  }
+  return false;
+}
 
 Vec2 tracking_point(const Vec2& p, double course, double r_t, const Vec2& a, const Vec2& b, bool* case_one) {
   const Vec2 dir = (b - a).normalized();
@@ -85,6 +104,7 @@ AvoidanceDecision AvoidancePlanner::plan(const Vec2& p, double course, double ps
   lateral_.clear();
   order_.clear();
   sides_.clear();
+  psi_d_rad_ = psi_d;
   const Vec2 u = geometry::unit_from_heading(psi_d);
   const Vec2 n = geometry::right_normal(u);
   const Vec2 ahead = geometry::unit_from_heading(course);
@@ -122,9 +142,7 @@ AvoidanceDecision AvoidancePlanner::plan(const Vec2& p, double course, double ps
       s.point = kept_index_[i];
       s.side = side;
       const auto crosses = [&](std::size_t j) {
-        const Vec2 a = apex_of(j), l = corner_of(j, -1), r = corner_of(j, 1);
-        return segments_meet(s.apex, s.end, a, l) || segments_meet(s.apex, s.end, a, r) ||
-               segments_meet(s.apex, s.end, l, r) || inside_triangle(0.5 * (s.apex + s.end), a, l, r);
+        return segment_crosses_triangle(s.apex, s.end, apex_of(j), corner_of(j, -1), corner_of(j, 1));
       };
       for (std::size_t step = 1; step < order_.size() && !s.crossed; ++step) {
         bool any = false;

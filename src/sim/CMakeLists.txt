@@ -5,4 +5,4 @@ target_link_libraries(mavoid_sim PUBLIC mavoid_vehicle PRIVATE fmt::fmt)
 target_compile_options(mavoid_sim PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_sim fmt::fmt)
-mavoid_test(sim_test simulation_test.cpp)
+mavoid_test(sim_test simulation_test.cpp reactive_flight_test.cpp)

@@ -34,6 +34,7 @@ const char* to_string(EventKind kind) {
     case EventKind::kFinished: return "finished";
     case EventKind::kTimeout: return "timeout";
     case EventKind::kLaserShot: return "laser";
+    case EventKind::kAvoidance: return "avoidance";
   }
   return "?";
 }
@@ -54,8 +55,9 @@ std::string validate(const SimParams& p) {
   if (std::string m = vehicle::validate(p.autopilot); !m.empty()) return m;
   if (p.laser_enabled) {
     if (std::string m = vehicle::validate(p.laser); !m.empty()) return m;
-    if (!(p.point_capacity >= 1 && p.point_capacity <= 100000))
-      return fmt::format("sim.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
+    vehicle::ReactiveParams reactive = p.reactive;
+    if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = 1.0;  // the mission's, checked there
+    if (std::string m = vehicle::validate(reactive); !m.empty()) return m;
   }
   if (p.model == vehicle::ModelKind::kSixDof) {
     if (std::string m = vehicle::validate(p.airframe); !m.empty()) return m;
@@ -65,8 +67,8 @@ std::string validate(const SimParams& p) {
   return {};
 }
 
-Simulation::Simulation(const world::World& world, Mission mission, SimParams params)
-    : world_(world), mission_(std::move(mission)), params_(std::move(params)) {}
+Simulation::Simulation(const world::World& world, Mission mission, SimParams params, const world::World* map)
+    : world_(world), map_(map ? map : &world), mission_(std::move(mission)), params_(std::move(params)) {}
 
 Simulation::~Simulation() = default;
 
@@ -148,12 +150,13 @@ std::string Simulation::init() {
   sensors_ = std::make_unique<vehicle::SensorSuite>(params_.sensors, geometry::derive_seed(params_.seed, kSensorStream));
   if (params_.laser_enabled) {
     laser_ = std::make_unique<vehicle::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
-    reactive::ScanParams scan = params_.scan;
-    scan.laser_range_m = params_.laser.range_max_m;
-    scan.azimuth_limit_rad = params_.laser.azimuth_limit_rad;
-    scan.elevation_min_rad = params_.laser.elevation_min_rad;
-    scan.elevation_max_rad = params_.laser.elevation_max_rad;
-    autopilot_->enable_scanning(scan, params_.point_capacity, geometry::derive_seed(params_.seed, kScanStream));
+    vehicle::ReactiveParams reactive = params_.reactive;
+    reactive.scan.laser_range_m = params_.laser.range_max_m;
+    reactive.scan.azimuth_limit_rad = params_.laser.azimuth_limit_rad;
+    reactive.scan.elevation_min_rad = params_.laser.elevation_min_rad;
+    reactive.scan.elevation_max_rad = params_.laser.elevation_max_rad;
+    if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = mission_.flight.turn_radius_m;
+    autopilot_->enable_reactive(reactive, geometry::derive_seed(params_.seed, kScanStream), map_);
   }
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
     return fail(SimStatus::kTrimFailed, m);
@@ -180,19 +183,28 @@ bool Simulation::step() {
   const vehicle::AircraftState& truth = model_->state();
   const double terrain = world_.terrain().height_at(geometry::horizontal(truth.position_ned_m));
   vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
+  std::size_t laser_record = kNoRecord;
   if (laser_ && laser_->due(truth.time_s)) {
     // The aircraft says where to point; the simulated laser fires there from the true state.
     const reactive::ScanAim aim = autopilot_->laser_aim();
     const vehicle::LaserShot shot = laser_->fire(truth, aim.gimbal, world_);
     readings.laser = {true, truth.time_s, shot.gimbal, shot.hit, shot.range_m, ++laser_shots_};
-    const Vec3 end = shot.origin_ned_m + (shot.hit ? shot.range_m : params_.laser.range_max_m) * shot.direction_ned;
+    LaserRecord rec;
+    rec.t_s = truth.time_s;
+    rec.origin_ned_m = shot.origin_ned_m;
+    rec.end_ned_m = shot.origin_ned_m + (shot.hit ? shot.range_m : params_.laser.range_max_m) * shot.direction_ned;
+    rec.hit = shot.hit;
+    rec.dropout = shot.dropout;
+    rec.dimension_scan = aim.purpose == reactive::ScanAim::Purpose::kDimension;
+    laser_record = result_.laser.size();
+    result_.laser.push_back(rec);
     result_.events.push_back(
-        {truth.time_s, EventKind::kLaserShot, end, autopilot_->status().leg,
-         fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}",
-                     aim.purpose == reactive::ScanAim::Purpose::kTrajectory ? "trajectory" : "dimension",
+        {truth.time_s, EventKind::kLaserShot, rec.end_ned_m, autopilot_->status().leg,
+         fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}", rec.dimension_scan ? "dimension" : "trajectory",
                      geometry::rad_to_deg(shot.gimbal.azimuth_rad), geometry::rad_to_deg(shot.gimbal.elevation_rad),
                      shot.hit ? fmt::format("hit at {:.1f} m", shot.range_m)
-                              : (shot.dropout ? std::string("dropout") : std::string("nothing within range")))});
+                              : (shot.dropout ? std::string("dropout") : std::string("nothing within range"))),
+         laser_record});
   }
   last_commands_ = autopilot_->update(readings, params_.dt_s);
   const Vec3 wind = wind_->step(params_.dt_s, truth.airspeed_mps, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
@@ -201,6 +213,7 @@ bool Simulation::step() {
   const vehicle::AircraftState& s = model_->state();
   const double t = s.time_s;
   FlightSummary& summary = result_.summary;
+  if (laser_) record_reactive(s, laser_record);
   summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
 
   // Path-manager transitions.
@@ -225,8 +238,13 @@ bool Simulation::step() {
     }
   }
 
-  // Truth tracking error from the kappa-trajectory piece being flown.
-  if (!manager.finished()) {
+  // Truth tracking error from the kappa-trajectory piece being flown (leaving the mission on
+  // purpose is measured apart, in max_avoidance_offset_m).
+  if (!manager.finished() && autopilot_->status().avoiding) {
+    summary.max_avoidance_offset_m =
+        std::max(summary.max_avoidance_offset_m, manager.distance_to_trajectory_m(s.position_ned_m.head<2>()));
+    summary.time_avoiding_s += params_.dt_s;
+  } else if (!manager.finished()) {
     const double e = manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
     summary.max_cross_track_m = std::max(summary.max_cross_track_m, e);
     cross_track_sq_sum_ += e * e;
@@ -278,6 +296,49 @@ bool Simulation::step() {
   return true;
 }
 
+void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t laser_record) {
+  FlightSummary& summary = result_.summary;
+  if (laser_record != kNoRecord) {
+    result_.laser[laser_record].seen_as = autopilot_->last_return();
+    ++summary.laser_shots;
+    if (autopilot_->last_return() == vehicle::ReturnKind::kObstacle) ++summary.obstacle_returns;
+  }
+  const vehicle::ReactiveGuidance* reactive = autopilot_->reactive();
+  if (!reactive || reactive->decision_count() == decisions_seen_) return;
+  decisions_seen_ = reactive->decision_count();
+  const vehicle::ReactiveDecision& d = reactive->last_decision();
+  DecisionRecord rec{d, {}, {}};
+  if (d.kind != vehicle::ReactiveDecision::Kind::kResume) {
+    rec.points = reactive->points();
+    rec.sides = reactive->sides();
+  }
+  switch (d.kind) {
+    case vehicle::ReactiveDecision::Kind::kAvoid: ++summary.avoidances; break;
+    case vehicle::ReactiveDecision::Kind::kUntrackable: ++summary.avoidances; ++summary.untrackable; break;
+    case vehicle::ReactiveDecision::Kind::kResume: ++summary.resumes; break;
+    default: break;
+  }
+  std::size_t crossed = 0, untrackable = 0;
+  for (const auto& side : rec.sides) {
+    crossed += side.crossed ? 1 : 0;
+    untrackable += !side.crossed && !side.trackable ? 1 : 0;
+  }
+  std::string detail;
+  if (d.kind == vehicle::ReactiveDecision::Kind::kResume) {
+    detail = "obstacles behind: back to the mission path";
+  } else {
+    detail = fmt::format("{} points within reach, {} sides: {} crossed, {} not trackable in time", d.points_considered,
+                         rec.sides.size(), crossed, untrackable);
+    if (d.has_side)
+      detail += fmt::format("; flying the {} side from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), tracked from {:.0f} m ({})",
+                            d.side.side < 0 ? "left" : "right", d.side.apex.x(), d.side.apex.y(), d.side.end.x(),
+                            d.side.end.y(), d.side.cost_m, d.side.case_one ? "case 1" : "case 2");
+  }
+  result_.events.push_back({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg,
+                            std::move(detail), result_.decisions.size()});
+  result_.decisions.push_back(std::move(rec));
+}
+
 void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   TelemetrySample row;
   row.t_s = s.time_s;
@@ -302,6 +363,7 @@ void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   row.clearance_m = last_clearance_m_;
   row.terrain_height_m = world_.terrain().height_at(geometry::horizontal(s.position_ned_m));
   row.wind_ned_mps = s.wind_ned_mps;
+  row.avoiding = st.avoiding;
   result_.telemetry.push_back(row);
 }
 
@@ -320,12 +382,26 @@ void Simulation::finish(const std::string& reason, EventKind kind) {
 
 FlightResult Simulation::take_result() { return std::move(result_); }
 
-FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params) {
-  Simulation sim(world, mission, params);
+FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,
+                 const world::World* map) {
+  Simulation sim(world, mission, params, map);
   if (!sim.init().empty()) return sim.take_result();
   while (sim.step()) {
   }
   return sim.take_result();
+}
+
+}  // namespace mavoid::sim
+
+namespace mavoid::sim {
+
+world::World with_popups(const world::World& map, std::vector<world::Building> popups) {
+  std::vector<world::Building> buildings = map.buildings();
+  for (std::size_t i = 0; i < popups.size(); ++i) {
+    if (popups[i].id.empty()) popups[i].id = fmt::format("popup {}", i + 1);
+    buildings.push_back(std::move(popups[i]));
+  }
+  return world::World(map.bounds(), map.terrain(), std::move(buildings), map.origin());
 }
 
 }  // namespace mavoid::sim

@@ -211,7 +211,9 @@ TEST(Simulation, TheLaserSeesTheTowerAheadFromAsFarAsItReaches) {
   m.waypoints = {ned_from(0, 0, 40), ned_from(1000, 0, 40)};
   SimParams p = guidance_params(3);
   p.laser_enabled = true;
-  Simulation sim(w, m, p);
+  p.reactive.avoid = false;  // look only
+  const world::World map(bounds, world::Terrain::flat(), {});  // the tower is not on it
+  Simulation sim(w, m, p, &map);
   ASSERT_EQ(sim.init(), "");
   double first_hit_range = 0.0;
   while (sim.step()) {
@@ -223,7 +225,7 @@ TEST(Simulation, TheLaserSeesTheTowerAheadFromAsFarAsItReaches) {
     }
   }
   const FlightResult r = sim.take_result();
-  EXPECT_TRUE(r.summary.collided);  // nothing avoids yet: this flight only looks
+  EXPECT_TRUE(r.summary.collided);  // this flight only looks
   EXPECT_GT(first_hit_range, 300.0);
   EXPECT_LE(first_hit_range, 400.0 + 1.0);
   int shots = 0, hits_on_face = 0;

@@ -120,9 +120,8 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   return error;
 }
 
-void Autopilot::enable_scanning(const reactive::ScanParams& params, std::size_t capacity, std::uint64_t seed) {
-  scheduler_.emplace(params, seed);
-  memory_.emplace(capacity);
+void Autopilot::enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map) {
+  reactive_.emplace(params, seed, map);
 }
 
 reactive::AircraftPose Autopilot::pose() const {
@@ -137,18 +136,17 @@ reactive::AircraftPose Autopilot::pose() const {
 }
 
 reactive::ScanAim Autopilot::laser_aim() {
-  if (!scheduler_) return {};
-  return scheduler_->next(pose(), *memory_, 0);
+  if (!reactive_) return {};
+  const bool on_mission = !manager_.pieces().empty() && !manager_.finished();
+  const FollowPath* path = on_mission ? &manager_.current().path : nullptr;
+  return reactive_->aim(pose(), path);
 }
 
 ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   const NavigationEstimate& e = nav_.update(r, dt_s);
-  if (scheduler_ && r.laser.fresh) {
-    reactive::ScanScheduler::record(pose(), r.laser.fired, r.laser.hit, r.laser.range_m, r.laser.t_s, r.laser.shot,
-                                    scheduler_->params().laser_range_m, *memory_);
-  }
   const Vec2 p = e.position_ned_m.head<2>();
-  status_.switches += static_cast<std::uint32_t>(manager_.update(p, p_.switch_lead_s * e.groundspeed_mps()));
+  const double lead_m = p_.switch_lead_s * e.groundspeed_mps();
+  status_.switches += static_cast<std::uint32_t>(manager_.update(p, lead_m));
 
   // What to follow: the current piece, or after the last waypoint an orbit round it.
   FollowPath path;
@@ -178,7 +176,22 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
     altitude_cmd = e.altitude_m() + (flight_.height_agl_m - e.agl_m);
     gradient = 0.0;
   }
-  const FollowCommand fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+  FollowCommand fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+  if (reactive_) {
+    // Paper §IV: each fresh return is stored, then the avoidance decision runs with psi_d the
+    // course just commanded toward the mission path (step 1).
+    if (r.laser.fresh) {
+      last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+      reactive_->decide(pose(), e.course_rad(), fc.course_cmd_rad, manager_, r.laser.t_s);
+    }
+    status_.avoiding = reactive_->avoiding();
+    if (status_.avoiding) {
+      reactive_->advance(p, lead_m);
+      path = reactive_->avoidance_path().current().path;
+      status_.path_kind = path.kind;
+      fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+    }
+  }
 
   ActuatorCommands out;
   // Course hold -> roll command (PI with anti-windup, plus the orbit's feed-forward bank).

@@ -35,12 +35,15 @@ std::string PathManager::load(const std::vector<Vec3>& waypoints_in, double r, d
   index_ = 0;
   if (waypoints_in.size() < 2) return "a mission needs at least two waypoints";
   if (!(r > 0.0) || !std::isfinite(r)) return fmt::format("turn radius {} m must be positive", r);
-  std::vector<Vec3> w = waypoints_in;
+  // The working copy reuses its storage: reserve() once and later loads allocate nothing.
+  std::vector<Vec3>& w = scratch_;
   const bool arrival = std::isfinite(arrival_heading_rad);
+  w.clear();
   if (arrival) {
     const Vec2 back = -10.0 * r * geometry::unit_from_heading(arrival_heading_rad);
-    w.insert(w.begin(), Vec3{w[0].x() + back.x(), w[0].y() + back.y(), w[0].z()});
+    w.push_back(Vec3{waypoints_in[0].x() + back.x(), waypoints_in[0].y() + back.y(), waypoints_in[0].z()});
   }
+  w.insert(w.end(), waypoints_in.begin(), waypoints_in.end());
   const std::size_t offset = arrival ? 1 : 0;  // built index - offset = mission index
   for (std::size_t i = 1; i < w.size(); ++i) {
     if ((geometry::horizontal(w[i]) - geometry::horizontal(w[i - 1])).norm() < 1e-6)
@@ -137,6 +140,23 @@ std::string PathManager::load(const std::vector<Vec3>& waypoints_in, double r, d
     if (!pieces_.empty() && !pieces_.front().is_arc) pieces_.erase(pieces_.begin());
   }
   return {};
+}
+
+void PathManager::reserve(std::size_t waypoints) {
+  scratch_.reserve(waypoints + 1);
+  // Per corner: the leg before it and at most three arcs, each split in two.
+  pieces_.reserve(7 * (waypoints + 1));
+}
+
+double PathManager::distance_ahead_m(const Vec2& point, double horizon_m) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  double covered = 0.0;
+  for (std::size_t i = index_; i < pieces_.size() && covered <= horizon_m; ++i) {
+    const ManagedPiece& piece = pieces_[i];
+    nearest = std::min(nearest, piece.is_arc ? geometry::distance(piece.arc, point) : geometry::distance(piece.segment, point));
+    covered += piece.length_m;
+  }
+  return nearest;
 }
 
 int PathManager::update(const Vec2& p, double lead_m) {

@@ -61,10 +61,14 @@ class AvoidancePlanner {
   // The sides considered by the last decision (two per point kept), for reports and pictures.
   [[nodiscard]] const std::vector<AvoidanceSide>& sides() const { return sides_; }
   [[nodiscard]] const AvoidanceParams& params() const { return params_; }
+  // Whether the segment p-q crosses (step 4's test) a triangle of the last decision's kept
+  // points, other than the one round skip_point: is a side flown earlier still open?
+  [[nodiscard]] bool crosses_triangle(const Vec2& p, const Vec2& q, const Vec2& skip_point) const;
 
  private:
   AvoidanceParams params_;
   std::size_t capacity_;
+  double psi_d_rad_ = 0.0;               // the last decision's
   std::vector<Vec2> kept_;               // step 2's points
   std::vector<std::uint32_t> kept_index_;
   std::vector<double> lateral_;          // their offset across psi_d, for the neighbour walk

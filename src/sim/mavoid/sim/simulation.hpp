@@ -46,11 +46,12 @@ struct SimParams {
   vehicle::WindParams wind;
   vehicle::SensorParams sensors;
   vehicle::AutopilotParams autopilot;
-  // The laser ranger and the aircraft's scan scheduler (paper §IV.A); off unless enabled.
+  // The laser ranger and the aircraft's reactive planner (paper §IV); off unless enabled. The
+  // scan's laser range and gimbal limits are the laser's. reactive.avoidance.turn_radius_m of 0
+  // takes the mission's turn radius.
   bool laser_enabled = false;
   vehicle::LaserParams laser;
-  reactive::ScanParams scan;
-  std::size_t point_capacity = 256;
+  vehicle::ReactiveParams reactive;
 };
 
 std::string validate(const SimParams& p);
@@ -68,10 +69,17 @@ struct TelemetrySample {
   double clearance_m = 0.0;           // last sampled distance to the nearest obstacle
   double terrain_height_m = 0.0;      // ground altitude under the aircraft
   Vec3 wind_ned_mps{Vec3::Zero()};
+  bool avoiding = false;              // on the reactive planner's path round a pop-up
 };
 
-enum class EventKind { kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout, kLaserShot };
+enum class EventKind {
+  kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout,
+  kLaserShot,   // record: index into FlightResult::laser
+  kAvoidance,   // record: index into FlightResult::decisions
+};
 const char* to_string(EventKind kind);
+
+inline constexpr std::size_t kNoRecord = static_cast<std::size_t>(-1);
 
 struct Event {
   double t_s = 0.0;
@@ -79,6 +87,26 @@ struct Event {
   Vec3 position_ned_m{Vec3::Zero()};
   std::size_t waypoint = 0;   // the waypoint flown towards after the event
   std::string detail;         // human-readable: which piece, which obstacle, ...
+  std::size_t record = kNoRecord;
+};
+
+// One laser shot: where the beam went (truth) and what the aircraft made of it.
+struct LaserRecord {
+  double t_s = 0.0;
+  Vec3 origin_ned_m{Vec3::Zero()};
+  Vec3 end_ned_m{Vec3::Zero()};       // the return, or the beam's end at the range limit
+  bool hit = false;
+  bool dropout = false;
+  bool dimension_scan = false;        // else the trajectory scan aimed it
+  vehicle::ReturnKind seen_as = vehicle::ReturnKind::kMiss;
+};
+
+// A reactive decision that changed the path, with what the planner saw: the obstacle points it
+// was given and every triangle side it weighed (AvoidanceSide::point indexes points).
+struct DecisionRecord {
+  vehicle::ReactiveDecision decision;
+  std::vector<Vec2> points;
+  std::vector<reactive::AvoidanceSide> sides;
 };
 
 struct Collision {
@@ -97,6 +125,14 @@ struct FlightSummary {
   double max_cross_track_m = 0.0;   // from the kappa-trajectory pieces, over the whole flight
   double rms_cross_track_m = 0.0;
   double max_navigation_error_m = 0.0;  // horizontal, the autopilot's estimate against the truth
+  // The reactive planner (cross-track figures above leave out the time spent avoiding).
+  std::size_t avoidances = 0;       // times the aircraft left the mission for a pop-up
+  std::size_t resumes = 0;          // and came back to it
+  std::size_t untrackable = 0;      // decisions that found no side trackable in time
+  double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
+  double time_avoiding_s = 0.0;
+  std::size_t laser_shots = 0;
+  std::size_t obstacle_returns = 0; // returns the aircraft took for unmapped obstacles
   double flight_time_s = 0.0;
   double distance_flown_m = 0.0;
   std::size_t waypoints_reached = 0;
@@ -112,12 +148,16 @@ struct FlightResult {
   std::vector<Event> events;
   FlightSummary summary;
   std::vector<planning::FlownPiece> planned_trajectory;  // the kappa-trajectory of the mission
+  std::vector<LaserRecord> laser;
+  std::vector<DecisionRecord> decisions;
 };
 
 class Simulation {
  public:
-  // world is the truth the simulator knows (the aircraft's code never sees it).
-  Simulation(const world::World& world, Mission mission, SimParams params);
+  // world is the truth the simulator knows (the aircraft's code never sees it). map is the a
+  // priori world the mission was planned in, which the aircraft carries: laser returns from
+  // it are known obstacles. Null: the truth is the map (nothing pops up).
+  Simulation(const world::World& world, Mission mission, SimParams params, const world::World* map = nullptr);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -136,7 +176,9 @@ class Simulation {
  private:
   void record_telemetry(const vehicle::AircraftState& s);
   void finish(const std::string& reason, EventKind kind);
+  void record_reactive(const vehicle::AircraftState& s, std::size_t laser_record);
   const world::World& world_;
+  const world::World* map_;
   Mission mission_;
   SimParams params_;
   std::unique_ptr<vehicle::AircraftModel> model_;
@@ -145,6 +187,8 @@ class Simulation {
   std::unique_ptr<vehicle::SensorSuite> sensors_;
   std::unique_ptr<vehicle::LaserRanger> laser_;
   std::uint32_t laser_shots_ = 0;
+  std::uint32_t decisions_seen_ = 0;
+  bool was_avoiding_ = false;
   FlightResult result_;
   bool done_ = false;
   std::uint64_t steps_ = 0;
@@ -159,6 +203,11 @@ class Simulation {
 };
 
 // Runs a whole flight.
-FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params);
+FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,
+                 const world::World* map = nullptr);
+
+// The truth for a flight with pop-ups: the map's terrain and buildings plus the pop-up
+// buildings (ids "popup 1", "popup 2", ... where they have none).
+world::World with_popups(const world::World& map, std::vector<world::Building> popups);
 
 }  // namespace mavoid::sim

@@ -16,6 +16,7 @@
 #include "mavoid/vehicle/navigation.hpp"
 #include "mavoid/vehicle/path_follower.hpp"
 #include "mavoid/vehicle/path_manager.hpp"
+#include "mavoid/vehicle/reactive_guidance.hpp"
 #include "mavoid/vehicle/state.hpp"
 
 namespace mavoid::vehicle {
@@ -86,6 +87,7 @@ struct AutopilotStatus {
   double pitch_cmd_rad = 0.0;
   double altitude_cmd_m = 0.0;
   std::uint32_t switches = 0;      // count of path-manager transitions so far
+  bool avoiding = false;           // flying round a pop-up obstacle (the reactive planner's path)
 };
 
 class Autopilot {
@@ -101,13 +103,18 @@ class Autopilot {
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
   [[nodiscard]] const PathManager& manager() const { return manager_; }
 
-  // The laser scan of paper §IV.A: the scheduler and the point memory are the aircraft's. After
-  // enable_scanning, laser_aim() says where to point the beam for the next shot, and update()
-  // stores each fresh return in the memory.
-  void enable_scanning(const reactive::ScanParams& params, std::size_t capacity, std::uint64_t seed);
-  [[nodiscard]] bool scanning() const { return scheduler_.has_value(); }
+  // The reactive planner of paper §IV in the loop (ReactiveGuidance): after enable_reactive,
+  // laser_aim() says where to point the beam for the next shot, update() stores each fresh
+  // return and runs the avoidance decision, and an obstacle on the mission path is flown round
+  // on the chosen triangle side before the mission resumes. map: the a priori world the mission
+  // was planned in, whose obstacles are known (may be null).
+  void enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map);
+  [[nodiscard]] bool scanning() const { return reactive_.has_value(); }
   reactive::ScanAim laser_aim();
-  [[nodiscard]] const reactive::PointMemory* points() const { return memory_ ? &*memory_ : nullptr; }
+  [[nodiscard]] const reactive::PointMemory* points() const { return reactive_ ? &reactive_->memory() : nullptr; }
+  [[nodiscard]] const ReactiveGuidance* reactive() const { return reactive_ ? &*reactive_ : nullptr; }
+  // What the last fresh laser return was, to the aircraft.
+  [[nodiscard]] ReturnKind last_return() const { return last_return_; }
 
  private:
   AutopilotParams p_;
@@ -119,8 +126,8 @@ class Autopilot {
   AutopilotStatus status_;
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
-  std::optional<reactive::ScanScheduler> scheduler_;
-  std::optional<reactive::PointMemory> memory_;
+  std::optional<ReactiveGuidance> reactive_;
+  ReturnKind last_return_ = ReturnKind::kMiss;
   [[nodiscard]] reactive::AircraftPose pose() const;
 };
 

@@ -52,9 +52,16 @@ class PathManager {
   // Distance to the trajectory round the current piece: the nearer of the current and the
   // previous piece, since with turn anticipation the aircraft starts a piece just before it.
   [[nodiscard]] double distance_to_trajectory_m(const Vec2& position_ne_m) const;
+  // Horizontal distance from a point to the pieces still to fly, from the current one on until
+  // horizon_m of their length is covered (infinity when finished): is an obstacle on the path?
+  [[nodiscard]] double distance_ahead_m(const Vec2& point_ne_m, double horizon_m) const;
+  // Storage for missions of up to this many waypoints, so that later loads allocate nothing
+  // (the reactive planner's avoidance paths are loaded in flight).
+  void reserve(std::size_t waypoints);
 
  private:
   std::vector<ManagedPiece> pieces_;
+  std::vector<Vec3> scratch_;
   std::size_t index_ = 0;
 };
 

@@ -1,0 +1,132 @@
+// The reactive planner in the loop (paper §IV-V): pop-up buildings that the map does not hold,
+// seen by the laser and flown round on a triangle side, then the mission resumed.
+#include <gtest/gtest.h>
+
+#include "mavoid/sim/simulation.hpp"
+
+namespace mavoid::sim {
+namespace {
+
+using geometry::ned_from;
+
+world::Building box(const Vec2& centre, double width_n, double width_e, double height_m, const std::string& id = "") {
+  world::Building b;
+  b.footprint = geometry::make_rectangle(centre - Vec2{width_n / 2, width_e / 2}, centre + Vec2{width_n / 2, width_e / 2});
+  b.top_alt_m = height_m;
+  b.id = id;
+  return b;
+}
+
+world::World open_field(std::vector<world::Building> buildings = {}) {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-400, -600});
+  bounds.horizontal.extend(Vec2{1400, 600});
+  return world::World(bounds, world::Terrain::flat(), std::move(buildings));
+}
+
+// Fig. 10: a straight waypoint path through one 20 m wide building; r_t 30 m, triangle_length
+// 90 m, triangle_width 35 m, laser at 3 Hz.
+SimParams fig10_params(vehicle::ModelKind model, std::uint64_t seed) {
+  SimParams p;
+  p.model = model;
+  p.seed = seed;
+  p.autopilot.airspeed_mps = 20.0;  // not stated in the paper; the Aerosonde sinks below about 17 m/s
+  p.laser_enabled = true;
+  p.laser.rate_hz = 3.0;
+  p.reactive.avoidance = {90.0, 35.0, 30.0};
+  return p;
+}
+
+Mission straight_north(double altitude_m = 40.0) {
+  Mission m;
+  m.waypoints = {ned_from(0, 0, altitude_m), ned_from(1000, 0, altitude_m)};
+  m.flight.turn_radius_m = 30.0;
+  return m;
+}
+
+TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 60)});
+  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+    const FlightResult r = fly(truth, straight_north(), fig10_params(model, 1), &map);
+    const std::string what = vehicle::to_string(model);
+    ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+    EXPECT_FALSE(r.summary.collided) << what << ": " << (r.summary.collision ? r.summary.collision->obstacle : "");
+    EXPECT_TRUE(r.summary.completed) << what;
+    EXPECT_GE(r.summary.avoidances, 1u) << what;
+    EXPECT_GE(r.summary.resumes, 1u) << what;
+    EXPECT_GT(r.summary.obstacle_returns, 3u) << what;
+    // It went round: at the building's row it was beside it, by at least the side's offset less
+    // the building's half width, and it ended back on the path.
+    double offset_at_building = 0.0;
+    for (const TelemetrySample& s : r.telemetry)
+      if (std::abs(s.position_ned_m.x() - 500.0) < 10.0) offset_at_building = std::max(offset_at_building, std::abs(s.position_ned_m.y()));
+    EXPECT_GT(offset_at_building, 17.5) << what;
+    EXPECT_LT(offset_at_building, 80.0) << what;
+    EXPECT_LT(std::abs(r.telemetry.back().position_ned_m.y()), 3.0) << what;
+    EXPECT_GT(r.summary.min_clearance_m, 2.0) << what;
+    // The first avoidance began before the building, no later than 1.25 triangle_length from it.
+    const auto first = std::find_if(r.events.begin(), r.events.end(), [](const Event& e) { return e.kind == EventKind::kAvoidance; });
+    ASSERT_NE(first, r.events.end());
+    EXPECT_LT(first->position_ned_m.x(), 490.0 - 90.0 * 0.8) << what;
+    EXPECT_GT(first->position_ned_m.x(), 490.0 - 1.25 * 90.0 - 10.0) << what;
+  }
+}
+
+TEST(ReactiveFlight, WithoutTheReactivePlannerTheSameFlightHitsTheBuilding) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 60)});
+  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 1);
+  p.reactive.avoid = false;
+  const FlightResult r = fly(truth, straight_north(), p, &map);
+  ASSERT_TRUE(r.summary.collided);
+  EXPECT_EQ(r.summary.collision->obstacle.rfind("building popup 1", 0), 0u) << r.summary.collision->obstacle;
+  EXPECT_EQ(r.summary.avoidances, 0u);
+  EXPECT_GT(r.summary.obstacle_returns, 3u);  // it saw it all the same
+}
+
+TEST(ReactiveFlight, MappedBuildingsBesideThePathAreKnownAndNotAvoided) {
+  // Two mapped buildings 25 m either side of the path: the laser hits them, the aircraft knows
+  // them from its map and flies straight on.
+  const world::World map = open_field({box({500, 45}, 40, 40, 60, "east"), box({500, -45}, 40, 40, 60, "west")});
+  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 2);
+  const FlightResult r = fly(map, straight_north(), p, &map);
+  EXPECT_FALSE(r.summary.collided);
+  EXPECT_EQ(r.summary.avoidances, 0u);
+  EXPECT_EQ(r.summary.obstacle_returns, 0u);
+  std::size_t known = 0;
+  for (const LaserRecord& l : r.laser) known += l.seen_as == vehicle::ReturnKind::kKnown ? 1 : 0;
+  EXPECT_GT(known, 0u);
+}
+
+TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 20)});  // 20 m roof, flight at 40 m
+  const FlightResult r = fly(truth, straight_north(), fig10_params(vehicle::ModelKind::kGuidance, 3), &map);
+  EXPECT_FALSE(r.summary.collided);
+  EXPECT_EQ(r.summary.avoidances, 0u);
+}
+
+// Many placements and seeds: the decision records say what was weighed, every decision that
+// flew a side flew one not crossed, and the flights are deterministic.
+TEST(ReactiveFlight, DecisionsAreRecordedAndReproducible) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {box({500, 8}, 25, 30, 60), box({640, -30}, 20, 20, 60)});
+  const SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 5);
+  const FlightResult a = fly(truth, straight_north(), p, &map);
+  const FlightResult b = fly(truth, straight_north(), p, &map);
+  ASSERT_EQ(a.decisions.size(), b.decisions.size());
+  ASSERT_FALSE(a.decisions.empty());
+  ASSERT_EQ(a.telemetry.size(), b.telemetry.size());
+  EXPECT_EQ(a.telemetry.back().position_ned_m, b.telemetry.back().position_ned_m);
+  for (const DecisionRecord& d : a.decisions) {
+    if (d.decision.kind == vehicle::ReactiveDecision::Kind::kResume) continue;
+    EXPECT_FALSE(d.sides.empty());
+    ASSERT_TRUE(d.decision.has_side);
+    EXPECT_FALSE(d.decision.side.crossed);
+    for (const auto& s : d.sides) ASSERT_LT(s.point, d.points.size());
+  }
+}
+
+}  // namespace
+}  // namespace mavoid::sim

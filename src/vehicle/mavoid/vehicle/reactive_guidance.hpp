@@ -1,0 +1,134 @@
+#pragma once
+// The reactive planner in the loop (paper §IV): the aircraft's laser scan, its memory of what
+// the beam found, and the avoidance decision of §IV.B, turned into a path for the path manager.
+// It is the autopilot's: it sees the navigation estimate and the laser's ranges, never the
+// simulator. Our reading of what the paper leaves open (docs/reactive.md, "In the loop"):
+//  - A return that the a priori map explains (within map_tolerance_m of a mapped building or of
+//    the terrain) is a known obstacle, already planned round: it is stored as a free beam up to
+//    the return, not as an obstacle point. So is one more than below_margin_m below the
+//    commanded altitude: the aircraft passes over it.
+//  - On every fresh return, while tracking the mission: if a stored obstacle point ahead lies
+//    within triangle_width/2 of the mission's path ahead, the six steps run with psi_d the
+//    course the path follower commands toward the mission path, and the chosen side is flown.
+//  - While avoiding, psi_d is held at its value when the avoidance began (so the triangles do not
+//    turn as the aircraft leaves the path), and each return re-runs the steps: the aircraft keeps
+//    to its side and moves to another side of that side's sign only when the one flown is crossed
+//    by a newly seen triangle or cannot be tracked.
+//  - The side is flown by a second PathManager: apex, base corner, then on along psi_d. The
+//    mission is resumed once no obstacle point within triangle_width/2 of its path is ahead of
+//    the aircraft less resume_margin_m (triangle_width/2 by default: the unseen depth of an
+//    obstacle is taken to be like its width).
+//  - A side is flown with its continuation along psi_d, so of the sides step 4 keeps, those whose
+//    continuation crosses no triangle either are preferred (then step 6's cheapest).
+//  - When no side can be tracked in time (step 5 drops them all), the cheapest uncrossed side is
+//    flown anyway and the decision says so: steering away late beats flying on into the obstacle.
+// Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
+// nothing.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "mavoid/reactive/avoidance.hpp"
+#include "mavoid/reactive/point_memory.hpp"
+#include "mavoid/reactive/scan_scheduler.hpp"
+#include "mavoid/vehicle/path_manager.hpp"
+#include "mavoid/vehicle/sensors.hpp"
+#include "mavoid/world/world.hpp"
+
+namespace mavoid::vehicle {
+
+struct ReactiveParams {
+  reactive::ScanParams scan;             // its triangle_width_m is set from avoidance's
+  reactive::AvoidanceParams avoidance;   // triangle_length_m, triangle_width_m, turn_radius_m (r_t)
+  std::size_t point_capacity = 256;      // laser points remembered
+  bool avoid = true;                     // false: scan and remember, but never leave the mission
+  double map_tolerance_m = 3.0;          // a return this close to the a priori map is a known obstacle
+  double below_margin_m = 10.0;          // a return this far below the commanded altitude is flown over
+  double resume_margin_m = -1.0;         // negative: triangle_width / 2
+};
+
+std::string validate(const ReactiveParams& p);
+
+// What the aircraft made of one laser return.
+enum class ReturnKind { kMiss, kObstacle, kKnown, kBelow };
+const char* to_string(ReturnKind kind);
+
+// A decision that changed what the aircraft flies, or found it could not be changed for the better.
+struct ReactiveDecision {
+  enum class Kind {
+    kAvoid,         // an obstacle on the mission path: a side chosen, avoidance begins
+    kSwitch,        // while avoiding: another side chosen
+    kResume,        // the obstacles are behind: back to the mission
+    kUntrackable,   // no side can be tracked in time; the cheapest uncrossed one is flown
+    kBlocked,       // every side crossed (cannot happen with the paper's triangles; kept honest)
+  } kind = Kind::kAvoid;
+  double t_s = 0.0;
+  Vec2 position_ne_m{Vec2::Zero()};
+  double course_rad = 0.0;
+  double psi_d_rad = 0.0;
+  std::size_t points_considered = 0;  // after step 2
+  bool has_side = false;
+  reactive::AvoidanceSide side;       // the side now flown (when has_side)
+};
+const char* to_string(ReactiveDecision::Kind kind);
+
+class ReactiveGuidance {
+ public:
+  // map: the a priori world the mission was planned in (may be null: every return is new).
+  ReactiveGuidance(const ReactiveParams& params, std::uint64_t seed, const world::World* map);
+
+  // Where to point the beam next (§IV.A). path: the one being followed, whose side of an
+  // obstacle the dimension scan favours (may be null).
+  reactive::ScanAim aim(const reactive::AircraftPose& pose, const FollowPath* path);
+  // Stores a fresh return and says what it was.
+  ReturnKind record(const reactive::AircraftPose& pose, const LaserReturn& laser, double altitude_cmd_m);
+  // One decision after a fresh return. psi_d_rad: the course the follower commands toward the
+  // mission's current piece. Returns true when it made a ReactiveDecision (last_decision()).
+  bool decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad, const PathManager& mission,
+              double t_s);
+  // Advances the avoidance path's pieces (half-plane switching), while avoiding.
+  void advance(const Vec2& position_ne_m, double lead_m);
+
+  [[nodiscard]] bool avoiding() const { return avoiding_; }
+  [[nodiscard]] const PathManager& avoidance_path() const { return avoidance_path_; }
+  [[nodiscard]] const ReactiveDecision& last_decision() const { return decision_; }
+  [[nodiscard]] std::uint32_t decision_count() const { return decisions_; }
+  // The last planner run: the obstacle points it was given (horizontal) and its sides.
+  [[nodiscard]] const std::vector<Vec2>& points() const { return points_; }
+  [[nodiscard]] const std::vector<reactive::AvoidanceSide>& sides() const { return planner_.sides(); }
+  [[nodiscard]] const reactive::PointMemory& memory() const { return memory_; }
+  [[nodiscard]] const ReactiveParams& params() const { return p_; }
+
+ private:
+  void gather();
+  // An obstacle point within triangle_width/2 of the mission's path, not more than behind_m
+  // behind the aircraft along ahead, within 1.25 triangle_length (step 2's reach).
+  [[nodiscard]] bool threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
+                                  double behind_m) const;
+  bool fly_side(const reactive::AvoidanceSide& side);
+  // The cheapest side of the last run not crossed, of this sign (0: either), trackable if asked;
+  // of those, one whose continuation along psi_d crosses no triangle if there is one.
+  [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, bool need_trackable) const;
+  [[nodiscard]] bool continuation_clear(const reactive::AvoidanceSide& side) const;
+  [[nodiscard]] Vec2 point_of(const reactive::AvoidanceSide& side) const;
+  ReactiveParams p_;
+  const world::World* map_;
+  reactive::ScanScheduler scheduler_;
+  reactive::PointMemory memory_;
+  reactive::AvoidancePlanner planner_;
+  PathManager avoidance_path_;
+  std::vector<Vec3> avoidance_waypoints_;
+  std::vector<Vec2> points_;
+  bool avoiding_ = false;
+  double held_psi_d_rad_ = 0.0;
+  double planner_psi_d_rad_ = 0.0;   // the last planner run's
+  reactive::AvoidanceSide flown_;
+  Vec2 flown_point_{Vec2::Zero()};   // the obstacle point whose triangle the flown side belongs to
+  Vec2 beyond_{Vec2::Zero()};        // where the avoidance path ends, on along psi_d
+  bool blocked_said_ = false;
+  ReactiveDecision decision_;
+  std::uint32_t decisions_ = 0;
+};
+
+}  // namespace mavoid::vehicle

@@ -1,0 +1,256 @@
+#include "mavoid/vehicle/reactive_guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace mavoid::vehicle {
+
+namespace {
+
+constexpr double kNoSide = std::numeric_limits<double>::infinity();
+
+// The point of the path being followed nearest to q: the planned path's side of an obstacle.
+Vec2 nearest_on(const FollowPath& path, const Vec2& q) {
+  if (path.kind == PathKind::kOrbit) {
+    const Vec2 d = q - path.center_ne_m;
+    const double r = d.norm();
+    return r > 1e-9 ? Vec2(path.center_ne_m + path.radius_m / r * d) : path.center_ne_m;
+  }
+  return path.origin_ne_m + (q - path.origin_ne_m).dot(path.direction_ne) * path.direction_ne;
+}
+
+}  // namespace
+
+std::string validate(const ReactiveParams& p) {
+  auto check = [](const char* field, double v, double lo, double hi) -> std::string {
+    if (std::isfinite(v) && v > lo && v <= hi) return {};
+    return fmt::format("reactive.{} = {} is out of range ({}, {}]", field, v, lo, hi);
+  };
+  for (const std::string& m : {check("triangle_length_m", p.avoidance.triangle_length_m, 0.0, 2000.0),
+                               check("triangle_width_m", p.avoidance.triangle_width_m, 0.0, 1000.0),
+                               check("turn_radius_m", p.avoidance.turn_radius_m, 0.0, 1000.0),
+                               check("map_tolerance_m", p.map_tolerance_m, 0.0, 50.0),
+                               check("below_margin_m", p.below_margin_m, 0.0, 1000.0)}) {
+    if (!m.empty()) return m;
+  }
+  if (p.point_capacity < 1 || p.point_capacity > 100000)
+    return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
+  if (!std::isfinite(p.resume_margin_m) || p.resume_margin_m > 1000.0)
+    return fmt::format("reactive.resume_margin_m = {} is out of range (negative for triangle_width/2, up to 1000]",
+                       p.resume_margin_m);
+  return {};
+}
+
+const char* to_string(ReturnKind kind) {
+  switch (kind) {
+    case ReturnKind::kMiss: return "miss";
+    case ReturnKind::kObstacle: return "obstacle";
+    case ReturnKind::kKnown: return "known";
+    case ReturnKind::kBelow: return "below";
+  }
+  return "?";
+}
+
+const char* to_string(ReactiveDecision::Kind kind) {
+  switch (kind) {
+    case ReactiveDecision::Kind::kAvoid: return "avoid";
+    case ReactiveDecision::Kind::kSwitch: return "switch_side";
+    case ReactiveDecision::Kind::kResume: return "resume";
+    case ReactiveDecision::Kind::kUntrackable: return "untrackable";
+    case ReactiveDecision::Kind::kBlocked: return "blocked";
+  }
+  return "?";
+}
+
+ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t seed, const world::World* map)
+    : p_(params),
+      map_(map),
+      scheduler_([&] {
+        reactive::ScanParams scan = params.scan;
+        scan.triangle_width_m = params.avoidance.triangle_width_m;
+        return scan;
+      }(), seed),
+      memory_(params.point_capacity),
+      planner_(params.avoidance, params.point_capacity) {
+  if (p_.resume_margin_m < 0.0) p_.resume_margin_m = 0.5 * p_.avoidance.triangle_width_m;
+  avoidance_path_.reserve(3);
+  avoidance_waypoints_.reserve(3);
+  points_.reserve(params.point_capacity);
+}
+
+reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, const FollowPath* path) {
+  int preferred_side = 0;
+  if (path) {
+    // The side of the nearest stored obstacle point's line of sight that the planned path lies on.
+    const Vec2 a = pose.position_ned_m.head<2>();
+    double best = kNoSide;
+    for (std::size_t i = 0; i < memory_.size(); ++i) {
+      if (!memory_[i].hit) continue;
+      const Vec2 q = memory_[i].position_ned_m.head<2>();
+      const double d = (q - a).squaredNorm();
+      if (d < best) {
+        best = d;
+        const double c = geometry::cross2(q - a, nearest_on(*path, q) - a);
+        preferred_side = c > 0.0 ? 1 : (c < 0.0 ? -1 : 0);
+      }
+    }
+  }
+  return scheduler_.next(pose, memory_, preferred_side);
+}
+
+ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const LaserReturn& laser,
+                                    double altitude_cmd_m) {
+  const double range = laser.hit ? laser.range_m : scheduler_.params().laser_range_m;
+  reactive::ScanPoint point;
+  point.origin_ned_m = pose.position_ned_m;
+  point.position_ned_m =
+      reactive::beam_point_ned(pose.position_ned_m, laser.fired, pose.roll_rad, pose.pitch_rad, pose.yaw_rad, range);
+  point.t_s = laser.t_s;
+  point.shot = laser.shot;
+  ReturnKind kind = ReturnKind::kMiss;
+  if (laser.hit) {
+    kind = ReturnKind::kObstacle;
+    if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * p_.map_tolerance_m) <= p_.map_tolerance_m)
+      kind = ReturnKind::kKnown;
+    else if (geometry::altitude_of(point.position_ned_m) < altitude_cmd_m - p_.below_margin_m)
+      kind = ReturnKind::kBelow;
+  }
+  // Known and low returns are stored as free beams up to the return: nothing new in the way there.
+  point.hit = kind == ReturnKind::kObstacle;
+  memory_.add(point);
+  return kind;
+}
+
+void ReactiveGuidance::gather() {
+  points_.clear();
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (memory_[i].hit) points_.push_back(memory_[i].position_ned_m.head<2>());
+  }
+}
+
+bool ReactiveGuidance::threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
+                                    double behind_m) const {
+  const double reach = 1.25 * p_.avoidance.triangle_length_m;
+  const double half_width = 0.5 * p_.avoidance.triangle_width_m;
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (!memory_[i].hit) continue;
+    const Vec2 q = memory_[i].position_ned_m.head<2>();
+    const Vec2 d = q - position;
+    if (d.dot(ahead) < -behind_m || d.squaredNorm() > (reach + behind_m) * (reach + behind_m)) continue;
+    if (mission.distance_ahead_m(q, reach + behind_m) <= half_width) return true;
+  }
+  return false;
+}
+
+bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
+  const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
+  const Vec2 beyond = side.end + 3.0 * p_.avoidance.triangle_length_m * u;
+  avoidance_waypoints_.clear();
+  avoidance_waypoints_.push_back({side.apex.x(), side.apex.y(), 0.0});
+  avoidance_waypoints_.push_back({side.end.x(), side.end.y(), 0.0});
+  avoidance_waypoints_.push_back({beyond.x(), beyond.y(), 0.0});
+  // kappa 0 flies over the base corner, never inside it: the side's full offset is kept.
+  if (!avoidance_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) return false;
+  flown_ = side;
+  flown_point_ = side.end - side.side * 0.5 * p_.avoidance.triangle_width_m *
+                                geometry::right_normal(geometry::unit_from_heading(held_psi_d_rad_));
+  beyond_ = beyond;
+  return true;
+}
+
+Vec2 ReactiveGuidance::point_of(const reactive::AvoidanceSide& side) const {
+  const Vec2 n = geometry::right_normal(geometry::unit_from_heading(planner_psi_d_rad_));
+  return side.end - side.side * 0.5 * p_.avoidance.triangle_width_m * n;
+}
+
+bool ReactiveGuidance::continuation_clear(const reactive::AvoidanceSide& side) const {
+  const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
+  return !planner_.crosses_triangle(side.end, side.end + 3.0 * p_.avoidance.triangle_length_m * u, point_of(side));
+}
+
+const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, bool need_trackable) const {
+  // The cheapest (step 6) of those whose continuation is clear too, else the cheapest.
+  const reactive::AvoidanceSide* best = nullptr;
+  const reactive::AvoidanceSide* best_clear = nullptr;
+  for (const reactive::AvoidanceSide& s : planner_.sides()) {
+    if (s.crossed || (need_trackable && !s.trackable) || (sign != 0 && s.side != sign)) continue;
+    if (!best || s.cost_m < best->cost_m) best = &s;
+    if ((!best_clear || s.cost_m < best_clear->cost_m) && continuation_clear(s)) best_clear = &s;
+  }
+  return best_clear ? best_clear : best;
+}
+
+bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
+                              const PathManager& mission, double t_s) {
+  if (!p_.avoid || mission.finished()) return false;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
+    decision_ = {};
+    decision_.kind = kind;
+    decision_.t_s = t_s;
+    decision_.position_ne_m = position;
+    decision_.course_rad = course_rad;
+    decision_.psi_d_rad = held_psi_d_rad_;
+    decision_.points_considered = considered;
+    if (side) {
+      decision_.has_side = true;
+      decision_.side = *side;
+    }
+    ++decisions_;
+    return true;
+  };
+
+  if (!avoiding_) {
+    if (!threat_ahead(position, geometry::unit_from_heading(course_rad), mission, 0.0)) {
+      blocked_said_ = false;
+      return false;
+    }
+    held_psi_d_rad_ = psi_d_rad;
+    gather();
+    const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, psi_d_rad, points_.data(), points_.size());
+    if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
+    const bool trackable = d.status == reactive::AvoidanceDecision::Status::kAvoid;
+    planner_psi_d_rad_ = psi_d_rad;
+    const reactive::AvoidanceSide* side = choose(0, trackable);
+    if (!side || !fly_side(*side)) {
+      // Said once per approach: the decision is re-run at every return, and stays blocked.
+      if (blocked_said_) return false;
+      blocked_said_ = true;
+      return note(ReactiveDecision::Kind::kBlocked, nullptr, d.points_considered);
+    }
+    avoiding_ = true;
+    return note(trackable ? ReactiveDecision::Kind::kAvoid : ReactiveDecision::Kind::kUntrackable, side,
+                d.points_considered);
+  }
+
+  // Avoiding: resume once the obstacles on the mission path are behind.
+  const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
+  if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
+    avoiding_ = false;
+    return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
+  gather();
+  const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, held_psi_d_rad_, points_.data(), points_.size());
+  planner_psi_d_rad_ = held_psi_d_rad_;
+  if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;
+  // Keep the side flown while no newly seen triangle crosses it (its own tracking point lies
+  // beyond its end once the aircraft is on it, so step 5 says nothing about it).
+  if (!planner_.crosses_triangle(flown_.apex, flown_.end, flown_point_) &&
+      !planner_.crosses_triangle(flown_.end, beyond_, flown_point_))
+    return false;
+  const reactive::AvoidanceSide* side = choose(flown_.side, true);
+  if (!side) side = choose(0, true);
+  if (!side) side = choose(flown_.side, false);
+  if (!side) return false;  // nothing better: stay on the side flown
+  if ((side->apex - flown_.apex).norm() < 0.5 && (side->end - flown_.end).norm() < 0.5) return false;  // the same side
+  if (!fly_side(*side)) return false;
+  return note(ReactiveDecision::Kind::kSwitch, side, d.points_considered);
+}
+
+void ReactiveGuidance::advance(const Vec2& position_ne_m, double lead_m) {
+  if (avoiding_) avoidance_path_.update(position_ne_m, lead_m);
+}
+
+}  // namespace mavoid::vehicle
