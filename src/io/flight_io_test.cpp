@@ -441,7 +441,7 @@ TEST(ScenarioErrors, OutOfRangeNamesFileFieldValueAndRange) {
 TEST(ScenarioErrors, UnknownKeysAtEveryLevel) {
   EXPECT_EQ(error_of(kMinimal + "wnd: {}\n"),
             "test.yaml: unknown key 'wnd' (expected one of: name, description, seed, world, mission, planner, aircraft, "
-            "autopilot, wind, sensors, sim)");
+            "autopilot, wind, sensors, sim, popups, laser, reactive)");
   EXPECT_EQ(error_of(kMinimal + "wind: {stedy_ned_mps: [0, 1, 0]}\n"),
             "test.yaml: wind: unknown key 'stedy_ned_mps' (expected one of: steady_ned_mps, gusts)");
   EXPECT_EQ(error_of(kMinimal + "autopilot: {follower: {k_lin: 1}}\n"),
@@ -453,6 +453,65 @@ TEST(ScenarioErrors, UnknownKeysAtEveryLevel) {
   // Radians are not accepted where the file speaks degrees.
   EXPECT_TRUE(contains(error_of(kMinimal + "sensors: {gyro_sigma_radps: 0.01}\n"), "sensors: unknown key 'gyro_sigma_radps'"));
   EXPECT_EQ(error_of(kMinimal + "sim: {dt_s: 0.01, dt_s: 0.02}\n"), "test.yaml: sim.dt_s: given twice");
+}
+
+TEST(Scenario, PopupsLaserAndReactiveReadBack) {
+  const io::ScenarioLoad l = parse(kMinimal +
+                                   "popups:\n"
+                                   "  - {center_ne_m: [200, 5], size_m: [20, 30], height_m: 60, id: tower}\n"
+                                   "  - {center_ne_m: [300, -5], size_m: [35, 35], height_m: 50}\n"
+                                   "laser: {rate_hz: 10, range_m: 300, fixed_forward: true, azimuth_limit_deg: 45,\n"
+                                   "        elevation_min_deg: -30, elevation_max_deg: 10, range_sigma_m: 0.5,\n"
+                                   "        dropout_probability: 0.1}\n"
+                                   "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
+                                   "           point_capacity: 64, map_tolerance_m: 2, below_margin_m: 5, resume_margin_m: 10}\n");
+  ASSERT_TRUE(l.ok()) << l.error;
+  const io::Scenario& sc = *l.scenario;
+  ASSERT_EQ(sc.popups.size(), 2u);
+  EXPECT_EQ(sc.popups[0].center_ne_m, Vec2(200, 5));
+  EXPECT_EQ(sc.popups[0].width_n_m, 20.0);
+  EXPECT_EQ(sc.popups[0].width_e_m, 30.0);
+  EXPECT_EQ(sc.popups[0].height_m, 60.0);
+  EXPECT_EQ(sc.popups[0].id, "tower");
+  EXPECT_EQ(sc.popups[1].id, "");
+  EXPECT_TRUE(sc.sim.laser_enabled);
+  EXPECT_EQ(sc.sim.laser.rate_hz, 10.0);
+  EXPECT_EQ(sc.sim.laser.range_max_m, 300.0);
+  EXPECT_TRUE(sc.sim.laser.fixed_forward);
+  EXPECT_NEAR(sc.sim.laser.azimuth_limit_rad, geometry::deg_to_rad(45.0), 1e-12);
+  EXPECT_NEAR(sc.sim.laser.elevation_min_rad, geometry::deg_to_rad(-30.0), 1e-12);
+  EXPECT_NEAR(sc.sim.laser.elevation_max_rad, geometry::deg_to_rad(10.0), 1e-12);
+  EXPECT_EQ(sc.sim.laser.range_sigma_m, 0.5);
+  EXPECT_EQ(sc.sim.laser.dropout_probability, 0.1);
+  EXPECT_TRUE(sc.sim.reactive.avoid);
+  EXPECT_EQ(sc.sim.reactive.avoidance.triangle_length_m, 120.0);
+  EXPECT_EQ(sc.sim.reactive.avoidance.triangle_width_m, 55.0);
+  EXPECT_EQ(sc.sim.reactive.avoidance.turn_radius_m, 40.0);
+  EXPECT_EQ(sc.sim.reactive.point_capacity, 64u);
+  EXPECT_EQ(sc.sim.reactive.map_tolerance_m, 2.0);
+  EXPECT_EQ(sc.sim.reactive.below_margin_m, 5.0);
+  EXPECT_EQ(sc.sim.reactive.resume_margin_m, 10.0);
+  // Without the sections: no laser, no pop-ups.
+  const io::ScenarioLoad bare = parse(kMinimal);
+  ASSERT_TRUE(bare.ok());
+  EXPECT_FALSE(bare.scenario->sim.laser_enabled);
+  EXPECT_TRUE(bare.scenario->popups.empty());
+}
+
+TEST(ScenarioErrors, PopupsLaserAndReactive) {
+  EXPECT_EQ(error_of(kMinimal + "popups: [{center_ne_m: [1, 2], size_m: [0, 3], height_m: 9}]\n"),
+            "test.yaml: popups[0].size_m[0] = 0 is out of range (0, 10000]");
+  EXPECT_EQ(error_of(kMinimal + "popups: [{center_ne_m: [1, 2], size_m: [3, 3]}]\n"), "test.yaml: popups[0].height_m: required");
+  EXPECT_EQ(error_of(kMinimal + "popups: {center_ne_m: [1, 2]}\n"),
+            "test.yaml: popups: expected a list of {center_ne_m, size_m, height_m}, got a mapping");
+  EXPECT_EQ(error_of(kMinimal + "laser: {rate_hz: 0}\n"), "test.yaml: laser.rate_hz = 0 is out of range (0, 1000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {dropout_probability: 1}\n"),
+            "test.yaml: laser.dropout_probability = 1 is out of range [0, 1)");
+  EXPECT_EQ(error_of(kMinimal + "reactive: {triangle_length_m: 90}\n"),
+            "test.yaml: reactive: needs the laser (add a laser section, or set reactive.enabled: false)");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {triangle_width_m: -1}\n"),
+            "test.yaml: reactive.triangle_width_m = -1 is out of range (0, 1000]");
+  EXPECT_TRUE(starts(error_of(kMinimal + "laser: {}\nreactive: {width: 3}\n"), "test.yaml: reactive: unknown key 'width'"));
 }
 
 TEST(ScenarioErrors, WorldAndMission) {

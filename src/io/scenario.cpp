@@ -695,11 +695,78 @@ void read_sim(const Section& top, Scenario& sc) {
   s.boolean("real_time", &sc.real_time);
 }
 
+// Pop-up obstacles (paper §IV): boxes in the truth, not in the map.
+void read_popups(const Section& top, Scenario& sc) {
+  const YAML::Node* node = top.find("popups");
+  if (node == nullptr) return;
+  if (!node->IsSequence()) fail(fmt::format("popups: expected a list of {{center_ne_m, size_m, height_m}}, got {}", describe(*node)));
+  for (std::size_t i = 0; i < node->size(); ++i) {
+    const std::string path = fmt::format("popups[{}]", i);
+    const Section s((*node)[i], path, {"center_ne_m", "size_m", "height_m", "id"});
+    for (const char* key : {"center_ne_m", "size_m", "height_m"})
+      if (!s.has(key)) fail(fmt::format("{}.{}: required", path, key));
+    sim::PopupBox b;
+    const std::vector<double> c = to_numbers(*s.find("center_ne_m"), s.path("center_ne_m"), 2, 2, "[N, E] (metres)");
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!closed(-kMaxC, kMaxC).contains(c[k]))
+        fail(fmt::format("{}.center_ne_m[{}] = {} is out of range {}", path, k, c[k], closed(-kMaxC, kMaxC).text()));
+    b.center_ne_m = {c[0], c[1]};
+    const std::vector<double> w = to_numbers(*s.find("size_m"), s.path("size_m"), 2, 2, "[WIDTH_N, WIDTH_E] (metres)");
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!open_closed(0.0, 10000.0).contains(w[k]))
+        fail(fmt::format("{}.size_m[{}] = {} is out of range {}", path, k, w[k], open_closed(0.0, 10000.0).text()));
+    b.width_n_m = w[0];
+    b.width_e_m = w[1];
+    s.number("height_m", &b.height_m, open_closed(0.0, 10000.0));
+    s.text("id", &b.id);
+    sc.popups.push_back(b);
+  }
+}
+
+// The laser ranger (paper §IV.A); the section's presence turns it on.
+void read_laser(const Section& top, Scenario& sc) {
+  const YAML::Node* node = top.find("laser");
+  if (node == nullptr) return;
+  vehicle::LaserParams& p = sc.sim.laser;
+  const Section s(*node, "laser",
+                  {"enabled", "rate_hz", "range_m", "fixed_forward", "azimuth_limit_deg", "elevation_min_deg",
+                   "elevation_max_deg", "range_sigma_m", "dropout_probability"});
+  sc.sim.laser_enabled = true;
+  s.boolean("enabled", &sc.sim.laser_enabled);
+  s.number("rate_hz", &p.rate_hz, open_closed(0.0, 1000.0));
+  s.number("range_m", &p.range_max_m, open_closed(0.0, 10000.0));
+  s.boolean("fixed_forward", &p.fixed_forward);
+  s.degrees("azimuth_limit_deg", &p.azimuth_limit_rad, closed(0.0, 180.0));
+  s.degrees("elevation_min_deg", &p.elevation_min_rad, closed(-90.0, 0.0));
+  s.degrees("elevation_max_deg", &p.elevation_max_rad, closed(0.0, 90.0));
+  s.number("range_sigma_m", &p.range_sigma_m, closed(0.0, 100.0));
+  s.number("dropout_probability", &p.dropout_probability, Bounds{0.0, 1.0, false, true});
+}
+
+// The reactive planner (paper §IV.B); needs the laser.
+void read_reactive(const Section& top, Scenario& sc) {
+  const YAML::Node* node = top.find("reactive");
+  if (node == nullptr) return;
+  vehicle::ReactiveParams& p = sc.sim.reactive;
+  const Section s(*node, "reactive",
+                  {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
+                   "map_tolerance_m", "below_margin_m", "resume_margin_m"});
+  s.boolean("enabled", &p.avoid);
+  s.number("triangle_length_m", &p.avoidance.triangle_length_m, open_closed(0.0, 2000.0));
+  s.number("triangle_width_m", &p.avoidance.triangle_width_m, open_closed(0.0, 1000.0));
+  s.number("turn_radius_m", &p.avoidance.turn_radius_m, open_closed(0.0, 1000.0));
+  s.whole("point_capacity", &p.point_capacity, 1, 100000);
+  s.number("map_tolerance_m", &p.map_tolerance_m, open_closed(0.0, 50.0));
+  s.number("below_margin_m", &p.below_margin_m, open_closed(0.0, 1000.0));
+  s.number("resume_margin_m", &p.resume_margin_m, closed(0.0, 1000.0));
+  if (!sc.sim.laser_enabled && p.avoid) fail("reactive: needs the laser (add a laser section, or set reactive.enabled: false)");
+}
+
 Scenario read_scenario(const YAML::Node& root, const std::string& file_label, const std::string& base_dir) {
   if (root.IsNull()) fail("the file is empty (a scenario needs at least world and mission)");
   const Section top(root, "",
                     {"name", "description", "seed", "world", "mission", "planner", "aircraft", "autopilot", "wind", "sensors",
-                     "sim"});
+                     "sim", "popups", "laser", "reactive"});
   Scenario sc;
   sc.sim.airframe = vehicle::aerosonde_airframe();  // the default of sc.airframe, whatever SimParams says
   sc.file = file_label;
@@ -719,6 +786,9 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
   read_wind(top, sc);
   read_sensors(top, sc);
   read_sim(top, sc);
+  read_popups(top, sc);
+  read_laser(top, sc);
+  read_reactive(top, sc);
   sc.sim.seed = sc.seed;
 
   // The structs' own validators, after the file's ranges (which speak in the file's units).
@@ -728,6 +798,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
   if (std::string why = vehicle::validate(sc.sim.wind); !why.empty()) fail(under("wind", why));
   if (std::string why = vehicle::validate(sc.sim.sensors); !why.empty()) fail(under("sensors", why));
   if (std::string why = sim::validate(sc.sim); !why.empty()) fail(why);  // names its fields in full
+  if (std::string why = sim::validate(sc.popups); !why.empty()) fail(why);
   return sc;
 }
 

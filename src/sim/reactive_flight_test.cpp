@@ -17,6 +17,10 @@ world::Building box(const Vec2& centre, double width_n, double width_e, double h
   return b;
 }
 
+PopupBox popup(const Vec2& centre, double width_n, double width_e, double height_m) {
+  return {centre, width_n, width_e, height_m, ""};
+}
+
 world::World open_field(std::vector<world::Building> buildings = {}) {
   world::WorldBounds bounds;
   bounds.horizontal.extend(Vec2{-400, -600});
@@ -46,7 +50,7 @@ Mission straight_north(double altitude_m = 40.0) {
 
 TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
   const world::World map = open_field();
-  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 60)});
+  const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
   for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
     const FlightResult r = fly(truth, straight_north(), fig10_params(model, 1), &map);
     const std::string what = vehicle::to_string(model);
@@ -75,7 +79,7 @@ TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
 
 TEST(ReactiveFlight, WithoutTheReactivePlannerTheSameFlightHitsTheBuilding) {
   const world::World map = open_field();
-  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 60)});
+  const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
   SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 1);
   p.reactive.avoid = false;
   const FlightResult r = fly(truth, straight_north(), p, &map);
@@ -101,7 +105,7 @@ TEST(ReactiveFlight, MappedBuildingsBesideThePathAreKnownAndNotAvoided) {
 
 TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
   const world::World map = open_field();
-  const world::World truth = with_popups(map, {box({500, 0}, 20, 20, 20)});  // 20 m roof, flight at 40 m
+  const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 20)});  // 20 m roof, flight at 40 m
   const FlightResult r = fly(truth, straight_north(), fig10_params(vehicle::ModelKind::kGuidance, 3), &map);
   EXPECT_FALSE(r.summary.collided);
   EXPECT_EQ(r.summary.avoidances, 0u);
@@ -111,7 +115,7 @@ TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
 // flew a side flew one not crossed, and the flights are deterministic.
 TEST(ReactiveFlight, DecisionsAreRecordedAndReproducible) {
   const world::World map = open_field();
-  const world::World truth = with_popups(map, {box({500, 8}, 25, 30, 60), box({640, -30}, 20, 20, 60)});
+  const world::World truth = with_popups(map, {popup({500, 8}, 25, 30, 60), popup({640, -30}, 20, 20, 60)});
   const SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 5);
   const FlightResult a = fly(truth, straight_north(), p, &map);
   const FlightResult b = fly(truth, straight_north(), p, &map);

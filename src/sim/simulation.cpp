@@ -395,11 +395,34 @@ FlightResult fly(const world::World& world, const Mission& mission, const SimPar
 
 namespace mavoid::sim {
 
-world::World with_popups(const world::World& map, std::vector<world::Building> popups) {
+std::string validate(const std::vector<PopupBox>& popups) {
+  for (std::size_t i = 0; i < popups.size(); ++i) {
+    const PopupBox& b = popups[i];
+    const auto bad = [&](const char* field, double v, const char* range) {
+      return fmt::format("popups[{}].{} = {} is out of range {}", i, field, v, range);
+    };
+    if (!(std::abs(b.center_ne_m.x()) <= 1e6)) return bad("north_m", b.center_ne_m.x(), "[-1e6, 1e6]");
+    if (!(std::abs(b.center_ne_m.y()) <= 1e6)) return bad("east_m", b.center_ne_m.y(), "[-1e6, 1e6]");
+    if (!(b.width_n_m > 0.0 && b.width_n_m <= 10000.0)) return bad("width_n_m", b.width_n_m, "(0, 10000]");
+    if (!(b.width_e_m > 0.0 && b.width_e_m <= 10000.0)) return bad("width_e_m", b.width_e_m, "(0, 10000]");
+    if (!(b.height_m > 0.0 && b.height_m <= 10000.0)) return bad("height_m", b.height_m, "(0, 10000]");
+  }
+  return {};
+}
+
+world::World with_popups(const world::World& map, const std::vector<PopupBox>& popups) {
   std::vector<world::Building> buildings = map.buildings();
   for (std::size_t i = 0; i < popups.size(); ++i) {
-    if (popups[i].id.empty()) popups[i].id = fmt::format("popup {}", i + 1);
-    buildings.push_back(std::move(popups[i]));
+    const PopupBox& p = popups[i];
+    const Vec2 half{0.5 * p.width_n_m, 0.5 * p.width_e_m};
+    world::Building b;
+    b.footprint = geometry::make_rectangle(p.center_ne_m - half, p.center_ne_m + half);
+    double ground = map.terrain().height_at(p.center_ne_m);
+    for (const Vec2& corner : b.footprint.vertices) ground = std::min(ground, map.terrain().height_at(corner));
+    b.base_alt_m = ground;
+    b.top_alt_m = map.terrain().height_at(p.center_ne_m) + p.height_m;
+    b.id = p.id.empty() ? fmt::format("popup {}", i + 1) : p.id;
+    buildings.push_back(std::move(b));
   }
   return world::World(map.bounds(), map.terrain(), std::move(buildings), map.origin());
 }

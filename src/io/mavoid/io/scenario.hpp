@@ -40,6 +40,14 @@
 //     perfect: true   (every sigma zero; cannot be combined with a sigma)
 //   sim:        dt_s  max_time_s  telemetry_rate_hz  clearance_rate_hz  clearance_search_m
 //     stop_on_collision  real_time
+//   popups:     [{center_ne_m: [N, E], size_m: [WIDTH_N, WIDTH_E], height_m, id}, ...]
+//               boxes the simulator knows and the map does not (sim::PopupBox; height above
+//               the ground at the centre)
+//   laser:      enabled (true when the section is given)  rate_hz  range_m  fixed_forward
+//     azimuth_limit_deg  elevation_min_deg  elevation_max_deg  range_sigma_m  dropout_probability
+//   reactive:   enabled (true: avoid; false: scan only)  triangle_length_m  triangle_width_m
+//     turn_radius_m (default: the mission's)  point_capacity  map_tolerance_m  below_margin_m
+//     resume_margin_m   (vehicle::ReactiveParams; needs the laser)
 //
 // SI units; angles are in degrees in the file only (the *_deg names) and radians in the
 // structs. Unknown keys are errors at every level, so that a misspelt name is caught.
@@ -94,6 +102,7 @@ struct Scenario {
   std::string airframe = "aerosonde";
   std::string gusts = "off";      // "off", "light", "moderate" or "custom"
   bool real_time = false;         // pace the flight by the wall clock (the caller's business)
+  std::vector<sim::PopupBox> popups;  // in the truth, not in the map the mission is planned on
 
   [[nodiscard]] bool needs_plan() const { return waypoints.empty(); }
 };

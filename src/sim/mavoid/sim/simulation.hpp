@@ -206,8 +206,17 @@ class Simulation {
 FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,
                  const world::World* map = nullptr);
 
-// The truth for a flight with pop-ups: the map's terrain and buildings plus the pop-up
-// buildings (ids "popup 1", "popup 2", ... where they have none).
-world::World with_popups(const world::World& map, std::vector<world::Building> popups);
+// A pop-up obstacle (paper §IV): a box the simulator knows and the map does not, centred at
+// center_ne_m, height_m above the ground at its centre, standing on the lowest ground under it.
+struct PopupBox {
+  Vec2 center_ne_m{Vec2::Zero()};
+  double width_n_m = 20.0, width_e_m = 20.0, height_m = 50.0;
+  std::string id;  // "popup 1", "popup 2", ... when empty
+};
+// Empty, or what is wrong with popups[index] ("popups[1].width_n_m = -3 is out of range ...").
+std::string validate(const std::vector<PopupBox>& popups);
+
+// The truth for a flight with pop-ups: the map's terrain and buildings plus the pop-ups.
+world::World with_popups(const world::World& map, const std::vector<PopupBox>& popups);
 
 }  // namespace mavoid::sim

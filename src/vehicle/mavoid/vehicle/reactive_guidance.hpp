@@ -40,7 +40,9 @@ namespace mavoid::vehicle {
 
 struct ReactiveParams {
   reactive::ScanParams scan;             // its triangle_width_m is set from avoidance's
-  reactive::AvoidanceParams avoidance;   // triangle_length_m, triangle_width_m, turn_radius_m (r_t)
+  // triangle_length_m, triangle_width_m (Fig. 10's 90 m and 35 m) and r_t; in a simulation an
+  // r_t of 0 takes the mission's turn radius (sim::SimParams).
+  reactive::AvoidanceParams avoidance{90.0, 35.0, 0.0};
   std::size_t point_capacity = 256;      // laser points remembered
   bool avoid = true;                     // false: scan and remember, but never leave the mission
   double map_tolerance_m = 3.0;          // a return this close to the a priori map is a known obstacle
