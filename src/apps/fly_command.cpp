@@ -172,6 +172,26 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
       throw BadInput{fmt::format("{}: {}", rate ? "--laser-hz" : "--laser-range", why)};
     }
   }
+  for (const std::string& text : o.popups) {
+    const auto v = parse_numbers(text, 5, 5);
+    if (!v) throw BadInput{fmt::format("--popup '{}': expected N,E,WIDTH_N,WIDTH_E,HEIGHT in metres, five finite numbers", text)};
+    sim::PopupBox b{{(*v)[0], (*v)[1]}, (*v)[2], (*v)[3], (*v)[4], ""};
+    sc.popups.push_back(b);
+    if (std::string why = sim::validate(std::vector<sim::PopupBox>{b}); !why.empty())
+      throw BadInput{fmt::format("--popup '{}': {}", text, why.substr(why.find('.') + 1))};
+  }
+  vehicle::ReactiveParams& r = s.reactive;
+  const auto reactive_option = [&](const char* name, const std::optional<double>& value, double* field, double hi) {
+    if (!value) return;
+    if (!(*value > 0.0 && *value <= hi)) throw BadInput{fmt::format("{} {} is out of range (0, {}] m", name, *value, hi)};
+    *field = *value;
+  };
+  reactive_option("--triangle-length", o.triangle_length_m, &r.avoidance.triangle_length_m, 2000.0);
+  reactive_option("--triangle-width", o.triangle_width_m, &r.avoidance.triangle_width_m, 1000.0);
+  reactive_option("--reactive-turn-radius", o.reactive_turn_radius_m, &r.avoidance.turn_radius_m, 1000.0);
+  if (o.no_reactive) r.avoid = false;
+  // Pop-ups and the reactive options fly with the laser: the paper's aircraft carries it.
+  if (!sc.popups.empty() || o.triangle_length_m || o.triangle_width_m || o.reactive_turn_radius_m) s.laser_enabled = true;
   if (s.model == vehicle::ModelKind::kSixDof &&
       !(s.autopilot.airspeed_mps >= s.airframe.min_airspeed_mps && s.autopilot.airspeed_mps <= s.airframe.max_airspeed_mps))
     throw BadInput{fmt::format("airspeed {} m/s is outside the envelope [{}, {}] m/s of airframe '{}'",
@@ -180,9 +200,11 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
 }
 
 // Steps the simulation, paced by the wall clock when asked (the only clock in the flight).
-sim::FlightResult run_simulation(const world::World& w, const sim::Mission& m, const sim::SimParams& p, bool real_time) {
-  if (!real_time) return sim::fly(w, m, p);
-  sim::Simulation simulation(w, m, p);
+// truth: the world flown in; map: the one planned in, which the aircraft carries.
+sim::FlightResult run_simulation(const world::World& truth, const world::World& map, const sim::Mission& m,
+                                 const sim::SimParams& p, bool real_time) {
+  if (!real_time) return sim::fly(truth, m, p, &map);
+  sim::Simulation simulation(truth, m, p, &map);
   if (!simulation.init().empty()) return simulation.take_result();
   const auto t0 = std::chrono::steady_clock::now();
   while (simulation.step()) {
@@ -237,6 +259,14 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_option("--laser-hz", o.laser_hz, "fly with the laser ranger scanning at this rate (paper: 2-3 Hz; shots go to events.jsonl)");
   app.add_option("--laser-range", o.laser_range_m, "the laser's range limit, m (default 400)");
   app.add_flag("--laser-fixed", o.laser_fixed_forward, "the laser fixed forward, as on the hardware (10 Hz unless --laser-hz)");
+  app.add_option("--popup", o.popups, "a pop-up obstacle the map does not hold: a box N,E,WIDTH_N,WIDTH_E,HEIGHT (m, "
+                 "centred at N,E, HEIGHT above the ground); repeatable; turns the laser on")
+      ->allow_extra_args(false);
+  app.add_option("--triangle-length", o.triangle_length_m, "the reactive planner's triangle_length, m (default 90; paper §IV.B)");
+  app.add_option("--triangle-width", o.triangle_width_m, "the reactive planner's triangle_width, m (default 35; Fig. 12 used 55)");
+  app.add_option("--reactive-turn-radius", o.reactive_turn_radius_m,
+                 "r_t, the turn radius the reactive planner assumes, m (default: the mission's)");
+  app.add_flag("--no-reactive", o.no_reactive, "fly the same run blind: the laser scans and records, the aircraft never turns away");
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
 
@@ -358,7 +388,8 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     out.write("path.plan", io::qgc_plan_json(mission.waypoints, frame, qgc));
 
     const auto wall0 = std::chrono::steady_clock::now();
-    const sim::FlightResult result = run_simulation(w, mission, sc.sim, sc.real_time);
+    const world::World truth = sc.popups.empty() ? w : sim::with_popups(w, sc.popups);
+    const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (result.status != sim::SimStatus::kOk) throw BadInput{result.message};
 
@@ -367,6 +398,32 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     summary["wall_time_s"] = wall_s;
     summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
     summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
+    {
+      nlohmann::json popups = nlohmann::json::array();
+      for (std::size_t i = 0; i < sc.popups.size(); ++i) {
+        const sim::PopupBox& b = sc.popups[i];
+        popups.push_back({{"id", b.id.empty() ? fmt::format("popup {}", i + 1) : b.id},
+                          {"center_ne_m", {b.center_ne_m.x(), b.center_ne_m.y()}},
+                          {"size_m", {b.width_n_m, b.width_e_m}},
+                          {"height_m", b.height_m}});
+      }
+      summary["popups"] = popups;
+      const vehicle::LaserParams& l = sc.sim.laser;
+      summary["laser"] = sc.sim.laser_enabled ? nlohmann::json{{"rate_hz", l.rate_hz}, {"range_m", l.range_max_m},
+                                                               {"fixed_forward", l.fixed_forward},
+                                                               {"range_sigma_m", l.range_sigma_m},
+                                                               {"dropout_probability", l.dropout_probability}}
+                                              : nlohmann::json(nullptr);
+      const vehicle::ReactiveParams& r = sc.sim.reactive;
+      summary["reactive"] =
+          sc.sim.laser_enabled
+              ? nlohmann::json{{"enabled", r.avoid},
+                               {"triangle_length_m", r.avoidance.triangle_length_m},
+                               {"triangle_width_m", r.avoidance.triangle_width_m},
+                               {"turn_radius_m", r.avoidance.turn_radius_m > 0.0 ? r.avoidance.turn_radius_m
+                                                                                 : mission.flight.turn_radius_m}}
+              : nlohmann::json(nullptr);
+    }
     out.write("telemetry.csv", io::telemetry_csv(result));
     out.write("events.jsonl", io::events_jsonl(result));
     out.write("summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
@@ -396,6 +453,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                mission.waypoints.size(), vehicle::to_string(sc.sim.model), s.end_reason, s.flight_time_s,
                                s.distance_flown_m, s.min_clearance_m, s.max_cross_track_m,
                                s.collision ? fmt::format("; COLLISION with {} at t = {:.1f} s", s.collision->obstacle, s.collision->t_s) : "");
+      if (sc.sim.laser_enabled)
+        std::cout << fmt::format("laser: {} shots, {} on unmapped obstacles; reactive planner {}: {} avoidance(s), {} resumed{}\n",
+                                 s.laser_shots, s.obstacle_returns, sc.sim.reactive.avoid ? "on" : "off (--no-reactive)",
+                                 s.avoidances, s.resumes,
+                                 s.untrackable ? fmt::format(", {} with no side trackable in time", s.untrackable) : "");
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
                 << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html}\n";

@@ -27,6 +27,11 @@ struct FlyOptions {
   std::optional<double> laser_hz;       // --laser-hz: turns the laser ranger on (§IV.A)
   std::optional<double> laser_range_m;  // --laser-range
   bool laser_fixed_forward = false;     // --laser-fixed: the hardware's fixed-forward mode
+  std::vector<std::string> popups;      // --popup N,E,WIDTH_N,WIDTH_E,HEIGHT (repeatable)
+  std::optional<double> triangle_length_m;  // --triangle-length (§IV.B)
+  std::optional<double> triangle_width_m;   // --triangle-width
+  std::optional<double> reactive_turn_radius_m;  // --reactive-turn-radius (r_t)
+  bool no_reactive = false;             // --no-reactive: scan, but never leave the path
 };
 
 void add_fly_options(CLI::App& app, FlyOptions& o);
