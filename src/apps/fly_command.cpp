@@ -180,6 +180,17 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     if (std::string why = sim::validate(std::vector<sim::PopupBox>{b}); !why.empty())
       throw BadInput{fmt::format("--popup '{}': {}", text, why.substr(why.find('.') + 1))};
   }
+  for (const std::string& text : o.popups_on_path) {
+    const auto v = parse_numbers(text, 4, 4);
+    if (!v) throw BadInput{fmt::format("--popup-on-path '{}': expected FRACTION,WIDTH_N,WIDTH_E,HEIGHT, four finite numbers", text)};
+    const io::Scenario::PopupOnPath b{(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
+    if (!(b.fraction >= 0.0 && b.fraction <= 1.0))
+      throw BadInput{fmt::format("--popup-on-path '{}': FRACTION = {} is out of range [0, 1]", text, b.fraction)};
+    if (std::string why = sim::validate(std::vector<sim::PopupBox>{{{0, 0}, b.width_n_m, b.width_e_m, b.height_m, ""}});
+        !why.empty())
+      throw BadInput{fmt::format("--popup-on-path '{}': {}", text, why.substr(why.find('.') + 1))};
+    sc.popups_on_path.push_back(b);
+  }
   vehicle::ReactiveParams& r = s.reactive;
   const auto reactive_option = [&](const char* name, const std::optional<double>& value, double* field, double hi) {
     if (!value) return;
@@ -191,7 +202,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
   reactive_option("--reactive-turn-radius", o.reactive_turn_radius_m, &r.avoidance.turn_radius_m, 1000.0);
   if (o.no_reactive) r.avoid = false;
   // Pop-ups and the reactive options fly with the laser: the paper's aircraft carries it.
-  if (!sc.popups.empty() || o.triangle_length_m || o.triangle_width_m || o.reactive_turn_radius_m) s.laser_enabled = true;
+  if (!sc.popups.empty() || !sc.popups_on_path.empty() || o.triangle_length_m || o.triangle_width_m || o.reactive_turn_radius_m) s.laser_enabled = true;
   if (s.model == vehicle::ModelKind::kSixDof &&
       !(s.autopilot.airspeed_mps >= s.airframe.min_airspeed_mps && s.autopilot.airspeed_mps <= s.airframe.max_airspeed_mps))
     throw BadInput{fmt::format("airspeed {} m/s is outside the envelope [{}, {}] m/s of airframe '{}'",
@@ -237,6 +248,21 @@ void check_given_path(const world::World& w, const sim::Mission& m, bool quiet) 
     std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << v->message << "\n";
 }
 
+// The horizontal point at this fraction of the waypoint path's horizontal length.
+Vec2 point_along(const std::vector<Vec3>& waypoints, double fraction) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    total += (geometry::horizontal(waypoints[i]) - geometry::horizontal(waypoints[i - 1])).norm();
+  double left = fraction * total;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const Vec2 a = geometry::horizontal(waypoints[i - 1]), b = geometry::horizontal(waypoints[i]);
+    const double leg = (b - a).norm();
+    if (left <= leg && leg > 0.0) return a + (left / leg) * (b - a);
+    left -= leg;
+  }
+  return geometry::horizontal(waypoints.back());
+}
+
 }  // namespace
 
 void add_fly_options(CLI::App& app, FlyOptions& o) {
@@ -261,6 +287,10 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_flag("--laser-fixed", o.laser_fixed_forward, "the laser fixed forward, as on the hardware (10 Hz unless --laser-hz)");
   app.add_option("--popup", o.popups, "a pop-up obstacle the map does not hold: a box N,E,WIDTH_N,WIDTH_E,HEIGHT (m, "
                  "centred at N,E, HEIGHT above the ground); repeatable; turns the laser on")
+      ->allow_extra_args(false);
+  app.add_option("--popup-on-path", o.popups_on_path,
+                 "a pop-up box FRACTION,WIDTH_N,WIDTH_E,HEIGHT centred on the mission's path at this fraction of its "
+                 "length (once planned); repeatable")
       ->allow_extra_args(false);
   app.add_option("--triangle-length", o.triangle_length_m, "the reactive planner's triangle_length, m (default 90; paper §IV.B)");
   app.add_option("--triangle-width", o.triangle_width_m, "the reactive planner's triangle_width, m (default 35; Fig. 12 used 55)");
@@ -388,6 +418,14 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     out.write("path.plan", io::qgc_plan_json(mission.waypoints, frame, qgc));
 
     const auto wall0 = std::chrono::steady_clock::now();
+    for (const io::Scenario::PopupOnPath& p : sc.popups_on_path) {
+      sim::PopupBox b;
+      b.center_ne_m = point_along(mission.waypoints, p.fraction);
+      b.width_n_m = p.width_n_m;
+      b.width_e_m = p.width_e_m;
+      b.height_m = p.height_m;
+      sc.popups.push_back(b);
+    }
     const world::World truth = sc.popups.empty() ? w : sim::with_popups(w, sc.popups);
     const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -434,10 +472,12 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       track.clearance_m = mission.flight.clearance_m;
     }
     track.info = info;
+    track.popups = sc.popups;
     out.write("ground_track.svg", io::render_ground_track_svg(w, result, mission.waypoints, track));
     io::AltitudeProfileOptions profile;
     profile.title = fmt::format("mavoid fly: {} (altitude)", sc.name);
     profile.info = info;
+    profile.popups = sc.popups;
     out.write("altitude_profile.svg", io::render_altitude_profile_svg(w, result, mission.waypoints, profile));
     io::ReportPage page;
     page.title = fmt::format("mavoid fly: {}", sc.name);

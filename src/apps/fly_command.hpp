@@ -28,6 +28,7 @@ struct FlyOptions {
   std::optional<double> laser_range_m;  // --laser-range
   bool laser_fixed_forward = false;     // --laser-fixed: the hardware's fixed-forward mode
   std::vector<std::string> popups;      // --popup N,E,WIDTH_N,WIDTH_E,HEIGHT (repeatable)
+  std::vector<std::string> popups_on_path;  // --popup-on-path FRACTION,WIDTH_N,WIDTH_E,HEIGHT
   std::optional<double> triangle_length_m;  // --triangle-length (§IV.B)
   std::optional<double> triangle_width_m;   // --triangle-width
   std::optional<double> reactive_turn_radius_m;  // --reactive-turn-radius (r_t)

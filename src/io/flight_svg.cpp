@@ -23,6 +23,19 @@ constexpr const char* kCollisionColour = "#e00000";
 constexpr const char* kClearanceColour = "#ffb703";
 constexpr const char* kWindColour = "#1565c0";
 constexpr const char* kGroundFill = "#cdbb97";
+// The reactive planner's record.
+constexpr const char* kPopupFill = "#ff9f1c";       // pop-ups: orange boxes, dark outline
+constexpr const char* kPopupStroke = "#4a2500";
+constexpr const char* kAvoidColour = "#6a00c8";     // the side flown, its r, the decisions
+constexpr const char* kAvoidingColour = "#00897b";  // the track flown while avoiding
+constexpr const char* kSideColour = "#263238";      // triangle sides weighed
+constexpr const char* kBeamColour = "#2f6db5";      // laser beams, faint
+constexpr const char* kHitObstacleColour = "#e00000";
+constexpr const char* kHitKnownColour = "#7a7a7a";
+constexpr const char* kHitBelowColour = "#4fc3f7";
+constexpr const char* kResumeColour = "#1b7f3a";
+constexpr std::size_t kAllDecisionsUpTo = 20;       // more than this: details for the first few only
+constexpr std::size_t kDetailedDecisions = 6;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A number for the text of a picture, or "n/a" when not finite (no "nan" in a picture).
@@ -144,6 +157,53 @@ double distance_at(const std::vector<sim::TelemetrySample>& t, const std::vector
   return d[i - 1] + std::clamp(f, 0.0, 1.0) * (d[i] - d[i - 1]);
 }
 
+// A pop-up that can be drawn: finite, with positive sizes.
+bool drawable(const sim::PopupBox& p) {
+  return finite(p.center_ne_m) && std::isfinite(p.width_n_m) && std::isfinite(p.width_e_m) && p.width_n_m > 0.0 &&
+         p.width_e_m > 0.0 && p.width_n_m < 1e7 && p.width_e_m < 1e7;
+}
+
+std::string popup_name(const sim::PopupBox& p, std::size_t i) {
+  return p.id.empty() ? fmt::format("popup {}", i + 1) : p.id;
+}
+
+// The pop-ups' ground and roof as with_popups makes them: the lowest ground under the box,
+// and height_m above the ground at its centre.
+struct PopupRoof {
+  double base = kNaN, roof = kNaN;
+};
+PopupRoof popup_roof(const world::World& w, const sim::PopupBox& p) {
+  PopupRoof out;
+  if (!drawable(p)) return out;
+  const double centre = w.terrain().height_at(p.center_ne_m);
+  double ground = centre;
+  for (const double dn : {-0.5, 0.5})
+    for (const double de : {-0.5, 0.5})
+      ground = std::min(ground, w.terrain().height_at(p.center_ne_m + Vec2(dn * p.width_n_m, de * p.width_e_m)));
+  out.base = ground;
+  out.roof = centre + p.height_m;
+  return out;
+}
+
+bool inside(const sim::PopupBox& p, const Vec2& q) {
+  return std::abs(q.x() - p.center_ne_m.x()) <= 0.5 * p.width_n_m && std::abs(q.y() - p.center_ne_m.y()) <= 0.5 * p.width_e_m;
+}
+
+const char* decision_class(vehicle::ReactiveDecision::Kind k) {
+  switch (k) {
+    case vehicle::ReactiveDecision::Kind::kAvoid: return "avoid";
+    case vehicle::ReactiveDecision::Kind::kSwitch: return "switch";
+    case vehicle::ReactiveDecision::Kind::kResume: return "resume";
+    case vehicle::ReactiveDecision::Kind::kUntrackable: return "untrackable";
+    case vehicle::ReactiveDecision::Kind::kBlocked: return "blocked";
+  }
+  return "other";
+}
+
+bool same_side(const reactive::AvoidanceSide& a, const reactive::AvoidanceSide& b) {
+  return a.point == b.point && a.side == b.side && (a.apex - b.apex).norm() < 1e-6 && (a.end - b.end).norm() < 1e-6;
+}
+
 }  // namespace
 
 std::string render_ground_track_svg(const world::World& w, const sim::FlightResult& r, const std::vector<Vec3>& waypoints,
@@ -158,6 +218,23 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
   std::vector<Vec2> extra;
   for (const Vec3& p : waypoints) extra.push_back(geometry::horizontal(p));
   for (std::size_t i : idx) extra.push_back(geometry::horizontal(r.telemetry[i].position_ned_m));
+  for (const sim::PopupBox& p : opt.popups)
+    if (drawable(p)) {
+      const Vec2 half(0.5 * p.width_n_m, 0.5 * p.width_e_m);
+      extra.push_back(p.center_ne_m - half);
+      extra.push_back(p.center_ne_m + half);
+    }
+  {
+    // Laser beams only where they lie inside the world's bounds: a 400 m beam into the
+    // distance is not a reason to shrink the map.
+    const Box2 bounds = w.bounds().horizontal;
+    if (!bounds.empty() && finite(bounds.min) && finite(bounds.max))
+      for (const sim::LaserRecord& l : r.laser)
+        for (const Vec3& q : {l.origin_ned_m, l.end_ned_m}) {
+          const Vec2 h = geometry::horizontal(q);
+          if (finite(h) && bounds.contains(h)) extra.push_back(h);
+        }
+  }
   Box2 area = world_area(w, extra);
   {
     Box2 grown = area;
@@ -176,7 +253,13 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
   // Wide enough for the title lines when the map is narrow.
   const double width = std::max({legend_x + legend_w + margin, 2.0 * margin + text_width_px(summary, 14.0),
                                  2.0 * margin + text_width_px(setup, 12.0)});
-  const double height = std::max(v.y0 + v.height_px + 44.0 + margin, v.y0 + 760.0);
+  // What the reactive planner's record adds to the picture, and so to the legend.
+  bool any_avoiding = false;
+  for (std::size_t i : idx) any_avoiding = any_avoiding || r.telemetry[i].avoiding;
+  const bool any_popup = std::any_of(opt.popups.begin(), opt.popups.end(), [](const sim::PopupBox& p) { return drawable(p); });
+  const std::size_t reactive_entries = (any_avoiding ? 1 : 0) + (any_popup ? 1 : 0) + (r.laser.empty() ? 0 : 4) +
+                                 (r.decisions.empty() ? 0 : 6);
+  const double height = std::max(v.y0 + v.height_px + 44.0 + margin, v.y0 + 760.0 + 22.0 * static_cast<double>(reactive_entries));
 
   const double flight_alt = opt.flight_altitude_m;
   const double clearance = std::isfinite(opt.clearance_m) ? opt.clearance_m : 0.0;
@@ -210,6 +293,75 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
   out += "<g id=\"map\" clip-path=\"url(#map-clip)\">\n";
   const Range terrain_range = draw_terrain(out, w, v, opt.max_terrain_cells);
   const std::size_t overflown_count = draw_buildings(out, w, v, roofs, overflown);
+
+  // Pop-ups, over the map's buildings: the truth the map did not have.
+  bool drew_popups = false;
+  for (std::size_t i = 0; i < opt.popups.size(); ++i) {
+    const sim::PopupBox& p = opt.popups[i];
+    if (!drawable(p)) continue;
+    if (!drew_popups) out += "<g id=\"popups\" stroke-linejoin=\"round\">\n";
+    drew_popups = true;
+    const double x0 = px(v.x(p.center_ne_m.y() - 0.5 * p.width_e_m)), x1 = px(v.x(p.center_ne_m.y() + 0.5 * p.width_e_m));
+    const double y0 = px(v.y(p.center_ne_m.x() + 0.5 * p.width_n_m)), y1 = px(v.y(p.center_ne_m.x() - 0.5 * p.width_n_m));
+    const PopupRoof roof = popup_roof(w, p);
+    out += fmt::format("<rect class=\"popup\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" "
+                       "fill-opacity=\"0.9\" stroke=\"{}\" stroke-width=\"1.6\"><title>{}: pop-up (not on the map), "
+                       "{} x {} m, roof {} m</title></rect>\n",
+                       x0, y0, std::max(x1 - x0, 1.0), std::max(y1 - y0, 1.0), kPopupFill, kPopupStroke,
+                       xml_escape(popup_name(p, i)), num(p.width_n_m, 1), num(p.width_e_m, 1), num(roof.roof, 1));
+  }
+  if (drew_popups) out += "</g>\n";
+
+  // Laser shots: the beams faint, decimated when there are many; the returns as dots by what
+  // the aircraft took them for. Every return taken for an obstacle is drawn.
+  bool drew_beams = false;
+  std::size_t hits_obstacle = 0, hits_known = 0, hits_below = 0;
+  if (!r.laser.empty()) {
+    const std::size_t cap = std::max<std::size_t>(opt.max_laser_beams, 1);
+    const std::size_t stride = (r.laser.size() + cap - 1) / cap;
+    std::string beams, dots;
+    for (std::size_t i = 0; i < r.laser.size(); ++i) {
+      const sim::LaserRecord& l = r.laser[i];
+      const Vec2 a = geometry::horizontal(l.origin_ned_m);
+      const Vec2 b = geometry::horizontal(l.end_ned_m);
+      const bool sampled = i % stride == 0;
+      if (sampled && finite(a) && finite(b)) {
+        beams += fmt::format("<line class=\"laser-beam{}\" x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\"{}/>\n",
+                             l.dropout ? " dropout" : "", px(v.x(a.y())), px(v.y(a.x())), px(v.x(b.y())), px(v.y(b.x())),
+                             l.dropout ? " stroke-dasharray=\"2 3\"" : "");
+        drew_beams = true;
+      }
+      if (!l.hit || l.dropout || !finite(b)) continue;
+      const char* kind = nullptr;
+      const char* colour = nullptr;
+      switch (l.seen_as) {
+        case vehicle::ReturnKind::kObstacle:
+          kind = "obstacle";
+          colour = kHitObstacleColour;
+          break;
+        case vehicle::ReturnKind::kKnown:
+          kind = "known";
+          colour = kHitKnownColour;
+          break;
+        case vehicle::ReturnKind::kBelow:
+          kind = "below";
+          colour = kHitBelowColour;
+          break;
+        case vehicle::ReturnKind::kMiss:
+          break;
+      }
+      if (kind == nullptr) continue;
+      const bool obstacle = l.seen_as == vehicle::ReturnKind::kObstacle;
+      if (!obstacle && !sampled) continue;
+      (obstacle ? hits_obstacle : l.seen_as == vehicle::ReturnKind::kKnown ? hits_known : hits_below) += 1;
+      dots += fmt::format("<circle class=\"laser-hit {}\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{}\" fill=\"{}\"/>\n", kind,
+                          px(v.x(b.y())), px(v.y(b.x())), obstacle ? 2.6 : 2.0, colour);
+    }
+    if (!beams.empty())
+      out += fmt::format("<g id=\"laser-beams\" stroke=\"{}\" stroke-width=\"0.6\" stroke-opacity=\"0.2\">\n{}</g>\n",
+                         kBeamColour, beams);
+    if (!dots.empty()) out += "<g id=\"laser-hits\" stroke=\"#ffffff\" stroke-width=\"0.5\">\n" + dots + "</g>\n";
+  }
 
   // Planned: the waypoint legs (dashed) and the kappa-trajectory the autopilot was to fly.
   std::string legs;
@@ -253,6 +405,89 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
       last = q;
     }
     flush();
+  }
+  // Flown while avoiding: the same track over again in the avoidance colour, each run from the
+  // sample before it so that a short run still shows.
+  bool drew_avoiding = false;
+  {
+    std::string pts;
+    std::size_t count = 0;
+    auto flush = [&] {
+      if (count > 1)
+        out += fmt::format("<polyline class=\"track-avoiding\" points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"3.2\" "
+                           "stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n",
+                           pts, kAvoidingColour);
+      drew_avoiding = drew_avoiding || count > 1;
+      pts.clear();
+      count = 0;
+    };
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const sim::TelemetrySample& t = r.telemetry[idx[k]];
+      const Vec2 p = geometry::horizontal(t.position_ned_m);
+      if (!t.avoiding || !finite(p)) {
+        flush();
+        continue;
+      }
+      if (count == 0 && k > 0) {
+        const Vec2 q = geometry::horizontal(r.telemetry[idx[k - 1]].position_ned_m);
+        if (finite(q)) {
+          pts += v.xy(q);
+          ++count;
+        }
+      }
+      pts += (pts.empty() ? "" : " ") + v.xy(p);
+      ++count;
+    }
+    flush();
+  }
+
+  // The triangles weighed at each decision: every side (faint when crossed by another triangle,
+  // dashed when it cannot be tracked in time), then the side flown, bold.
+  const bool all_detailed = r.decisions.size() <= kAllDecisionsUpTo;
+  auto detailed = [&](std::size_t i) { return all_detailed || i < kDetailedDecisions; };
+  auto segment = [&](const Vec2& a, const Vec2& b) {
+    return fmt::format("x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\"", px(v.x(a.y())), px(v.y(a.x())), px(v.x(b.y())),
+                       px(v.y(b.x())));
+  };
+  bool drew_sides = false, drew_crossed = false, drew_untrackable = false, drew_chosen = false;
+  {
+    std::string sides, chosen;
+    for (std::size_t i = 0; i < r.decisions.size(); ++i) {
+      const sim::DecisionRecord& d = r.decisions[i];
+      if (d.decision.kind == vehicle::ReactiveDecision::Kind::kResume) continue;
+      const bool has_chosen = d.decision.has_side && finite(d.decision.side.apex) && finite(d.decision.side.end);
+      if (detailed(i)) {
+        for (const reactive::AvoidanceSide& side : d.sides) {
+          if (!finite(side.apex) || !finite(side.end)) continue;
+          if (has_chosen && same_side(side, d.decision.side)) continue;
+          const char* what = side.crossed ? " crossed" : !side.trackable ? " untrackable" : "";
+          const char* look = side.crossed ? " stroke-opacity=\"0.2\""
+                                          : !side.trackable ? " stroke-opacity=\"0.7\" stroke-dasharray=\"4 3\""
+                                                            : " stroke-opacity=\"0.7\"";
+          sides += fmt::format("<line class=\"avoid-side{}\" {}{}><title>t = {} s: point {}, {} side{}{}, r at {} m</title></line>\n",
+                               what, segment(side.apex, side.end), look, num(d.decision.t_s, 1), side.point,
+                               side.side < 0 ? "left" : "right", side.crossed ? ", crossed" : "",
+                               !side.crossed && !side.trackable ? ", not trackable" : "", num(side.cost_m, 1));
+          drew_sides = drew_sides || (!side.crossed && side.trackable);
+          drew_crossed = drew_crossed || side.crossed;
+          drew_untrackable = drew_untrackable || (!side.crossed && !side.trackable);
+        }
+      }
+      if (has_chosen) {
+        const reactive::AvoidanceSide& side = d.decision.side;
+        chosen += fmt::format("<line class=\"avoid-side chosen\" {}><title>t = {} s: {}, point {}, {} side flown, r at {} m"
+                              "</title></line>\n",
+                              segment(side.apex, side.end), num(d.decision.t_s, 1), decision_class(d.decision.kind), side.point,
+                              side.side < 0 ? "left" : "right", num(side.cost_m, 1));
+        drew_chosen = true;
+      }
+    }
+    if (!sides.empty())
+      out += fmt::format("<g id=\"avoid-sides\" stroke=\"{}\" stroke-width=\"1.1\" stroke-linecap=\"round\">\n{}</g>\n", kSideColour,
+                         sides);
+    if (!chosen.empty())
+      out += fmt::format("<g id=\"avoid-chosen\" stroke=\"{}\" stroke-width=\"3.4\" stroke-linecap=\"round\">\n{}</g>\n",
+                         kAvoidColour, chosen);
   }
   out += "</g>\n";  // map
   frame_map(out, v);
@@ -318,6 +553,42 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
                        cy - 10.0, kCollisionColour, xml_escape(c.obstacle.empty() ? "obstacle" : c.obstacle));
   }
 
+  // Where the aircraft decided, and the tracking point r of the side it chose; over the other
+  // markers, labelled on the side flown (away from the obstacle ahead).
+  bool drew_decision = false, drew_resume = false;
+  if (!r.decisions.empty()) {
+    std::string marks, labels;
+    for (std::size_t i = 0; i < r.decisions.size(); ++i) {
+      const vehicle::ReactiveDecision& d = r.decisions[i].decision;
+      const bool resume = d.kind == vehicle::ReactiveDecision::Kind::kResume;
+      if (!resume && d.has_side && finite(d.side.track_point)) {
+        marks += fmt::format("<circle class=\"track-point\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.6\" fill=\"{}\" stroke=\"#ffffff\" "
+                             "stroke-width=\"1.2\"><title>r of the side flown from t = {} s ({})</title></circle>\n",
+                             px(v.x(d.side.track_point.y())), px(v.y(d.side.track_point.x())), kAvoidColour, num(d.t_s, 1),
+                             d.side.case_one ? "on the turn circle" : "projected onto the side");
+      }
+      if (!finite(d.position_ne_m)) continue;
+      const double cx = px(v.x(d.position_ne_m.y())), cy = px(v.y(d.position_ne_m.x()));
+      const char* kind = decision_class(d.kind);
+      marks += fmt::format("<circle class=\"decision {}\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"5\" fill=\"#ffffff\" stroke=\"{}\" "
+                           "stroke-width=\"2.6\"><title>{} at t = {} s: {} points considered, course {}\u00b0, \u03c8d {}\u00b0"
+                           "</title></circle>\n",
+                           kind, cx, cy, resume ? kResumeColour : kAvoidColour, kind, num(d.t_s, 2), d.points_considered,
+                           num(geometry::rad_to_deg(d.course_rad), 0), num(geometry::rad_to_deg(d.psi_d_rad), 0));
+      (resume ? drew_resume : drew_decision) = true;
+      if (!detailed(i)) continue;
+      // Right of the course on the screen is (cos c, sin c).
+      const double c = std::isfinite(d.course_rad) ? d.course_rad : 0.0;
+      const double away = (!resume && d.has_side && d.side.side < 0) ? -1.0 : 1.0;
+      const double dx = away * std::cos(c), dy = away * std::sin(c);
+      const char* anchor = dx > 0.35 ? "start" : dx < -0.35 ? "end" : "middle";
+      labels += fmt::format("<text class=\"marker-label decision-label\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"{}\" fill=\"{}\">{} {} s"
+                            "</text>\n",
+                            cx + 11.0 * dx, cy + 11.0 * dy + 4.0 + 4.0 * dy, anchor, resume ? kResumeColour : kAvoidColour,
+                            d.kind == vehicle::ReactiveDecision::Kind::kSwitch ? "switch" : kind, num(d.t_s, 1));
+    }
+    if (!marks.empty() || !labels.empty()) out += "<g id=\"decisions\">\n" + marks + labels + "</g>\n";
+  }
   draw_scale_bar(out, v);
   draw_north_arrow(out, legend_x, v.y0);
 
@@ -355,6 +626,7 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
     lg.heading(v.y0 + 64.0);
     if (first != nullptr) lg.entry(lg.dot_symbol(kStartColour, 7, "#ffffff"), "start of the flight");
     if (drew_track) lg.entry(lg.line_symbol(kTrackColour, 2.0, ""), "flown ground track");
+    if (drew_avoiding) lg.entry(lg.line_symbol(kAvoidingColour, 3.2, ""), "flown while avoiding");
     if (!planned_d.empty()) lg.entry(lg.line_symbol(kPlannedColour, 3.2, ""), "planned trajectory (\u03ba-corners)");
     if (drew_legs) lg.entry(lg.line_symbol(kLegColour, 1.2, "6 4"), "planned waypoint legs");
     if (!waypoints.empty()) lg.entry(lg.dot_symbol("#ffffff", 4, kLegColour), "waypoint (numbered)");
@@ -368,6 +640,33 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
                            "stroke-width=\"3\"/>\n",
                            lg.sx + 8.0, lg.ly - 7.0, lg.sx + 22.0, lg.ly + 7.0, kCollisionColour),
                "collision");
+    if (drew_decision) lg.entry(lg.dot_symbol("#ffffff", 5, kAvoidColour), "decision (kind, time)");
+    if (drew_chosen) {
+      lg.entry(lg.line_symbol(kAvoidColour, 3.4, "") +
+                   fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.6\" fill=\"{}\" stroke=\"#ffffff\" stroke-width=\"1.2\"/>\n",
+                               lg.sx + 30.0, lg.ly, kAvoidColour),
+               "side flown, \u2022 its point r");
+    }
+    if (drew_sides) lg.entry(lg.line_symbol(kSideColour, 1.1, ""), "triangle side weighed");
+    if (drew_untrackable) lg.entry(lg.line_symbol(kSideColour, 1.1, "4 3"), "side not trackable in time");
+    if (drew_crossed)
+      lg.entry(fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"1.1\" "
+                           "stroke-opacity=\"0.3\"/>\n",
+                           lg.sx, lg.ly, lg.sx + 30.0, lg.ly, kSideColour),
+               "side crossed by a triangle");
+    if (drew_resume) lg.entry(lg.dot_symbol("#ffffff", 5, kResumeColour), "resume the mission");
+    if (drew_beams)
+      lg.entry(fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"1\" "
+                           "stroke-opacity=\"0.5\"/>\n",
+                           lg.sx, lg.ly, lg.sx + 30.0, lg.ly, kBeamColour),
+               "laser beam");
+    if (hits_obstacle > 0) lg.entry(lg.dot_symbol(kHitObstacleColour, 3, "none"), fmt::format("return: new obstacle ({})", hits_obstacle));
+    if (hits_known > 0) lg.entry(lg.dot_symbol(kHitKnownColour, 3, "none"), "return: on the map");
+    if (hits_below > 0) lg.entry(lg.dot_symbol(kHitBelowColour, 3, "none"), "return: below flight");
+    if (drew_popups)
+      lg.entry(fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"30\" height=\"14\" fill=\"{}\" stroke=\"{}\" stroke-width=\"1.6\"/>\n",
+                           lg.sx, lg.ly - 7.0, kPopupFill, kPopupStroke),
+               "pop-up (not on the map)");
     if (!w.buildings().empty()) lg.entry(lg.box_symbol(hex(ramp(kRoofRamp, 0.6))), "building");
     if (overflown_count > 0) {
       lg.entry(lg.hatched_box_symbol(), fmt::format("below flight altitude ({})", overflown_count));
@@ -403,8 +702,12 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
   // Per drawn sample: distance, flown and commanded altitude, terrain, and the building under it.
   struct Row {
     double d, alt, cmd, ground, roof, base;
-    std::size_t building;
+    std::size_t building;  // index into the map's buildings, then the pop-ups after them
+    bool avoiding;
   };
+  std::vector<PopupRoof> popup_roofs;
+  for (const sim::PopupBox& p : opt.popups) popup_roofs.push_back(popup_roof(w, p));
+  const std::size_t map_buildings = w.buildings().size();
   std::vector<Row> rows;
   rows.reserve(idx.size());
   Range xr, yr, roofs;
@@ -413,9 +716,9 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
   for (std::size_t i : idx) {
     const sim::TelemetrySample& s = t[i];
     const Vec2 p = geometry::horizontal(s.position_ned_m);
-    Row row{dist[i], -s.position_ned_m.z(), s.altitude_cmd_m, s.terrain_height_m, kNaN, kNaN, kNone};
+    Row row{dist[i], -s.position_ned_m.z(), s.altitude_cmd_m, s.terrain_height_m, kNaN, kNaN, kNone, s.avoiding};
     if (!std::isfinite(row.ground) && finite(p)) row.ground = w.terrain().height_at(p);
-    if (finite(p)) {
+    if (finite(p) && !w.buildings().empty()) {  // a default-made World has no index to ask
       const Box2 here{p, p};
       w.for_each_building_in(here, [&](std::size_t k) {
         const world::Building& b = w.buildings()[k];
@@ -426,6 +729,17 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
           row.building = k;
         }
       });
+    }
+    if (finite(p)) {
+      for (std::size_t k = 0; k < opt.popups.size(); ++k) {
+        const double roof = popup_roofs[k].roof;
+        if (!std::isfinite(roof) || !inside(opt.popups[k], p)) continue;
+        if (!std::isfinite(row.roof) || roof > row.roof) {
+          row.roof = roof;
+          row.base = popup_roofs[k].base;
+          row.building = map_buildings + k;
+        }
+      }
     }
     xr.add(row.d);
     yr.add(row.alt);
@@ -489,6 +803,26 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
   out += "</g>\n";
 
   out += "<g id=\"plot\" clip-path=\"url(#plot-clip)\">\n";
+  // Stretches flown while avoiding, shaded behind everything, reaching halfway to the
+  // neighbouring samples.
+  bool drew_avoiding = false;
+  for (std::size_t i = 0; i < rows.size();) {
+    if (!rows[i].avoiding) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < rows.size() && rows[j + 1].avoiding) ++j;
+    const double d0 = i > 0 ? 0.5 * (rows[i - 1].d + rows[i].d) : rows[i].d;
+    const double d1 = j + 1 < rows.size() ? 0.5 * (rows[j].d + rows[j + 1].d) : rows[j].d;
+    if (std::isfinite(d0) && std::isfinite(d1)) {
+      out += fmt::format("<rect class=\"avoiding\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" "
+                         "fill-opacity=\"0.13\"/>\n",
+                         X(d0), Y0, std::max(X(d1) - X(d0), 1.0), Y1 - Y0, kAvoidingColour);
+      drew_avoiding = true;
+    }
+    i = j + 1;
+  }
   // Terrain under the aircraft, filled down to the bottom of the plot; one polygon per run.
   bool drew_ground = false;
   {
@@ -516,7 +850,7 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
   }
   // Buildings under the track: one block per run of samples over the same building, reaching
   // halfway to the neighbouring samples.
-  bool drew_roofs = false;
+  bool drew_roofs = false, drew_popup_roofs = false;
   {
     std::string blocks;
     std::size_t i = 0;
@@ -529,19 +863,26 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
       while (j + 1 < rows.size() && rows[j + 1].building == rows[i].building) ++j;
       const double d0 = i > 0 ? 0.5 * (rows[i - 1].d + rows[i].d) : rows[i].d;
       const double d1 = j + 1 < rows.size() ? 0.5 * (rows[j].d + rows[j + 1].d) : rows[j].d;
-      const world::Building& b = w.buildings()[rows[i].building];
       const double base = std::isfinite(rows[i].base) ? rows[i].base : yr.lo;
       const double xa = X(d0), xb = X(d1), ya = Y(rows[i].roof), yb = Y(std::max(base, yr.lo));
-      blocks += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" stroke=\"#1b2a3a\" "
-                            "stroke-width=\"0.8\"><title>{}</title></rect>\n",
-                            xa, ya, std::max(xb - xa, 1.0), std::max(yb - ya, 0.0), hex(ramp(kRoofRamp, roofs.t(rows[i].roof))),
-                            xml_escape(fmt::format("{}: roof {} m", b.id.empty() ? "building" : b.id, num(rows[i].roof, 1))));
+      if (rows[i].building < map_buildings) {
+        const world::Building& b = w.buildings()[rows[i].building];
+        blocks += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" stroke=\"#1b2a3a\" "
+                              "stroke-width=\"0.8\"><title>{}</title></rect>\n",
+                              xa, ya, std::max(xb - xa, 1.0), std::max(yb - ya, 0.0), hex(ramp(kRoofRamp, roofs.t(rows[i].roof))),
+                              xml_escape(fmt::format("{}: roof {} m", b.id.empty() ? "building" : b.id, num(rows[i].roof, 1))));
+        drew_roofs = true;
+      } else {
+        const std::size_t k = rows[i].building - map_buildings;
+        blocks += fmt::format("<rect class=\"popup-roof\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" "
+                              "stroke=\"{}\" stroke-width=\"1.2\"><title>{}</title></rect>\n",
+                              xa, ya, std::max(xb - xa, 1.0), std::max(yb - ya, 0.0), kPopupFill, kPopupStroke,
+                              xml_escape(fmt::format("{}: pop-up, roof {} m", popup_name(opt.popups[k], k), num(rows[i].roof, 1))));
+        drew_popup_roofs = true;
+      }
       i = j + 1;
     }
-    if (!blocks.empty()) {
-      out += "<g id=\"roofs\">\n" + blocks + "</g>\n";
-      drew_roofs = true;
-    }
+    if (!blocks.empty()) out += "<g id=\"roofs\">\n" + blocks + "</g>\n";
   }
   // A series as polylines, broken where values are missing.
   auto series = [&](const char* id, double Row::*field, const char* colour, double width_px, const char* dash) {
@@ -643,6 +984,15 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
                            lg.ly - 7.0, kGroundFill),
                "terrain under the aircraft");
     if (drew_roofs) lg.entry(lg.box_symbol(hex(ramp(kRoofRamp, 0.6))), "building under the track");
+    if (drew_popup_roofs)
+      lg.entry(fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"30\" height=\"14\" fill=\"{}\" stroke=\"{}\" stroke-width=\"1.2\"/>\n",
+                           lg.sx, lg.ly - 7.0, kPopupFill, kPopupStroke),
+               "pop-up under the track");
+    if (drew_avoiding)
+      lg.entry(fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"30\" height=\"14\" fill=\"{}\" fill-opacity=\"0.13\" "
+                           "stroke=\"#bbb\" stroke-width=\"0.6\"/>\n",
+                           lg.sx, lg.ly - 7.0, kAvoidingColour),
+               "flown while avoiding");
     if (switches > 0) lg.entry(lg.line_symbol("#666", 1.0, "2 3"), "waypoint switch (\u2192 next)");
     if (has_min_clearance)
       lg.entry(fmt::format("<path d=\"M {0:.1f} {1:.1f} L {2:.1f} {3:.1f} L {0:.1f} {4:.1f} L {5:.1f} {3:.1f} Z\" fill=\"{6}\" "

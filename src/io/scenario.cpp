@@ -723,19 +723,43 @@ void read_popups(const Section& top, Scenario& sc) {
   }
 }
 
+void read_popups_on_path(const Section& top, Scenario& sc) {
+  const YAML::Node* node = top.find("popups_on_path");
+  if (node == nullptr) return;
+  if (!node->IsSequence())
+    fail(fmt::format("popups_on_path: expected a list of {{fraction, size_m, height_m}}, got {}", describe(*node)));
+  for (std::size_t i = 0; i < node->size(); ++i) {
+    const std::string path = fmt::format("popups_on_path[{}]", i);
+    const Section s((*node)[i], path, {"fraction", "size_m", "height_m"});
+    for (const char* key : {"fraction", "size_m", "height_m"})
+      if (!s.has(key)) fail(fmt::format("{}.{}: required", path, key));
+    Scenario::PopupOnPath b;
+    s.number("fraction", &b.fraction, closed(0.0, 1.0));
+    const std::vector<double> w = to_numbers(*s.find("size_m"), s.path("size_m"), 2, 2, "[WIDTH_N, WIDTH_E] (metres)");
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!open_closed(0.0, 10000.0).contains(w[k]))
+        fail(fmt::format("{}.size_m[{}] = {} is out of range {}", path, k, w[k], open_closed(0.0, 10000.0).text()));
+    b.width_n_m = w[0];
+    b.width_e_m = w[1];
+    s.number("height_m", &b.height_m, open_closed(0.0, 10000.0));
+    sc.popups_on_path.push_back(b);
+  }
+}
+
 // The laser ranger (paper §IV.A); the section's presence turns it on.
 void read_laser(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("laser");
   if (node == nullptr) return;
   vehicle::LaserParams& p = sc.sim.laser;
   const Section s(*node, "laser",
-                  {"enabled", "rate_hz", "range_m", "fixed_forward", "azimuth_limit_deg", "elevation_min_deg",
+                  {"enabled", "rate_hz", "range_m", "fixed_forward", "fixed_elevation_deg", "azimuth_limit_deg", "elevation_min_deg",
                    "elevation_max_deg", "range_sigma_m", "dropout_probability"});
   sc.sim.laser_enabled = true;
   s.boolean("enabled", &sc.sim.laser_enabled);
   s.number("rate_hz", &p.rate_hz, open_closed(0.0, 1000.0));
   s.number("range_m", &p.range_max_m, open_closed(0.0, 10000.0));
   s.boolean("fixed_forward", &p.fixed_forward);
+  s.degrees("fixed_elevation_deg", &p.fixed_elevation_rad, closed(-90.0, 90.0));
   s.degrees("azimuth_limit_deg", &p.azimuth_limit_rad, closed(0.0, 180.0));
   s.degrees("elevation_min_deg", &p.elevation_min_rad, closed(-90.0, 0.0));
   s.degrees("elevation_max_deg", &p.elevation_max_rad, closed(0.0, 90.0));
@@ -766,7 +790,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
   if (root.IsNull()) fail("the file is empty (a scenario needs at least world and mission)");
   const Section top(root, "",
                     {"name", "description", "seed", "world", "mission", "planner", "aircraft", "autopilot", "wind", "sensors",
-                     "sim", "popups", "laser", "reactive"});
+                     "sim", "popups", "popups_on_path", "laser", "reactive"});
   Scenario sc;
   sc.sim.airframe = vehicle::aerosonde_airframe();  // the default of sc.airframe, whatever SimParams says
   sc.file = file_label;
@@ -787,6 +811,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
   read_sensors(top, sc);
   read_sim(top, sc);
   read_popups(top, sc);
+  read_popups_on_path(top, sc);
   read_laser(top, sc);
   read_reactive(top, sc);
   sc.sim.seed = sc.seed;

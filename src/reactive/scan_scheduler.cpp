@@ -42,7 +42,9 @@ ScanAim ScanScheduler::aim_at(const Vec3& target, const AircraftPose& pose, Scan
 
 ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side) {
   const Vec2 here = geometry::horizontal(pose.position_ned_m);
-  const Vec2 ahead = geometry::unit_from_heading(pose.yaw_rad);
+  // Behind the track, not the nose: a crabbing or side-slipping aircraft still flies along its course.
+  const bool has_course = std::isfinite(pose.course_rad) && std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0;
+  const Vec2 ahead = geometry::unit_from_heading(has_course ? pose.course_rad : pose.yaw_rad);
   memory.remove_if([&](const ScanPoint& p) {
     return (geometry::horizontal(p.position_ned_m) - here).dot(ahead) < -params_.behind_margin_m;
   });
@@ -87,7 +89,9 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
   }
 
   // Trajectory scan: eq. 7 at the next look-ahead distance not already shown free.
-  const double v = std::max(pose.airspeed_mps, 1.0);
+  const bool over_ground = std::isfinite(pose.course_rad) && std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0;
+  const double v = over_ground ? pose.groundspeed_mps : std::max(pose.airspeed_mps, 1.0);
+  const double track_rad = over_ground ? pose.course_rad : pose.yaw_rad;
   const int steps = std::max(params_.look_ahead_steps, 1);
   Vec3 target = pose.position_ned_m;
   for (int k = 0; k < steps; ++k) {
@@ -95,7 +99,7 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
     trajectory_step_ = (trajectory_step_ + 1) % steps;
     const double frac = steps > 1 ? static_cast<double>(step) / (steps - 1) : 0.0;
     const double distance = params_.look_ahead_min_m + frac * (params_.laser_range_m - params_.look_ahead_min_m);
-    const Vec2 p = predict_position(here, pose.yaw_rad, v, pose.roll_rad, distance / v);
+    const Vec2 p = predict_position(here, track_rad, v, pose.roll_rad, distance / v);
     target = Vec3{p.x(), p.y(), pose.position_ned_m.z()};
     if (!scanned(target, memory)) break;
   }

@@ -132,6 +132,8 @@ reactive::AircraftPose Autopilot::pose() const {
   pose.pitch_rad = e.pitch_rad;
   pose.yaw_rad = e.yaw_rad;
   pose.airspeed_mps = e.airspeed_mps;
+  pose.course_rad = e.course_rad();
+  pose.groundspeed_mps = e.groundspeed_mps();
   return pose;
 }
 
@@ -182,7 +184,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
     // course just commanded toward the mission path (step 1).
     if (r.laser.fresh) {
       last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
-      reactive_->decide(pose(), e.course_rad(), fc.course_cmd_rad, manager_, r.laser.t_s);
+      reactive_->decide(pose(), e.course_rad(), fc.course_cmd_rad, manager_, altitude_cmd, r.laser.t_s);
     }
     status_.avoiding = reactive_->avoiding();
     if (status_.avoiding) {

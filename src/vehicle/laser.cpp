@@ -22,6 +22,8 @@ std::string validate(const LaserParams& p) {
     return bad("elevation_min_rad", p.elevation_min_rad, "[-pi/2, 0]");
   if (!(std::isfinite(p.elevation_max_rad) && p.elevation_max_rad >= 0.0 && p.elevation_max_rad <= half_pi))
     return bad("elevation_max_rad", p.elevation_max_rad, "[0, pi/2]");
+  if (!(std::isfinite(p.fixed_elevation_rad) && std::abs(p.fixed_elevation_rad) <= half_pi))
+    return bad("fixed_elevation_rad", p.fixed_elevation_rad, "[-pi/2, pi/2]");
   if (!(std::isfinite(p.range_sigma_m) && p.range_sigma_m >= 0.0 && p.range_sigma_m <= 100.0))
     return bad("range_sigma_m", p.range_sigma_m, "[0, 100]");
   if (!(std::isfinite(p.dropout_probability) && p.dropout_probability >= 0.0 && p.dropout_probability < 1.0))
@@ -38,7 +40,9 @@ LaserRanger::LaserRanger(const LaserParams& params, std::uint64_t seed) : params
 LaserShot LaserRanger::fire(const AircraftState& truth, const GimbalCommand& command, const world::World& world) {
   LaserShot shot;
   shot.t_s = truth.time_s;
-  if (!params_.fixed_forward) {
+  if (params_.fixed_forward) {
+    shot.gimbal.elevation_rad = params_.fixed_elevation_rad;
+  } else {
     shot.gimbal.azimuth_rad = std::clamp(command.azimuth_rad, -params_.azimuth_limit_rad, params_.azimuth_limit_rad);
     shot.gimbal.elevation_rad = std::clamp(command.elevation_rad, params_.elevation_min_rad, params_.elevation_max_rad);
   }

@@ -70,6 +70,9 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
       scheduler_([&] {
         reactive::ScanParams scan = params.scan;
         scan.triangle_width_m = params.avoidance.triangle_width_m;
+        // Points the resume test still needs are not forgotten before it is done with them.
+        const double resume = params.resume_margin_m < 0.0 ? 0.5 * params.avoidance.triangle_width_m : params.resume_margin_m;
+        scan.behind_margin_m = std::max(scan.behind_margin_m, resume + 1.0);
         return scan;
       }(), seed),
       memory_(params.point_capacity),
@@ -170,20 +173,34 @@ bool ReactiveGuidance::continuation_clear(const reactive::AvoidanceSide& side) c
   return !planner_.crosses_triangle(side.end, side.end + 3.0 * p_.avoidance.triangle_length_m * u, point_of(side));
 }
 
-const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, bool need_trackable) const {
-  // The cheapest (step 6) of those whose continuation is clear too, else the cheapest.
+bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, double altitude_m) const {
+  if (!map_) return true;
+  const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
+  const Vec2 past = side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  // Buildings only: the altitude hold keeps the terrain (and constant height follows it).
+  return !map_->segment_obstruction(geometry::Segment2{side.apex, side.end}, level, p_.map_tolerance_m, false) &&
+         !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, p_.map_tolerance_m, false);
+}
+
+const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, double altitude_m) const {
+  // Ranked: clear of the map's buildings, then trackable in time (step 5), then with its
+  // continuation clear of the triangles, then the cheapest (step 6).
   const reactive::AvoidanceSide* best = nullptr;
-  const reactive::AvoidanceSide* best_clear = nullptr;
+  int best_rank = 0;
   for (const reactive::AvoidanceSide& s : planner_.sides()) {
-    if (s.crossed || (need_trackable && !s.trackable) || (sign != 0 && s.side != sign)) continue;
-    if (!best || s.cost_m < best->cost_m) best = &s;
-    if ((!best_clear || s.cost_m < best_clear->cost_m) && continuation_clear(s)) best_clear = &s;
+    if (s.crossed || (sign != 0 && s.side != sign)) continue;
+    const int rank = (map_clear(s, altitude_m) ? 0 : 4) + (s.trackable ? 0 : 2) + (continuation_clear(s) ? 0 : 1);
+    if (!best || rank < best_rank || (rank == best_rank && s.cost_m < best->cost_m)) {
+      best = &s;
+      best_rank = rank;
+    }
   }
-  return best_clear ? best_clear : best;
+  return best;
 }
 
 bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
-                              const PathManager& mission, double t_s) {
+                              const PathManager& mission, double altitude_m, double t_s) {
   if (!p_.avoid || mission.finished()) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
@@ -211,9 +228,8 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     gather();
     const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, psi_d_rad, points_.data(), points_.size());
     if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
-    const bool trackable = d.status == reactive::AvoidanceDecision::Status::kAvoid;
-    planner_psi_d_rad_ = psi_d_rad;
-    const reactive::AvoidanceSide* side = choose(0, trackable);
+        planner_psi_d_rad_ = psi_d_rad;
+    const reactive::AvoidanceSide* side = choose(0, altitude_m);
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;
@@ -221,7 +237,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
       return note(ReactiveDecision::Kind::kBlocked, nullptr, d.points_considered);
     }
     avoiding_ = true;
-    return note(trackable ? ReactiveDecision::Kind::kAvoid : ReactiveDecision::Kind::kUntrackable, side,
+    return note(side->trackable ? ReactiveDecision::Kind::kAvoid : ReactiveDecision::Kind::kUntrackable, side,
                 d.points_considered);
   }
 
@@ -240,9 +256,11 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if (!planner_.crosses_triangle(flown_.apex, flown_.end, flown_point_) &&
       !planner_.crosses_triangle(flown_.end, beyond_, flown_point_))
     return false;
-  const reactive::AvoidanceSide* side = choose(flown_.side, true);
-  if (!side) side = choose(0, true);
-  if (!side) side = choose(flown_.side, false);
+  const reactive::AvoidanceSide* side = choose(flown_.side, altitude_m);
+  if (!side || !side->trackable) {
+    const reactive::AvoidanceSide* any = choose(0, altitude_m);
+    if (any && any->trackable) side = any;
+  }
   if (!side) return false;  // nothing better: stay on the side flown
   if ((side->apex - flown_.apex).norm() < 0.5 && (side->end - flown_.end).norm() < 0.5) return false;  // the same side
   if (!fly_side(*side)) return false;

@@ -94,7 +94,7 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
 
 void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out, double low, double high) const {
   out.clear();
-  if (index_->cols == 0 || !box.overlaps(index_->area)) return;
+  if (!index_ || index_->cols == 0 || !box.overlaps(index_->area)) return;
   const Index& ix = *index_;
   for (int c = ix.col_of(box.min.x()); c <= ix.col_of(box.max.x()); ++c)
     for (int r = ix.row_of(box.min.y()); r <= ix.row_of(box.max.y()); ++r)
@@ -106,7 +106,7 @@ void World::candidates_in(const Box2& box, std::vector<std::uint32_t>& out, doub
 void World::candidates_along(const Segment2& s, double margin_m, double low, double high,
                              std::vector<std::uint32_t>& out) const {
   out.clear();
-  if (index_->cols == 0) return;
+  if (!index_ || index_->cols == 0) return;
   const Box2 box = s.bounds().inflated(margin_m);
   if (!box.overlaps(index_->area)) return;
   const Index& ix = *index_;

@@ -34,6 +34,15 @@ TEST(World, SegmentThroughBuildingIsBlockedAndOverItIsNot) {
   EXPECT_FALSE(w.segment_free(Vec3(-100, 300, -3), Vec3(100, 300, -3), 5.0));
 }
 
+// A default-made world (no buildings, no index) answers every query instead of crashing.
+TEST(World, DefaultMadeWorldAnswersQueries) {
+  const World w;
+  int seen = 0;
+  w.for_each_building_in(Box2{Vec2{-10, -10}, Vec2{10, 10}}, [&](std::size_t) { ++seen; });
+  EXPECT_EQ(seen, 0);
+  EXPECT_FALSE(w.segment_obstruction(Segment2{Vec2{0, 0}, Vec2{5, 5}}, AltitudeSpan::linear_from(10, 10), 1.0, false));
+}
+
 TEST(World, ArcAroundCornerRespectsMargin) {
   const World w = one_box(50.0);
   // A quarter circle of radius 10 about the corner (20, 20): stays exactly 10 m away.

@@ -43,7 +43,10 @@
 //   popups:     [{center_ne_m: [N, E], size_m: [WIDTH_N, WIDTH_E], height_m, id}, ...]
 //               boxes the simulator knows and the map does not (sim::PopupBox; height above
 //               the ground at the centre)
+//   popups_on_path: [{fraction, size_m: [WIDTH_N, WIDTH_E], height_m}, ...]  boxes centred on
+//               the mission's waypoint path at this fraction (0..1) of its length, once planned
 //   laser:      enabled (true when the section is given)  rate_hz  range_m  fixed_forward
+//     fixed_elevation_deg (the fixed beam's angle above the nose)
 //     azimuth_limit_deg  elevation_min_deg  elevation_max_deg  range_sigma_m  dropout_probability
 //   reactive:   enabled (true: avoid; false: scan only)  triangle_length_m  triangle_width_m
 //     turn_radius_m (default: the mission's)  point_capacity  map_tolerance_m  below_margin_m
@@ -103,6 +106,13 @@ struct Scenario {
   std::string gusts = "off";      // "off", "light", "moderate" or "custom"
   bool real_time = false;         // pace the flight by the wall clock (the caller's business)
   std::vector<sim::PopupBox> popups;  // in the truth, not in the map the mission is planned on
+  // Pop-ups placed on the mission's path once it is known (planned or given): a box centred on
+  // the waypoint path at this fraction of its horizontal length.
+  struct PopupOnPath {
+    double fraction = 0.5;
+    double width_n_m = 20.0, width_e_m = 20.0, height_m = 50.0;
+  };
+  std::vector<PopupOnPath> popups_on_path;
 
   [[nodiscard]] bool needs_plan() const { return waypoints.empty(); }
 };

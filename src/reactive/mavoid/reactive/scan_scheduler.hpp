@@ -11,6 +11,7 @@
 // The gimbal command comes from eqs. 8-10 (corrected), within the gimbal's limits. Aircraft
 // code: it uses the memory it is given and allocates nothing.
 #include <cstdint>
+#include <limits>
 
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/reactive/point_memory.hpp"
@@ -36,6 +37,11 @@ struct AircraftPose {
   Vec3 position_ned_m{Vec3::Zero()};
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
   double airspeed_mps = 0.0;
+  // Over the ground (GPS): in wind the aircraft's track is its course, not its heading, so the
+  // trajectory scan predicts eq. 7 along the course at the groundspeed (eq. 7 as printed
+  // assumes no wind). NaN: heading and airspeed are used.
+  double course_rad = std::numeric_limits<double>::quiet_NaN();
+  double groundspeed_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ScanAim {

@@ -19,7 +19,11 @@ namespace mavoid::vehicle {
 struct LaserParams {
   double range_max_m = 400.0;
   double rate_hz = 3.0;
-  bool fixed_forward = false;          // the hardware's mode: along the body x axis only
+  bool fixed_forward = false;          // the hardware's mode: one fixed direction in the body
+  // Where the fixed beam points, above the body x axis: mounted to look along the flight path,
+  // it sits the cruise angle of attack below the nose (the Aerosonde trims at about -10 deg of
+  // this at 20 m/s). The paper gives no mounting angle; 0 is along the nose.
+  double fixed_elevation_rad = 0.0;
   double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
   double elevation_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
   double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;

@@ -18,8 +18,11 @@
 //    mission is resumed once no obstacle point within triangle_width/2 of its path is ahead of
 //    the aircraft less resume_margin_m (triangle_width/2 by default: the unseen depth of an
 //    obstacle is taken to be like its width).
-//  - A side is flown with its continuation along psi_d, so of the sides step 4 keeps, those whose
-//    continuation crosses no triangle either are preferred (then step 6's cheapest).
+//  - Of the sides step 4 keeps, the one flown is ranked: first clear of the map's buildings
+//    (the side and triangle_width + resume_margin_m beyond its end, at the commanded altitude:
+//    the paper's planner knows no map, ours does not steer into a known building); then
+//    trackable in time (step 5); then with its continuation along psi_d clear of the other
+//    triangles; then the cheapest (step 6).
 //  - When no side can be tracked in time (step 5 drops them all), the cheapest uncrossed side is
 //    flown anyway and the decision says so: steering away late beats flying on into the obstacle.
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
@@ -87,8 +90,9 @@ class ReactiveGuidance {
   ReturnKind record(const reactive::AircraftPose& pose, const LaserReturn& laser, double altitude_cmd_m);
   // One decision after a fresh return. psi_d_rad: the course the follower commands toward the
   // mission's current piece. Returns true when it made a ReactiveDecision (last_decision()).
+  // altitude_m: the commanded altitude, at which sides are checked against the map.
   bool decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad, const PathManager& mission,
-              double t_s);
+              double altitude_m, double t_s);
   // Advances the avoidance path's pieces (half-plane switching), while avoiding.
   void advance(const Vec2& position_ne_m, double lead_m);
 
@@ -109,9 +113,9 @@ class ReactiveGuidance {
   [[nodiscard]] bool threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
                                   double behind_m) const;
   bool fly_side(const reactive::AvoidanceSide& side);
-  // The cheapest side of the last run not crossed, of this sign (0: either), trackable if asked;
-  // of those, one whose continuation along psi_d crosses no triangle if there is one.
-  [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, bool need_trackable) const;
+  // Of the last run's sides not crossed, of this sign (0: either): the best ranked (see choose()).
+  [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, double altitude_m) const;
+  [[nodiscard]] bool map_clear(const reactive::AvoidanceSide& side, double altitude_m) const;
   [[nodiscard]] bool continuation_clear(const reactive::AvoidanceSide& side) const;
   [[nodiscard]] Vec2 point_of(const reactive::AvoidanceSide& side) const;
   ReactiveParams p_;
