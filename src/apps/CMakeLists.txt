@@ -1,5 +1,5 @@
 # The command-line edge: option parsing and file output over the layers below.
-add_library(mavoid_apps cli_support.cpp plan_command.cpp fly_command.cpp)
+add_library(mavoid_apps cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mavoid_apps PUBLIC mavoid_io CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
@@ -23,5 +23,8 @@ if(MAVOID_TESTS)
   add_test(NAME cli.fly COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
            -DOUT=${CMAKE_BINARY_DIR}/cli-fly-test -DDATA=${CMAKE_SOURCE_DIR}/test-data -DSOURCE=${CMAKE_SOURCE_DIR}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fly_test.cmake)
-  set_tests_properties(cli.fly PROPERTIES LABELS cli TIMEOUT 120)
+  set_tests_properties(cli.fly PROPERTIES LABELS cli TIMEOUT 180)
+  add_test(NAME cli.campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
+           -DOUT=${CMAKE_BINARY_DIR}/cli-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_test.cmake)
+  set_tests_properties(cli.campaign PROPERTIES LABELS cli TIMEOUT 120)
 endif()

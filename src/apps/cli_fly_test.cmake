@@ -70,6 +70,50 @@ foreach(s ${scenarios})
   endif()
 endforeach()
 
+# The reactive scenarios (paper §IV-VI): each pop-up is seen, avoided and the mission resumed.
+foreach(name fig10 fig12 paper-city-popups)
+  file(READ ${OUT}/scenario-${name}/summary.json summary)
+  string(JSON collided GET "${summary}" collided)
+  string(JSON completed GET "${summary}" completed)
+  string(JSON avoidances GET "${summary}" avoidances)
+  string(JSON resumes GET "${summary}" resumes)
+  string(JSON n_popups LENGTH "${summary}" popups)
+  if(collided OR NOT completed OR avoidances LESS n_popups OR resumes LESS n_popups OR n_popups EQUAL 0)
+    message(FATAL_ERROR "scenario ${name}: collided ${collided}, completed ${completed}, ${avoidances} avoidances and "
+                        "${resumes} resumes for ${n_popups} pop-ups")
+  endif()
+  file(STRINGS ${OUT}/scenario-${name}/events.jsonl decisions REGEX "\"decision\":\"avoid\".*\"chosen\":[{]")
+  if(NOT decisions)
+    message(FATAL_ERROR "scenario ${name}: no avoid decision with its chosen side in events.jsonl")
+  endif()
+  file(READ ${OUT}/scenario-${name}/ground_track.svg svg)
+  if(NOT svg MATCHES "class=\"popup\"" OR NOT svg MATCHES "avoid-side chosen")
+    message(FATAL_ERROR "scenario ${name}: ground_track.svg shows no pop-up or no side flown")
+  endif()
+endforeach()
+# The same Fig. 10 flight blind: the laser still sees the building, the aircraft flies into it.
+execute_process(COMMAND ${MAVOID} fly --scenario ${SOURCE}/scenarios/fig10.yaml --no-reactive --out ${OUT}/fig10-blind
+                --quiet RESULT_VARIABLE rc)
+file(READ ${OUT}/fig10-blind/summary.json summary)
+string(JSON collided GET "${summary}" collided)
+string(JSON obstacle GET "${summary}" collision obstacle)
+string(JSON enabled GET "${summary}" reactive enabled)
+if(NOT rc EQUAL 0 OR NOT collided OR NOT obstacle MATCHES "Fig. 10 building" OR enabled)
+  message(FATAL_ERROR "fig10 --no-reactive: exit ${rc}, collided ${collided} with '${obstacle}', reactive ${enabled}")
+endif()
+# Pop-ups from the command line on a given path, with the triangle options.
+execute_process(COMMAND ${MAVOID} fly --waypoints 40,0,60:40,1000,60 --mean-height 20 --height-sd 0 --model guidance --turn-radius 30
+                --popup 40,500,20,20,200 --triangle-length 120 --triangle-width 40 --out ${OUT}/popup --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${OUT}/popup/summary.json summary)
+string(JSON collided GET "${summary}" collided)
+string(JSON avoidances GET "${summary}" avoidances)
+string(JSON length GET "${summary}" reactive triangle_length_m)
+string(JSON width GET "${summary}" reactive triangle_width_m)
+if(NOT rc EQUAL 0 OR collided OR avoidances LESS 1 OR NOT length EQUAL 120 OR NOT width EQUAL 40)
+  message(FATAL_ERROR "--popup: exit ${rc} '${err}', collided ${collided}, ${avoidances} avoidances, triangle ${length} x ${width}")
+endif()
+
 # Waypoints given directly: nothing is planned, the path is flown as given, in wind and gusts.
 execute_process(COMMAND ${MAVOID} fly --waypoints 0,0,50:400,0,50:400,400,60 --model guidance --wind 3,-2,0 --gusts
                 --out ${OUT}/waypoints --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -175,3 +219,7 @@ if(NOT rc EQUAL 0 OR n_shots LESS 10)
   message(FATAL_ERROR "--laser-hz 3: exit ${rc}, ${n_shots} laser events")
 endif()
 expect_bad_input("a laser rate out of range" "--laser-hz.*rate_hz" --laser-hz 0)
+expect_bad_input("a malformed --popup" "--popup '1,2,3'" --popup 1,2,3)
+expect_bad_input("a flat --popup" "--popup.*width_n_m = 0" --popup 1,2,0,5,5)
+expect_bad_input("a --popup-on-path beyond the path" "--popup-on-path.*FRACTION = 2" --popup-on-path 2,20,20,50)
+expect_bad_input("a negative --triangle-length" "--triangle-length -1" --triangle-length -1)

@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "campaign_command.hpp"
 #include "fly_command.hpp"
 #include "plan_command.hpp"
 
@@ -17,6 +18,10 @@ int main(int argc, char** argv) {
   CLI::App* fly_cmd = app.add_subcommand(
       "fly", "fly a path in the simulator: 6-DOF or guidance model, wind, sensors, autopilot (paper §II, §VI.A)");
   mavoid::apps::add_fly_options(*fly_cmd, fly);
+  mavoid::apps::CampaignOptions campaign;
+  CLI::App* campaign_cmd = app.add_subcommand(
+      "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
+  mavoid::apps::add_campaign_options(*campaign_cmd, campaign);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,5 +30,6 @@ int main(int argc, char** argv) {
   }
   if (*plan_cmd) return mavoid::apps::run_plan(plan);
   if (*fly_cmd) return mavoid::apps::run_fly(fly, *fly_cmd);
+  if (*campaign_cmd) return mavoid::apps::run_campaign(campaign);
   return 2;
 }

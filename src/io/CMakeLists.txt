@@ -4,7 +4,8 @@ add_library(mavoid_io
   gdal_support.cpp geodetic.cpp dem.cpp footprints.cpp          # GDAL/OGR and GeographicLib
   world_json.cpp atomic_file.cpp path_export.cpp svg.cpp       # files written and read
   scenario.cpp                                                 # scenario and airframe files (YAML)
-  flight_report.cpp flight_svg.cpp)                            # a simulated flight out to files
+  flight_report.cpp flight_svg.cpp                             # a simulated flight out to files
+  campaign_svg.cpp)                                            # campaign pictures
 target_include_directories(mavoid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Debian 12 ships GeographicLib with a find module only, no imported target.
 target_include_directories(mavoid_io SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
@@ -28,3 +29,7 @@ mavoid_test(flight_io_test flight_io_test.cpp)
 if(TARGET flight_io_test)
   target_compile_definitions(flight_io_test PRIVATE MAVOID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# campaign_report_test: the Wilson interval and the collision-rate picture of a campaign.
+set(MAVOID_TEST_LIBS mavoid_io fmt::fmt)
+mavoid_test(campaign_report_test campaign_report_test.cpp)

@@ -256,11 +256,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if (!planner_.crosses_triangle(flown_.apex, flown_.end, flown_point_) &&
       !planner_.crosses_triangle(flown_.end, beyond_, flown_point_))
     return false;
+  // Beside the obstacle already, turning back across its front is worse than a late side of the
+  // same sign: the other sign is taken only when every side of this one is crossed.
   const reactive::AvoidanceSide* side = choose(flown_.side, altitude_m);
-  if (!side || !side->trackable) {
-    const reactive::AvoidanceSide* any = choose(0, altitude_m);
-    if (any && any->trackable) side = any;
-  }
+  if (!side) side = choose(0, altitude_m);
   if (!side) return false;  // nothing better: stay on the side flown
   if ((side->apex - flown_.apex).norm() < 0.5 && (side->end - flown_.end).norm() < 0.5) return false;  // the same side
   if (!fly_side(*side)) return false;

@@ -12,8 +12,9 @@
 //    course the path follower commands toward the mission path, and the chosen side is flown.
 //  - While avoiding, psi_d is held at its value when the avoidance began (so the triangles do not
 //    turn as the aircraft leaves the path), and each return re-runs the steps: the aircraft keeps
-//    to its side and moves to another side of that side's sign only when the one flown is crossed
-//    by a newly seen triangle or cannot be tracked.
+//    to its side while no newly seen triangle crosses it (or its continuation), and then moves
+//    to the best side of the same sign; to the other sign only when every side of this one is
+//    crossed (turning back across the obstacle's front is what collides).
 //  - The side is flown by a second PathManager: apex, base corner, then on along psi_d. The
 //    mission is resumed once no obstacle point within triangle_width/2 of its path is ahead of
 //    the aircraft less resume_margin_m (triangle_width/2 by default: the unseen depth of an

@@ -1,0 +1,254 @@
+#include "campaign_command.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "mavoid/io/campaign_report.hpp"
+#include "mavoid/sim/theorem_campaign.hpp"
+
+namespace mavoid::apps {
+
+namespace {
+
+using sim::TheoremCondition;
+using sim::TheoremOutcome;
+
+std::vector<TheoremCondition> parse_conditions(const std::string& text) {
+  std::vector<TheoremCondition> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "exact") out.push_back(TheoremCondition::kExact);
+    else if (item == "wind-noise") out.push_back(TheoremCondition::kWindAndNoise);
+    else throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: exact, wind-noise", text, item)};
+  }
+  if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of exact, wind-noise", text)};
+  return out;
+}
+
+// The bar on a terminal; a line every tenth of the way otherwise (a log stays short).
+class Progress {
+ public:
+  Progress(std::size_t total, bool enabled) : total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0) {}
+  void show(std::size_t done, double elapsed_s) {
+    if (!enabled_) return;
+    const double fraction = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+    const double left_s = done > 0 ? elapsed_s * (1.0 - fraction) / fraction : 0.0;
+    if (tty_) {
+      const int width = 40;
+      const int filled = static_cast<int>(fraction * width);
+      std::cerr << fmt::format("\rcampaign [{}{}] {}/{} flights, {:.0f} s, about {:.0f} s left ", std::string(filled, '#'),
+                               std::string(width - filled, '.'), done, total_, elapsed_s, left_s)
+                << std::flush;
+    } else {
+      const int tenth = static_cast<int>(fraction * 10.0);
+      if (tenth > last_tenth_) {
+        last_tenth_ = tenth;
+        std::cerr << fmt::format("campaign: {}/{} flights ({:.0f} %), {:.0f} s\n", done, total_, 100.0 * fraction, elapsed_s);
+      }
+    }
+  }
+  void finish() {
+    if (enabled_ && tty_) std::cerr << "\n";
+  }
+
+ private:
+  std::size_t total_;
+  bool enabled_, tty_;
+  int last_tenth_ = 0;
+};
+
+std::string runs_csv(const std::vector<TheoremOutcome>& outcomes, double turn_radius_m) {
+  std::string out =
+      "condition,ratio,placement,leg_heading_deg,approach_deg,distance_m,lateral_m,width_m,wind_n_mps,wind_e_mps,"
+      "collided,completed,avoidances,untrackable_decisions,first_decision_distance_m,avoidance_began_beyond_length,"
+      "min_clearance_m,flight_time_s,flight_seed\n";
+  for (const TheoremOutcome& o : outcomes) {
+    const sim::TheoremCase& c = o.c;
+    const bool beyond = o.first_decision_distance_m >= c.ratio * turn_radius_m;
+    out += fmt::format("{},{:.3f},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{},{:.3f},{:.3f},{}\n",
+                       sim::to_string(c.condition), c.ratio, c.index, geometry::rad_to_deg(c.leg_heading_rad),
+                       geometry::rad_to_deg(c.approach_rad), c.distance_m, c.lateral_m, c.width_m, c.wind_ned_mps.x(),
+                       c.wind_ned_mps.y(), o.collided ? 1 : 0, o.completed ? 1 : 0, o.avoidances, o.untrackable,
+                       o.first_decision_distance_m, beyond ? 1 : 0, o.min_clearance_m, o.flight_time_s, c.flight_seed);
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_campaign_options(CLI::App& app, CampaignOptions& o) {
+  app.add_option("--ratios", o.ratios, "triangle_length / r_t values to sweep, comma-separated (default 1,1.5,...,4)");
+  app.add_option("--placements", o.placements, "random pop-up placements and approach angles per ratio and condition (default 300)");
+  app.add_option("--turn-radius", o.turn_radius_m, "r_t, m (default 30, Fig. 10)");
+  app.add_option("--triangle-width", o.triangle_width_m, "triangle_width, m (default 35, Fig. 10)");
+  app.add_option("--airspeed", o.airspeed_mps, "airspeed, m/s (default 20)");
+  app.add_option("--wind-fraction", o.wind_fraction, "the windy condition's steady wind as a fraction of the airspeed (default 0.3, §VII.A)");
+  app.add_option("--model", o.model, "aircraft model (default guidance: fast)")->check(CLI::IsMember({"6dof", "guidance"}));
+  app.add_option("--conditions", o.conditions,
+                 "exact (no wind, exact laser and sensors: the theorem's assumptions) and/or wind-noise (wind, light "
+                 "gusts, laser noise and dropouts, sensor noise); default both");
+  app.add_option("--threads", o.threads, "worker threads (default: every core)");
+  app.add_option("--seed", o.seed, "the campaign's seed: placements and every flight's noise follow from it");
+  app.add_option("--out", o.out_dir, "output folder (default out/campaign)");
+  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+}
+
+int run_campaign(const CampaignOptions& o) {
+  try {
+    sim::TheoremCampaignParams p;
+    const auto ratios = parse_numbers(o.ratios, 1, 1000);
+    if (!ratios) throw BadInput{fmt::format("--ratios '{}': expected comma-separated finite numbers", o.ratios)};
+    p.ratios = *ratios;
+    p.placements = o.placements;
+    p.turn_radius_m = o.turn_radius_m;
+    p.triangle_width_m = o.triangle_width_m;
+    p.airspeed_mps = o.airspeed_mps;
+    p.wind_fraction = o.wind_fraction;
+    p.model = o.model == "6dof" ? vehicle::ModelKind::kSixDof : vehicle::ModelKind::kGuidance;
+    p.seed = o.seed;
+    if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
+    const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
+    if (o.threads > 1024) throw BadInput{fmt::format("--threads {} is out of range [0, 1024]", o.threads)};
+
+    // Every (condition, ratio, placement) is one task; results land in their own slot, so the
+    // files do not depend on the number of threads.
+    std::vector<sim::TheoremCase> cases;
+    for (const TheoremCondition condition : conditions)
+      for (const double ratio : p.ratios)
+        for (std::size_t i = 0; i < p.placements; ++i) cases.push_back(sim::theorem_case(p, i, ratio, condition));
+    std::vector<TheoremOutcome> outcomes(cases.size());
+    const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    std::atomic<std::size_t> next{0}, done{0};
+    std::vector<std::thread> workers;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (unsigned k = 0; k < std::min<std::size_t>(threads, cases.size()); ++k) {
+      workers.emplace_back([&] {
+        for (std::size_t i = next++; i < cases.size(); i = next++) {
+          outcomes[i] = sim::run_theorem_case(p, cases[i]);
+          ++done;
+        }
+      });
+    }
+    Progress progress(cases.size(), o.progress && !o.quiet);
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    while (done.load() < cases.size()) {
+      progress.show(done.load(), elapsed());
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    for (std::thread& w : workers) w.join();
+    progress.show(cases.size(), elapsed());
+    progress.finish();
+    const double wall_s = elapsed();
+    for (const TheoremOutcome& out : outcomes)
+      if (out.status != sim::SimStatus::kOk) throw BadInput{fmt::format("a flight could not start: {}", out.message)};
+
+    // Rates per condition and ratio: all flights, and those where the avoidance began at least
+    // triangle_length from the tower (the theorem's assumption 3).
+    nlohmann::ordered_json rates = nlohmann::ordered_json::array();
+    std::string rates_text =
+        "condition,ratio,flights,collisions,rate,ci_low,ci_high,flights_beyond_length,collisions_beyond_length,"
+        "rate_beyond_length,ci_low_beyond_length,ci_high_beyond_length\n";
+    std::vector<io::RateSeries> series;
+    for (const TheoremCondition condition : conditions) {
+      io::RateSeries all{fmt::format("{}: all flights", sim::to_string(condition)), {}};
+      io::RateSeries held{fmt::format("{}: begun >= L away", sim::to_string(condition)), {}};
+      for (const double ratio : p.ratios) {
+        io::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
+        for (const TheoremOutcome& out : outcomes) {
+          if (out.c.condition != condition || out.c.ratio != ratio) continue;
+          ++a.runs;
+          a.events += out.collided ? 1 : 0;
+          if (out.first_decision_distance_m >= ratio * p.turn_radius_m) {
+            ++h.runs;
+            h.events += out.collided ? 1 : 0;
+          }
+        }
+        for (io::RatePoint* r : {&a, &h}) {
+          r->rate = r->runs > 0 ? static_cast<double>(r->events) / static_cast<double>(r->runs) : 0.0;
+          io::wilson_interval(r->events, r->runs, &r->ci_low, &r->ci_high);
+        }
+        all.points.push_back(a);
+        if (h.runs > 0) held.points.push_back(h);
+        rates_text += fmt::format("{},{:.3f},{},{},{:.5f},{:.5f},{:.5f},{},{},{:.5f},{:.5f},{:.5f}\n", sim::to_string(condition),
+                                  ratio, a.runs, a.events, a.rate, a.ci_low, a.ci_high, h.runs, h.events, h.rate, h.ci_low,
+                                  h.ci_high);
+        rates.push_back({{"condition", sim::to_string(condition)},
+                         {"ratio", ratio},
+                         {"flights", a.runs},
+                         {"collisions", a.events},
+                         {"rate", a.rate},
+                         {"ci95", {a.ci_low, a.ci_high}},
+                         {"flights_beyond_length", h.runs},
+                         {"collisions_beyond_length", h.events},
+                         {"rate_beyond_length", h.rate},
+                         {"ci95_beyond_length", {h.ci_low, h.ci_high}}});
+      }
+      series.push_back(std::move(all));
+      series.push_back(std::move(held));
+    }
+    nlohmann::ordered_json doc;
+    doc["campaign"] = "Theorem V.1 (Saunders et al. 2005, section V)";
+    doc["parameters"] = {{"ratios", p.ratios},
+                         {"placements", p.placements},
+                         {"turn_radius_m", p.turn_radius_m},
+                         {"triangle_width_m", p.triangle_width_m},
+                         {"airspeed_mps", p.airspeed_mps},
+                         {"altitude_m", p.altitude_m},
+                         {"model", o.model},
+                         {"tower_width_m", {p.min_width_m, p.max_width_m}},
+                         {"max_extra_distance_m", p.max_extra_distance_m},
+                         {"max_approach_deg", geometry::rad_to_deg(p.max_approach_rad)},
+                         {"wind_fraction", p.wind_fraction},
+                         {"seed", p.seed}};
+    doc["flights"] = outcomes.size();
+    doc["threads"] = threads;
+    doc["wall_time_s"] = wall_s;
+    doc["rates"] = rates;
+
+    io::RatePlotOptions plot;
+    plot.title = "Theorem V.1 by experiment: collision rate against triangle_length / r_t";
+    plot.subtitle = fmt::format("L = triangle_length; \"begun >= L away\": the avoidance began at least L from the tower "
+                                "(the theorem's assumption 3). {} placements per point, r_t {:.0f} m, triangle_width {:.0f} m, "
+                                "{} model at {:.0f} m/s; wind-noise: {:.0f} % wind, light gusts, laser and sensor noise; seed {}",
+                                p.placements, p.turn_radius_m, p.triangle_width_m, o.model, p.airspeed_mps,
+                                100.0 * p.wind_fraction, p.seed);
+    OutputFolder out(o.out_dir);
+    out.write("runs.csv", runs_csv(outcomes, p.turn_radius_m));
+    out.write("rates.csv", rates_text);
+    out.write("rates.json", doc.dump(2) + "\n");
+    out.write("collision_rate.svg", io::render_rate_plot_svg(series, plot));
+    out.commit();
+    if (!o.quiet) {
+      std::cout << fmt::format("{} flights in {:.1f} s on {} threads\n", outcomes.size(), wall_s, threads);
+      for (const io::RateSeries& s : series) {
+        std::cout << s.label << ":";
+        for (const io::RatePoint& r : s.points)
+          std::cout << fmt::format("  {:.1f}: {}/{}", r.x, r.events, r.runs);
+        std::cout << "\n";
+      }
+      std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg}\n";
+    }
+    return 0;
+  } catch (const BadInput& e) {
+    std::cerr << "mavoid campaign: " << e.message << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mavoid campaign: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace mavoid::apps

@@ -1,0 +1,93 @@
+// The Theorem V.1 campaign's cases: paired placements, the theorem's geometry, determinism,
+// and the finding itself over many placements.
+#include <gtest/gtest.h>
+
+#include "mavoid/sim/theorem_campaign.hpp"
+
+namespace mavoid::sim {
+namespace {
+
+TEST(TheoremCampaign, EveryRatioAndConditionFliesTheSamePlacements) {
+  TheoremCampaignParams p;
+  for (std::size_t i = 0; i < 200; ++i) {
+    const TheoremCase a = theorem_case(p, i, 1.0, TheoremCondition::kExact);
+    const TheoremCase b = theorem_case(p, i, 3.5, TheoremCondition::kWindAndNoise);
+    EXPECT_EQ(a.leg_heading_rad, b.leg_heading_rad);
+    EXPECT_EQ(a.approach_rad, b.approach_rad);
+    EXPECT_EQ(a.width_m, b.width_m);
+    EXPECT_EQ(a.lateral_m, b.lateral_m);
+    EXPECT_EQ(a.flight_seed, b.flight_seed);
+    EXPECT_NEAR(b.distance_m - a.distance_m, 2.5 * p.turn_radius_m, 1e-9);
+    // The theorem's geometry: at least triangle_length away, on the leg, within the approach limit.
+    EXPECT_GE(a.distance_m, 1.0 * p.turn_radius_m);
+    EXPECT_LE(a.distance_m, 1.0 * p.turn_radius_m + p.max_extra_distance_m);
+    EXPECT_LE(std::abs(a.lateral_m), 0.5 * a.width_m);
+    EXPECT_LE(std::abs(a.approach_rad), p.max_approach_rad);
+    EXPECT_GE(a.width_m, p.min_width_m);
+    EXPECT_LE(a.width_m, p.max_width_m);
+    EXPECT_EQ(a.wind_ned_mps, Vec3::Zero());
+    EXPECT_NEAR(b.wind_ned_mps.norm(), p.wind_fraction * p.airspeed_mps, 1e-9);
+  }
+  // Different placements differ.
+  EXPECT_NE(theorem_case(p, 0, 1.0, TheoremCondition::kExact).leg_heading_rad,
+            theorem_case(p, 1, 1.0, TheoremCondition::kExact).leg_heading_rad);
+  p.seed = 2;
+  EXPECT_NE(theorem_case(p, 0, 1.0, TheoremCondition::kExact).leg_heading_rad,
+            theorem_case(TheoremCampaignParams{}, 0, 1.0, TheoremCondition::kExact).leg_heading_rad);
+}
+
+TEST(TheoremCampaign, ACaseFliesTheSameTwice) {
+  const TheoremCampaignParams p;
+  const TheoremCase c = theorem_case(p, 7, 2.0, TheoremCondition::kWindAndNoise);
+  const TheoremOutcome a = run_theorem_case(p, c), b = run_theorem_case(p, c);
+  ASSERT_EQ(a.status, SimStatus::kOk) << a.message;
+  EXPECT_EQ(a.collided, b.collided);
+  EXPECT_EQ(a.flight_time_s, b.flight_time_s);
+  EXPECT_EQ(a.min_clearance_m, b.min_clearance_m);
+  EXPECT_EQ(a.first_decision_distance_m, b.first_decision_distance_m);
+}
+
+// The finding, on 60 placements: with the theorem's assumptions (no wind, exact laser, and the
+// avoidance begun at least triangle_length from the tower) nothing collides at
+// triangle_length = 3 r_t or 4 r_t; at r_t the same placements do collide, so the experiment
+// can see a failure. (mavoid campaign runs the full sweep; docs/reactive.md has its table.)
+TEST(TheoremCampaign, WithTheTheoremsAssumptionsNothingCollidesFromThreeTurnRadii) {
+  const TheoremCampaignParams p;
+  for (const double ratio : {3.0, 4.0}) {
+    std::size_t held = 0;
+    for (std::size_t i = 0; i < 60; ++i) {
+      const TheoremOutcome o = run_theorem_case(p, theorem_case(p, i, ratio, TheoremCondition::kExact));
+      ASSERT_EQ(o.status, SimStatus::kOk) << o.message;
+      EXPECT_GE(o.avoidances, 1u) << "placement " << i << " ratio " << ratio;
+      if (o.first_decision_distance_m < ratio * p.turn_radius_m) continue;
+      ++held;
+      EXPECT_FALSE(o.collided) << "placement " << i << " ratio " << ratio;
+      EXPECT_EQ(o.untrackable, 0u) << "placement " << i << " ratio " << ratio;
+    }
+    EXPECT_GE(held, 20u) << ratio;
+  }
+  std::size_t collisions = 0;
+  for (std::size_t i = 0; i < 60; ++i)
+    collisions += run_theorem_case(p, theorem_case(p, i, 1.0, TheoremCondition::kExact)).collided ? 1 : 0;
+  EXPECT_GE(collisions, 5u);
+}
+
+TEST(TheoremCampaign, BadParametersAreNamed) {
+  TheoremCampaignParams p;
+  EXPECT_EQ(validate(p), "");
+  p.ratios = {};
+  EXPECT_EQ(validate(p), "ratios: at least one triangle_length / r_t is needed");
+  p = {};
+  p.ratios = {1.0, -2.0};
+  EXPECT_EQ(validate(p), "ratios: -2 is out of range (0, 20]");
+  p = {};
+  p.placements = 0;
+  EXPECT_EQ(validate(p), "placements = 0 is out of range [1, 1000000]");
+  p = {};
+  p.min_width_m = 30.0;
+  p.max_width_m = 20.0;
+  EXPECT_NE(validate(p).find("tower widths"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mavoid::sim
