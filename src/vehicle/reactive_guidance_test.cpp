@@ -1,0 +1,180 @@
+// ReactiveGuidance on its own (paper §IV in the aircraft): what a return is taken for, when
+// avoidance begins and ends, and that a decision allocates nothing. A global operator new that
+// counts lets the last test see every heap allocation inside record() and decide().
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "mavoid/vehicle/reactive_guidance.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mavoid::vehicle {
+namespace {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+// A box from north n0 to n1 and east e0 to e1, up to top_m.
+world::Building box(double n0, double n1, double e0, double e1, double top_m) {
+  world::Building b;
+  b.footprint = geometry::make_rectangle({n0, e0}, {n1, e1});
+  b.top_alt_m = top_m;
+  return b;
+}
+
+world::World field(std::vector<world::Building> buildings) {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-500, -500});
+  bounds.horizontal.extend(Vec2{1500, 500});
+  return world::World(bounds, world::Terrain::flat(), std::move(buildings));
+}
+
+reactive::AircraftPose pose_at(double north_m, double east_m, double alt_m) {
+  reactive::AircraftPose p;
+  p.position_ned_m = {north_m, east_m, -alt_m};
+  p.airspeed_mps = 20.0;
+  p.course_rad = 0.0;
+  p.groundspeed_mps = 20.0;
+  return p;
+}
+
+// A return from the pose, straight at target (what the simulated laser would measure there).
+LaserReturn return_at(const reactive::AircraftPose& pose, const Vec3& target, double t_s, std::uint32_t shot) {
+  LaserReturn r;
+  r.fresh = true;
+  r.t_s = t_s;
+  r.fired = reactive::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+  r.hit = true;
+  r.range_m = (target - pose.position_ned_m).norm();
+  r.shot = shot;
+  return r;
+}
+
+PathManager north_mission() {
+  PathManager m;
+  EXPECT_EQ(m.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}}, 30.0, 1.0), "");
+  return m;
+}
+
+ReactiveParams fig10() {
+  ReactiveParams p;
+  p.avoidance = {90.0, 35.0, 30.0};
+  return p;
+}
+
+TEST(ReactiveGuidance, ReturnsFromTheMapAreKnownAndFromBelowAreFlownOver) {
+  const world::World map = field({box(500, 540, 30, 70, 60)});
+  ReactiveGuidance g(fig10(), 1, &map);
+  const auto pose = pose_at(300, 0, 40);
+  EXPECT_EQ(g.record(pose, return_at(pose, {500, 40, -40}, 1.0, 1), 40.0), ReturnKind::kKnown);
+  EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 1.3, 2), 40.0), ReturnKind::kObstacle);
+  EXPECT_EQ(g.record(pose, return_at(pose, {450, 0, -15}, 1.6, 3), 40.0), ReturnKind::kBelow);
+  LaserReturn miss;
+  miss.fresh = true;
+  EXPECT_EQ(g.record(pose, miss, 40.0), ReturnKind::kMiss);
+  std::size_t hits = 0;
+  for (std::size_t i = 0; i < g.memory().size(); ++i) hits += g.memory()[i].hit ? 1 : 0;
+  EXPECT_EQ(g.memory().size(), 4u);
+  EXPECT_EQ(hits, 1u);  // only the unmapped obstacle is an obstacle point
+}
+
+TEST(ReactiveGuidance, AvoidsAPointOnThePathAndResumesOnceItIsBehind) {
+  ReactiveGuidance g(fig10(), 1, nullptr);
+  const PathManager mission = north_mission();
+  double t = 0.0;
+  std::uint32_t shot = 0;
+  // Far off: no decision (beyond 1.25 triangle_length).
+  auto pose = pose_at(300, 0, 40);
+  g.record(pose, return_at(pose, {500, 0, -40}, t, ++shot), 40.0);
+  EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, t));
+  EXPECT_FALSE(g.avoiding());
+  // Within reach: avoid, on a side whose end is triangle_width/2 beside the point.
+  pose = pose_at(400, 0, 40);
+  g.record(pose, return_at(pose, {500, 2, -40}, t += 0.3, ++shot), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, t));
+  EXPECT_TRUE(g.avoiding());
+  const ReactiveDecision& d = g.last_decision();
+  EXPECT_EQ(d.kind, ReactiveDecision::Kind::kAvoid);
+  ASSERT_TRUE(d.has_side);
+  EXPECT_NEAR(std::abs(d.side.end.y() - (d.side.side < 0 ? 0.0 : 2.0)), 17.5, 1.0);
+  EXPECT_NEAR(d.side.end.x(), 500.0, 1.0);
+  EXPECT_FALSE(g.avoidance_path().pieces().empty());
+  // Beside the obstacle: still avoiding; well past it (by more than triangle_width/2): resume.
+  const double east = d.side.end.y();
+  pose = pose_at(505, east, 40);
+  EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, t += 0.3));
+  EXPECT_TRUE(g.avoiding());
+  pose = pose_at(530, east, 40);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, t += 0.3));
+  EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kResume);
+  EXPECT_FALSE(g.avoiding());
+}
+
+TEST(ReactiveGuidance, APointBesideThePathIsNoThreat) {
+  ReactiveGuidance g(fig10(), 1, nullptr);
+  const PathManager mission = north_mission();
+  const auto pose = pose_at(400, 0, 40);
+  g.record(pose, return_at(pose, {480, 25, -40}, 0.0, 1), 40.0);  // 25 m off: beyond triangle_width/2
+  EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  EXPECT_FALSE(g.avoiding());
+}
+
+TEST(ReactiveGuidance, ASideIntoAMappedBuildingIsNotChosen) {
+  // A mapped building east of the path where the right side would run: the left side is flown.
+  const world::World map = field({box(420, 520, 12, 60, 80)});
+  ReactiveGuidance g(fig10(), 1, &map);
+  const PathManager mission = north_mission();
+  const auto pose = pose_at(410, 0, 40);
+  g.record(pose, return_at(pose, {500, 4, -40}, 0.0, 1), 40.0);  // the pop-up, nearer the east
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  ASSERT_TRUE(g.last_decision().has_side);
+  EXPECT_EQ(g.last_decision().side.side, -1);
+}
+
+TEST(ReactiveGuidance, DecisionsAllocateNothing) {
+  const world::World map = field({box(200, 240, 60, 100, 60)});
+  ReactiveParams params = fig10();
+  params.point_capacity = 128;
+  ReactiveGuidance g(params, 1, &map);
+  const PathManager mission = north_mission();
+  geometry::Rng rng(3);
+  long during = 0;
+  int decisions = 0;
+  // A pass at an unmapped wall 20 m wide across the path at north 500, hit at random points,
+  // with every decision (avoid, switch, resume) along the way; the first pass warms the map's
+  // query scratch, the second is counted.
+  for (int pass = 0; pass < 2; ++pass) {
+    double east = 0.0;
+    std::uint32_t shot = 0;
+    for (double north = 250.0; north < 620.0; north += 20.0 / 3.0) {
+      const auto pose = pose_at(north, east, 40);
+      const Vec3 target{500.0, geometry::uniform(rng, -10.0, 10.0), -40.0};
+      LaserReturn r = return_at(pose, target, north / 20.0, ++shot);
+      if (target.x() < north) r.hit = false;  // behind: a miss
+      const long before = g_allocations.load();
+      g.record(pose, r, 40.0);
+      decisions += g.decide(pose, 0.0, 0.0, mission, 40.0, north / 20.0) ? 1 : 0;
+      g.advance(pose.position_ned_m.head<2>(), 6.0);
+      if (pass == 1) during += g_allocations.load() - before;
+      if (g.avoiding()) east = g.avoidance_path().current().path.origin_ne_m.y();
+    }
+  }
+  EXPECT_GE(decisions, 4);  // avoid and resume, twice
+  EXPECT_EQ(during, 0);
+}
+
+}  // namespace
+}  // namespace mavoid::vehicle
