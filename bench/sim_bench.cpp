@@ -49,6 +49,74 @@ void fly(benchmark::State& state, vehicle::ModelKind model) {
   state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_run"] = simulated_s / static_cast<double>(state.iterations());
 }
+// The same flight with the laser scanning at 3 Hz and the reactive planner in the loop, two
+// pop-up towers on the path (scenarios/paper-city-popups.yaml): the cost of §IV beside fly_6dof.
+void fly_6dof_popups(benchmark::State& state) {
+  sim::SimParams p;
+  p.model = vehicle::ModelKind::kSixDof;
+  p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};
+  p.wind.gusts.enabled = true;
+  p.laser_enabled = true;
+  const sim::Mission& m = paper_mission();
+  // Towers at 8 % and 90 % of the path's length, as the scenario places them.
+  std::vector<sim::PopupBox> popups;
+  double total = 0.0;
+  for (std::size_t i = 1; i < m.waypoints.size(); ++i) total += (m.waypoints[i] - m.waypoints[i - 1]).head<2>().norm();
+  for (const double fraction : {0.08, 0.9}) {
+    double left = fraction * total;
+    for (std::size_t i = 1; i < m.waypoints.size(); ++i) {
+      const geometry::Vec2 a = m.waypoints[i - 1].head<2>(), b = m.waypoints[i].head<2>();
+      if (left <= (b - a).norm()) {
+        popups.push_back({a + left / (b - a).norm() * (b - a), 20.0, 20.0, 100.0, ""});
+        break;
+      }
+      left -= (b - a).norm();
+    }
+  }
+  const world::World truth = sim::with_popups(paper_city(), popups);
+  double simulated_s = 0.0;
+  std::size_t avoidances = 0;
+  for (auto _ : state) {
+    const sim::FlightResult r = sim::fly(truth, m, p, &paper_city());
+    simulated_s += r.summary.flight_time_s;
+    avoidances += r.summary.avoidances;
+    benchmark::DoNotOptimize(r.summary.min_clearance_m);
+  }
+  state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["avoidances_per_run"] = static_cast<double>(avoidances) / static_cast<double>(state.iterations());
+}
+BENCHMARK(fly_6dof_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One decision of the reactive planner in the loop (vehicle::ReactiveGuidance::decide) while
+// avoiding, with N obstacle points stored on a wall across the path: the resume test, the six
+// steps and the check that the side flown is still open, as after every laser return.
+void reactive_decide_avoiding(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  vehicle::ReactiveParams params;
+  params.avoidance = {90.0, 35.0, 30.0};
+  params.point_capacity = n;
+  vehicle::ReactiveGuidance g(params, 1, nullptr);
+  vehicle::PathManager mission;
+  if (!mission.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}}, 30.0, 1.0).empty()) state.SkipWithError("mission");
+  reactive::AircraftPose pose;
+  pose.position_ned_m = {420.0, 0.0, -40.0};
+  pose.airspeed_mps = pose.groundspeed_mps = 20.0;
+  pose.course_rad = 0.0;
+  geometry::Rng rng(8);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 target{geometry::uniform(rng, 500.0, 520.0), geometry::uniform(rng, -10.0, 10.0), -40.0};
+    vehicle::LaserReturn r;
+    r.fresh = true;
+    r.hit = true;
+    r.fired = reactive::gimbal_angles_to(target, pose.position_ned_m, 0.0, 0.0, 0.0);
+    r.range_m = (target - pose.position_ned_m).norm();
+    g.record(pose, r, 40.0);
+  }
+  if (!g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0) || !g.avoiding()) state.SkipWithError("no avoidance");
+  for (auto _ : state) benchmark::DoNotOptimize(g.decide(pose, 0.0, 0.0, mission, 40.0, 1.0));
+}
+BENCHMARK(reactive_decide_avoiding)->Arg(10)->Arg(100)->Arg(1000);
+
 void fly_6dof(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof); }
 void fly_guidance(benchmark::State& s) { fly(s, vehicle::ModelKind::kGuidance); }
 BENCHMARK(fly_6dof)->Unit(benchmark::kMillisecond)->UseRealTime();
