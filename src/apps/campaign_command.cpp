@@ -72,7 +72,7 @@ class Progress {
 std::string runs_csv(const std::vector<TheoremOutcome>& outcomes, double turn_radius_m) {
   std::string out =
       "condition,ratio,placement,leg_heading_deg,approach_deg,distance_m,lateral_m,width_m,wind_n_mps,wind_e_mps,"
-      "collided,completed,avoidances,untrackable_decisions,first_decision_distance_m,avoidance_began_beyond_length,"
+      "collided,completed,avoidances,untrackable_avoidances,first_decision_distance_m,avoidance_began_beyond_length,"
       "min_clearance_m,flight_time_s,flight_seed\n";
   for (const TheoremOutcome& o : outcomes) {
     const sim::TheoremCase& c = o.c;
@@ -137,7 +137,14 @@ int run_campaign(const CampaignOptions& o) {
     for (unsigned k = 0; k < std::min<std::size_t>(threads, cases.size()); ++k) {
       workers.emplace_back([&] {
         for (std::size_t i = next++; i < cases.size(); i = next++) {
-          outcomes[i] = sim::run_theorem_case(p, cases[i]);
+          // Nothing below should throw; if it does, the flight says so instead of terminating.
+          try {
+            outcomes[i] = sim::run_theorem_case(p, cases[i]);
+          } catch (const std::exception& e) {
+            outcomes[i].c = cases[i];
+            outcomes[i].status = sim::SimStatus::kBadInput;
+            outcomes[i].message = e.what();
+          }
           ++done;
         }
       });

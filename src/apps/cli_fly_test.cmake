@@ -78,9 +78,12 @@ foreach(name fig10 fig12 paper-city-popups)
   string(JSON avoidances GET "${summary}" avoidances)
   string(JSON resumes GET "${summary}" resumes)
   string(JSON n_popups LENGTH "${summary}" popups)
-  if(collided OR NOT completed OR avoidances LESS n_popups OR resumes LESS n_popups OR n_popups EQUAL 0)
-    message(FATAL_ERROR "scenario ${name}: collided ${collided}, completed ${completed}, ${avoidances} avoidances and "
-                        "${resumes} resumes for ${n_popups} pop-ups")
+  string(JSON untrackable GET "${summary}" untrackable_avoidances)
+  # One avoidance and one resume per pop-up, each begun on a side trackable in time.
+  if(collided OR NOT completed OR NOT avoidances EQUAL n_popups OR NOT resumes EQUAL n_popups OR n_popups EQUAL 0
+     OR NOT untrackable EQUAL 0)
+    message(FATAL_ERROR "scenario ${name}: collided ${collided}, completed ${completed}, ${avoidances} avoidances, "
+                        "${resumes} resumes and ${untrackable} untrackable for ${n_popups} pop-ups")
   endif()
   file(STRINGS ${OUT}/scenario-${name}/events.jsonl decisions REGEX "\"decision\":\"avoid\".*\"chosen\":[{]")
   if(NOT decisions)

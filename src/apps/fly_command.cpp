@@ -497,7 +497,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
         std::cout << fmt::format("laser: {} shots, {} on unmapped obstacles; reactive planner {}: {} avoidance(s), {} resumed{}\n",
                                  s.laser_shots, s.obstacle_returns, sc.sim.reactive.avoid ? "on" : "off (--no-reactive)",
                                  s.avoidances, s.resumes,
-                                 s.untrackable ? fmt::format(", {} with no side trackable in time", s.untrackable) : "");
+                                 s.untrackable ? fmt::format(", {} begun on a side not trackable in time", s.untrackable) : "");
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
                 << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html}\n";

@@ -461,11 +461,13 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "  - {center_ne_m: [200, 5], size_m: [20, 30], height_m: 60, id: tower}\n"
                                    "  - {center_ne_m: [300, -5], size_m: [35, 35], height_m: 50}\n"
                                    "popups_on_path: [{fraction: 0.25, size_m: [10, 12], height_m: 70}]\n"
-                                   "laser: {rate_hz: 10, range_m: 300, fixed_forward: true, azimuth_limit_deg: 45,\n"
+                                   "laser: {rate_hz: 10, range_m: 300, fixed_forward: true, fixed_elevation_deg: -9.5,\n"
+                                   "        azimuth_limit_deg: 45,\n"
                                    "        elevation_min_deg: -30, elevation_max_deg: 10, range_sigma_m: 0.5,\n"
                                    "        dropout_probability: 0.1}\n"
                                    "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
-                                   "           point_capacity: 64, map_tolerance_m: 2, below_margin_m: 5, resume_margin_m: 10}\n");
+                                   "           point_capacity: 64, map_tolerance_m: 2, map_clearance_m: 4, below_margin_m: 5,\n"
+                                   "           resume_margin_m: 10}\n");
   ASSERT_TRUE(l.ok()) << l.error;
   const io::Scenario& sc = *l.scenario;
   ASSERT_EQ(sc.popups.size(), 2u);
@@ -484,6 +486,7 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.sim.laser.rate_hz, 10.0);
   EXPECT_EQ(sc.sim.laser.range_max_m, 300.0);
   EXPECT_TRUE(sc.sim.laser.fixed_forward);
+  EXPECT_NEAR(sc.sim.laser.fixed_elevation_rad, geometry::deg_to_rad(-9.5), 1e-12);
   EXPECT_NEAR(sc.sim.laser.azimuth_limit_rad, geometry::deg_to_rad(45.0), 1e-12);
   EXPECT_NEAR(sc.sim.laser.elevation_min_rad, geometry::deg_to_rad(-30.0), 1e-12);
   EXPECT_NEAR(sc.sim.laser.elevation_max_rad, geometry::deg_to_rad(10.0), 1e-12);
@@ -495,6 +498,7 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.sim.reactive.avoidance.turn_radius_m, 40.0);
   EXPECT_EQ(sc.sim.reactive.point_capacity, 64u);
   EXPECT_EQ(sc.sim.reactive.map_tolerance_m, 2.0);
+  EXPECT_EQ(sc.sim.reactive.map_clearance_m, 4.0);
   EXPECT_EQ(sc.sim.reactive.below_margin_m, 5.0);
   EXPECT_EQ(sc.sim.reactive.resume_margin_m, 10.0);
   // Without the sections: no laser, no pop-ups.

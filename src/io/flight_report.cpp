@@ -216,7 +216,9 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["obstacle_returns"] = s.obstacle_returns;
   o["avoidances"] = s.avoidances;
   o["resumes"] = s.resumes;
-  o["untrackable_decisions"] = s.untrackable;
+  o["untrackable_avoidances"] = s.untrackable;
+  o["untrackable_switches"] = s.untrackable_switches;
+  o["blocked_decisions"] = s.blocked;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
   o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();

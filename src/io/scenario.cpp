@@ -774,13 +774,14 @@ void read_reactive(const Section& top, Scenario& sc) {
   vehicle::ReactiveParams& p = sc.sim.reactive;
   const Section s(*node, "reactive",
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
-                   "map_tolerance_m", "below_margin_m", "resume_margin_m"});
+                   "map_tolerance_m", "map_clearance_m", "below_margin_m", "resume_margin_m"});
   s.boolean("enabled", &p.avoid);
   s.number("triangle_length_m", &p.avoidance.triangle_length_m, open_closed(0.0, 2000.0));
   s.number("triangle_width_m", &p.avoidance.triangle_width_m, open_closed(0.0, 1000.0));
   s.number("turn_radius_m", &p.avoidance.turn_radius_m, open_closed(0.0, 1000.0));
   s.whole("point_capacity", &p.point_capacity, 1, 100000);
   s.number("map_tolerance_m", &p.map_tolerance_m, open_closed(0.0, 50.0));
+  s.number("map_clearance_m", &p.map_clearance_m, closed(0.0, 100.0));
   s.number("below_margin_m", &p.below_margin_m, open_closed(0.0, 1000.0));
   s.number("resume_margin_m", &p.resume_margin_m, closed(0.0, 1000.0));
   if (!sc.sim.laser_enabled && p.avoid) fail("reactive: needs the laser (add a laser section, or set reactive.enabled: false)");

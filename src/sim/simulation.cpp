@@ -156,6 +156,7 @@ std::string Simulation::init() {
     reactive.scan.elevation_min_rad = params_.laser.elevation_min_rad;
     reactive.scan.elevation_max_rad = params_.laser.elevation_max_rad;
     if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = mission_.flight.turn_radius_m;
+    if (reactive.map_clearance_m < 0.0) reactive.map_clearance_m = mission_.flight.clearance_m;
     autopilot_->enable_reactive(reactive, geometry::derive_seed(params_.seed, kScanStream), map_);
   }
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
@@ -315,8 +316,9 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
   switch (d.kind) {
     case vehicle::ReactiveDecision::Kind::kAvoid: ++summary.avoidances; break;
     case vehicle::ReactiveDecision::Kind::kUntrackable: ++summary.avoidances; ++summary.untrackable; break;
+    case vehicle::ReactiveDecision::Kind::kSwitch: summary.untrackable_switches += d.side.trackable ? 0 : 1; break;
     case vehicle::ReactiveDecision::Kind::kResume: ++summary.resumes; break;
-    default: break;
+    case vehicle::ReactiveDecision::Kind::kBlocked: ++summary.blocked; break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {

@@ -16,8 +16,12 @@ constexpr std::uint64_t kFlightStream = 0x7468656f72656d32ULL;
 
 std::string validate(const TheoremCampaignParams& p) {
   if (p.ratios.empty()) return "ratios: at least one triangle_length / r_t is needed";
-  for (double r : p.ratios)
+  for (std::size_t i = 0; i < p.ratios.size(); ++i) {
+    const double r = p.ratios[i];
     if (!(std::isfinite(r) && r > 0.0 && r <= 20.0)) return fmt::format("ratios: {} is out of range (0, 20]", r);
+    for (std::size_t j = 0; j < i; ++j)
+      if (p.ratios[j] == r) return fmt::format("ratios: {} is given twice", r);
+  }
   if (p.placements < 1 || p.placements > 1000000)
     return fmt::format("placements = {} is out of range [1, 1000000]", p.placements);
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
@@ -116,9 +120,10 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   out.untrackable = r.summary.untrackable;
   out.min_clearance_m = r.summary.min_clearance_m;
   out.flight_time_s = r.summary.flight_time_s;
-  if (!r.decisions.empty()) {
-    const Vec2 at = r.decisions.front().decision.position_ne_m;
-    out.first_decision_distance_m = c.distance_m - at.dot(u);
+  for (const DecisionRecord& d : r.decisions) {
+    if (!d.decision.has_side) continue;  // a blocked decision began no avoidance
+    out.first_decision_distance_m = c.distance_m - d.decision.position_ne_m.dot(u);
+    break;
   }
   return out;
 }

@@ -186,7 +186,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
       last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
       reactive_->decide(pose(), e.course_rad(), fc.course_cmd_rad, manager_, altitude_cmd, r.laser.t_s);
     }
-    status_.avoiding = reactive_->avoiding();
+    status_.avoiding = reactive_->avoiding() && !manager_.finished();
     if (status_.avoiding) {
       reactive_->advance(p, lead_m);
       path = reactive_->avoidance_path().current().path;

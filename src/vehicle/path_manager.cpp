@@ -148,9 +148,30 @@ void PathManager::reserve(std::size_t waypoints) {
   pieces_.reserve(7 * (waypoints + 1));
 }
 
-double PathManager::distance_ahead_m(const Vec2& point, double horizon_m) const {
+double PathManager::progress_m(const Vec2& p) const {
+  const ManagedPiece& piece = current();
+  double along = 0.0;
+  if (piece.is_arc) {
+    const double angle = std::atan2(p.y() - piece.arc.center.y(), p.x() - piece.arc.center.x());
+    along = geometry::wrap_pi(angle - piece.arc.start_angle_rad) * (piece.arc.sweep_rad >= 0 ? 1.0 : -1.0) * piece.arc.radius_m;
+  } else {
+    along = (p - piece.start_ne_m).dot(piece.path.direction_ne);
+  }
+  return std::clamp(along, 0.0, piece.length_m);
+}
+
+Vec2 PathManager::tangent_at(const Vec2& p) const {
+  const ManagedPiece& piece = current();
+  if (!piece.is_arc) return piece.path.direction_ne;
+  const double angle = std::atan2(p.y() - piece.arc.center.y(), p.x() - piece.arc.center.x());
+  return arc_tangent(piece.arc, angle);
+}
+
+double PathManager::distance_ahead_m(const Vec2& point, const Vec2& position, double horizon_m) const {
   double nearest = std::numeric_limits<double>::infinity();
-  double covered = 0.0;
+  if (finished()) return nearest;
+  // The horizon runs from the aircraft's place on the current piece, not from the piece's start.
+  double covered = -progress_m(position);
   for (std::size_t i = index_; i < pieces_.size() && covered <= horizon_m; ++i) {
     const ManagedPiece& piece = pieces_[i];
     nearest = std::min(nearest, piece.is_arc ? geometry::distance(piece.arc, point) : geometry::distance(piece.segment, point));

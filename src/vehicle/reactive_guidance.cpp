@@ -35,6 +35,8 @@ std::string validate(const ReactiveParams& p) {
                                check("below_margin_m", p.below_margin_m, 0.0, 1000.0)}) {
     if (!m.empty()) return m;
   }
+  if (!std::isfinite(p.map_clearance_m) || p.map_clearance_m > 100.0)
+    return fmt::format("reactive.map_clearance_m = {} is out of range (negative for the mission's, up to 100]", p.map_clearance_m);
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
   if (!std::isfinite(p.resume_margin_m) || p.resume_margin_m > 1000.0)
@@ -78,6 +80,8 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
       memory_(params.point_capacity),
       planner_(params.avoidance, params.point_capacity) {
   if (p_.resume_margin_m < 0.0) p_.resume_margin_m = 0.5 * p_.avoidance.triangle_width_m;
+  if (p_.map_clearance_m < 0.0) p_.map_clearance_m = 5.0;
+  spare_path_.reserve(3);
   avoidance_path_.reserve(3);
   avoidance_waypoints_.reserve(3);
   points_.reserve(params.point_capacity);
@@ -142,7 +146,7 @@ bool ReactiveGuidance::threat_ahead(const Vec2& position, const Vec2& ahead, con
     const Vec2 q = memory_[i].position_ned_m.head<2>();
     const Vec2 d = q - position;
     if (d.dot(ahead) < -behind_m || d.squaredNorm() > (reach + behind_m) * (reach + behind_m)) continue;
-    if (mission.distance_ahead_m(q, reach + behind_m) <= half_width) return true;
+    if (mission.distance_ahead_m(q, position, reach + behind_m) <= half_width) return true;
   }
   return false;
 }
@@ -154,12 +158,20 @@ bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
   avoidance_waypoints_.push_back({side.apex.x(), side.apex.y(), 0.0});
   avoidance_waypoints_.push_back({side.end.x(), side.end.y(), 0.0});
   avoidance_waypoints_.push_back({beyond.x(), beyond.y(), 0.0});
-  // kappa 0 flies over the base corner, never inside it: the side's full offset is kept.
-  if (!avoidance_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) return false;
+  // kappa 0 flies over the base corner, never inside it: the side's full offset is kept. Loaded
+  // into the spare manager first, so that a failure leaves the path flown as it was; a side
+  // too short for the corner is flown straight on instead.
+  if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) {
+    const Vec2 straight = side.end + 3.0 * p_.avoidance.triangle_length_m * (side.end - side.apex).normalized();
+    avoidance_waypoints_.pop_back();
+    avoidance_waypoints_.back() = {straight.x(), straight.y(), 0.0};
+    if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) return false;
+  }
+  std::swap(avoidance_path_, spare_path_);
   flown_ = side;
   flown_point_ = side.end - side.side * 0.5 * p_.avoidance.triangle_width_m *
                                 geometry::right_normal(geometry::unit_from_heading(held_psi_d_rad_));
-  beyond_ = beyond;
+  beyond_ = geometry::horizontal(avoidance_waypoints_.back());
   return true;
 }
 
@@ -173,24 +185,27 @@ bool ReactiveGuidance::continuation_clear(const reactive::AvoidanceSide& side) c
   return !planner_.crosses_triangle(side.end, side.end + 3.0 * p_.avoidance.triangle_length_m * u, point_of(side));
 }
 
-bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, double altitude_m) const {
+bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const {
   if (!map_) return true;
   const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
   const Vec2 past = side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
   const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
-  // Buildings only: the altitude hold keeps the terrain (and constant height follows it).
-  return !map_->segment_obstruction(geometry::Segment2{side.apex, side.end}, level, p_.map_tolerance_m, false) &&
-         !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, p_.map_tolerance_m, false);
+  // Buildings only: the altitude hold keeps the terrain (and constant height follows it). From
+  // the aircraft to where it meets the side, along the side, and past its end.
+  const double margin = p_.map_clearance_m;
+  return !map_->segment_obstruction(geometry::Segment2{position, side.track_point}, level, margin, false) &&
+         !map_->segment_obstruction(geometry::Segment2{side.apex, side.end}, level, margin, false) &&
+         !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, margin, false);
 }
 
-const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, double altitude_m) const {
+const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& position, double altitude_m) const {
   // Ranked: clear of the map's buildings, then trackable in time (step 5), then with its
   // continuation clear of the triangles, then the cheapest (step 6).
   const reactive::AvoidanceSide* best = nullptr;
   int best_rank = 0;
   for (const reactive::AvoidanceSide& s : planner_.sides()) {
     if (s.crossed || (sign != 0 && s.side != sign)) continue;
-    const int rank = (map_clear(s, altitude_m) ? 0 : 4) + (s.trackable ? 0 : 2) + (continuation_clear(s) ? 0 : 1);
+    const int rank = (map_clear(s, position, altitude_m) ? 0 : 4) + (s.trackable ? 0 : 2) + (continuation_clear(s) ? 0 : 1);
     if (!best || rank < best_rank || (rank == best_rank && s.cost_m < best->cost_m)) {
       best = &s;
       best_rank = rank;
@@ -201,7 +216,7 @@ const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, double altitud
 
 bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
                               const PathManager& mission, double altitude_m, double t_s) {
-  if (!p_.avoid || mission.finished()) return false;
+  if (!p_.avoid) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
     decision_ = {};
@@ -219,8 +234,16 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     return true;
   };
 
+  if (mission.finished()) {
+    // Past the last waypoint the mission's final orbit is flown, obstacles or not.
+    if (!avoiding_) return false;
+    avoiding_ = false;
+    return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
   if (!avoiding_) {
-    if (!threat_ahead(position, geometry::unit_from_heading(course_rad), mission, 0.0)) {
+    // Ahead along the mission path, not the course: rejoining it, the course swings toward the
+    // path and the points just passed would be "ahead" of it again.
+    if (!threat_ahead(position, mission.tangent_at(position), mission, 0.0)) {
       blocked_said_ = false;
       return false;
     }
@@ -228,8 +251,8 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     gather();
     const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, psi_d_rad, points_.data(), points_.size());
     if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
-        planner_psi_d_rad_ = psi_d_rad;
-    const reactive::AvoidanceSide* side = choose(0, altitude_m);
+    planner_psi_d_rad_ = psi_d_rad;
+    const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;
@@ -245,6 +268,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
   if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
     avoiding_ = false;
+    blocked_said_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
   }
   gather();
@@ -258,9 +282,15 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     return false;
   // Beside the obstacle already, turning back across its front is worse than a late side of the
   // same sign: the other sign is taken only when every side of this one is crossed.
-  const reactive::AvoidanceSide* side = choose(flown_.side, altitude_m);
-  if (!side) side = choose(0, altitude_m);
-  if (!side) return false;  // nothing better: stay on the side flown
+  const reactive::AvoidanceSide* side = choose(flown_.side, position, altitude_m);
+  if (!side) side = choose(0, position, altitude_m);
+  if (!side) {
+    // Every side crossed (the paper's triangles always leave the outermost two; kept honest):
+    // stay on the side flown, and say so once.
+    if (blocked_said_) return false;
+    blocked_said_ = true;
+    return note(ReactiveDecision::Kind::kBlocked, nullptr, d.points_considered);
+  }
   if ((side->apex - flown_.apex).norm() < 0.5 && (side->end - flown_.end).norm() < 0.5) return false;  // the same side
   if (!fly_side(*side)) return false;
   return note(ReactiveDecision::Kind::kSwitch, side, d.points_considered);

@@ -115,7 +115,7 @@ TEST(ReactiveGuidance, AvoidsAPointOnThePathAndResumesOnceItIsBehind) {
   const ReactiveDecision& d = g.last_decision();
   EXPECT_EQ(d.kind, ReactiveDecision::Kind::kAvoid);
   ASSERT_TRUE(d.has_side);
-  EXPECT_NEAR(std::abs(d.side.end.y() - (d.side.side < 0 ? 0.0 : 2.0)), 17.5, 1.0);
+  EXPECT_NEAR(std::abs(d.side.end.y() - 2.0), 17.5, 1e-6);  // the point's east is 2 m
   EXPECT_NEAR(d.side.end.x(), 500.0, 1.0);
   EXPECT_FALSE(g.avoidance_path().pieces().empty());
   // Beside the obstacle: still avoiding; well past it (by more than triangle_width/2): resume.
@@ -148,6 +148,65 @@ TEST(ReactiveGuidance, ASideIntoAMappedBuildingIsNotChosen) {
   ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
   ASSERT_TRUE(g.last_decision().has_side);
   EXPECT_EQ(g.last_decision().side.side, -1);
+}
+
+TEST(ReactiveGuidance, ANewPointOutboardMovesTheAircraftToAWiderSideOfTheSameSign) {
+  ReactiveGuidance g(fig10(), 1, nullptr);
+  const PathManager mission = north_mission();
+  auto pose = pose_at(400, 0, 40);
+  g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  const int sign = g.last_decision().side.side;
+  const double first_end = g.last_decision().side.end.y();
+  // The obstacle turns out wider on the side being flown: a point 10 m further out.
+  pose = pose_at(420, sign * 5.0, 40);
+  g.record(pose, return_at(pose, {505, sign * 10.0, -40}, 0.3, 2), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.3));
+  EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kSwitch);
+  EXPECT_EQ(g.last_decision().side.side, sign);
+  EXPECT_NEAR(g.last_decision().side.end.y(), sign * (10.0 + 17.5), 1e-6);
+  EXPECT_GT(sign * g.last_decision().side.end.y(), sign * first_end);
+  EXPECT_TRUE(g.avoiding());
+  // Nothing new: the side is kept, no decision.
+  EXPECT_FALSE(g.decide(pose_at(430, sign * 8.0, 40), 0.0, 0.0, mission, 40.0, 0.6));
+}
+
+TEST(ReactiveGuidance, TheMissionEndingWhileAvoidingEndsTheAvoidance) {
+  ReactiveGuidance g(fig10(), 1, nullptr);
+  PathManager mission;
+  ASSERT_EQ(mission.load({Vec3{0, 0, -40}, Vec3{550, 0, -40}}, 30.0, 1.0), "");
+  auto pose = pose_at(400, 0, 40);
+  g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  ASSERT_TRUE(g.avoiding());
+  mission.update({560, 20});  // past the last waypoint
+  ASSERT_TRUE(mission.finished());
+  ASSERT_TRUE(g.decide(pose_at(560, 20, 40), 0.0, 0.0, mission, 40.0, 8.0));
+  EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kResume);
+  EXPECT_FALSE(g.avoiding());
+}
+
+TEST(ReactiveGuidance, AnObstacleJustAfterACornerIsOnThePathAhead) {
+  // A long first leg, then a corner east: a point 30 m along the second leg is a threat to an
+  // aircraft 80 m before the corner, although the first leg alone is longer than the reach.
+  ReactiveGuidance g(fig10(), 1, nullptr);
+  PathManager mission;
+  ASSERT_EQ(mission.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}, Vec3{1000, 800, -40}}, 30.0, 1.0), "");
+  const auto pose = pose_at(920, 0, 40);
+  g.record(pose, return_at(pose, {1000, 30, -40}, 0.0, 1), 40.0);
+  EXPECT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  EXPECT_TRUE(g.avoiding());
+}
+
+TEST(PathManager, DistanceAheadCountsTheHorizonFromTheAircraft) {
+  PathManager m;
+  ASSERT_EQ(m.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}, Vec3{1000, 800, -40}}, 30.0, 1.0), "");
+  const Vec2 after_corner{1000, 60};
+  // From the start the corner is beyond a 100 m horizon; from 950 m along it is within.
+  EXPECT_GT(m.distance_ahead_m(after_corner, {0, 0}, 100.0), 50.0);
+  EXPECT_LT(m.distance_ahead_m(after_corner, {950, 0}, 100.0), 1e-6);
+  EXPECT_NEAR(m.progress_m({950, 3}), 950.0 - m.pieces().front().start_ne_m.x(), 1e-9);
+  EXPECT_NEAR(m.tangent_at({500, 0}).x(), 1.0, 1e-12);
 }
 
 TEST(ReactiveGuidance, DecisionsAllocateNothing) {

@@ -49,7 +49,8 @@
 //     fixed_elevation_deg (the fixed beam's angle above the nose)
 //     azimuth_limit_deg  elevation_min_deg  elevation_max_deg  range_sigma_m  dropout_probability
 //   reactive:   enabled (true: avoid; false: scan only)  triangle_length_m  triangle_width_m
-//     turn_radius_m (default: the mission's)  point_capacity  map_tolerance_m  below_margin_m
+//     turn_radius_m (default: the mission's)  point_capacity  map_tolerance_m  map_clearance_m
+//     (default: the mission's clearance_m)  below_margin_m
 //     resume_margin_m   (vehicle::ReactiveParams; needs the laser)
 //
 // SI units; angles are in degrees in the file only (the *_deg names) and radians in the

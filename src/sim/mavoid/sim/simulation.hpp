@@ -128,7 +128,9 @@ struct FlightSummary {
   // The reactive planner (cross-track figures above leave out the time spent avoiding).
   std::size_t avoidances = 0;       // times the aircraft left the mission for a pop-up
   std::size_t resumes = 0;          // and came back to it
-  std::size_t untrackable = 0;      // decisions that found no side trackable in time
+  std::size_t untrackable = 0;      // avoidances begun on a side step 5 said cannot be tracked in time
+  std::size_t untrackable_switches = 0;  // switches, while avoiding, onto such a side
+  std::size_t blocked = 0;          // decisions that found no side to fly
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
   double time_avoiding_s = 0.0;
   std::size_t laser_shots = 0;
@@ -188,7 +190,6 @@ class Simulation {
   std::unique_ptr<vehicle::LaserRanger> laser_;
   std::uint32_t laser_shots_ = 0;
   std::uint32_t decisions_seen_ = 0;
-  bool was_avoiding_ = false;
   FlightResult result_;
   bool done_ = false;
   std::uint64_t steps_ = 0;

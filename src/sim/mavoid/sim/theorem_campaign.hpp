@@ -69,7 +69,8 @@ struct TheoremOutcome {
   std::size_t avoidances = 0;
   std::size_t untrackable = 0;          // decisions that found no side trackable in time
   double min_clearance_m = 0.0;
-  double first_decision_distance_m = -1.0;  // aircraft to the tower's near face at the first decision (-1: none)
+  // Along the leg, from the aircraft to the tower's near face when the first side was flown (-1: none).
+  double first_decision_distance_m = -1.0;
   double flight_time_s = 0.0;
 };
 

@@ -53,8 +53,13 @@ class PathManager {
   // previous piece, since with turn anticipation the aircraft starts a piece just before it.
   [[nodiscard]] double distance_to_trajectory_m(const Vec2& position_ne_m) const;
   // Horizontal distance from a point to the pieces still to fly, from the current one on until
-  // horizon_m of their length is covered (infinity when finished): is an obstacle on the path?
-  [[nodiscard]] double distance_ahead_m(const Vec2& point_ne_m, double horizon_m) const;
+  // horizon_m of their length beyond the aircraft's position is covered (infinity when
+  // finished): is an obstacle on the path ahead?
+  [[nodiscard]] double distance_ahead_m(const Vec2& point_ne_m, const Vec2& position_ne_m, double horizon_m) const;
+  // How far along the current piece the position is (projected, within the piece), metres.
+  [[nodiscard]] double progress_m(const Vec2& position_ne_m) const;
+  // The current piece's direction of travel at the position (unit; the arc's tangent there).
+  [[nodiscard]] Vec2 tangent_at(const Vec2& position_ne_m) const;
   // Storage for missions of up to this many waypoints, so that later loads allocate nothing
   // (the reactive planner's avoidance paths are loaded in flight).
   void reserve(std::size_t waypoints);

@@ -7,8 +7,8 @@
 //    the terrain) is a known obstacle, already planned round: it is stored as a free beam up to
 //    the return, not as an obstacle point. So is one more than below_margin_m below the
 //    commanded altitude: the aircraft passes over it.
-//  - On every fresh return, while tracking the mission: if a stored obstacle point ahead lies
-//    within triangle_width/2 of the mission's path ahead, the six steps run with psi_d the
+//  - On every fresh return, while tracking the mission: if a stored obstacle point ahead (along
+//    the mission path's direction) lies within triangle_width/2 of the mission's path ahead, the six steps run with psi_d the
 //    course the path follower commands toward the mission path, and the chosen side is flown.
 //  - While avoiding, psi_d is held at its value when the avoidance began (so the triangles do not
 //    turn as the aircraft leaves the path), and each return re-runs the steps: the aircraft keeps
@@ -19,8 +19,9 @@
 //    mission is resumed once no obstacle point within triangle_width/2 of its path is ahead of
 //    the aircraft less resume_margin_m (triangle_width/2 by default: the unseen depth of an
 //    obstacle is taken to be like its width).
-//  - Of the sides step 4 keeps, the one flown is ranked: first clear of the map's buildings
-//    (the side and triangle_width + resume_margin_m beyond its end, at the commanded altitude:
+//  - Of the sides step 4 keeps, the one flown is ranked: first clear of the map's buildings by
+//    map_clearance_m (the way to the tracking point, the side, and triangle_width +
+//    resume_margin_m beyond its end, at the commanded altitude:
 //    the paper's planner knows no map, ours does not steer into a known building); then
 //    trackable in time (step 5); then with its continuation along psi_d clear of the other
 //    triangles; then the cheapest (step 6).
@@ -52,6 +53,9 @@ struct ReactiveParams {
   double map_tolerance_m = 3.0;          // a return this close to the a priori map is a known obstacle
   double below_margin_m = 10.0;          // a return this far below the commanded altitude is flown over
   double resume_margin_m = -1.0;         // negative: triangle_width / 2
+  // A side is clear of the map when it keeps this far from its buildings (negative: the
+  // mission's clearance in a simulation, else 5 m, the planner's default).
+  double map_clearance_m = -1.0;
 };
 
 std::string validate(const ReactiveParams& p);
@@ -66,8 +70,10 @@ struct ReactiveDecision {
     kAvoid,         // an obstacle on the mission path: a side chosen, avoidance begins
     kSwitch,        // while avoiding: another side chosen
     kResume,        // the obstacles are behind: back to the mission
-    kUntrackable,   // no side can be tracked in time; the cheapest uncrossed one is flown
-    kBlocked,       // every side crossed (cannot happen with the paper's triangles; kept honest)
+    kUntrackable,   // avoidance begins on a side that cannot be tracked in time (step 5): none
+                    // could, or the ones that could run into mapped buildings
+    kBlocked,       // no side could be flown: every side crossed (cannot happen with the paper's
+                    // triangles; kept honest) or none loads as a path
   } kind = Kind::kAvoid;
   double t_s = 0.0;
   Vec2 position_ne_m{Vec2::Zero()};
@@ -84,7 +90,7 @@ class ReactiveGuidance {
   // map: the a priori world the mission was planned in (may be null: every return is new).
   ReactiveGuidance(const ReactiveParams& params, std::uint64_t seed, const world::World* map);
 
-  // Where to point the beam next (§IV.A). path: the one being followed, whose side of an
+  // Where to point the beam next (§IV.A). path: the mission's current piece, whose side of an
   // obstacle the dimension scan favours (may be null).
   reactive::ScanAim aim(const reactive::AircraftPose& pose, const FollowPath* path);
   // Stores a fresh return and says what it was.
@@ -115,8 +121,8 @@ class ReactiveGuidance {
                                   double behind_m) const;
   bool fly_side(const reactive::AvoidanceSide& side);
   // Of the last run's sides not crossed, of this sign (0: either): the best ranked (see choose()).
-  [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, double altitude_m) const;
-  [[nodiscard]] bool map_clear(const reactive::AvoidanceSide& side, double altitude_m) const;
+  [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, const Vec2& position, double altitude_m) const;
+  [[nodiscard]] bool map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const;
   [[nodiscard]] bool continuation_clear(const reactive::AvoidanceSide& side) const;
   [[nodiscard]] Vec2 point_of(const reactive::AvoidanceSide& side) const;
   ReactiveParams p_;
@@ -125,6 +131,7 @@ class ReactiveGuidance {
   reactive::PointMemory memory_;
   reactive::AvoidancePlanner planner_;
   PathManager avoidance_path_;
+  PathManager spare_path_;           // a side is loaded here, then swapped in
   std::vector<Vec3> avoidance_waypoints_;
   std::vector<Vec2> points_;
   bool avoiding_ = false;
