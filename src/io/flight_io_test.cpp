@@ -1359,6 +1359,24 @@ TEST(Pictures, GroundTrackShowsWhyTheAircraftTurned) {
   }
 }
 
+TEST(Pictures, DecisionLabelsDoNotOverprintEachOther) {
+  const world::World w = small_city();
+  sim::FlightResult r = hand_flight(false);
+  // Three decisions a metre apart and one far away: two labels.
+  for (const double north : {100.0, 101.0, 102.0, 300.0}) {
+    sim::DecisionRecord d;
+    d.decision.kind = vehicle::ReactiveDecision::Kind::kSwitch;
+    d.decision.t_s = north / 10.0;
+    d.decision.position_ne_m = Vec2(north, 0);
+    r.decisions.push_back(d);
+  }
+  const std::string svg = io::render_ground_track_svg(w, r, kSquare);
+  EXPECT_EQ(occurrences(svg, "class=\"decision switch\""), 4u);
+  EXPECT_EQ(occurrences(svg, "decision-label"), 2u);
+  EXPECT_TRUE(contains(svg, ">switch 10.0 s</text>"));
+  EXPECT_TRUE(contains(svg, ">switch 30.0 s</text>"));
+}
+
 TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
   const world::World w = small_city();
   sim::FlightResult r = hand_flight(false);
@@ -1367,8 +1385,8 @@ TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
     sim::DecisionRecord d;
     d.decision.kind = k == 0 ? vehicle::ReactiveDecision::Kind::kAvoid : vehicle::ReactiveDecision::Kind::kSwitch;
     d.decision.t_s = 1.0 + 0.5 * k;
-    d.decision.position_ne_m = Vec2(10.0 * k, 0);
-    const Vec2 apex(10.0 * k, 0);
+    d.decision.position_ne_m = Vec2(60.0 * k, 0);  // far enough apart that their labels do not overlap
+    const Vec2 apex(60.0 * k, 0);
     d.sides = {side_of(0, -1, apex, apex + Vec2(90, -27.5), true, false), side_of(0, +1, apex, apex + Vec2(90, 27.5), false, false),
                side_of(1, +1, apex, apex + Vec2(90, 30), false, true)};
     d.decision.has_side = true;

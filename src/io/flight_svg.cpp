@@ -558,6 +558,7 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
   bool drew_decision = false, drew_resume = false;
   if (!r.decisions.empty()) {
     std::string marks, labels;
+    std::vector<Vec2> placed;  // label anchors drawn so far: a label that would overprint one is left out
     for (std::size_t i = 0; i < r.decisions.size(); ++i) {
       const vehicle::ReactiveDecision& d = r.decisions[i].decision;
       const bool resume = d.kind == vehicle::ReactiveDecision::Kind::kResume;
@@ -582,6 +583,12 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
       const double away = (!resume && d.has_side && d.side.side < 0) ? -1.0 : 1.0;
       const double dx = away * std::cos(c), dy = away * std::sin(c);
       const char* anchor = dx > 0.35 ? "start" : dx < -0.35 ? "end" : "middle";
+      const Vec2 at(cx + 11.0 * dx, cy + 11.0 * dy + 4.0 + 4.0 * dy);
+      if (std::any_of(placed.begin(), placed.end(), [&](const Vec2& q) {
+            return std::abs(q.x() - at.x()) < 70.0 && std::abs(q.y() - at.y()) < 13.0;
+          }))
+        continue;  // its marker keeps the tooltip
+      placed.push_back(at);
       labels += fmt::format("<text class=\"marker-label decision-label\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"{}\" fill=\"{}\">{} {} s"
                             "</text>\n",
                             cx + 11.0 * dx, cy + 11.0 * dy + 4.0 + 4.0 * dy, anchor, resume ? kResumeColour : kAvoidColour,
