@@ -60,19 +60,7 @@ void fly_6dof_popups(benchmark::State& state) {
   const sim::Mission& m = paper_mission();
   // Towers at 8 % and 90 % of the path's length, as the scenario places them.
   std::vector<sim::PopupBox> popups;
-  double total = 0.0;
-  for (std::size_t i = 1; i < m.waypoints.size(); ++i) total += (m.waypoints[i] - m.waypoints[i - 1]).head<2>().norm();
-  for (const double fraction : {0.08, 0.9}) {
-    double left = fraction * total;
-    for (std::size_t i = 1; i < m.waypoints.size(); ++i) {
-      const geometry::Vec2 a = m.waypoints[i - 1].head<2>(), b = m.waypoints[i].head<2>();
-      if (left <= (b - a).norm()) {
-        popups.push_back({a + left / (b - a).norm() * (b - a), 20.0, 20.0, 100.0, ""});
-        break;
-      }
-      left -= (b - a).norm();
-    }
-  }
+  for (const double fraction : {0.08, 0.9}) popups.push_back({sim::point_along(m.waypoints, fraction), 20.0, 20.0, 100.0, ""});
   const world::World truth = sim::with_popups(paper_city(), popups);
   double simulated_s = 0.0;
   std::size_t avoidances = 0;

@@ -248,21 +248,6 @@ void check_given_path(const world::World& w, const sim::Mission& m, bool quiet) 
     std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << v->message << "\n";
 }
 
-// The horizontal point at this fraction of the waypoint path's horizontal length.
-Vec2 point_along(const std::vector<Vec3>& waypoints, double fraction) {
-  double total = 0.0;
-  for (std::size_t i = 1; i < waypoints.size(); ++i)
-    total += (geometry::horizontal(waypoints[i]) - geometry::horizontal(waypoints[i - 1])).norm();
-  double left = fraction * total;
-  for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    const Vec2 a = geometry::horizontal(waypoints[i - 1]), b = geometry::horizontal(waypoints[i]);
-    const double leg = (b - a).norm();
-    if (left <= leg && leg > 0.0) return a + (left / leg) * (b - a);
-    left -= leg;
-  }
-  return geometry::horizontal(waypoints.back());
-}
-
 }  // namespace
 
 void add_fly_options(CLI::App& app, FlyOptions& o) {
@@ -420,7 +405,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     const auto wall0 = std::chrono::steady_clock::now();
     for (const io::Scenario::PopupOnPath& p : sc.popups_on_path) {
       sim::PopupBox b;
-      b.center_ne_m = point_along(mission.waypoints, p.fraction);
+      b.center_ne_m = sim::point_along(mission.waypoints, p.fraction);
       b.width_n_m = p.width_n_m;
       b.width_e_m = p.width_e_m;
       b.height_m = p.height_m;

@@ -77,6 +77,20 @@ TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
   }
 }
 
+TEST(ReactiveFlight, PopUpsOnThePathStandWhereTheFractionSays) {
+  const std::vector<Vec3> w = {ned_from(0, 0, 40), ned_from(300, 0, 40), ned_from(300, 100, 60)};
+  EXPECT_EQ(point_along(w, 0.0), Vec2(0, 0));
+  EXPECT_EQ(point_along(w, 0.5), Vec2(200, 0));
+  EXPECT_EQ(point_along(w, 0.875), Vec2(300, 50));
+  EXPECT_EQ(point_along(w, 1.0), Vec2(300, 100));
+  const world::World truth = with_popups(open_field(), {popup(point_along(w, 0.5), 20, 10, 30)});
+  ASSERT_EQ(truth.buildings().size(), 1u);
+  EXPECT_EQ(truth.buildings()[0].id, "popup 1");
+  EXPECT_TRUE(truth.point_obstruction(ned_from(200, 4, 20), 0.0).has_value());
+  EXPECT_FALSE(truth.point_obstruction(ned_from(200, 6, 20), 0.0).has_value());
+  EXPECT_FALSE(truth.point_obstruction(ned_from(200, 0, 31), 0.0).has_value());
+}
+
 TEST(ReactiveFlight, WithoutTheReactivePlannerTheSameFlightHitsTheBuilding) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});

@@ -412,6 +412,21 @@ std::string validate(const std::vector<PopupBox>& popups) {
   return {};
 }
 
+// The horizontal point at this fraction of the waypoint path's horizontal length.
+Vec2 point_along(const std::vector<Vec3>& waypoints, double fraction) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    total += (geometry::horizontal(waypoints[i]) - geometry::horizontal(waypoints[i - 1])).norm();
+  double left = fraction * total;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const Vec2 a = geometry::horizontal(waypoints[i - 1]), b = geometry::horizontal(waypoints[i]);
+    const double leg = (b - a).norm();
+    if (left <= leg && leg > 0.0) return a + (left / leg) * (b - a);
+    left -= leg;
+  }
+  return geometry::horizontal(waypoints.back());
+}
+
 world::World with_popups(const world::World& map, const std::vector<PopupBox>& popups) {
   std::vector<world::Building> buildings = map.buildings();
   for (std::size_t i = 0; i < popups.size(); ++i) {

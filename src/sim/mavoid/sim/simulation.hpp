@@ -217,6 +217,10 @@ struct PopupBox {
 // Empty, or what is wrong with popups[index] ("popups[1].width_n_m = -3 is out of range ...").
 std::string validate(const std::vector<PopupBox>& popups);
 
+// The horizontal point at this fraction (0..1) of the waypoint path's horizontal length: where
+// a pop-up "on the path" stands (popups_on_path).
+Vec2 point_along(const std::vector<Vec3>& waypoints, double fraction);
+
 // The truth for a flight with pop-ups: the map's terrain and buildings plus the pop-ups.
 world::World with_popups(const world::World& map, const std::vector<PopupBox>& popups);
 
