@@ -31,19 +31,6 @@ constexpr std::array<Rgb, 7> kSeriesColours{
     {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}, {0, 0, 0}}};
 constexpr const char* kMarkerColour = "#444444";
 
-// A pixel coordinate, always finite.
-double px(double v) { return std::isfinite(v) ? std::clamp(v, -1e6, 1e6) : 0.0; }
-
-// Code points of UTF-8 text.
-std::size_t code_points(std::string_view text) {
-  std::size_t n = 0;
-  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return n;
-}
-
-// Rough width of a line of text in px (Helvetica at the font size).
-double text_width_px(std::string_view text, double font_px) { return 0.55 * font_px * static_cast<double>(code_points(text)); }
-
 // The text cut to about max_px wide, ending in an ellipsis when cut; never inside a code point.
 std::string fit_text(const std::string& text, double font_px, double max_px) {
   if (text_width_px(text, font_px) <= max_px) return text;

@@ -46,8 +46,6 @@ std::string num(double v, int decimals) {
   return s;
 }
 
-// A pixel coordinate, always finite.
-double px(double v) { return std::isfinite(v) ? std::clamp(v, -1e6, 1e6) : 0.0; }
 
 // Indices of the telemetry samples to draw: every stride-th and the last, at most about max.
 std::vector<std::size_t> decimated(std::size_t n, std::size_t max_points) {
@@ -118,13 +116,6 @@ Vec3 wind_to_draw(const sim::FlightResult& r, const std::optional<FlightInfo>& i
   if (n == 0) return Vec3::Zero();
   const Vec3 mean = sum / static_cast<double>(n);
   return mean.head<2>().norm() > 0.05 ? mean : Vec3::Zero();
-}
-
-// Rough width of a line of text in px (Helvetica at the font size; UTF-8 counted by code point).
-double text_width_px(const std::string& text, double font_px) {
-  std::size_t chars = 0;
-  for (const char c : text) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return 0.55 * font_px * static_cast<double>(chars);
 }
 
 std::string svg_failed(const char* what) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -28,6 +29,21 @@ using geometry::Vec3;
 
 inline bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 inline bool finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+
+// A pixel coordinate, always finite.
+inline double px(double v) { return std::isfinite(v) ? std::clamp(v, -1e6, 1e6) : 0.0; }
+
+// Code points of UTF-8 text.
+inline std::size_t code_points(std::string_view text) {
+  std::size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return n;
+}
+
+// Rough width of a line of text in px (Helvetica at the font size; UTF-8 counted by code point).
+inline double text_width_px(std::string_view text, double font_px) {
+  return 0.55 * font_px * static_cast<double>(code_points(text));
+}
 
 struct Rgb {
   double r, g, b;  // 0..255
