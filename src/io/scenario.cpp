@@ -695,6 +695,15 @@ void read_sim(const Section& top, Scenario& sc) {
   s.boolean("real_time", &sc.real_time);
 }
 
+// A list of exactly count numbers, each within b, e.g. [WIDTH_N, WIDTH_E]; fails naming the element.
+std::vector<double> to_bounded_numbers(const Section& s, std::string_view key, std::size_t count, const Bounds& b,
+                                       const char* form) {
+  const std::vector<double> v = to_numbers(*s.find(key), s.path(key), count, count, form);
+  for (std::size_t k = 0; k < count; ++k)
+    if (!b.contains(v[k])) fail(fmt::format("{}[{}] = {} is out of range {}", s.path(key), k, v[k], b.text()));
+  return v;
+}
+
 // Pop-up obstacles (paper §IV): boxes in the truth, not in the map.
 void read_popups(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("popups");
@@ -706,15 +715,9 @@ void read_popups(const Section& top, Scenario& sc) {
     for (const char* key : {"center_ne_m", "size_m", "height_m"})
       if (!s.has(key)) fail(fmt::format("{}.{}: required", path, key));
     sim::PopupBox b;
-    const std::vector<double> c = to_numbers(*s.find("center_ne_m"), s.path("center_ne_m"), 2, 2, "[N, E] (metres)");
-    for (std::size_t k = 0; k < 2; ++k)
-      if (!closed(-kMaxC, kMaxC).contains(c[k]))
-        fail(fmt::format("{}.center_ne_m[{}] = {} is out of range {}", path, k, c[k], closed(-kMaxC, kMaxC).text()));
+    const std::vector<double> c = to_bounded_numbers(s, "center_ne_m", 2, closed(-kMaxC, kMaxC), "[N, E] (metres)");
     b.center_ne_m = {c[0], c[1]};
-    const std::vector<double> w = to_numbers(*s.find("size_m"), s.path("size_m"), 2, 2, "[WIDTH_N, WIDTH_E] (metres)");
-    for (std::size_t k = 0; k < 2; ++k)
-      if (!open_closed(0.0, 10000.0).contains(w[k]))
-        fail(fmt::format("{}.size_m[{}] = {} is out of range {}", path, k, w[k], open_closed(0.0, 10000.0).text()));
+    const std::vector<double> w = to_bounded_numbers(s, "size_m", 2, open_closed(0.0, 10000.0), "[WIDTH_N, WIDTH_E] (metres)");
     b.width_n_m = w[0];
     b.width_e_m = w[1];
     s.number("height_m", &b.height_m, open_closed(0.0, 10000.0));
@@ -735,10 +738,7 @@ void read_popups_on_path(const Section& top, Scenario& sc) {
       if (!s.has(key)) fail(fmt::format("{}.{}: required", path, key));
     Scenario::PopupOnPath b;
     s.number("fraction", &b.fraction, closed(0.0, 1.0));
-    const std::vector<double> w = to_numbers(*s.find("size_m"), s.path("size_m"), 2, 2, "[WIDTH_N, WIDTH_E] (metres)");
-    for (std::size_t k = 0; k < 2; ++k)
-      if (!open_closed(0.0, 10000.0).contains(w[k]))
-        fail(fmt::format("{}.size_m[{}] = {} is out of range {}", path, k, w[k], open_closed(0.0, 10000.0).text()));
+    const std::vector<double> w = to_bounded_numbers(s, "size_m", 2, open_closed(0.0, 10000.0), "[WIDTH_N, WIDTH_E] (metres)");
     b.width_n_m = w[0];
     b.width_e_m = w[1];
     s.number("height_m", &b.height_m, open_closed(0.0, 10000.0));

@@ -169,8 +169,7 @@ bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
   }
   std::swap(avoidance_path_, spare_path_);
   flown_ = side;
-  flown_point_ = side.end - side.side * 0.5 * p_.avoidance.triangle_width_m *
-                                geometry::right_normal(geometry::unit_from_heading(held_psi_d_rad_));
+  flown_point_ = point_of(side);
   beyond_ = geometry::horizontal(avoidance_waypoints_.back());
   return true;
 }
