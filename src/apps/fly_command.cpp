@@ -138,10 +138,8 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     sc.gusts = o.gusts;
   }
   if (given(cmd, "--airframe")) {
-    if (o.airframe == "aerosonde") {
-      s.airframe = vehicle::aerosonde_airframe();
-    } else if (o.airframe == "zagi") {
-      s.airframe = vehicle::zagi_airframe();
+    if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(o.airframe)) {
+      s.airframe = std::move(*builtin);
     } else {
       const io::AirframeLoad a = io::load_airframe(o.airframe);
       if (!a.ok()) throw BadInput{"--airframe: " + a.error};
@@ -264,7 +262,7 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
                  "--gusts alone is light (default: the scenario's, else off)")
       ->expected(0, 1)->default_str("light");
   app.add_option("--airspeed", o.airspeed_mps, "commanded airspeed, m/s (default 20)");
-  app.add_option("--airframe", o.airframe, "aerosonde, zagi, or an airframe file (airframes/*.yaml)");
+  app.add_option("--airframe", o.airframe, "aerosonde, zagi, ultrastick25e, or an airframe file (airframes/*.yaml)");
   app.add_option("--max-time", o.max_time_s, "stop the flight after this many simulated seconds (default: 3 x the path at airspeed + 60 s)");
   app.add_option("--telemetry-rate", o.telemetry_rate_hz, "telemetry rows per simulated second (default 10)");
   app.add_option("--laser-hz", o.laser_hz, "fly with the laser ranger scanning at this rate (paper: 2-3 Hz; shots go to events.jsonl)");

@@ -20,7 +20,7 @@ struct FlyOptions {
   std::string wind;              // --wind N,E,D (m/s)
   std::string gusts;             // --gusts [light|moderate|off]
   std::optional<double> airspeed_mps;
-  std::string airframe;          // --airframe aerosonde|zagi|FILE
+  std::string airframe;          // --airframe aerosonde|zagi|ultrastick25e|FILE
   std::optional<double> max_time_s;
   std::optional<double> telemetry_rate_hz;
   bool real_time = false;

@@ -116,6 +116,8 @@ autopilot:
   pitch_damping: 0.6
   altitude_bandwidth_separation: 11
   altitude_damping: 0.9
+  course_max_natural_freq_radps: 0.7
+  altitude_max_natural_freq_radps: 0.6
   airspeed_natural_freq_radps: 1.5
   airspeed_damping: 0.95
   follower: {course_inf_deg: 50, k_line_per_m: 0.03, k_orbit: 2.5}
@@ -222,6 +224,8 @@ sim:
   EXPECT_EQ(a.pitch_damping, 0.6);
   EXPECT_EQ(a.altitude_bandwidth_separation, 11.0);
   EXPECT_EQ(a.altitude_damping, 0.9);
+  EXPECT_EQ(a.course_max_natural_freq_radps, 0.7);
+  EXPECT_EQ(a.altitude_max_natural_freq_radps, 0.6);
   EXPECT_EQ(a.airspeed_natural_freq_radps, 1.5);
   EXPECT_EQ(a.airspeed_damping, 0.95);
   EXPECT_DOUBLE_EQ(a.follower.course_inf_rad, deg_to_rad(50));
@@ -430,7 +434,7 @@ TEST(ScenarioErrors, OutOfRangeNamesFileFieldValueAndRange) {
                         zagi.min_airspeed_mps, zagi.max_airspeed_mps));
   EXPECT_TRUE(parse(kMinimal + "aircraft: {model: guidance, airspeed_mps: 25}\n").ok());
   EXPECT_EQ(error_of(kMinimal + "aircraft: {airframe: ''}\n"),
-            "test.yaml: aircraft.airframe: expected zagi, aerosonde or the path of an airframe file, got an empty string");
+            "test.yaml: aircraft.airframe: expected one of aerosonde, zagi, ultrastick25e or the path of an airframe file, got an empty string");
   EXPECT_EQ(error_of(kMinimal + "world: {city: {blocks_per_side: 0}}\n"), "test.yaml: world: given twice");
   EXPECT_EQ(error_of("world: {city: {blocks_per_side: 0}}\nmission: {waypoints: [[0, 0, 50], [100, 0, 50]]}\n"),
             "test.yaml: world.city.blocks_per_side = 0 is out of range [1, 1000]");
@@ -639,6 +643,12 @@ void expect_same_airframe(const vehicle::Airframe& a, const vehicle::Airframe& b
   MAVOID_SAME(k_motor);
   MAVOID_SAME(k_tp);
   MAVOID_SAME(k_omega);
+  MAVOID_SAME(propulsion);
+  MAVOID_SAME(propeller.diameter_m);
+  MAVOID_SAME(propeller.c_t);
+  MAVOID_SAME(propeller.c_p);
+  MAVOID_SAME(propeller.motor_power_w);
+  MAVOID_SAME(propeller.max_speed_rps);
   MAVOID_SAME(c_l0);
   MAVOID_SAME(c_l_alpha);
   MAVOID_SAME(c_l_q);
@@ -692,6 +702,63 @@ TEST(Airframe, AerosondeFileIsTheBuiltInAerosonde) {
   const io::AirframeLoad r = io::load_airframe((kSource / "airframes/aerosonde.yaml").string());
   ASSERT_TRUE(r.ok()) << r.error;
   expect_same_airframe(*r.airframe, vehicle::aerosonde_airframe());
+}
+
+TEST(Airframe, UltraStickFileIsTheBuiltInUltraStick) {
+  const io::AirframeLoad r = io::load_airframe((kSource / "airframes/ultrastick25e.yaml").string());
+  ASSERT_TRUE(r.ok()) << r.error;
+  expect_same_airframe(*r.airframe, vehicle::ultrastick25e_airframe());
+}
+
+TEST(Airframe, EveryBuiltInNameIsABuiltIn) {
+  for (const char* name : {"aerosonde", "zagi", "ultrastick25e"}) {
+    const std::optional<vehicle::Airframe> a = vehicle::builtin_airframe(name);
+    ASSERT_TRUE(a.has_value()) << name;
+    EXPECT_EQ(a->name, name);
+    EXPECT_TRUE(std::string(vehicle::builtin_airframe_names()).find(name) != std::string::npos) << name;
+  }
+  EXPECT_FALSE(vehicle::builtin_airframe("cessna").has_value());
+}
+
+// The propulsion section: each model's keys are refused with the other's, and the
+// propeller's are checked by name and range.
+TEST(Airframe, PropulsionErrorsNameTheField) {
+  const std::string stick = read_text(kSource / "airframes/ultrastick25e.yaml");
+  const std::string zagi = read_text(kSource / "airframes/zagi.yaml");
+  ASSERT_FALSE(stick.empty());
+  ASSERT_FALSE(zagi.empty());
+  auto error_of = [](const std::string& text) {
+    const io::AirframeLoad r = io::parse_airframe(text, "us.yaml");
+    EXPECT_FALSE(r.ok());
+    return r.error;
+  };
+  auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  };
+  std::string e = error_of(stick + "k_motor: 20\n");
+  EXPECT_TRUE(contains(e, "us.yaml") && contains(e, "k_motor") && contains(e, "beard_mclain")) << e;
+  e = error_of(replaced(stick, "propulsion: propeller_polynomial", "propulsion: jet"));
+  EXPECT_TRUE(contains(e, "propulsion") && contains(e, "propeller_polynomial")) << e;
+  e = error_of(replaced(stick, "  diameter_m: 0.3048", "  diameter_m: -1"));
+  EXPECT_TRUE(contains(e, "propeller.diameter_m")) << e;
+  e = error_of(replaced(stick, "  c_t: [0.0604, 0.1089, -0.896, 1.08, -0.4314]", "  c_t: [0.06, 1, 2, 3, 4, 5, 6, 7]"));
+  EXPECT_TRUE(contains(e, "propeller.c_t") && contains(e, "1 to 7")) << e;
+  e = error_of(replaced(stick, "  c_p: [0.0223, 0.01664, 0.0412, -0.5304, 0.5054]", "  c_p: [0.0223, 0.01]"));
+  EXPECT_TRUE(contains(e, "propeller.c_p") && contains(e, "windmilling")) << e;
+  e = error_of(replaced(stick, "  c_t: [0.0604,", "  c_t: [-0.0604,"));
+  EXPECT_TRUE(contains(e, "propeller.c_t[0]")) << e;
+  e = error_of(replaced(stick, "  motor_power_w: [-4.39, 70.135, 174.46]", "  motor_power_w: [0, 0, 0]"));
+  EXPECT_TRUE(contains(e, "motor_power_w")) << e;
+  e = error_of(replaced(stick, "  max_speed_rps: 199.89860852342056", ""));
+  EXPECT_TRUE(contains(e, "propeller.max_speed_rps") && contains(e, "missing")) << e;
+  e = error_of(replaced(stick, "propulsion: propeller_polynomial", "propulsion: beard_mclain"));
+  EXPECT_TRUE(contains(e, "propeller") && contains(e, "propeller_polynomial")) << e;
+  // Eq. 4.18's airframes need their five numbers.
+  e = error_of(replaced(zagi, "k_motor: 20.0", ""));
+  EXPECT_TRUE(contains(e, "k_motor") && contains(e, "missing")) << e;
 }
 
 TEST(Airframe, ErrorsNameFileAndField) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -264,11 +265,6 @@ constexpr AirframeNumber kAirframeNumbers[] = {
     {"chord_m", &vehicle::Airframe::chord_m},
     {"air_density_kgm3", &vehicle::Airframe::air_density_kgm3},
     {"oswald_efficiency", &vehicle::Airframe::oswald_efficiency},
-    {"prop_area_m2", &vehicle::Airframe::prop_area_m2},
-    {"c_prop", &vehicle::Airframe::c_prop},
-    {"k_motor", &vehicle::Airframe::k_motor},
-    {"k_tp", &vehicle::Airframe::k_tp},
-    {"k_omega", &vehicle::Airframe::k_omega},
     {"c_l0", &vehicle::Airframe::c_l0},
     {"c_l_alpha", &vehicle::Airframe::c_l_alpha},
     {"c_l_q", &vehicle::Airframe::c_l_q},
@@ -306,18 +302,69 @@ constexpr AirframeNumber kAirframeNumbers[] = {
     {"min_airspeed_mps", &vehicle::Airframe::min_airspeed_mps},
     {"max_airspeed_mps", &vehicle::Airframe::max_airspeed_mps},
 };
+// Eq. 4.18's propulsion (propulsion: beard_mclain, the default).
+constexpr AirframeNumber kBeardMcLainPropulsion[] = {
+    {"prop_area_m2", &vehicle::Airframe::prop_area_m2},
+    {"c_prop", &vehicle::Airframe::c_prop},
+    {"k_motor", &vehicle::Airframe::k_motor},
+    {"k_tp", &vehicle::Airframe::k_tp},
+    {"k_omega", &vehicle::Airframe::k_omega},
+};
 constexpr AirframeNumber kAirframeLimitsDeg[] = {
     {"elevator_limit_deg", &vehicle::Airframe::elevator_limit_rad},
     {"aileron_limit_deg", &vehicle::Airframe::aileron_limit_rad},
     {"rudder_limit_deg", &vehicle::Airframe::rudder_limit_rad},
 };
 
+// propulsion: beard_mclain (eq. 4.18, the default; prop_area_m2, c_prop, k_motor, k_tp,
+// k_omega) or propeller_polynomial (a propeller: mapping of diameter_m, c_t, c_p,
+// motor_power_w in ascending powers, max_speed_rps). Each model's keys are refused with the
+// other's, so that a number that would be ignored is not given.
+void read_propulsion(const YAML::Node& root, vehicle::Airframe& a) {
+  const std::string kind = root["propulsion"] ? to_text(root["propulsion"], "propulsion") : "beard_mclain";
+  if (kind == "beard_mclain") {
+    a.propulsion = vehicle::Propulsion::kBeardMcLain;
+    if (root["propeller"]) fail("propeller: only with propulsion: propeller_polynomial (this airframe has beard_mclain)");
+    for (const AirframeNumber& f : kBeardMcLainPropulsion) {
+      if (!root[f.key]) fail(fmt::format("{}: missing (required with propulsion: beard_mclain)", f.key));
+      a.*f.field = to_number(root[f.key], f.key);
+    }
+    return;
+  }
+  if (kind != "propeller_polynomial")
+    fail(fmt::format("propulsion: expected beard_mclain or propeller_polynomial, got '{}'", kind));
+  a.propulsion = vehicle::Propulsion::kPropellerPolynomial;
+  for (const AirframeNumber& f : kBeardMcLainPropulsion) {
+    if (root[f.key]) fail(fmt::format("{}: only with propulsion: beard_mclain (this airframe has propeller_polynomial)", f.key));
+  }
+  if (!root["propeller"]) fail("propeller: missing (required with propulsion: propeller_polynomial)");
+  const Section s(root["propeller"], "propeller", {"diameter_m", "c_t", "c_p", "motor_power_w", "max_speed_rps"});
+  vehicle::PropellerPolynomial& p = a.propeller;
+  auto required = [&](const char* key) -> const YAML::Node& {
+    const YAML::Node* n = s.find(key);
+    if (n == nullptr) fail(fmt::format("{}: missing (required)", s.path(key)));
+    return *n;
+  };
+  p.diameter_m = to_number(required("diameter_m"), s.path("diameter_m"), open_closed(0.0, 10.0));
+  p.max_speed_rps = to_number(required("max_speed_rps"), s.path("max_speed_rps"), open_closed(0.0, 1e4));
+  const std::pair<const char*, vehicle::PropellerPolynomial::Coefficients*> lists[] = {
+      {"c_t", &p.c_t}, {"c_p", &p.c_p}, {"motor_power_w", &p.motor_power_w}};
+  constexpr std::size_t kMax = vehicle::PropellerPolynomial::kMaxCoefficients;
+  for (const auto& [key, out] : lists) {
+    const std::vector<double> v = to_numbers(required(key), s.path(key), 1, kMax,
+                                             "a list of 1 to 7 coefficients in ascending powers");
+    out->fill(0.0);
+    for (std::size_t i = 0; i < v.size(); ++i) (*out)[i] = v[i];
+  }
+}
+
 vehicle::Airframe read_airframe(const YAML::Node& root, const std::string& default_name) {
   if (root.IsNull()) fail("the file is empty (expected a mapping of airframe parameters)");
   // The allowed keys: name, source, has_rudder, and the tables above.
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k{"name", "source"};
+    std::vector<std::string> k{"name", "source", "propulsion", "propeller"};
     for (const AirframeNumber& f : kAirframeNumbers) k.emplace_back(f.key);
+    for (const AirframeNumber& f : kBeardMcLainPropulsion) k.emplace_back(f.key);
     for (const AirframeNumber& f : kAirframeLimitsDeg) k.emplace_back(f.key);
     k.emplace_back("has_rudder");
     return k;
@@ -344,6 +391,7 @@ vehicle::Airframe read_airframe(const YAML::Node& root, const std::string& defau
   a.name = root["name"] ? to_text(root["name"], "name") : default_name;
   a.source = root["source"] ? to_text(root["source"], "source") : std::string();
   for (const AirframeNumber& f : kAirframeNumbers) a.*f.field = to_number(required(f.key), f.key);
+  read_propulsion(root, a);
   for (const AirframeNumber& f : kAirframeLimitsDeg) a.*f.field = deg_to_rad(to_number(required(f.key), f.key, closed(0.0, 90.0)));
   a.has_rudder = to_bool(required("has_rudder"), "has_rudder");
   if (std::string why = vehicle::validate(a); !why.empty()) fail(why);
@@ -528,14 +576,12 @@ void read_aircraft(const Section& top, const std::string& base_dir, Scenario& sc
     }
     if (const YAML::Node* a = s.find("airframe")) {
       const std::string name = to_text(*a, "aircraft.airframe");
-      if (name == "zagi") {
+      if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(name)) {
         sc.airframe = name;
-        sc.sim.airframe = vehicle::zagi_airframe();
-      } else if (name == "aerosonde") {
-        sc.airframe = name;
-        sc.sim.airframe = vehicle::aerosonde_airframe();
+        sc.sim.airframe = std::move(*builtin);
       } else if (name.empty()) {
-        fail("aircraft.airframe: expected zagi, aerosonde or the path of an airframe file, got an empty string");
+        fail(fmt::format("aircraft.airframe: expected one of {} or the path of an airframe file, got an empty string",
+                         vehicle::builtin_airframe_names()));
       } else {
         sc.airframe = resolve(base_dir, name);
         AirframeLoad loaded = load_airframe(sc.airframe);
@@ -564,7 +610,7 @@ void read_autopilot(const Section& top, Scenario& sc) {
   const Section s(*node, "autopilot",
                   {"roll_limit_deg", "pitch_limit_deg", "roll_error_max_deg", "roll_damping", "course_bandwidth_separation",
                    "course_damping", "pitch_error_max_deg", "pitch_damping", "altitude_bandwidth_separation", "altitude_damping",
-                   "airspeed_natural_freq_radps", "airspeed_damping", "follower"});
+                   "course_max_natural_freq_radps", "altitude_max_natural_freq_radps", "airspeed_natural_freq_radps", "airspeed_damping", "follower"});
   s.degrees("roll_limit_deg", &a.roll_limit_rad, open_closed(0.0, 80.0));
   s.degrees("pitch_limit_deg", &a.pitch_limit_rad, open_closed(0.0, 45.0));
   s.degrees("roll_error_max_deg", &a.roll_error_max_rad, open_closed(0.0, 90.0));
@@ -575,6 +621,8 @@ void read_autopilot(const Section& top, Scenario& sc) {
   s.number("pitch_damping", &a.pitch_damping, open_closed(0.0, 10.0));
   s.number("altitude_bandwidth_separation", &a.altitude_bandwidth_separation, open_closed(0.0, 100.0));
   s.number("altitude_damping", &a.altitude_damping, open_closed(0.0, 10.0));
+  s.number("course_max_natural_freq_radps", &a.course_max_natural_freq_radps, open_closed(0.0, 50.0));
+  s.number("altitude_max_natural_freq_radps", &a.altitude_max_natural_freq_radps, open_closed(0.0, 50.0));
   s.number("airspeed_natural_freq_radps", &a.airspeed_natural_freq_radps, open_closed(0.0, 100.0));
   s.number("airspeed_damping", &a.airspeed_damping, open_closed(0.0, 10.0));
   if (const YAML::Node* f = s.find("follower")) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace mavoid::vehicle {
 
@@ -166,6 +167,112 @@ Airframe aerosonde_airframe() {
   return a;
 }
 
+Airframe ultrastick25e_airframe() {
+  // Source: University of Minnesota UAV Laboratory, OpenFlight simulation,
+  // Simulation/Config/UltraStick25e/ParamDef_UltraStick25e.m (2017): mass, inertia and geometry
+  // of their AVL model; stability and control derivatives of the AVL runs (per rad; forces in
+  // the stability frame, moments in the body frame, rates as p b / 2Va, q c / 2Va, r b / 2Va,
+  // which is the book's form); APC 12x6E propeller and E-flite Power 25 motor polynomials from
+  // their wind-tunnel tests of January 2011. The tables are given at 10-40 m/s; this is the
+  // 16 m/s row at zero sideslip (trim alpha 6.3 deg, elevator -8.1 deg), the middle of the
+  // angles of attack flown here. airframes/ultrastick25e.yaml shows how each number follows.
+  Airframe a;
+  a.name = "ultrastick25e";
+  a.source = "University of Minnesota UAV Laboratory, OpenFlight, ParamDef_UltraStick25e.m (AVL "
+             "model at 16 m/s; APC 12x6E / E-flite Power 25 wind-tunnel polynomials, 2011)";
+  a.mass_kg = 1.793;
+  a.jx_kgm2 = 0.0437912;
+  a.jy_kgm2 = 0.08381;
+  a.jz_kgm2 = 0.119344;
+  a.jxz_kgm2 = -0.000241577;
+  a.wing_area_m2 = 0.3093671232;
+  a.wingspan_m = 1.26365;
+  a.chord_m = 0.2530602;
+  // The source gives none; its propeller data were taken at 102.3 kPa and 291.15 K, 1.224 kg/m^3.
+  a.air_density_kgm3 = 1.224;
+  a.oswald_efficiency = 0.7986;  // AVL's span efficiency at 16 m/s
+
+  a.propulsion = Propulsion::kPropellerPolynomial;
+  a.propeller.diameter_m = 0.3048;  // 2 x the 0.1524 m radius
+  // C_T(J), C_P(J) and P(delta_t), ascending powers (the source lists them highest first).
+  a.propeller.c_t = {0.0604, 0.1089, -0.896, 1.08, -0.4314, 0.0, 0.0};
+  a.propeller.c_p = {0.0223, 0.01664, 0.0412, -0.5304, 0.5054, 0.0, 0.0};
+  a.propeller.motor_power_w = {-4.39, 70.135, 174.46, 0.0, 0.0, 0.0, 0.0};
+  a.propeller.max_speed_rps = 1256.0 / (2.0 * std::numbers::pi);  // 12 000 rpm
+
+  // Longitudinal. C_L0 and C_m0 are the totals at the trim less the derivatives times the trim
+  // values (C_m is zero at the trim): C_L0 = 0.3626 - 3.918981 alpha - 0.526720 delta_e.
+  a.c_l0 = 0.0032641;
+  a.c_l_alpha = 3.918981;
+  a.c_l_q = 7.982938;
+  a.c_l_delta_e = 0.526720;
+  // Drag: C_D = C_Dp + C_L^2 / (pi e AR) with AVL's e and the source's viscous 0.0434. c_d0 and
+  // c_d_alpha (used only by the airspeed loop's design, eq. 5.x's a_V1) are the tangent of that
+  // polar at the trim alpha.
+  a.c_d_p = 0.0434;
+  a.c_d0 = 0.028876;
+  a.c_d_alpha = 0.264477;
+  a.c_d_q = 0.0;
+  a.c_d_delta_e = 0.0084798;
+  a.c_m0 = 0.0065099;
+  a.c_m_alpha = -1.668415;
+  a.c_m_q = -10.86837;
+  a.c_m_delta_e = -1.261710;
+  // Stall: AVL is linear and the source has none. Ours: the book's blending rate, with
+  // alpha0 = 0.30 rad (17.2 deg) at the edge of the source's data (its lowest speed, 10 m/s,
+  // trims at 0.308 rad), so that the linear model holds wherever the source tabulates it.
+  a.m_blend = 50.0;
+  a.alpha0_rad = 0.30;
+  a.epsilon = 0.0;
+
+  // Lateral. The ailerons are tabulated one at a time (each positive trailing edge down); the
+  // book's delta_a is the left aileron down and the right up by as much, so each delta_a
+  // derivative is the left one minus the right one.
+  a.c_y0 = 0.0;
+  a.c_y_beta = -0.114736;
+  a.c_y_p = 0.148078;
+  a.c_y_r = 0.115283;
+  a.c_y_delta_a = 0.00057296;
+  a.c_y_delta_r = 0.0998665;
+  a.c_ell0 = 0.0;
+  a.c_ell_beta = -0.04947;
+  a.c_ell_p = -0.392379;
+  a.c_ell_r = 0.098639;
+  a.c_ell_delta_a = 0.219328;
+  a.c_ell_delta_r = 0.00085944;
+  a.c_n0 = 0.0;
+  a.c_n_beta = 0.060357;
+  a.c_n_p = -0.034644;
+  a.c_n_r = -0.066558;
+  a.c_n_delta_a = 0.0043545;
+  a.c_n_delta_r = -0.0525975;
+
+  // The source's actuator limits: +-25 deg on every surface.
+  a.elevator_limit_rad = 25.0 * std::numbers::pi / 180.0;
+  a.aileron_limit_rad = 25.0 * std::numbers::pi / 180.0;
+  a.rudder_limit_rad = 25.0 * std::numbers::pi / 180.0;
+  a.has_rudder = true;
+
+  // Envelope: what our trim holds in level flight, with a margin. Level trims exist from 11
+  // m/s (alpha 13.8 deg, where the stall blending begins) to 23 m/s (throttle 0.97; 24 m/s
+  // needs more than full). 12..22 m/s leaves alpha 11.1 deg and elevator -14.4 deg at the low
+  // end and throttle 0.91 at the high end. At 17 m/s it trims at alpha 5.5 deg, elevator
+  // -7.0 deg, throttle 0.61; 50 m radius turns (31 deg of bank) trim from 12 to 22 m/s with
+  // under 1 deg of rudder.
+  a.min_airspeed_mps = 12.0;
+  a.max_airspeed_mps = 22.0;
+  return a;
+}
+
+std::optional<Airframe> builtin_airframe(std::string_view name) {
+  if (name == "aerosonde") return aerosonde_airframe();
+  if (name == "zagi") return zagi_airframe();
+  if (name == "ultrastick25e") return ultrastick25e_airframe();
+  return std::nullopt;
+}
+
+const char* builtin_airframe_names() { return "aerosonde, zagi, ultrastick25e"; }
+
 namespace {
 
 struct Field {
@@ -176,6 +283,49 @@ struct Field {
 std::string out_of_range(const Airframe& a, const char* field, double value, const char* range) {
   return fmt::format("airframe '{}': {} = {} is out of range (must be {})", a.name, field, value,
                      range);
+}
+
+// The propeller polynomial's conditions: what propeller_polynomial in rigid_body.cpp relies on
+// to find the propeller's speed (a static thrust and power, and a windmilling point, the
+// first zero of C_P, within the advance ratios it searches).
+std::string validate_propeller(const Airframe& a) {
+  const PropellerPolynomial& p = a.propeller;
+  const std::pair<const char*, const PropellerPolynomial::Coefficients*> lists[] = {
+      {"propeller.c_t", &p.c_t}, {"propeller.c_p", &p.c_p}, {"propeller.motor_power_w", &p.motor_power_w}};
+  for (const auto& [name, c] : lists) {
+    for (std::size_t i = 0; i < c->size(); ++i) {
+      if (!std::isfinite((*c)[i])) {
+        return out_of_range(a, fmt::format("{}[{}]", name, i).c_str(), (*c)[i], "finite");
+      }
+    }
+  }
+  if (!(p.diameter_m > 0.0 && std::isfinite(p.diameter_m))) {
+    return out_of_range(a, "propeller.diameter_m", p.diameter_m, "> 0");
+  }
+  if (!(p.max_speed_rps > 0.0 && std::isfinite(p.max_speed_rps))) {
+    return out_of_range(a, "propeller.max_speed_rps", p.max_speed_rps, "> 0");
+  }
+  if (!(p.c_t[0] > 0.0)) {
+    return out_of_range(a, "propeller.c_t[0] (static thrust coefficient)", p.c_t[0], "> 0");
+  }
+  if (!(p.c_p[0] > 0.0)) {
+    return out_of_range(a, "propeller.c_p[0] (static power coefficient)", p.c_p[0], "> 0");
+  }
+  const double full_power = PropellerPolynomial::evaluate(p.motor_power_w, 1.0);
+  if (!(full_power > 0.0)) {
+    return out_of_range(a, "propeller.motor_power_w (power at full throttle)", full_power, "> 0 W");
+  }
+  constexpr double kMaxAdvanceRatio = 2.0;  // as searched by the model
+  bool windmills = false;
+  for (double j = 0.0; j <= kMaxAdvanceRatio && !windmills; j += 0.001) {
+    windmills = PropellerPolynomial::evaluate(p.c_p, j) <= 0.0;
+  }
+  if (!windmills) {
+    return fmt::format("airframe '{}': propeller.c_p has no zero for advance ratios in (0, {}]: the "
+                       "model needs the windmilling point, where the propeller absorbs no power",
+                       a.name, kMaxAdvanceRatio);
+  }
+  return {};
 }
 
 }  // namespace
@@ -283,6 +433,9 @@ std::string validate(const Airframe& a) {
     return fmt::format("airframe '{}': max_airspeed_mps = {} is out of range (must be > "
                        "min_airspeed_mps = {})",
                        a.name, a.max_airspeed_mps, a.min_airspeed_mps);
+  }
+  if (a.propulsion == Propulsion::kPropellerPolynomial) {
+    if (std::string bad = validate_propeller(a); !bad.empty()) return bad;
   }
   const double jxz_sq = a.jxz_kgm2 * a.jxz_kgm2;
   if (!(a.jx_kgm2 * a.jz_kgm2 > jxz_sq)) {

@@ -35,6 +35,8 @@ std::string validate(const AutopilotParams& p) {
            check("pitch_damping", p.pitch_damping, 0.0, 5.0, true),
            check("altitude_bandwidth_separation", p.altitude_bandwidth_separation, 1.0, 100.0, false),
            check("altitude_damping", p.altitude_damping, 0.0, 5.0, true),
+           check("course_max_natural_freq_radps", p.course_max_natural_freq_radps, 0.0, 50.0, true),
+           check("altitude_max_natural_freq_radps", p.altitude_max_natural_freq_radps, 0.0, 50.0, true),
            check("airspeed_natural_freq_radps", p.airspeed_natural_freq_radps, 0.0, 50.0, true),
            check("airspeed_damping", p.airspeed_damping, 0.0, 5.0, true),
            check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
@@ -74,7 +76,7 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.kd_roll = (2.0 * p.roll_damping * wn_roll - tf.a_phi1) / tf.a_phi2;
   g.ki_roll = 0.0;
   // Course hold (eqs. 6.12-6.13), designed at groundspeed = airspeed.
-  const double wn_course = wn_roll / p.course_bandwidth_separation;
+  const double wn_course = std::min(wn_roll / p.course_bandwidth_separation, p.course_max_natural_freq_radps);
   g.kp_course = 2.0 * p.course_damping * wn_course * va / kGravity;
   g.ki_course = wn_course * wn_course * va / kGravity;
   // Pitch attitude hold (eqs. 6.21-6.24).
@@ -83,7 +85,7 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.kd_pitch = (2.0 * p.pitch_damping * wn_pitch - tf.a_theta1) / tf.a_theta3;
   g.pitch_dc_gain = g.kp_pitch * tf.a_theta3 / (tf.a_theta2 + g.kp_pitch * tf.a_theta3);
   // Altitude from pitch (eqs. 6.26-6.27).
-  const double wn_alt = wn_pitch / p.altitude_bandwidth_separation;
+  const double wn_alt = std::min(wn_pitch / p.altitude_bandwidth_separation, p.altitude_max_natural_freq_radps);
   g.ki_altitude = wn_alt * wn_alt / (g.pitch_dc_gain * va);
   g.kp_altitude = 2.0 * p.altitude_damping * wn_alt / (g.pitch_dc_gain * va);
   // Airspeed with throttle (eqs. 6.38-6.39).
@@ -97,7 +99,8 @@ AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& gp) 
   // The guidance model closes roll, airspeed and altitude itself (eqs. 5-6); only the
   // course loop is the autopilot's, placed W_chi below the roll response.
   AutopilotGains g;
-  const double wn_course = gp.alpha_roll_per_s / p.course_bandwidth_separation;
+  const double wn_course =
+      std::min(gp.alpha_roll_per_s / p.course_bandwidth_separation, p.course_max_natural_freq_radps);
   g.kp_course = 2.0 * p.course_damping * wn_course * p.airspeed_mps / kGravity;
   g.ki_course = wn_course * wn_course * p.airspeed_mps / kGravity;
   g.trim.throttle = 0.5;

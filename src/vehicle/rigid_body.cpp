@@ -1,7 +1,8 @@
 // The 6-DOF rigid-body model of Beard and McLain, "Small Unmanned Aircraft" (2012), written
 // from the book's equations: kinematics and dynamics eqs. 3.14-3.17 with the inertia terms
 // Gamma_1..Gamma_8 of eq. 3.13 and the quaternion attitude of appendix B; forces and moments of
-// ch. 4 (eqs. 4.9-4.11 for lift and drag, 4.18 for the propeller); trim by Newton's method on
+// ch. 4 (eqs. 4.9-4.11 for lift and drag, 4.18 or a measured propeller polynomial for the
+// thrust); trim by Newton's method on
 // the conditions of §5.3; transfer-function coefficients of §5.4.
 #include "mavoid/vehicle/rigid_body.hpp"
 
@@ -111,10 +112,86 @@ double drag_coefficient(const Airframe& a, double alpha) {
   return a.c_d_p + cl_lin * cl_lin / (kPi * a.oswald_efficiency * a.aspect_ratio());
 }
 
-// Forces and moments with the propeller driven by throttle_sq = delta_t^2 (trim solves for
-// delta_t^2 so that "would need negative thrust" is a value, not a non-smooth minimum).
+// The variable trim solves for and the propulsion is driven by: delta_t^2 for eq. 4.18, so
+// that "would need negative thrust" is a value, not a non-smooth minimum; delta_t itself for
+// the propeller polynomial, whose thrust is smooth in it above idle.
+double throttle_variable(const Airframe& a, double throttle) {
+  return a.propulsion == Propulsion::kBeardMcLain ? throttle * throttle : throttle;
+}
+double throttle_of_variable(const Airframe& a, double var) {
+  return a.propulsion == Propulsion::kBeardMcLain ? std::sqrt(std::max(0.0, var)) : var;
+}
+
+double horner(const PropellerPolynomial::Coefficients& c, double x) {
+  return PropellerPolynomial::evaluate(c, x);
+}
+
+// Root of h on [lo, hi] with h(lo) > 0 >= h(hi), by bisection (the functions here are cheap
+// and the bracket short; 40 halvings give 1e-12 of the bracket).
+template <class F>
+double bisect(F h, double lo, double hi) {
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (h(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Upper end of the advance ratios searched: past the data of any small-UAV propeller.
+constexpr double kMaxAdvanceRatio = 2.0;
+constexpr double kAdvanceRatioStep = 0.05;
+
+// The propeller of a measured motor (Airframe::Propulsion::kPropellerPolynomial). At Va > 0
+// the propeller's speed is sought as the advance ratio J at which it absorbs the motor's
+// power: rho n^3 D^5 C_P(J) = P with n = Va / (J D), i.e. h(J) = rho Va^3 D^2 C_P(J) - P J^3
+// = 0. h(0) > 0, and h < 0 before C_P's first zero (the windmilling point, reached when the
+// motor gives no power), so the first sign change scanning up from J = 0 brackets the one
+// root on the polynomials' own side of the data.
+PropulsionOutput propeller_polynomial(const Airframe& a, double va, double throttle) {
+  const PropellerPolynomial& p = a.propeller;
+  const double rho = a.air_density_kgm3, d = p.diameter_m;
+  const double power = motor_power_w(p, throttle);
+  double n = 0.0;
+  if (va < 1e-6) {
+    const double cp0 = horner(p.c_p, 0.0);
+    n = std::cbrt(power / (rho * std::pow(d, 5) * cp0));
+  } else {
+    const double k = rho * va * va * va * d * d;
+    auto h = [&](double j) { return k * horner(p.c_p, j) - power * j * j * j; };
+    double lo = 0.0, hi = kAdvanceRatioStep;
+    while (hi < kMaxAdvanceRatio && h(hi) > 0.0) {
+      lo = hi;
+      hi += kAdvanceRatioStep;
+    }
+    const double j = bisect(h, lo, std::min(hi, kMaxAdvanceRatio));
+    n = va / (j * d);
+  }
+  n = std::min(n, p.max_speed_rps);
+  PropulsionOutput out;
+  out.speed_rps = n;
+  if (!(n > 0.0)) return out;
+  const double j = va / (n * d);
+  const double n2d4 = rho * n * n * d * d * d * d;
+  out.thrust_n = n2d4 * horner(p.c_t, j);
+  out.torque_nm = -n2d4 * d * horner(p.c_p, j) / (2.0 * kPi);
+  return out;
+}
+
+PropulsionOutput propulsion_impl(const Airframe& a, double va, double throttle_var) {
+  if (a.propulsion == Propulsion::kPropellerPolynomial) {
+    return propeller_polynomial(a, va, throttle_var);
+  }
+  // Eq. 4.18.
+  PropulsionOutput out;
+  out.thrust_n = 0.5 * a.air_density_kgm3 * a.prop_area_m2 * a.c_prop *
+                 (a.k_motor * a.k_motor * throttle_var - va * va);
+  out.torque_nm = -a.k_tp * a.k_omega * a.k_omega * throttle_var;
+  return out;
+}
+
+// Forces and moments with the propulsion driven by throttle_var (throttle_variable above).
 ForcesMoments forces_impl(const Airframe& a, const RigidBodyState& x, const ControlSurfaces& u,
-                          double throttle_sq, const Vec3& wind_ned) {
+                          double throttle_var, const Vec3& wind_ned) {
   ForcesMoments out;
   const double m = a.mass_kg;
   const double e0 = x[kE0], e1 = x[kE1], e2 = x[kE2], e3 = x[kE3];
@@ -128,10 +205,11 @@ ForcesMoments forces_impl(const Airframe& a, const RigidBodyState& x, const Cont
   out.beta_rad = ad.beta;
   const double va = ad.va;
 
-  // Propeller, eq. 4.18 (thrust along body x, torque about it).
+  // Propulsion: thrust along body x, torque about it.
   const double rho = a.air_density_kgm3;
-  f.x() += 0.5 * rho * a.prop_area_m2 * a.c_prop * (a.k_motor * a.k_motor * throttle_sq - va * va);
-  mom.x() += -a.k_tp * a.k_omega * a.k_omega * throttle_sq;
+  const PropulsionOutput prop = propulsion_impl(a, va, throttle_var);
+  f.x() += prop.thrust_n;
+  mom.x() += prop.torque_nm;
 
   if (va >= kMinAirspeed) {
     const double alpha = ad.alpha, beta = ad.beta;
@@ -230,7 +308,7 @@ struct TrimProblem {
   struct Point {
     RigidBodyState x{};
     ControlSurfaces u;
-    double throttle_sq = 0.0, alpha = 0.0, beta = 0.0, phi = 0.0, theta = 0.0;
+    double throttle_var = 0.0, alpha = 0.0, beta = 0.0, phi = 0.0, theta = 0.0;
     bool valid = false;
   };
 
@@ -242,8 +320,8 @@ struct TrimProblem {
     pt.u.elevator_rad = z[3];
     pt.u.aileron_rad = z[4];
     pt.u.rudder_rad = a.has_rudder ? z[1] : 0.0;
-    pt.throttle_sq = z[5];
-    pt.u.throttle = std::sqrt(std::max(0.0, z[5]));
+    pt.throttle_var = z[5];
+    pt.u.throttle = throttle_of_variable(a, z[5]);
 
     const double u = va * std::cos(pt.alpha) * std::cos(pt.beta);
     const double v = va * std::sin(pt.beta);
@@ -270,7 +348,7 @@ struct TrimProblem {
   [[nodiscard]] Vec6 residual(const Vec6& z) const {
     const Point pt = build(z);
     if (!pt.valid) return Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
-    const ForcesMoments fm = forces_impl(a, pt.x, pt.u, pt.throttle_sq, Vec3::Zero());
+    const ForcesMoments fm = forces_impl(a, pt.x, pt.u, pt.throttle_var, Vec3::Zero());
     const RigidBodyState d = derivatives_impl(a, g, pt.x, fm);
     Vec6 f;
     f << d[kU], d[kV], d[kW], d[kP], d[kQ], d[kR];
@@ -289,7 +367,15 @@ double deg(double rad) { return rad * 180.0 / kPi; }
 
 ForcesMoments forces_moments(const Airframe& a, const RigidBodyState& x, const ControlSurfaces& u,
                              const Vec3& wind_ned_mps) {
-  return forces_impl(a, x, u, u.throttle * u.throttle, wind_ned_mps);
+  return forces_impl(a, x, u, throttle_variable(a, u.throttle), wind_ned_mps);
+}
+
+double motor_power_w(const PropellerPolynomial& p, double throttle) {
+  return std::max(0.0, horner(p.motor_power_w, throttle));
+}
+
+PropulsionOutput propulsion_output(const Airframe& a, double airspeed_mps, double throttle) {
+  return propulsion_impl(a, airspeed_mps, throttle_variable(a, throttle));
 }
 
 RigidBodyState derivatives(const Airframe& a, const RigidBodyState& x, const ControlSurfaces& u,
@@ -343,9 +429,14 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
   ae[1] = std::clamp(ae[1], -a.elevator_limit_rad, a.elevator_limit_rad);
   const double drag0 = qbar_s * (drag_coefficient(a, ae[0]) + a.c_d_delta_e * ae[1]) +
                        a.mass_kg * kGravity * std::sin(gamma);
-  const double prop = 0.5 * a.air_density_kgm3 * a.prop_area_m2 * a.c_prop;
   double t0 = 0.0;
-  if (prop > 0.0 && a.k_motor > 0.0) t0 = (va * va + drag0 / prop) / (a.k_motor * a.k_motor);
+  if (a.propulsion == Propulsion::kBeardMcLain) {
+    const double prop = 0.5 * a.air_density_kgm3 * a.prop_area_m2 * a.c_prop;
+    if (prop > 0.0 && a.k_motor > 0.0) t0 = (va * va + drag0 / prop) / (a.k_motor * a.k_motor);
+  } else {
+    // Thrust rises with throttle: bisect [0, 1] for thrust = drag (1 if even full is short).
+    t0 = bisect([&](double t) { return drag0 - propeller_polynomial(a, va, t).thrust_n; }, 0.0, 1.0);
+  }
 
   Vec6 z;
   z << ae[0], 0.0, phi0, ae[1], 0.0, t0;
@@ -403,10 +494,12 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
       add(fmt::format("angle of attack {:.1f} deg is beyond stall (alpha0 = {:.1f} deg)",
                       deg(pt.alpha), deg(a.alpha0_rad)));
     }
-    if (pt.throttle_sq < 0.0) {
-      add(fmt::format("needs negative thrust (delta_t^2 = {:.3g})", pt.throttle_sq));
-    } else if (pt.throttle_sq > 1.0) {
-      add(fmt::format("needs throttle {:.3f} > 1", std::sqrt(pt.throttle_sq)));
+    if (a.propulsion == Propulsion::kPropellerPolynomial && !(motor_power_w(a.propeller, pt.throttle_var) > 0.0)) {
+      add(fmt::format("needs less thrust than the idling propeller gives (throttle {:.3f})", pt.throttle_var));
+    } else if (pt.throttle_var < 0.0) {
+      add(fmt::format("needs negative thrust (delta_t^2 = {:.3g})", pt.throttle_var));
+    } else if (pt.u.throttle > 1.0) {
+      add(fmt::format("needs throttle {:.3f} > 1", pt.u.throttle));
     }
     if (std::abs(pt.u.elevator_rad) > a.elevator_limit_rad) {
       add(fmt::format("elevator {:.1f} deg is beyond the +-{:.1f} deg limit",
@@ -445,10 +538,23 @@ TransferFunctions transfer_functions(const Airframe& a, const TrimResult& trim) 
   tf.a_theta2 = -rho * va * va * c * s * a.c_m_alpha / (2.0 * a.jy_kgm2);
   tf.a_theta3 = rho * va * va * c * s * a.c_m_delta_e / (2.0 * a.jy_kgm2);
   const double de = trim.surfaces.elevator_rad, dt = trim.surfaces.throttle;
+  // -dT/dVa and dT/d(delta_t): in closed form for eq. 4.18 (as in the book), by central
+  // differences for the propeller polynomial.
+  double thrust_va_slope = 0.0, thrust_throttle_slope = 0.0;
+  if (a.propulsion == Propulsion::kBeardMcLain) {
+    thrust_va_slope = -rho * a.prop_area_m2 * a.c_prop * va;
+    thrust_throttle_slope = rho * a.prop_area_m2 * a.c_prop * a.k_motor * a.k_motor * dt;
+  } else {
+    constexpr double kDv = 0.01, kDt = 1e-4;
+    thrust_va_slope = (propeller_polynomial(a, va + kDv, dt).thrust_n -
+                       propeller_polynomial(a, va - kDv, dt).thrust_n) / (2.0 * kDv);
+    thrust_throttle_slope = (propeller_polynomial(a, va, dt + kDt).thrust_n -
+                             propeller_polynomial(a, va, dt - kDt).thrust_n) / (2.0 * kDt);
+  }
   tf.a_v1 = rho * va * s / a.mass_kg *
-                (a.c_d0 + a.c_d_alpha * trim.alpha_rad + a.c_d_delta_e * de) +
-            rho * a.prop_area_m2 * a.c_prop * va / a.mass_kg;
-  tf.a_v2 = rho * a.prop_area_m2 * a.c_prop * a.k_motor * a.k_motor * dt / a.mass_kg;
+                (a.c_d0 + a.c_d_alpha * trim.alpha_rad + a.c_d_delta_e * de) -
+            thrust_va_slope / a.mass_kg;
+  tf.a_v2 = thrust_throttle_slope / a.mass_kg;
   tf.a_v3 = kGravity * std::cos(trim.pitch_rad - trim.alpha_rad);
   return tf;
 }
@@ -517,9 +623,9 @@ void RigidBodyModel::step(const ActuatorCommands& commands, const Vec3& wind_ned
   const ControlSurfaces u = clamped(airframe_, commands.surfaces);
   const Vec3 wind = wind_ned_mps.allFinite() ? wind_ned_mps : Vec3::Zero();
   const Gammas g = gammas(airframe_);
-  const double throttle_sq = u.throttle * u.throttle;
+  const double throttle_var = throttle_variable(airframe_, u.throttle);
   auto f = [&](const RigidBodyState& x) {
-    return derivatives_impl(airframe_, g, x, forces_impl(airframe_, x, u, throttle_sq, wind));
+    return derivatives_impl(airframe_, g, x, forces_impl(airframe_, x, u, throttle_var, wind));
   };
   auto add = [](const RigidBodyState& x, const RigidBodyState& k, double h) {
     RigidBodyState y;

@@ -21,15 +21,16 @@
 //     start_heading_deg
 //   planner:    step_m  goal_bias  max_iterations  time_limit_s  anytime  smooth  seed (= seed)
 //   aircraft:   model: 6dof | guidance   airspeed_mps (default: AutopilotParams{}.airspeed_mps)
-//     airframe: aerosonde (the default) | zagi | path/to/airframe.yaml   (built-in: vehicle::
-//               aerosonde_airframe, vehicle::zagi_airframe; the Zagi has no rudder and cannot
-//               hold a banked turn, docs/flight-simulation.md)
+//     airframe: aerosonde (the default) | zagi | ultrastick25e | path/to/airframe.yaml
+//               (built-in: vehicle::builtin_airframe; the Zagi has no rudder and cannot hold a
+//               banked turn, docs/flight-simulation.md)
 //     guidance: {alpha_airspeed_per_s, alpha_roll_per_s, altitude_b_h, altitude_b_hdot,
 //                roll_limit_deg, max_climb_rate_mps, max_descent_rate_mps, min_airspeed_mps,
 //                max_airspeed_mps}
 //   autopilot:  roll_limit_deg  pitch_limit_deg  roll_error_max_deg  roll_damping
 //     course_bandwidth_separation  course_damping  pitch_error_max_deg  pitch_damping
-//     altitude_bandwidth_separation  altitude_damping  airspeed_natural_freq_radps
+//     altitude_bandwidth_separation  altitude_damping  course_max_natural_freq_radps
+//     altitude_max_natural_freq_radps  airspeed_natural_freq_radps
 //     airspeed_damping   follower: {course_inf_deg, k_line_per_m, k_orbit}
 //   wind:       steady_ned_mps: [N, E, D]
 //     gusts: off | light | moderate   (Dryden, Beard and McLain Table 4.1, vehicle::dryden_preset)
@@ -101,8 +102,8 @@ struct Scenario {
   // Aircraft, autopilot, wind, sensors and stepping; sim.seed is seed. The commanded airspeed
   // is sim.autopilot.airspeed_mps.
   sim::SimParams sim;
-  // "aerosonde" (vehicle::aerosonde_airframe, the default), "zagi" (vehicle::zagi_airframe) or
-  // the airframe file's path; sim.airframe holds its numbers.
+  // A built-in airframe's name ("aerosonde", the default, "zagi", "ultrastick25e";
+  // vehicle::builtin_airframe) or the airframe file's path; sim.airframe holds its numbers.
   std::string airframe = "aerosonde";
   std::string gusts = "off";      // "off", "light", "moderate" or "custom"
   bool real_time = false;         // pace the flight by the wall clock (the caller's business)

@@ -34,6 +34,14 @@ struct AutopilotParams {
   double pitch_damping = 0.7;
   double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
   double altitude_damping = 1.0;
+  // Ceilings on the outer loops' natural frequencies, whatever W gives. Successive loop
+  // closure puts each outer loop W below the loop inside it; on a small, light airframe the
+  // inner loops are fast (the Ultra Stick 25e's pitch loop closes at 28 rad/s, the Aerosonde's
+  // at 6.6), and W = 10 would put its altitude loop at 2.8 rad/s, where the barometer's
+  // filtered noise (0.2 m) is 6 deg of pitch command and the flight diverges within seconds;
+  // a course loop at 2.1 rad/s overdrives the roll into a spiral (docs/flight-simulation.md).
+  double course_max_natural_freq_radps = 1.0;
+  double altitude_max_natural_freq_radps = 1.0;
   double airspeed_natural_freq_radps = 1.0;                            // throttle loop (§6.4.4)
   double airspeed_damping = 1.0;
   // Pieces switch this many seconds of groundspeed before their end half-plane, so the bank
