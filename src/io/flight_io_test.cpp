@@ -118,6 +118,8 @@ autopilot:
   altitude_damping: 0.9
   course_max_natural_freq_radps: 0.7
   altitude_max_natural_freq_radps: 0.6
+  dutch_roll_damping_min: 0.5
+  yaw_damper_washout_s: 2
   airspeed_natural_freq_radps: 1.5
   airspeed_damping: 0.95
   follower: {course_inf_deg: 50, k_line_per_m: 0.03, k_orbit: 2.5}
@@ -226,6 +228,8 @@ sim:
   EXPECT_EQ(a.altitude_damping, 0.9);
   EXPECT_EQ(a.course_max_natural_freq_radps, 0.7);
   EXPECT_EQ(a.altitude_max_natural_freq_radps, 0.6);
+  EXPECT_EQ(a.dutch_roll_damping_min, 0.5);
+  EXPECT_EQ(a.yaw_damper_washout_s, 2.0);
   EXPECT_EQ(a.airspeed_natural_freq_radps, 1.5);
   EXPECT_EQ(a.airspeed_damping, 0.95);
   EXPECT_DOUBLE_EQ(a.follower.course_inf_rad, deg_to_rad(50));
@@ -823,6 +827,11 @@ sim::TelemetrySample sample(double t, double n, double e, double alt) {
   s.clearance_m = 20.0;
   s.terrain_height_m = 0.0;
   s.wind_ned_mps = Vec3(0.0, 3.9, 0.1);
+  s.alpha_rad = deg_to_rad(6.5);
+  s.beta_rad = deg_to_rad(-1.25);
+  s.elevator_rad = deg_to_rad(-7.0);
+  s.aileron_rad = deg_to_rad(2.0);
+  s.rudder_rad = deg_to_rad(0.5);
   return s;
 }
 
@@ -898,9 +907,9 @@ TEST(Report, TelemetryCsvHeaderAndValues) {
   EXPECT_EQ(header,
             "t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,pitch_deg,climb_rate_mps,"
             "throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,clearance_m,terrain_m,wind_n_mps,wind_e_mps,"
-            "wind_d_mps,avoiding");
+            "wind_d_mps,avoiding,alpha_deg,sideslip_deg,elevator_deg,aileron_deg,rudder_deg");
   const std::size_t columns = split(header, ',').size();
-  ASSERT_EQ(columns, 22u);
+  ASSERT_EQ(columns, 27u);
   std::string line;
   std::size_t rows = 0;
   std::vector<std::string> row200;
@@ -943,6 +952,12 @@ TEST(Report, TelemetryCsvHeaderAndValues) {
   EXPECT_NEAR(value(18), 0.0, 5e-4);
   EXPECT_NEAR(value(19), 3.9, 5e-4);
   EXPECT_NEAR(value(20), 0.1, 5e-4);
+  EXPECT_EQ(row200[21], "0");
+  EXPECT_NEAR(value(22), 6.5, 5e-3);
+  EXPECT_NEAR(value(23), -1.25, 5e-3);
+  EXPECT_NEAR(value(24), -7.0, 5e-3);
+  EXPECT_NEAR(value(25), 2.0, 5e-3);
+  EXPECT_NEAR(value(26), 0.5, 5e-3);
   std::istringstream again(csv);
   std::getline(again, line);
   std::getline(again, line);
@@ -961,7 +976,7 @@ TEST(Report, TelemetryCsvWritesNonFiniteAsEmptyCells) {
   EXPECT_FALSE(contains(csv, "inf"));
   const std::string row = csv.substr(csv.find('\n') + 1);
   const std::vector<std::string> cells = split(row.substr(0, row.size() - 1), ',');
-  ASSERT_EQ(cells.size(), 22u);
+  ASSERT_EQ(cells.size(), 27u);
   EXPECT_EQ(cells[12], "");
   EXPECT_EQ(cells[16], "");
   EXPECT_EQ(cells[8], "0.000");  // not "-0.000"

@@ -78,7 +78,7 @@ std::string telemetry_csv(const sim::FlightResult& r) {
   std::string out =
       "t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,pitch_deg,climb_rate_mps,"
       "throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,clearance_m,terrain_m,wind_n_mps,wind_e_mps,"
-      "wind_d_mps,avoiding\n";
+      "wind_d_mps,avoiding,alpha_deg,sideslip_deg,elevator_deg,aileron_deg,rudder_deg\n";
   out.reserve(out.size() + r.telemetry.size() * 180);
   for (const sim::TelemetrySample& s : r.telemetry) {
     const double values[] = {s.t_s, s.position_ned_m.x(), s.position_ned_m.y(), -s.position_ned_m.z(), s.airspeed_mps,
@@ -97,7 +97,12 @@ std::string telemetry_csv(const sim::FlightResult& r) {
       out += ',';
       cell(out, s.wind_ned_mps[k], 3);
     }
-    out += s.avoiding ? ",1\n" : ",0\n";
+    out += s.avoiding ? ",1" : ",0";
+    for (const double angle_rad : {s.alpha_rad, s.beta_rad, s.elevator_rad, s.aileron_rad, s.rudder_rad}) {
+      out += ',';
+      cell(out, rad_to_deg(angle_rad), 2);
+    }
+    out += '\n';
   }
   return out;
 }

@@ -366,6 +366,11 @@ void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   row.terrain_height_m = world_.terrain().height_at(geometry::horizontal(s.position_ned_m));
   row.wind_ned_mps = s.wind_ned_mps;
   row.avoiding = st.avoiding;
+  row.alpha_rad = s.alpha_rad;
+  row.beta_rad = s.beta_rad;
+  row.elevator_rad = last_commands_.surfaces.elevator_rad;
+  row.aileron_rad = last_commands_.surfaces.aileron_rad;
+  row.rudder_rad = last_commands_.surfaces.rudder_rad;
   result_.telemetry.push_back(row);
 }
 

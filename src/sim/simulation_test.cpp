@@ -136,6 +136,33 @@ TEST(Simulation, SixDofFliesPlannedPathsThroughCitiesCalmAndInWind) {
   }
 }
 
+// The Ultra Stick 25e, the small airframe (1.26 m, 1.8 kg), at 17 m/s through the same 20
+// cities with noisy sensors: calm, and in 30 % wind (5.1 m/s) with gusts. Its downwind turns
+// need 42 m at 50 deg of bank, inside the paper's 50 m.
+TEST(Simulation, UltraStickFliesPlannedPathsThroughCitiesCalmAndInWind) {
+  SimParams p;
+  p.airframe = vehicle::ultrastick25e_airframe();
+  p.autopilot.airspeed_mps = 17.0;
+  const double wind = 0.3 * p.autopilot.airspeed_mps;
+  const double radius = std::max(
+      50.0, std::ceil(vehicle::turn_radius_needed_m(17.0, wind, p.autopilot.roll_limit_rad - geometry::deg_to_rad(5.0))));
+  EXPECT_EQ(radius, 50.0);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const world::World w = world::generate_city(paper_city(seed));
+    p.seed = seed;
+    p.wind = {};
+    const auto mission = plan_mission(w, seed, radius);
+    ASSERT_TRUE(mission.has_value());
+    const FlightResult calm = fly(w, *mission, p);
+    expect_clean_flight(calm, "Ultra Stick city " + std::to_string(seed));
+    const double heading = 2.0 * geometry::kPi * static_cast<double>(seed) / 20.0;
+    p.wind.steady_ned_mps = {wind * std::cos(heading), wind * std::sin(heading), 0.0};
+    p.wind.gusts.enabled = true;
+    const FlightResult windy = fly(w, *mission, p);
+    expect_clean_flight(windy, "Ultra Stick windy city " + std::to_string(seed));
+  }
+}
+
 TEST(Simulation, TurnRadiusNeededCoversTheDownwindGroundspeed) {
   // 20 m/s + 6 m/s downwind at 50 deg: 26^2 / (9.81 tan 50 deg) = 57.8 m.
   EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, 6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);

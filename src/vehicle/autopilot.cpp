@@ -39,6 +39,9 @@ std::string validate(const AutopilotParams& p) {
            check("altitude_max_natural_freq_radps", p.altitude_max_natural_freq_radps, 0.0, 50.0, true),
            check("airspeed_natural_freq_radps", p.airspeed_natural_freq_radps, 0.0, 50.0, true),
            check("airspeed_damping", p.airspeed_damping, 0.0, 5.0, true),
+           check("dutch_roll_damping_min", p.dutch_roll_damping_min, 0.0, 2.0, false),
+           check("yaw_damper_washout_s", p.yaw_damper_washout_s, 0.0, 100.0, true),
+           check("stall_margin_rad", p.stall_margin_rad, 0.0, 30.0 * deg, false),
            check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
            check("follower.course_inf_rad", p.follower.course_inf_rad, 0.0, 90.0 * deg, true),
            check("follower.k_line_per_m", p.follower.k_line_per_m, 0.0, 10.0, true),
@@ -56,6 +59,29 @@ double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double b
   return groundspeed * groundspeed / (kGravity * std::tan(bank_rad));
 }
 
+// The yaw damper's gain. Nelson, "Flight Stability and Automatic Control" (2nd ed., 1998),
+// §5.3, approximates the Dutch roll by sideslip and yaw rate alone: with the dimensional
+// derivatives Y_beta, Y_r, N_beta, N_r at speed u0, omega_d^2 = (Y_beta N_r - N_beta Y_r
+// + u0 N_beta) / u0 and zeta_d = -(Y_beta + u0 N_r) / (2 omega_d u0). Rudder delta_r = k r adds
+// N_delta_r k to N_r; k is what makes zeta_d the minimum asked for (0 when it already is).
+namespace {
+double yaw_damper_gain(const Airframe& a, double u0, double zeta_min) {
+  const double qbar_s = 0.5 * a.air_density_kgm3 * u0 * u0 * a.wing_area_m2;
+  const double b = a.wingspan_m;
+  const double y_beta = qbar_s * a.c_y_beta / a.mass_kg;
+  const double y_r = qbar_s * b * b * a.c_y_r / (2.0 * a.mass_kg * u0);
+  const double n_beta = qbar_s * b * a.c_n_beta / a.jz_kgm2;
+  const double n_r = qbar_s * b * b * a.c_n_r / (2.0 * u0 * a.jz_kgm2);
+  const double n_delta_r = qbar_s * b * a.c_n_delta_r / a.jz_kgm2;
+  const double wd_sq = (y_beta * n_r - n_beta * y_r + u0 * n_beta) / u0;
+  if (!(wd_sq > 0.0) || n_delta_r == 0.0) return 0.0;
+  const double wd = std::sqrt(wd_sq);
+  const double n_r_needed = -(2.0 * zeta_min * wd * u0 + y_beta) / u0;
+  if (n_r_needed >= n_r) return 0.0;
+  return (n_r_needed - n_r) / n_delta_r;
+}
+}  // namespace
+
 // Successive loop closure, Beard and McLain §6.3-6.4: each outer loop's bandwidth is a
 // factor W below the loop inside it; the innermost gains come from the actuator limit and the
 // largest error that should just saturate it.
@@ -69,6 +95,18 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.alpha_per_load_rad = lift_coefficient / a.c_l_alpha;
   g.aileron_limit_rad = a.aileron_limit_rad;
   g.elevator_limit_rad = a.elevator_limit_rad;
+  g.elevator_min_rad = -a.elevator_limit_rad;
+  g.elevator_max_rad = a.elevator_limit_rad;
+  if (a.c_m_delta_e != 0.0) {
+    // The deflection that trims at alpha0 - margin; nose-up is the side opposite C_m_delta_e's sign.
+    const double alpha_max = a.alpha0_rad - p.stall_margin_rad;
+    const double stall_elevator = -(a.c_m0 + a.c_m_alpha * alpha_max) / a.c_m_delta_e;
+    if (a.c_m_delta_e < 0.0) {
+      g.elevator_min_rad = std::clamp(stall_elevator, -a.elevator_limit_rad, a.elevator_limit_rad);
+    } else {
+      g.elevator_max_rad = std::clamp(stall_elevator, -a.elevator_limit_rad, a.elevator_limit_rad);
+    }
+  }
   const double va = p.airspeed_mps;
   // Roll attitude hold (eqs. 6.6-6.8).
   g.kp_roll = a.aileron_limit_rad / p.roll_error_max_rad * sign(tf.a_phi2);
@@ -92,6 +130,8 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   const double wn_v = p.airspeed_natural_freq_radps;
   g.ki_throttle = wn_v * wn_v / tf.a_v2;
   g.kp_throttle = (2.0 * p.airspeed_damping * wn_v - tf.a_v1) / tf.a_v2;
+  g.k_yaw_damper = a.has_rudder ? yaw_damper_gain(a, va, p.dutch_roll_damping_min) : 0.0;
+  g.rudder_limit_rad = a.has_rudder ? a.rudder_limit_rad : 0.0;
   return g;
 }
 
@@ -223,7 +263,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   // Pitch hold -> elevator.
   const double elevator = std::clamp(
       g_.trim.elevator_rad + g_.kp_pitch * (pitch_cmd - e.pitch_rad) - g_.kd_pitch * e.body_rates_radps.y(),
-      -g_.elevator_limit_rad, g_.elevator_limit_rad);
+      g_.elevator_min_rad, g_.elevator_max_rad);
   // Airspeed hold -> throttle.
   const double airspeed_error = p_.airspeed_mps - e.airspeed_mps;
   double throttle = g_.trim.throttle + g_.kp_throttle * airspeed_error + g_.ki_throttle * throttle_integral_;
@@ -231,7 +271,17 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   if (throttle_limited == throttle) throttle_integral_ += airspeed_error * dt_s;
   throttle = throttle_limited;
 
-  out.surfaces = {elevator, aileron, g_.trim.rudder_rad, throttle};
+  // Yaw damper: the yaw rate less its low-passed part, so that a steady turn's rate is not
+  // opposed.
+  double rudder = g_.trim.rudder_rad;
+  if (g_.k_yaw_damper != 0.0) {
+    const double r_rate = e.body_rates_radps.z();
+    yaw_rate_lowpass_ += (r_rate - yaw_rate_lowpass_) * std::min(1.0, dt_s / p_.yaw_damper_washout_s);
+    rudder = std::clamp(rudder + g_.k_yaw_damper * (r_rate - yaw_rate_lowpass_), -g_.rudder_limit_rad,
+                        g_.rudder_limit_rad);
+  }
+
+  out.surfaces = {elevator, aileron, rudder, throttle};
   out.roll_cmd_rad = roll_cmd;
   out.pitch_cmd_rad = pitch_cmd;
   out.airspeed_cmd_mps = p_.airspeed_mps;

@@ -82,7 +82,7 @@ struct Loops {
   // Pitch hold -> elevator (eqs. 6.21-6.24).
   [[nodiscard]] double elevator(double pitch_cmd, const AircraftState& s) const {
     return std::clamp(g.trim.elevator_rad + g.kp_pitch * (pitch_cmd - s.pitch_rad) - g.kd_pitch * s.body_rates_radps.y(),
-                      -g.elevator_limit_rad, g.elevator_limit_rad);
+                      g.elevator_min_rad, g.elevator_max_rad);
   }
   // Altitude hold -> pitch command (trim pitch and bank feed-forward plus PI, eqs. 6.26-6.27).
   double pitch_cmd(double altitude_cmd, const AircraftState& s) {
@@ -172,6 +172,19 @@ TEST(SixDofAutopilot, DesignIsForTheAerosondeAtTheDefaultAirspeed) {
   EXPECT_NEAR(d.gains.pitch_dc_gain, dc, 1e-12);
   EXPECT_GT(d.gains.pitch_dc_gain, 0.7);
   EXPECT_LT(d.gains.pitch_dc_gain, 0.9);
+}
+
+// Stall protection: the nose-up elevator stops where the pitch-moment balance trims at
+// alpha0 - 3 deg (Aerosonde: -20.9 deg of its -30), the nose-down side at the airframe's limit.
+TEST(SixDofAutopilot, NoseUpElevatorStopsShortOfTheStall) {
+  const Design& d = design();
+  const Airframe& a = d.airframe;
+  const double alpha_max = a.alpha0_rad - d.params.stall_margin_rad;
+  EXPECT_NEAR(a.c_m0 + a.c_m_alpha * alpha_max + a.c_m_delta_e * d.gains.elevator_min_rad, 0.0, 1e-12);
+  EXPECT_NEAR(to_deg(d.gains.elevator_min_rad), -20.9, 0.05);
+  EXPECT_EQ(d.gains.elevator_max_rad, a.elevator_limit_rad);
+  // No yaw damper: the Aerosonde's Dutch roll is damped enough (zeta 0.41).
+  EXPECT_EQ(d.gains.k_yaw_damper, 0.0);
 }
 
 TEST(SixDofLoops, TrimWithTrimSurfacesHeldFliesLevelForTenSeconds) {

@@ -145,6 +145,119 @@ TEST(Airframe, AerosondeIsValidAndCitesItsSource) {
   EXPECT_GT(a.c_n_beta, 500.0 * zagi_airframe().c_n_beta);
 }
 
+TEST(Airframe, UltraStickIsValidAndCitesItsSource) {
+  const Airframe a = ultrastick25e_airframe();
+  EXPECT_EQ(validate(a), "");
+  EXPECT_EQ(a.name, "ultrastick25e");
+  EXPECT_TRUE(contains(a.source, "Minnesota")) << a.source;
+  EXPECT_TRUE(a.has_rudder);
+  EXPECT_EQ(a.propulsion, Propulsion::kPropellerPolynomial);
+  // The nearest to the paper's "under 48 inches" we have: 49.75 in, against the Zagi's 56.
+  EXPECT_NEAR(a.wingspan_m / 0.0254, 49.75, 0.01);
+  EXPECT_LT(a.wingspan_m, zagi_airframe().wingspan_m);
+  // Weathercock-stable, 150 times the Zagi.
+  EXPECT_GT(a.c_n_beta, 150.0 * zagi_airframe().c_n_beta);
+}
+
+// The propeller model against src/vehicle/testdata/propeller_reference.py, which bisects the
+// propeller's speed itself rather than the advance ratio (an independent solution of the same
+// power balance; its printout is pasted here).
+TEST(Propeller, MatchesAnIndependentSolution) {
+  struct Case {
+    double va, throttle, thrust_n, torque_nm, speed_rps;
+  };
+  const Case cases[] = {
+      {0.0, 1.00, 14.272241084554, -0.255620212690, 149.557081981420},
+      {0.0, 0.50, 6.527308305131, -0.116906092559, 101.141166819157},
+      {8.0, 0.70, 7.827261778992, -0.172945465918, 119.808669257111},
+      {17.0, 0.61, 2.941275551860, -0.122621269253, 134.088684182175},
+      {17.0, 1.00, 7.854658917907, -0.238592273774, 160.230725415776},
+      {22.0, 0.90, 4.212670289949, -0.187217186275, 170.059212964618},
+      {17.0, 0.00, -1.481350287191, -0.000000000000, 97.210387302269},
+  };
+  const Airframe a = ultrastick25e_airframe();
+  for (const Case& c : cases) {
+    SCOPED_TRACE(testing::Message() << "Va " << c.va << " throttle " << c.throttle);
+    const PropulsionOutput out = propulsion_output(a, c.va, c.throttle);
+    EXPECT_NEAR(out.thrust_n, c.thrust_n, 1e-8);
+    EXPECT_NEAR(out.torque_nm, c.torque_nm, 1e-9);
+    EXPECT_NEAR(out.speed_rps, c.speed_rps, 1e-7);
+  }
+}
+
+TEST(Propeller, ThrustRisesWithThrottleAndFallsWithAirspeed) {
+  const Airframe a = ultrastick25e_airframe();
+  for (double va : {0.0, 5.0, 12.0, 17.0, 22.0}) {
+    double last = -1e9;
+    for (double t = 0.06; t <= 1.0; t += 0.02) {
+      const double thrust = propulsion_output(a, va, t).thrust_n;
+      EXPECT_GT(thrust, last) << "Va " << va << " throttle " << t;
+      last = thrust;
+    }
+  }
+  // Past the first few m/s: near the static point the measured C_T(J) rises with J and, at
+  // the motor's constant power, the thrust with it (by 3 % at full throttle, 2-3 m/s).
+  for (double t : {0.3, 0.6, 1.0}) {
+    double last = 1e9;
+    for (double va = 4.0; va <= 25.0; va += 0.5) {
+      const double thrust = propulsion_output(a, va, t).thrust_n;
+      EXPECT_LT(thrust, last) << "Va " << va << " throttle " << t;
+      last = thrust;
+    }
+  }
+  // Below idle (the motor polynomial at or under zero) the propeller windmills: it absorbs no
+  // power, so it gives no torque and a little drag.
+  const PropulsionOutput idle = propulsion_output(a, 17.0, 0.0);
+  EXPECT_LT(idle.thrust_n, 0.0);
+  EXPECT_NEAR(idle.torque_nm, 0.0, 1e-12);
+  EXPECT_NEAR(PropellerPolynomial::evaluate(a.propeller.c_p, 17.0 / (idle.speed_rps * a.propeller.diameter_m)), 0.0,
+              1e-10);
+}
+
+TEST(Propeller, SpeedIsCappedAtTheMotorsLimit) {
+  Airframe a = ultrastick25e_airframe();
+  a.propeller.max_speed_rps = 120.0;
+  const PropulsionOutput out = propulsion_output(a, 10.0, 1.0);
+  EXPECT_DOUBLE_EQ(out.speed_rps, 120.0);
+  const double j = 10.0 / (120.0 * a.propeller.diameter_m);
+  EXPECT_NEAR(out.thrust_n,
+              a.air_density_kgm3 * 120.0 * 120.0 * std::pow(a.propeller.diameter_m, 4) *
+                  PropellerPolynomial::evaluate(a.propeller.c_t, j),
+              1e-9);
+}
+
+TEST(Propeller, ValidationNamesTheField) {
+  Airframe a = ultrastick25e_airframe();
+  a.propeller.c_p = {0.0223, 0.01};  // never falls to zero: no windmilling point
+  EXPECT_TRUE(contains(validate(a), "propeller.c_p")) << validate(a);
+  a = ultrastick25e_airframe();
+  a.propeller.diameter_m = 0.0;
+  EXPECT_TRUE(contains(validate(a), "propeller.diameter_m")) << validate(a);
+  a = ultrastick25e_airframe();
+  a.propeller.c_t[2] = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(contains(validate(a), "propeller.c_t[2]")) << validate(a);
+  a = ultrastick25e_airframe();
+  a.propeller.motor_power_w = {-1.0};
+  EXPECT_TRUE(contains(validate(a), "motor_power_w")) << validate(a);
+}
+
+// The airspeed loop's coefficients for the propeller come from differences of its thrust.
+TEST(Propeller, TransferFunctionsUseItsThrustSlopes) {
+  const Airframe a = ultrastick25e_airframe();
+  const TrimResult t = compute_trim(a, {17.0, 0.0, kInf});
+  ASSERT_TRUE(t.ok) << t.message;
+  const TransferFunctions tf = transfer_functions(a, t);
+  const double dt = t.surfaces.throttle;
+  const double slope_throttle =
+      (propulsion_output(a, 17.0, dt + 0.01).thrust_n - propulsion_output(a, 17.0, dt - 0.01).thrust_n) / 0.02;
+  EXPECT_NEAR(tf.a_v2, slope_throttle / a.mass_kg, 1e-3 * std::abs(tf.a_v2));
+  const double slope_va = (propulsion_output(a, 17.5, dt).thrust_n - propulsion_output(a, 16.5, dt).thrust_n) / 1.0;
+  const double drag_part = a.air_density_kgm3 * 17.0 * a.wing_area_m2 / a.mass_kg *
+                           (a.c_d0 + a.c_d_alpha * t.alpha_rad + a.c_d_delta_e * t.surfaces.elevator_rad);
+  EXPECT_NEAR(tf.a_v1, drag_part - slope_va / a.mass_kg, 2e-3);
+  EXPECT_GT(tf.a_v1, 0.0);  // airspeed is stable to itself
+}
+
 TEST(Airframe, RejectsNegativeMassNamingTheField) {
   Airframe a = zagi_airframe();
   a.mass_kg = -1.0;
@@ -182,7 +295,7 @@ TEST(Airframe, RejectsOtherBadFields) {
 }
 
 TEST(Airframe, EnvelopeIsTrimmableInLevelFlight) {
-  for (const Airframe& a : {zagi_airframe(), aerosonde_airframe()}) {
+  for (const Airframe& a : {zagi_airframe(), aerosonde_airframe(), ultrastick25e_airframe()}) {
     SCOPED_TRACE(a.name);
     for (double va : {a.min_airspeed_mps, a.max_airspeed_mps}) {
       const TrimResult t = compute_trim(a, {va, 0.0, kInf});
@@ -197,6 +310,22 @@ TEST(Airframe, EnvelopeIsTrimmableInLevelFlight) {
   const TrimResult fast = compute_trim(a, {a.max_airspeed_mps + 1.0, 0.0, kInf});
   EXPECT_FALSE(fast.ok);
   EXPECT_TRUE(contains(fast.message, "throttle")) << fast.message;
+  // The Ultra Stick's: level trims from 11 to 23 m/s; 50 m turns across its envelope, on the
+  // rudder (no sideslip) with under a degree of it.
+  const Airframe us = ultrastick25e_airframe();
+  EXPECT_TRUE(compute_trim(us, {11.0, 0.0, kInf}).ok);
+  EXPECT_TRUE(compute_trim(us, {23.0, 0.0, kInf}).ok);
+  EXPECT_FALSE(compute_trim(us, {10.0, 0.0, kInf}).ok);
+  const TrimResult us_fast = compute_trim(us, {24.0, 0.0, kInf});
+  EXPECT_FALSE(us_fast.ok);
+  EXPECT_TRUE(contains(us_fast.message, "throttle")) << us_fast.message;
+  for (double va = us.min_airspeed_mps; va <= us.max_airspeed_mps; va += 1.0) {
+    const TrimResult turn = compute_trim(us, {va, 0.0, 50.0});
+    ASSERT_TRUE(turn.ok) << turn.message;
+    EXPECT_EQ(turn.beta_rad, 0.0);
+    EXPECT_LT(std::abs(turn.surfaces.rudder_rad), 1.0 * kDeg) << va;
+    EXPECT_NEAR(std::tan(turn.roll_rad), va * va / (kG * 50.0), 0.02) << va;
+  }
 }
 
 // The Zagi's turns trim only with tens of degrees of sideslip: without a rudder, and with a

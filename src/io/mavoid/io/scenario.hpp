@@ -30,7 +30,8 @@
 //   autopilot:  roll_limit_deg  pitch_limit_deg  roll_error_max_deg  roll_damping
 //     course_bandwidth_separation  course_damping  pitch_error_max_deg  pitch_damping
 //     altitude_bandwidth_separation  altitude_damping  course_max_natural_freq_radps
-//     altitude_max_natural_freq_radps  airspeed_natural_freq_radps
+//     altitude_max_natural_freq_radps  airspeed_natural_freq_radps  dutch_roll_damping_min
+//     yaw_damper_washout_s  stall_margin_deg
 //     airspeed_damping   follower: {course_inf_deg, k_line_per_m, k_orbit}
 //   wind:       steady_ned_mps: [N, E, D]
 //     gusts: off | light | moderate   (Dryden, Beard and McLain Table 4.1, vehicle::dryden_preset)

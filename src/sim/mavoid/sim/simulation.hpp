@@ -70,6 +70,8 @@ struct TelemetrySample {
   double terrain_height_m = 0.0;      // ground altitude under the aircraft
   Vec3 wind_ned_mps{Vec3::Zero()};
   bool avoiding = false;              // on the reactive planner's path round a pop-up
+  double alpha_rad = 0.0, beta_rad = 0.0;  // angle of attack and sideslip (0 for the guidance model)
+  double elevator_rad = 0.0, aileron_rad = 0.0, rudder_rad = 0.0;  // surfaces commanded
 };
 
 enum class EventKind {

@@ -43,6 +43,18 @@ struct AutopilotParams {
   double course_max_natural_freq_radps = 1.0;
   double altitude_max_natural_freq_radps = 1.0;
   double airspeed_natural_freq_radps = 1.0;                            // throttle loop (§6.4.4)
+  // Yaw damper (airframes with a rudder): rudder from the washed-out yaw rate, with the gain
+  // that raises the Dutch roll's damping ratio to this, when the airframe's own is below it
+  // (Nelson's two-degree-of-freedom Dutch-roll approximation; MIL-F-8785C asks at least 0.19
+  // of a small aircraft in precise manoeuvres). The Ultra Stick 25e's own is 0.14 and its
+  // hard rolls built 20 deg of sideslip and spun it in; the Aerosonde's, 0.41, is left alone.
+  double dutch_roll_damping_min = 0.4;
+  // Stall protection: the nose-up elevator is limited to what trims the airframe at its stall
+  // blending point alpha0 less this margin (the pitch-moment balance C_m0 + C_m_alpha alpha
+  // + C_m_delta_e delta_e = 0). Without it the Ultra Stick 25e, whose full up-elevator trims at
+  // 19 deg, past its 17 deg, was held stalled by the pitch loop in a steep turn's pull-out.
+  double stall_margin_rad = 3.0 * 3.14159265358979323846 / 180.0;
+  double yaw_damper_washout_s = 1.0;
   double airspeed_damping = 1.0;
   // Pieces switch this many seconds of groundspeed before their end half-plane, so the bank
   // for the next piece is building as it begins (turn anticipation).
@@ -66,12 +78,17 @@ struct AutopilotGains {
   double kp_pitch = 0, kd_pitch = 0, pitch_dc_gain = 1;
   double kp_altitude = 0, ki_altitude = 0;
   double kp_throttle = 0, ki_throttle = 0;
+  double k_yaw_damper = 0;             // rudder per rad/s of washed-out yaw rate (0: none)
+  double rudder_limit_rad = 0;
   ControlSurfaces trim;                // feed-forward surfaces
   double trim_pitch_rad = 0.0;         // pitch of trimmed level flight (feed-forward)
   // Angle of attack per unit load factor at trim (C_L,trim / C_L,alpha): a bank of phi needs
   // (1/cos phi - 1) times this much more pitch to hold altitude (feed-forward).
   double alpha_per_load_rad = 0.0;
   double elevator_limit_rad = 0, aileron_limit_rad = 0;
+  // The elevator range the pitch loop commands within: the airframe's limits, with the
+  // nose-up side cut to the stall protection's (AutopilotParams::stall_margin_rad).
+  double elevator_min_rad = 0, elevator_max_rad = 0;
 };
 
 struct TransferFunctions;  // rigid_body.hpp
@@ -134,6 +151,7 @@ class Autopilot {
   AutopilotStatus status_;
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
+  double yaw_rate_lowpass_ = 0;  // the yaw damper's washout state
   std::optional<ReactiveGuidance> reactive_;
   ReturnKind last_return_ = ReturnKind::kMiss;
   [[nodiscard]] reactive::AircraftPose pose() const;
