@@ -71,7 +71,7 @@ foreach(s ${scenarios})
 endforeach()
 
 # The reactive scenarios (paper §IV-VI): each pop-up is seen, avoided and the mission resumed.
-foreach(name fig10 fig12 paper-city-popups)
+foreach(name fig10 fig12 paper-city-popups paper-city-small)
   file(READ ${OUT}/scenario-${name}/summary.json summary)
   string(JSON collided GET "${summary}" collided)
   string(JSON completed GET "${summary}" completed)
@@ -94,6 +94,21 @@ foreach(name fig10 fig12 paper-city-popups)
     message(FATAL_ERROR "scenario ${name}: ground_track.svg shows no pop-up or no side flown")
   endif()
 endforeach()
+# The small airframe by name, from the scenario and from the command line.
+file(READ ${OUT}/scenario-paper-city-small/summary.json summary)
+string(JSON airframe GET "${summary}" airframe)
+if(NOT airframe STREQUAL "ultrastick25e")
+  message(FATAL_ERROR "paper-city-small flew airframe '${airframe}', not ultrastick25e")
+endif()
+execute_process(COMMAND ${MAVOID} fly --airframe ultrastick25e --airspeed 17 --out ${OUT}/ultrastick --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${OUT}/ultrastick/summary.json summary)
+string(JSON airframe GET "${summary}" airframe)
+string(JSON collided GET "${summary}" collided)
+string(JSON completed GET "${summary}" completed)
+if(NOT rc EQUAL 0 OR NOT airframe STREQUAL "ultrastick25e" OR collided OR NOT completed)
+  message(FATAL_ERROR "--airframe ultrastick25e: exit ${rc} '${err}', airframe ${airframe}, collided ${collided}, completed ${completed}")
+endif()
 # The same Fig. 10 flight blind: the laser still sees the building, the aircraft flies into it.
 execute_process(COMMAND ${MAVOID} fly --scenario ${SOURCE}/scenarios/fig10.yaml --no-reactive --out ${OUT}/fig10-blind
                 --quiet RESULT_VARIABLE rc)
