@@ -34,9 +34,13 @@ const sim::Mission& paper_mission() {
 }
 
 // The whole loop. Counter realtime_x: simulated seconds per wall second (median over reps).
-void fly(benchmark::State& state, vehicle::ModelKind model) {
+void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe = false) {
   sim::SimParams p;
   p.model = model;
+  if (small_airframe) {  // scenarios/paper-city-small.yaml's aircraft, without its pop-ups
+    p.airframe = vehicle::ultrastick25e_airframe();
+    p.autopilot.airspeed_mps = 17.0;
+  }
   p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};  // §VII.A: 30 % of airspeed
   p.wind.gusts.enabled = true;
   double simulated_s = 0.0;
@@ -107,14 +111,17 @@ BENCHMARK(reactive_decide_avoiding)->Arg(10)->Arg(100)->Arg(1000);
 
 void fly_6dof(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof); }
 void fly_guidance(benchmark::State& s) { fly(s, vehicle::ModelKind::kGuidance); }
+// The Ultra Stick 25e: its propeller's speed is solved at every force evaluation (four per
+// RK4 step), and it has the yaw damper.
+void fly_6dof_ultrastick(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof, true); }
 BENCHMARK(fly_6dof)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fly_6dof_ultrastick)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_guidance)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Parts alone, per 10 ms step.
-void rigid_body_step(benchmark::State& state) {
-  const vehicle::Airframe a = vehicle::aerosonde_airframe();
+void rigid_body_step(benchmark::State& state, const vehicle::Airframe& a, double airspeed_mps) {
   vehicle::RigidBodyModel m(a);
-  m.reset({ned_from(0, 0, 100), 0.0, 20.0, 0.0}, Vec3::Zero());
+  m.reset({ned_from(0, 0, 100), 0.0, airspeed_mps, 0.0}, Vec3::Zero());
   vehicle::ActuatorCommands c;
   c.surfaces = m.trim_surfaces();
   for (auto _ : state) {
@@ -122,7 +129,10 @@ void rigid_body_step(benchmark::State& state) {
     benchmark::DoNotOptimize(m.state());
   }
 }
-BENCHMARK(rigid_body_step);
+void rigid_body_step_aerosonde(benchmark::State& s) { rigid_body_step(s, vehicle::aerosonde_airframe(), 20.0); }
+void rigid_body_step_ultrastick(benchmark::State& s) { rigid_body_step(s, vehicle::ultrastick25e_airframe(), 17.0); }
+BENCHMARK(rigid_body_step_aerosonde);
+BENCHMARK(rigid_body_step_ultrastick);
 
 void guidance_step(benchmark::State& state) {
   vehicle::GuidanceModel m({});

@@ -13,5 +13,6 @@ set(MAVOID_TEST_LIBS mavoid_vehicle fmt::fmt)
 mavoid_test(rigid_body_test rigid_body_test.cpp)
 mavoid_test(wind_sensors_test wind_sensors_test.cpp laser_test.cpp)
 mavoid_test(autopilot_test autopilot_test.cpp autopilot_6dof_test.cpp)
+mavoid_test(ultrastick_flight_test ultrastick_flight_test.cpp)
 # Its own binary: it replaces the global operator new to count allocations.
 mavoid_test(reactive_guidance_test reactive_guidance_test.cpp)

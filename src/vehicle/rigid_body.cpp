@@ -139,7 +139,7 @@ double bisect(F h, double lo, double hi) {
 
 // Upper end of the advance ratios searched: past the data of any small-UAV propeller.
 constexpr double kMaxAdvanceRatio = 2.0;
-constexpr double kAdvanceRatioStep = 0.05;
+constexpr double kAdvanceRatioStep = 0.1;
 
 // The propeller of a measured motor (Airframe::Propulsion::kPropellerPolynomial). At Va > 0
 // the propeller's speed is sought as the advance ratio J at which it absorbs the motor's
@@ -163,7 +163,26 @@ PropulsionOutput propeller_polynomial(const Airframe& a, double va, double throt
       lo = hi;
       hi += kAdvanceRatioStep;
     }
-    const double j = bisect(h, lo, std::min(hi, kMaxAdvanceRatio));
+    hi = std::min(hi, kMaxAdvanceRatio);
+    // Newton's method kept inside the bracket (a step that leaves it is a bisection instead);
+    // it runs four times per RK4 step, so it must converge in a few iterations, not forty.
+    double j = 0.5 * (lo + hi);
+    for (int i = 0; i < 40; ++i) {
+      double cp = 0.0, cp_slope = 0.0;  // C_P(j) and dC_P/dJ by Horner's rule
+      for (auto it = p.c_p.rbegin(); it != p.c_p.rend(); ++it) {
+        cp_slope = cp_slope * j + cp;
+        cp = cp * j + *it;
+      }
+      const double f = k * cp - power * j * j * j;
+      (f > 0.0 ? lo : hi) = j;
+      const double slope = k * cp_slope - 3.0 * power * j * j;
+      const double newton = slope != 0.0 ? j - f / slope : j;
+      if (std::abs(newton - j) <= 1e-14 || hi - lo <= 1e-15) {
+        j = newton;
+        break;
+      }
+      j = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+    }
     n = va / (j * d);
   }
   n = std::min(n, p.max_speed_rps);

@@ -38,8 +38,9 @@ struct AutopilotParams {
   // closure puts each outer loop W below the loop inside it; on a small, light airframe the
   // inner loops are fast (the Ultra Stick 25e's pitch loop closes at 28 rad/s, the Aerosonde's
   // at 6.6), and W = 10 would put its altitude loop at 2.8 rad/s, where the barometer's
-  // filtered noise (0.2 m) is 6 deg of pitch command and the flight diverges within seconds;
-  // a course loop at 2.1 rad/s overdrives the roll into a spiral (docs/flight-simulation.md).
+  // filtered noise (0.2 m) is 6 deg of pitch command: on a straight line its altitude then
+  // wanders 2 m with 20 deg pitch swings and the roll reaches its limit; a course loop at
+  // 2.1 rad/s overdrives the roll (docs/flight-simulation.md).
   double course_max_natural_freq_radps = 1.0;
   double altitude_max_natural_freq_radps = 1.0;
   double airspeed_natural_freq_radps = 1.0;                            // throttle loop (§6.4.4)
