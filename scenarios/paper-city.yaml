@@ -3,8 +3,9 @@
 # 10 x 10 blocks with 30 m streets, planned corner to corner at a constant 50 m altitude with
 # a 50 m turn radius (section VI.B), then flown by the 6-DOF model in still air. The airframe is
 # the Aerosonde of Beard and McLain appendix E at 20 m/s (a 50 m turn is then a 39 deg bank):
-# the book's Zagi, nearer the paper's aircraft in size, has no rudder and too little yaw
-# stiffness to hold a banked turn (docs/flight-simulation.md).
+# the paper's size of aircraft flies the same city in paper-city-small.yaml (Ultra Stick 25e),
+# and the book's Zagi has no rudder and too little yaw stiffness to hold a banked turn
+# (docs/flight-simulation.md).
 name: paper-city
 description: Paper section VI - random city, corner to corner at 50 m, 50 m turn radius, 6-DOF Aerosonde at 20 m/s, no wind
 seed: 1

@@ -333,7 +333,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       std::cerr << "mavoid fly: note: --airframe is not used by the guidance model (aircraft.guidance sets its responses)\n";
     if (sc.sim.model == vehicle::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
       std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
-                   " it cannot hold a banked turn (docs/flight-simulation.md)\n";
+                   " it cannot hold a banked turn; ultrastick25e is the small airframe that can (docs/flight-simulation.md)\n";
 
     {
       // A turn radius tighter than the aircraft can hold downwind, 5 deg inside its bank limit.

@@ -41,7 +41,7 @@ struct SimParams {
   bool stop_on_collision = true;
   std::uint64_t seed = 1;
   vehicle::ModelKind model = vehicle::ModelKind::kSixDof;
-  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // the Zagi cannot hold a banked turn (docs)
+  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // or builtin_airframe("ultrastick25e"), ...
   vehicle::GuidanceParams guidance;
   vehicle::WindParams wind;
   vehicle::SensorParams sensors;

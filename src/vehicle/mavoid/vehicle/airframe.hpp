@@ -93,7 +93,7 @@ struct Airframe {
 
 // The Zagi flying wing of Beard and McLain appendix E (tables E.1 and E.2). Its span is
 // 1.42 m (56 in); the paper's aircraft are "wingspans less than 48 inches" (§I), and BYU's
-// were Zagi-class flying wings; this is the nearest complete published parameter set. Its
+// were Zagi-class flying wings; it is the book's own small airframe. Its
 // C_n_beta (+0.00040) is too weak to turn the nose with the flight path in a banked turn
 // without a rudder (docs/flight-simulation.md), so it is not the default 6-DOF airframe.
 Airframe zagi_airframe();
