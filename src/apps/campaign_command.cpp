@@ -15,6 +15,7 @@
 
 #include "cli_support.hpp"
 #include "mavoid/io/campaign_report.hpp"
+#include "mavoid/io/scenario.hpp"
 #include "mavoid/sim/theorem_campaign.hpp"
 
 namespace mavoid::apps {
@@ -96,6 +97,7 @@ void add_campaign_options(CLI::App& app, CampaignOptions& o) {
   app.add_option("--airspeed", o.airspeed_mps, "airspeed, m/s (default 20)");
   app.add_option("--wind-fraction", o.wind_fraction, "the windy condition's steady wind as a fraction of the airspeed (default 0.3, §VII.A)");
   app.add_option("--model", o.model, "aircraft model (default guidance: fast)")->check(CLI::IsMember({"6dof", "guidance"}));
+  app.add_option("--airframe", o.airframe, "with --model 6dof: aerosonde (default), zagi, ultrastick25e, or an airframe file");
   app.add_option("--conditions", o.conditions,
                  "exact (no wind, exact laser and sensors: the theorem's assumptions) and/or wind-noise (wind, light "
                  "gusts, laser noise and dropouts, sensor noise); default both");
@@ -118,6 +120,13 @@ int run_campaign(const CampaignOptions& o) {
     p.airspeed_mps = o.airspeed_mps;
     p.wind_fraction = o.wind_fraction;
     p.model = o.model == "6dof" ? vehicle::ModelKind::kSixDof : vehicle::ModelKind::kGuidance;
+    if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(o.airframe)) {
+      p.airframe = std::move(*builtin);
+    } else {
+      const io::AirframeLoad a = io::load_airframe(o.airframe);
+      if (!a.ok()) throw BadInput{"--airframe: " + a.error};
+      p.airframe = *a.airframe;
+    }
     p.seed = o.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
@@ -215,6 +224,7 @@ int run_campaign(const CampaignOptions& o) {
                          {"airspeed_mps", p.airspeed_mps},
                          {"altitude_m", p.altitude_m},
                          {"model", o.model},
+                         {"airframe", p.model == vehicle::ModelKind::kSixDof ? p.airframe.name : "none (guidance model)"},
                          {"tower_width_m", {p.min_width_m, p.max_width_m}},
                          {"max_extra_distance_m", p.max_extra_distance_m},
                          {"max_approach_deg", geometry::rad_to_deg(p.max_approach_rad)},

@@ -53,3 +53,15 @@ expect_bad_input("a zero ratio" "ratios: 0 is out of range" --ratios 0,1)
 expect_bad_input("a malformed ratio list" "--ratios 'a,b'" --ratios a,b)
 expect_bad_input("an unknown condition" "--conditions.*'storm'" --conditions exact,storm)
 expect_bad_input("no placements" "placements = 0" --placements 0)
+expect_bad_input("an unknown airframe" "--airframe: .*cessna" --model 6dof --airframe cessna)
+expect_bad_input("an airspeed outside the airframe's envelope" "outside the envelope.*ultrastick25e" --model 6dof
+                 --airframe ultrastick25e --airspeed 30)
+# The small airframe in the 6-DOF model: the parameters name it.
+execute_process(COMMAND ${MAVOID} campaign --placements 2 --ratios 3 --conditions exact --model 6dof --airframe ultrastick25e
+                --airspeed 17 --turn-radius 35 --no-progress --out ${OUT}/small --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${OUT}/small/rates.json doc)
+string(JSON airframe GET "${doc}" parameters airframe)
+string(JSON flights GET "${doc}" flights)
+if(NOT rc EQUAL 0 OR NOT airframe STREQUAL "ultrastick25e" OR NOT flights EQUAL 2)
+  message(FATAL_ERROR "campaign --airframe ultrastick25e: exit ${rc} '${err}', airframe ${airframe}, ${flights} flights")
+endif()

@@ -29,6 +29,12 @@ std::string validate(const TheoremCampaignParams& p) {
   if (!in(p.triangle_width_m, 0.0, 1000.0))
     return fmt::format("triangle_width_m = {} is out of range (0, 1000]", p.triangle_width_m);
   if (!in(p.airspeed_mps, 0.0, 60.0)) return fmt::format("airspeed_mps = {} is out of range (0, 60]", p.airspeed_mps);
+  if (p.model == vehicle::ModelKind::kSixDof) {
+    if (std::string why = vehicle::validate(p.airframe); !why.empty()) return "airframe: " + why;
+    if (!(p.airspeed_mps >= p.airframe.min_airspeed_mps && p.airspeed_mps <= p.airframe.max_airspeed_mps))
+      return fmt::format("airspeed_mps = {} is outside the envelope [{}, {}] of airframe '{}'", p.airspeed_mps,
+                         p.airframe.min_airspeed_mps, p.airframe.max_airspeed_mps, p.airframe.name);
+  }
   if (!in(p.altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", p.altitude_m);
   if (!(in(p.min_width_m, 0.0, 1000.0) && in(p.max_width_m, 0.0, 1000.0) && p.min_width_m <= p.max_width_m))
     return fmt::format("tower widths [{}, {}] m must satisfy 0 < min <= max <= 1000", p.min_width_m, p.max_width_m);
@@ -96,6 +102,7 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
 
   SimParams s;
   s.model = p.model;
+  s.airframe = p.airframe;
   s.seed = c.flight_seed;
   s.autopilot.airspeed_mps = p.airspeed_mps;
   s.telemetry_period_s = 1.0;

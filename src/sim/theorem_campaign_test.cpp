@@ -87,6 +87,30 @@ TEST(TheoremCampaign, BadParametersAreNamed) {
   p.min_width_m = 30.0;
   p.max_width_m = 20.0;
   EXPECT_NE(validate(p).find("tower widths"), std::string::npos);
+  // The 6-DOF model flies the campaign's airframe, within its envelope.
+  p = {};
+  p.model = vehicle::ModelKind::kSixDof;
+  p.airframe = vehicle::ultrastick25e_airframe();
+  p.airspeed_mps = 30.0;
+  EXPECT_NE(validate(p).find("outside the envelope [12, 22] of airframe 'ultrastick25e'"), std::string::npos) << validate(p);
+  p.airspeed_mps = 17.0;
+  EXPECT_EQ(validate(p), "");
+  p.model = vehicle::ModelKind::kGuidance;  // the airframe is not flown
+  p.airspeed_mps = 30.0;
+  EXPECT_EQ(validate(p), "");
+}
+
+// A campaign case flown by the 6-DOF model flies the campaign's airframe.
+TEST(TheoremCampaign, SixDofCasesFlyTheCampaignsAirframe) {
+  TheoremCampaignParams p;
+  p.model = vehicle::ModelKind::kSixDof;
+  p.airframe = vehicle::ultrastick25e_airframe();
+  p.airspeed_mps = 17.0;
+  p.turn_radius_m = 35.0;
+  const TheoremOutcome o = run_theorem_case(p, theorem_case(p, 0, 3.0, TheoremCondition::kExact));
+  EXPECT_EQ(o.status, SimStatus::kOk);
+  EXPECT_FALSE(o.collided);
+  EXPECT_GE(o.avoidances, 1u);
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ struct TheoremCampaignParams {
   double airspeed_mps = 20.0;
   double altitude_m = 50.0;
   vehicle::ModelKind model = vehicle::ModelKind::kGuidance;
+  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // flown when model is 6-DOF
   double min_width_m = 10.0, max_width_m = 25.0;  // the tower's side
   double max_extra_distance_m = 100.0;  // the near face: triangle_length + U(0, this) from the start
   double max_approach_rad = 90.0 * 3.14159265358979323846 / 180.0;
