@@ -26,7 +26,10 @@
 #    positive); the book's delta_a is the left aileron down and the right up by as much, so
 #    each c_*_delta_a is the left derivative minus the right one (lift, drag and pitch cancel);
 #  - drag: c_d_p is the source's viscous 0.0434 (which it carries from an earlier model of the
-#    aircraft), with AVL's span efficiency 0.7986 in C_L^2 / (pi e AR); c_d0 and c_d_alpha,
+#    aircraft), with AVL's span efficiency 0.7986 in C_L^2 / (pi e AR). The source centres that
+#    parabola on C_L at minimum drag, -0.0425 at 16 m/s, and counts the elevator's lift in C_L;
+#    the book's form does neither, so at the trim our C_D is 0.0570 against the source's 0.0549
+#    (4 % more drag). c_d0 and c_d_alpha,
 #    which only the airspeed loop's design uses (a_V1), are that polar's tangent at the trim;
 #  - the air density: the source gives none; its propeller data were taken at 102.3 kPa and
 #    291.15 K, which is 1.224 kg/m^3.

@@ -120,6 +120,7 @@ autopilot:
   altitude_max_natural_freq_radps: 0.6
   dutch_roll_damping_min: 0.5
   yaw_damper_washout_s: 2
+  stall_margin_deg: 4
   airspeed_natural_freq_radps: 1.5
   airspeed_damping: 0.95
   follower: {course_inf_deg: 50, k_line_per_m: 0.03, k_orbit: 2.5}
@@ -230,6 +231,7 @@ sim:
   EXPECT_EQ(a.altitude_max_natural_freq_radps, 0.6);
   EXPECT_EQ(a.dutch_roll_damping_min, 0.5);
   EXPECT_EQ(a.yaw_damper_washout_s, 2.0);
+  EXPECT_NEAR(a.stall_margin_rad, deg_to_rad(4.0), 1e-15);
   EXPECT_EQ(a.airspeed_natural_freq_radps, 1.5);
   EXPECT_EQ(a.airspeed_damping, 0.95);
   EXPECT_DOUBLE_EQ(a.follower.course_inf_rad, deg_to_rad(50));

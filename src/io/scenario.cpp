@@ -627,7 +627,7 @@ void read_autopilot(const Section& top, Scenario& sc) {
   s.number("airspeed_natural_freq_radps", &a.airspeed_natural_freq_radps, open_closed(0.0, 100.0));
   s.number("dutch_roll_damping_min", &a.dutch_roll_damping_min, closed(0.0, 2.0));
   s.number("yaw_damper_washout_s", &a.yaw_damper_washout_s, open_closed(0.0, 100.0));
-  s.degrees("stall_margin_deg", &a.stall_margin_rad, closed(0.0, 30.0));
+  s.degrees("stall_margin_deg", &a.stall_margin_rad, closed(0.0, 10.0));
   s.number("airspeed_damping", &a.airspeed_damping, open_closed(0.0, 10.0));
   if (const YAML::Node* f = s.find("follower")) {
     const Section fs_(*f, "autopilot.follower", {"course_inf_deg", "k_line_per_m", "k_orbit"});

@@ -315,15 +315,28 @@ std::string validate_propeller(const Airframe& a) {
   if (!(full_power > 0.0)) {
     return out_of_range(a, "propeller.motor_power_w (power at full throttle)", full_power, "> 0 W");
   }
-  constexpr double kMaxAdvanceRatio = 2.0;  // as searched by the model
-  bool windmills = false;
-  for (double j = 0.0; j <= kMaxAdvanceRatio && !windmills; j += 0.001) {
-    windmills = PropellerPolynomial::evaluate(p.c_p, j) <= 0.0;
+  // The first zero of C_P on a fine grid, and the first sample of the model's coarse scan at
+  // which C_P is not positive: a dip below zero that the coarse scan steps over would make the
+  // model bracket a later root, so the two must fall in the same coarse step.
+  constexpr double kMaxJ = PropellerPolynomial::kMaxAdvanceRatio;
+  constexpr double kStep = PropellerPolynomial::kAdvanceRatioScanStep;
+  double fine_zero = -1.0;
+  for (int i = 0; i * 0.001 <= kMaxJ && fine_zero < 0.0; ++i) {
+    if (PropellerPolynomial::evaluate(p.c_p, i * 0.001) <= 0.0) fine_zero = i * 0.001;
   }
-  if (!windmills) {
+  if (fine_zero < 0.0) {
     return fmt::format("airframe '{}': propeller.c_p has no zero for advance ratios in (0, {}]: the "
                        "model needs the windmilling point, where the propeller absorbs no power",
-                       a.name, kMaxAdvanceRatio);
+                       a.name, kMaxJ);
+  }
+  double coarse_zero = -1.0;
+  for (int i = 1; i * kStep <= kMaxJ + 1e-12 && coarse_zero < 0.0; ++i) {
+    if (PropellerPolynomial::evaluate(p.c_p, i * kStep) <= 0.0) coarse_zero = i * kStep;
+  }
+  if (!(coarse_zero > 0.0 && coarse_zero - fine_zero < kStep + 1e-9)) {
+    return fmt::format("airframe '{}': propeller.c_p falls below zero at J = {:.3f} and rises again before "
+                       "J = {:.1f}: a dip narrower than the model's advance-ratio scan ({} steps)",
+                       a.name, fine_zero, std::ceil(fine_zero / kStep) * kStep, kStep);
   }
   return {};
 }

@@ -41,7 +41,7 @@ std::string validate(const AutopilotParams& p) {
            check("airspeed_damping", p.airspeed_damping, 0.0, 5.0, true),
            check("dutch_roll_damping_min", p.dutch_roll_damping_min, 0.0, 2.0, false),
            check("yaw_damper_washout_s", p.yaw_damper_washout_s, 0.0, 100.0, true),
-           check("stall_margin_rad", p.stall_margin_rad, 0.0, 30.0 * deg, false),
+           check("stall_margin_rad", p.stall_margin_rad, 0.0, 10.0 * deg, false),
            check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
            check("follower.course_inf_rad", p.follower.course_inf_rad, 0.0, 90.0 * deg, true),
            check("follower.k_line_per_m", p.follower.k_line_per_m, 0.0, 10.0, true),
@@ -69,16 +69,21 @@ double yaw_damper_gain(const Airframe& a, double u0, double zeta_min) {
   const double qbar_s = 0.5 * a.air_density_kgm3 * u0 * u0 * a.wing_area_m2;
   const double b = a.wingspan_m;
   const double y_beta = qbar_s * a.c_y_beta / a.mass_kg;
-  const double y_r = qbar_s * b * b * a.c_y_r / (2.0 * a.mass_kg * u0);
+  const double y_r = qbar_s * b * a.c_y_r / (2.0 * a.mass_kg * u0);
   const double n_beta = qbar_s * b * a.c_n_beta / a.jz_kgm2;
   const double n_r = qbar_s * b * b * a.c_n_r / (2.0 * u0 * a.jz_kgm2);
   const double n_delta_r = qbar_s * b * a.c_n_delta_r / a.jz_kgm2;
-  const double wd_sq = (y_beta * n_r - n_beta * y_r + u0 * n_beta) / u0;
-  if (!(wd_sq > 0.0) || n_delta_r == 0.0) return 0.0;
-  const double wd = std::sqrt(wd_sq);
-  const double n_r_needed = -(2.0 * zeta_min * wd * u0 + y_beta) / u0;
-  if (n_r_needed >= n_r) return 0.0;
-  return (n_r_needed - n_r) / n_delta_r;
+  auto omega_d_sq = [&](double nr) { return (y_beta * nr - n_beta * y_r + u0 * n_beta) / u0; };
+  if (!(omega_d_sq(n_r) > 0.0) || n_delta_r == 0.0) return 0.0;
+  if (-(y_beta + u0 * n_r) / (2.0 * std::sqrt(omega_d_sq(n_r)) * u0) >= zeta_min) return 0.0;
+  // omega_d moves a little with N_r (through Y_beta N_r): a few fixed-point passes settle it.
+  double n_r_needed = n_r;
+  for (int i = 0; i < 5; ++i) {
+    const double wd_sq = omega_d_sq(n_r_needed);
+    if (!(wd_sq > 0.0)) return 0.0;
+    n_r_needed = -(2.0 * zeta_min * std::sqrt(wd_sq) * u0 + y_beta) / u0;
+  }
+  return n_r_needed < n_r ? (n_r_needed - n_r) / n_delta_r : 0.0;
 }
 }  // namespace
 
@@ -99,12 +104,17 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.elevator_max_rad = a.elevator_limit_rad;
   if (a.c_m_delta_e != 0.0) {
     // The deflection that trims at alpha0 - margin; nose-up is the side opposite C_m_delta_e's sign.
+    // Never closer to the trim than kMinNoseUpAuthority: near the bottom of the envelope the
+    // trim itself is near the stall, and a pinned elevator is worse than a little margin.
+    constexpr double kMinNoseUpAuthority = 2.0 * geometry::kPi / 180.0;
     const double alpha_max = a.alpha0_rad - p.stall_margin_rad;
     const double stall_elevator = -(a.c_m0 + a.c_m_alpha * alpha_max) / a.c_m_delta_e;
     if (a.c_m_delta_e < 0.0) {
-      g.elevator_min_rad = std::clamp(stall_elevator, -a.elevator_limit_rad, a.elevator_limit_rad);
+      const double stop = std::min(stall_elevator, trim.elevator_rad - kMinNoseUpAuthority);
+      g.elevator_min_rad = std::clamp(stop, -a.elevator_limit_rad, a.elevator_limit_rad);
     } else {
-      g.elevator_max_rad = std::clamp(stall_elevator, -a.elevator_limit_rad, a.elevator_limit_rad);
+      const double stop = std::max(stall_elevator, trim.elevator_rad + kMinNoseUpAuthority);
+      g.elevator_max_rad = std::clamp(stop, -a.elevator_limit_rad, a.elevator_limit_rad);
     }
   }
   const double va = p.airspeed_mps;
@@ -159,7 +169,7 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
                                           flight.has_start_heading() ? flight.start_heading_rad
                                                                      : std::numeric_limits<double>::quiet_NaN());
   status_ = {};
-  course_integral_ = altitude_integral_ = throttle_integral_ = 0.0;
+  course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
   return error;
 }
 

@@ -137,9 +137,10 @@ double bisect(F h, double lo, double hi) {
   return 0.5 * (lo + hi);
 }
 
-// Upper end of the advance ratios searched: past the data of any small-UAV propeller.
-constexpr double kMaxAdvanceRatio = 2.0;
-constexpr double kAdvanceRatioStep = 0.1;
+// Upper end of the advance ratios searched (past the data of any small-UAV propeller), and the
+// scan's step (validate() checks that C_P's first zero cannot hide between two samples).
+constexpr double kMaxAdvanceRatio = PropellerPolynomial::kMaxAdvanceRatio;
+constexpr double kAdvanceRatioStep = PropellerPolynomial::kAdvanceRatioScanStep;
 
 // The propeller of a measured motor (Airframe::Propulsion::kPropellerPolynomial). At Va > 0
 // the propeller's speed is sought as the advance ratio J at which it absorbs the motor's
@@ -390,7 +391,8 @@ ForcesMoments forces_moments(const Airframe& a, const RigidBodyState& x, const C
 }
 
 double motor_power_w(const PropellerPolynomial& p, double throttle) {
-  return std::max(0.0, horner(p.motor_power_w, throttle));
+  // Below zero throttle the motor is off, whatever the polynomial does out there.
+  return std::max(0.0, horner(p.motor_power_w, std::max(0.0, throttle)));
 }
 
 PropulsionOutput propulsion_output(const Airframe& a, double airspeed_mps, double throttle) {
@@ -503,7 +505,15 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
 
   std::string why;
   auto add = [&why](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
-  if (!pt.valid || !(fn <= 1e-8)) {
+  const bool idle = a.propulsion == Propulsion::kPropellerPolynomial &&
+                    !(motor_power_w(a.propeller, pt.throttle_var) > 0.0);
+  if ((!pt.valid || !(fn <= 1e-8)) && idle) {
+    // Below idle the throttle moves nothing, so Newton's method stalls there: the descent asks
+    // for less thrust than the windmilling propeller's.
+    add(fmt::format("needs less thrust than the idling propeller gives (Newton's method stopped at "
+                    "throttle {:.3f}, residual {:.3g})",
+                    pt.throttle_var, fn));
+  } else if (!pt.valid || !(fn <= 1e-8)) {
     // Typically no equilibrium exists: the lift needed is beyond the C_L(alpha) maximum.
     add(fmt::format("Newton's method did not converge (residual {:.3g}, last iterate alpha = "
                     "{:.1f} deg, elevator {:.1f} deg, stall alpha0 = {:.1f} deg)",
@@ -513,7 +523,7 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
       add(fmt::format("angle of attack {:.1f} deg is beyond stall (alpha0 = {:.1f} deg)",
                       deg(pt.alpha), deg(a.alpha0_rad)));
     }
-    if (a.propulsion == Propulsion::kPropellerPolynomial && !(motor_power_w(a.propeller, pt.throttle_var) > 0.0)) {
+    if (idle) {
       add(fmt::format("needs less thrust than the idling propeller gives (throttle {:.3f})", pt.throttle_var));
     } else if (pt.throttle_var < 0.0) {
       add(fmt::format("needs negative thrust (delta_t^2 = {:.3g})", pt.throttle_var));
@@ -557,7 +567,7 @@ TransferFunctions transfer_functions(const Airframe& a, const TrimResult& trim) 
   tf.a_theta2 = -rho * va * va * c * s * a.c_m_alpha / (2.0 * a.jy_kgm2);
   tf.a_theta3 = rho * va * va * c * s * a.c_m_delta_e / (2.0 * a.jy_kgm2);
   const double de = trim.surfaces.elevator_rad, dt = trim.surfaces.throttle;
-  // -dT/dVa and dT/d(delta_t): in closed form for eq. 4.18 (as in the book), by central
+  // dT/dVa and dT/d(delta_t): in closed form for eq. 4.18 (as in the book), by central
   // differences for the propeller polynomial.
   double thrust_va_slope = 0.0, thrust_throttle_slope = 0.0;
   if (a.propulsion == Propulsion::kBeardMcLain) {

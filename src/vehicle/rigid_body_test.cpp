@@ -239,6 +239,27 @@ TEST(Propeller, ValidationNamesTheField) {
   a = ultrastick25e_airframe();
   a.propeller.motor_power_w = {-1.0};
   EXPECT_TRUE(contains(validate(a), "motor_power_w")) << validate(a);
+  // Negative only on 0.63-0.67, between two samples of the model's 0.1 scan: the model would
+  // bracket a later root, so it is refused.
+  a = ultrastick25e_airframe();
+  a.propeller.c_p = {0.4221, -1.3, 1.0};
+  EXPECT_TRUE(contains(validate(a), "dip narrower")) << validate(a);
+}
+
+// Below zero throttle the motor is off: the quadratic's rise out there gives no power.
+TEST(Propeller, NoPowerBelowZeroThrottle) {
+  const Airframe a = ultrastick25e_airframe();
+  EXPECT_EQ(motor_power_w(a.propeller, -1.0), 0.0);
+  EXPECT_EQ(motor_power_w(a.propeller, 0.0), 0.0);  // -4.39 W: idle
+  EXPECT_DOUBLE_EQ(propulsion_output(a, 17.0, -1.0).thrust_n, propulsion_output(a, 17.0, 0.0).thrust_n);
+}
+
+// A descent steeper than the windmilling propeller allows is reported as such, not as a stall.
+TEST(Trim, PropellerDescentBeyondIdleSaysSo) {
+  const TrimResult t = compute_trim(ultrastick25e_airframe(), {17.0, -15.0 * kDeg, kInf});
+  EXPECT_FALSE(t.ok);
+  EXPECT_TRUE(contains(t.message, "idling propeller")) << t.message;
+  EXPECT_FALSE(contains(t.message, "stall")) << t.message;
 }
 
 // The airspeed loop's coefficients for the propeller come from differences of its thrust.

@@ -227,6 +227,41 @@ const std::vector<Vec3> kOrbitAtOrigin{{-1, 0, -kStartAlt}, {0, 0, -kStartAlt}};
 
 // ------------------------------------------------------------------------------ design, trim
 
+// Stall protection: the nose-up stop is where the pitch-moment balance trims at alpha0 - 3 deg,
+// never within 2 deg of the trim elevator, and on whichever side nose-up is.
+TEST(UltraStickDesign, StallStopLeavesNoseUpAuthorityOnTheElevatorsNoseUpSide) {
+  const Design& d = stick();
+  const Airframe& a = d.airframe;
+  const double alpha_max = a.alpha0_rad - d.params.stall_margin_rad;
+  EXPECT_NEAR(a.c_m0 + a.c_m_alpha * alpha_max + a.c_m_delta_e * d.gains.elevator_min_rad, 0.0, 1e-12);
+  EXPECT_NEAR(to_deg(d.gains.elevator_min_rad), -18.47, 0.01);
+  EXPECT_EQ(d.gains.elevator_max_rad, a.elevator_limit_rad);
+  // At 12 m/s (trim elevator -14.4 deg) a 6 deg margin would put the stop at -14.5 deg: it is
+  // held 2 deg nose-up of the trim instead.
+  {
+    AutopilotParams p;
+    p.airspeed_mps = 12.0;
+    p.stall_margin_rad = deg_to_rad(6.0);
+    const TrimResult t = compute_trim(a, {12.0, 0.0, 0.0});
+    ASSERT_TRUE(t.ok) << t.message;
+    const AutopilotGains g = design_gains(p, transfer_functions(a, t), t.surfaces, t.pitch_rad, a);
+    EXPECT_NEAR(g.elevator_min_rad, t.surfaces.elevator_rad - deg_to_rad(2.0), 1e-12);
+  }
+  // An airframe whose elevator is signed the other way (nose-up positive) gets its stop there.
+  {
+    Airframe flipped = a;
+    flipped.c_m_delta_e = -a.c_m_delta_e;
+    flipped.c_l_delta_e = -a.c_l_delta_e;
+    flipped.c_d_delta_e = -a.c_d_delta_e;
+    const TrimResult t = compute_trim(flipped, {kVa, 0.0, 0.0});
+    ASSERT_TRUE(t.ok) << t.message;
+    EXPECT_NEAR(t.surfaces.elevator_rad, -d.trim.surfaces.elevator_rad, 1e-9);
+    const AutopilotGains g = design_gains(d.params, transfer_functions(flipped, t), t.surfaces, t.pitch_rad, flipped);
+    EXPECT_NEAR(g.elevator_max_rad, -d.gains.elevator_min_rad, 1e-12);
+    EXPECT_EQ(g.elevator_min_rad, -a.elevator_limit_rad);
+  }
+}
+
 TEST(UltraStickDesign, TrimAndGainsAtSeventeenMetresPerSecond) {
   const Design& d = stick();
   ASSERT_TRUE(d.trim.ok) << d.trim.message;
@@ -535,6 +570,47 @@ TEST(UltraStickAutopilot, InnerLoopsAreTheAutopilotsLaws) {
   EXPECT_LT(worst_rudder, 1e-12);
   // Measured: the yaw damper moves the rudder up to 5.5 deg from the trim's in this capture.
   EXPECT_GT(max_rudder_move, deg_to_rad(1)) << "the yaw damper moved the rudder";
+}
+
+// The yaw damper's sign and effect, through the Autopilot itself: a sideslip kicked into
+// straight flight rings on in the airframe's own Dutch roll (zeta 0.14) and dies out with the
+// damper (zeta 0.4 by design).
+TEST(UltraStickAutopilot, YawDamperDampsAKickedSideslip) {
+  struct Ring {
+    double gain = 0.0, late_peak_rad = 0.0;
+  };
+  auto ring = [](double zeta_min) {
+    const Design& d = stick();
+    AutopilotParams p = d.params;
+    p.dutch_roll_damping_min = zeta_min;
+    const AutopilotGains g = design_gains(p, d.tf, d.trim.surfaces, d.trim.pitch_rad, d.airframe);
+    RigidBodyModel model{d.airframe};
+    Autopilot autopilot(p, g);
+    planning::FlightConstraints fc;
+    EXPECT_EQ(autopilot.load_mission(kLongLine, fc), "");
+    EXPECT_EQ(model.reset({{0, 0, -kStartAlt}, 0.0, kVa, 0.0}, Vec3::Zero()), "");
+    auto fly = [&](double seconds, double* peak) {
+      for (int i = 0; i < static_cast<int>(std::round(seconds / kDt)); ++i) {
+        model.step(autopilot.update(perfect_readings(model.state()), kDt), Vec3::Zero(), kDt);
+        if (peak != nullptr) *peak = std::max(*peak, std::abs(model.state().beta_rad));
+      }
+    };
+    fly(2.0, nullptr);
+    RigidBodyState x = model.raw_state();
+    x[4] += kVa * std::sin(deg_to_rad(5.0));  // body v: 5 deg of sideslip
+    model.set_raw_state(x, Vec3::Zero());
+    Ring r;
+    r.gain = g.k_yaw_damper;
+    fly(1.5, nullptr);
+    fly(2.0, &r.late_peak_rad);  // 1.5-3.5 s after the kick
+    return r;
+  };
+  const Ring undamped = ring(0.0), damped = ring(0.4);
+  EXPECT_EQ(undamped.gain, 0.0);
+  EXPECT_GT(damped.gain, 0.0);
+  // Measured: 1.54 deg still swinging 1.5-3.5 s after the kick without the damper, 0.30 deg with it.
+  EXPECT_LT(damped.late_peak_rad, 0.5 * undamped.late_peak_rad)
+      << to_deg(damped.late_peak_rad) << " vs " << to_deg(undamped.late_peak_rad);
 }
 
 // ---------------------------------------------------------------------- the whole autopilot

@@ -44,9 +44,11 @@ const char* path_kind_name(vehicle::PathKind kind); // "line", "orbit"
 // Header
 //   t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,
 //   pitch_deg,climb_rate_mps,throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,
-//   clearance_m,terrain_m,wind_n_mps,wind_e_mps,wind_d_mps
-// then one row per telemetry sample: times and lengths to the millimetre, angles in degrees
-// to 0.001 deg, throttle to 1e-4; path_kind "line" or "orbit". Locale independent.
+//   clearance_m,terrain_m,wind_n_mps,wind_e_mps,wind_d_mps,avoiding,alpha_deg,sideslip_deg,
+//   elevator_deg,aileron_deg,rudder_deg
+// then one row per telemetry sample: times and lengths to the millimetre, attitude and course
+// to 0.001 deg, angle of attack, sideslip and surfaces to 0.01 deg, throttle to 1e-4;
+// path_kind "line" or "orbit", avoiding 0 or 1. Locale independent.
 std::string telemetry_csv(const sim::FlightResult& result);
 
 // One JSON object per line and event:

@@ -21,6 +21,10 @@ enum class Propulsion { kBeardMcLain, kPropellerPolynomial };
 
 struct PropellerPolynomial {
   static constexpr std::size_t kMaxCoefficients = 7;
+  // The model brackets the propeller's advance ratio by scanning up from J = 0 in these steps,
+  // to at most kMaxAdvanceRatio; validate() refuses a C_P whose first zero that scan would miss.
+  static constexpr double kAdvanceRatioScanStep = 0.1;
+  static constexpr double kMaxAdvanceRatio = 2.0;
   double diameter_m = 0.0;
   // Coefficients in ascending powers (c[0] + c[1] J + c[2] J^2 + ...), zero-padded.
   std::array<double, kMaxCoefficients> c_t{};
