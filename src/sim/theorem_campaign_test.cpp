@@ -72,6 +72,34 @@ TEST(TheoremCampaign, WithTheTheoremsAssumptionsNothingCollidesFromThreeTurnRadi
   EXPECT_GE(collisions, 5u);
 }
 
+// Steep approaches with the fast-turning small airframe: the avoidance is often decided while
+// the aircraft is still on the start corner's arc. With psi_d taken from the arc's own course
+// the triangles pointed where it was turning away from, and 67 of 355 such flights at
+// 2.5-4 r_t hit the tower (docs/reactive.md); psi_d is now the course toward the leg after
+// the corner. Placement 212 at 4 r_t (approach -75 deg) was one of them.
+TEST(TheoremCampaign, AvoidanceDecidedOnTheStartCornerClearsTheTowerOnSteepApproaches) {
+  TheoremCampaignParams p;
+  p.model = vehicle::ModelKind::kSixDof;
+  p.airframe = vehicle::ultrastick25e_airframe();
+  p.airspeed_mps = 17.0;
+  p.turn_radius_m = 35.0;
+  const TheoremOutcome o212 = run_theorem_case(p, theorem_case(p, 212, 4.0, TheoremCondition::kExact));
+  ASSERT_EQ(o212.status, SimStatus::kOk) << o212.message;
+  EXPECT_LT(o212.c.approach_rad, geometry::deg_to_rad(-70.0));
+  EXPECT_FALSE(o212.collided);
+  std::size_t steep = 0;
+  for (std::size_t i = 0; i < 400 && steep < 40; ++i) {
+    const TheoremCase c = theorem_case(p, i, 3.0, TheoremCondition::kExact);
+    if (std::abs(c.approach_rad) < geometry::deg_to_rad(60.0)) continue;
+    const TheoremOutcome o = run_theorem_case(p, c);
+    ASSERT_EQ(o.status, SimStatus::kOk) << o.message;
+    if (o.first_decision_distance_m < 3.0 * p.turn_radius_m) continue;  // seen late: outside the theorem
+    ++steep;
+    EXPECT_FALSE(o.collided) << "placement " << i << ", approach " << geometry::rad_to_deg(c.approach_rad) << " deg";
+  }
+  EXPECT_GE(steep, 40u);
+}
+
 TEST(TheoremCampaign, BadParametersAreNamed) {
   TheoremCampaignParams p;
   EXPECT_EQ(validate(p), "");

@@ -173,6 +173,21 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   return error;
 }
 
+// Step 1's psi_d. On a leg it is the vector field's course toward it. On a corner's arc that
+// course turns with the arc, and a triangle laid along it points where the aircraft is turning
+// away from: the course toward the leg after the corner is taken instead, the direction the
+// aircraft is about to fly (docs/reactive.md, "Theorem V.1 by experiment").
+double Autopilot::desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
+                                               const NavigationEstimate& e) const {
+  if (manager_.finished() || !manager_.current().is_arc) return fc.course_cmd_rad;
+  for (std::size_t i = manager_.index() + 1; i < manager_.pieces().size(); ++i) {
+    const ManagedPiece& next = manager_.pieces()[i];
+    if (next.is_arc) continue;
+    return follower_.follow(next.path, position_ne_m, e.course_rad(), e.groundspeed_mps()).course_cmd_rad;
+  }
+  return fc.course_cmd_rad;
+}
+
 void Autopilot::enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map) {
   reactive_.emplace(params, seed, map);
 }
@@ -237,7 +252,8 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
     // course just commanded toward the mission path (step 1).
     if (r.laser.fresh) {
       last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
-      reactive_->decide(pose(), e.course_rad(), fc.course_cmd_rad, manager_, altitude_cmd, r.laser.t_s);
+      reactive_->decide(pose(), e.course_rad(), desired_course_for_avoidance(fc, p, e), manager_, altitude_cmd,
+                        r.laser.t_s);
     }
     status_.avoiding = reactive_->avoiding() && !manager_.finished();
     if (status_.avoiding) {

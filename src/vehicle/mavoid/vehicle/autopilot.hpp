@@ -156,6 +156,8 @@ class Autopilot {
   std::optional<ReactiveGuidance> reactive_;
   ReturnKind last_return_ = ReturnKind::kMiss;
   [[nodiscard]] reactive::AircraftPose pose() const;
+  [[nodiscard]] double desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
+                                                    const NavigationEstimate& e) const;
 };
 
 }  // namespace mavoid::vehicle
