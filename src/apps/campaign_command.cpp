@@ -120,13 +120,9 @@ int run_campaign(const CampaignOptions& o) {
     p.airspeed_mps = o.airspeed_mps;
     p.wind_fraction = o.wind_fraction;
     p.model = o.model == "6dof" ? vehicle::ModelKind::kSixDof : vehicle::ModelKind::kGuidance;
-    if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(o.airframe)) {
-      p.airframe = std::move(*builtin);
-    } else {
-      const io::AirframeLoad a = io::load_airframe(o.airframe);
-      if (!a.ok()) throw BadInput{"--airframe: " + a.error};
-      p.airframe = *a.airframe;
-    }
+    const io::AirframeLoad loaded = io::builtin_or_file_airframe(o.airframe);
+    if (!loaded.ok()) throw BadInput{"--airframe: " + loaded.error};
+    p.airframe = *loaded.airframe;
     p.seed = o.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);

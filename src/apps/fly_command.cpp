@@ -138,13 +138,9 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     sc.gusts = o.gusts;
   }
   if (given(cmd, "--airframe")) {
-    if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(o.airframe)) {
-      s.airframe = std::move(*builtin);
-    } else {
-      const io::AirframeLoad a = io::load_airframe(o.airframe);
-      if (!a.ok()) throw BadInput{"--airframe: " + a.error};
-      s.airframe = *a.airframe;
-    }
+    const io::AirframeLoad a = io::builtin_or_file_airframe(o.airframe);
+    if (!a.ok()) throw BadInput{"--airframe: " + a.error};
+    s.airframe = *a.airframe;
     sc.airframe = o.airframe;
   }
   if (o.airspeed_mps) {

@@ -724,6 +724,14 @@ TEST(Airframe, EveryBuiltInNameIsABuiltIn) {
     EXPECT_TRUE(std::string(vehicle::builtin_airframe_names()).find(name) != std::string::npos) << name;
   }
   EXPECT_FALSE(vehicle::builtin_airframe("cessna").has_value());
+  // What --airframe takes: a built-in name, else a file.
+  const io::AirframeLoad by_name = io::builtin_or_file_airframe("ultrastick25e");
+  ASSERT_TRUE(by_name.ok()) << by_name.error;
+  EXPECT_EQ(by_name.airframe->name, "ultrastick25e");
+  const io::AirframeLoad by_file = io::builtin_or_file_airframe((kSource / "airframes/zagi.yaml").string());
+  ASSERT_TRUE(by_file.ok()) << by_file.error;
+  expect_same_airframe(*by_file.airframe, vehicle::zagi_airframe());
+  EXPECT_FALSE(io::builtin_or_file_airframe("cessna").ok());
 }
 
 // The propulsion section: each model's keys are refused with the other's, and the

@@ -576,18 +576,14 @@ void read_aircraft(const Section& top, const std::string& base_dir, Scenario& sc
     }
     if (const YAML::Node* a = s.find("airframe")) {
       const std::string name = to_text(*a, "aircraft.airframe");
-      if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(name)) {
-        sc.airframe = name;
-        sc.sim.airframe = std::move(*builtin);
-      } else if (name.empty()) {
+      if (name.empty())
         fail(fmt::format("aircraft.airframe: expected one of {} or the path of an airframe file, got an empty string",
                          vehicle::builtin_airframe_names()));
-      } else {
-        sc.airframe = resolve(base_dir, name);
-        AirframeLoad loaded = load_airframe(sc.airframe);
-        if (!loaded.ok()) fail("aircraft.airframe: " + loaded.error);
-        sc.sim.airframe = std::move(*loaded.airframe);
-      }
+      // A file's path is taken from the scenario's folder; a built-in name as it is.
+      sc.airframe = vehicle::builtin_airframe(name) ? name : resolve(base_dir, name);
+      AirframeLoad loaded = builtin_or_file_airframe(sc.airframe);
+      if (!loaded.ok()) fail("aircraft.airframe: " + loaded.error);
+      sc.sim.airframe = std::move(*loaded.airframe);
     }
     s.number("airspeed_mps", &ap.airspeed_mps, open_closed(0.0, 60.0));
     if (const YAML::Node* g = s.find("guidance")) read_guidance(*g, sc.sim.guidance);
@@ -936,6 +932,11 @@ AirframeLoad load_airframe(const std::string& path) {
   std::string text;
   if (!read_text_file(path, &text, &out.error)) return out;
   return parse_airframe(text, path);
+}
+
+AirframeLoad builtin_or_file_airframe(const std::string& name_or_path) {
+  if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(name_or_path)) return {std::move(builtin), {}};
+  return load_airframe(name_or_path);
 }
 
 }  // namespace mavoid::io

@@ -122,9 +122,6 @@ double throttle_of_variable(const Airframe& a, double var) {
   return a.propulsion == Propulsion::kBeardMcLain ? std::sqrt(std::max(0.0, var)) : var;
 }
 
-double horner(const PropellerPolynomial::Coefficients& c, double x) {
-  return PropellerPolynomial::evaluate(c, x);
-}
 
 // Root of h on [lo, hi] with h(lo) > 0 >= h(hi), by bisection (the functions here are cheap
 // and the bracket short; 40 halvings give 1e-12 of the bracket).
@@ -154,11 +151,11 @@ PropulsionOutput propeller_polynomial(const Airframe& a, double va, double throt
   const double power = motor_power_w(p, throttle);
   double n = 0.0;
   if (va < 1e-6) {
-    const double cp0 = horner(p.c_p, 0.0);
+    const double cp0 = PropellerPolynomial::evaluate(p.c_p, 0.0);
     n = std::cbrt(power / (rho * std::pow(d, 5) * cp0));
   } else {
     const double k = rho * va * va * va * d * d;
-    auto h = [&](double j) { return k * horner(p.c_p, j) - power * j * j * j; };
+    auto h = [&](double j) { return k * PropellerPolynomial::evaluate(p.c_p, j) - power * j * j * j; };
     double lo = 0.0, hi = kAdvanceRatioStep;
     while (hi < kMaxAdvanceRatio && h(hi) > 0.0) {
       lo = hi;
@@ -192,8 +189,8 @@ PropulsionOutput propeller_polynomial(const Airframe& a, double va, double throt
   if (!(n > 0.0)) return out;
   const double j = va / (n * d);
   const double n2d4 = rho * n * n * d * d * d * d;
-  out.thrust_n = n2d4 * horner(p.c_t, j);
-  out.torque_nm = -n2d4 * d * horner(p.c_p, j) / (2.0 * kPi);
+  out.thrust_n = n2d4 * PropellerPolynomial::evaluate(p.c_t, j);
+  out.torque_nm = -n2d4 * d * PropellerPolynomial::evaluate(p.c_p, j) / (2.0 * kPi);
   return out;
 }
 
@@ -392,7 +389,7 @@ ForcesMoments forces_moments(const Airframe& a, const RigidBodyState& x, const C
 
 double motor_power_w(const PropellerPolynomial& p, double throttle) {
   // Below zero throttle the motor is off, whatever the polynomial does out there.
-  return std::max(0.0, horner(p.motor_power_w, std::max(0.0, throttle)));
+  return std::max(0.0, PropellerPolynomial::evaluate(p.motor_power_w, std::max(0.0, throttle)));
 }
 
 PropulsionOutput propulsion_output(const Airframe& a, double airspeed_mps, double throttle) {

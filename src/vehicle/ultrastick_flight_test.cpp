@@ -24,6 +24,7 @@
 // per cent over a measured overshoot) but fail if a loop degrades materially.
 #include <gtest/gtest.h>
 
+#include "step_response.hpp"
 #include "test_readings.hpp"
 
 #include <algorithm>
@@ -173,23 +174,7 @@ struct Plane {
   [[nodiscard]] const AircraftState& s() const { return model.state(); }
 };
 
-// Step-response figures of y(t) for a step from y0 to target: first time at 90 % of the step,
-// overshoot as a fraction of the step, and settling time (after which |y - target| <= band).
-struct StepResponse {
-  double y0 = 0.0, target = 0.0, band = 0.0;
-  double rise90_s = std::numeric_limits<double>::infinity();
-  double overshoot = 0.0;
-  double settle_s = 0.0;
-  double last = 0.0;
-  StepResponse(double y0_, double target_, double band_) : y0(y0_), target(target_), band(band_) {}
-  void add(double t, double y) {
-    const double fraction = (y - y0) / (target - y0);
-    if (fraction >= 0.9 && !std::isfinite(rise90_s)) rise90_s = t;
-    overshoot = std::max(overshoot, fraction - 1.0);
-    if (std::abs(y - target) > band) settle_s = t + kDt;
-    last = y;
-  }
-};
+using testing::StepResponse;  // sampled every 10 ms, the step here
 
 // The Autopilot closed round the rigid body, with perfect readings or, given a seed, the
 // simulator's sensors at their default noise, sampled as sim::Simulation::step does (the true

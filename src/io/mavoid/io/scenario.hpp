@@ -148,6 +148,9 @@ struct AirframeLoad {
 };
 AirframeLoad parse_airframe(const std::string& yaml_text, const std::string& file_label);
 AirframeLoad load_airframe(const std::string& path);
+// A built-in airframe by name (vehicle::builtin_airframe: aerosonde, zagi, ultrastick25e), else
+// the airframe file at that path: what --airframe and aircraft.airframe take.
+AirframeLoad builtin_or_file_airframe(const std::string& name_or_path);
 
 // File-format names (stable: part of the formats).
 const char* model_name(vehicle::ModelKind kind);  // "6dof", "guidance"
