@@ -103,7 +103,8 @@ void add_campaign_options(CLI::App& app, CampaignOptions& o) {
                  "gusts, laser noise and dropouts, sensor noise); default both");
   app.add_option("--threads", o.threads, "worker threads (default: every core)");
   app.add_option("--seed", o.seed, "the campaign's seed: placements and every flight's noise follow from it");
-  app.add_option("--out", o.out_dir, "output folder (default out/campaign)");
+  app.add_option("--out", o.out_dir, "output folder (default out/campaign): new, empty, or an earlier output of mavoid's");
+  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
   app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
   app.add_flag("--quiet", o.quiet, "print nothing on success");
 }
@@ -127,6 +128,9 @@ int run_campaign(const CampaignOptions& o) {
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
     if (o.threads > 1024) throw BadInput{fmt::format("--threads {} is out of range [0, 1024]", o.threads)};
+    std::vector<std::string> inputs;
+    if (!vehicle::builtin_airframe(o.airframe)) inputs.push_back(o.airframe);
+    OutputFolder out(o.out_dir, inputs, o.force);  // refused before any flight, not after them
 
     // Every (condition, ratio, placement) is one task; results land in their own slot, so the
     // files do not depend on the number of threads.
@@ -164,8 +168,8 @@ int run_campaign(const CampaignOptions& o) {
     progress.show(cases.size(), elapsed());
     progress.finish();
     const double wall_s = elapsed();
-    for (const TheoremOutcome& out : outcomes)
-      if (out.status != sim::SimStatus::kOk) throw BadInput{fmt::format("a flight could not start: {}", out.message)};
+    for (const TheoremOutcome& flight : outcomes)
+      if (flight.status != sim::SimStatus::kOk) throw BadInput{fmt::format("a flight could not start: {}", flight.message)};
 
     // Rates per condition and ratio: all flights, and those where the avoidance began at least
     // triangle_length from the tower (the theorem's assumption 3).
@@ -179,13 +183,13 @@ int run_campaign(const CampaignOptions& o) {
       io::RateSeries held{fmt::format("{}: begun >= L away", sim::to_string(condition)), {}};
       for (const double ratio : p.ratios) {
         io::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
-        for (const TheoremOutcome& out : outcomes) {
-          if (out.c.condition != condition || out.c.ratio != ratio) continue;
+        for (const TheoremOutcome& flight : outcomes) {
+          if (flight.c.condition != condition || flight.c.ratio != ratio) continue;
           ++a.runs;
-          a.events += out.collided ? 1 : 0;
-          if (out.first_decision_distance_m >= ratio * p.turn_radius_m) {
+          a.events += flight.collided ? 1 : 0;
+          if (flight.first_decision_distance_m >= ratio * p.turn_radius_m) {
             ++h.runs;
-            h.events += out.collided ? 1 : 0;
+            h.events += flight.collided ? 1 : 0;
           }
         }
         for (io::RatePoint* r : {&a, &h}) {
@@ -238,7 +242,6 @@ int run_campaign(const CampaignOptions& o) {
                                 "{} model at {:.0f} m/s; wind-noise: {:.0f} % wind, light gusts, laser and sensor noise; seed {}",
                                 p.placements, p.turn_radius_m, p.triangle_width_m, o.model, p.airspeed_mps,
                                 100.0 * p.wind_fraction, p.seed);
-    OutputFolder out(o.out_dir);
     out.write("runs.csv", runs_csv(outcomes, p.turn_radius_m));
     out.write("rates.csv", rates_text);
     out.write("rates.json", doc.dump(2) + "\n");
@@ -252,7 +255,7 @@ int run_campaign(const CampaignOptions& o) {
           std::cout << fmt::format("  {:.1f}: {}/{}", r.x, r.events, r.runs);
         std::cout << "\n";
       }
-      std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg}\n";
+      std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg,manifest.json}\n";
     }
     return 0;
   } catch (const BadInput& e) {

@@ -20,6 +20,7 @@ struct CampaignOptions {
   unsigned threads = 0;                          // --threads (0: every core)
   std::uint64_t seed = 1;                        // --seed
   std::string out_dir = "out/campaign";          // --out
+  bool force = false;                            // --force
   bool progress = true;                          // --no-progress turns the bar off
   bool quiet = false;
 };

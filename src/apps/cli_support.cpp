@@ -1,17 +1,12 @@
 #include "cli_support.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <sstream>
 
 #include <fmt/format.h>
 
-#include "mavoid/io/atomic_file.hpp"
 
 namespace mavoid::apps {
-
-namespace fs = std::filesystem;
 
 std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t min_n, std::size_t max_n) {
   std::vector<double> out;
@@ -39,37 +34,38 @@ geometry::Vec3 parse_point(const std::string& text, const char* option) {
   return geometry::ned_from((*v)[0], (*v)[1], (*v)[2]);
 }
 
-OutputFolder::OutputFolder(const std::string& target) : target_(fs::absolute(target)) {
-  staging_ = target_;
-  staging_ += fmt::format(".tmp-{}", ::getpid());
-  std::error_code ec;
-  fs::remove_all(staging_, ec);
-  fs::create_directories(staging_, ec);
-  if (ec) throw BadInput{fmt::format("--out {}: cannot create {}: {}", target, staging_.string(), ec.message())};
+namespace {
+std::vector<std::string>& command_line_store() {
+  static std::vector<std::string> args;
+  return args;
 }
+}  // namespace
 
-OutputFolder::~OutputFolder() {
-  std::error_code ec;
-  if (!committed_) fs::remove_all(staging_, ec);
+void set_command_line(int argc, const char* const* argv) {
+  command_line_store().assign(argv, argv + argc);
+}
+const std::vector<std::string>& command_line() { return command_line_store(); }
+
+OutputFolder::OutputFolder(const std::string& target, const std::vector<std::string>& inputs, bool force) {
+  io::OutputFolderOptions options;
+  options.inputs = inputs;
+  options.force = force;
+  options.command_line = command_line();
+  std::string error;
+  folder_ = io::OutputFolder::open(target, options, &error);
+  if (!folder_) throw BadInput{error};
 }
 
 void OutputFolder::write(const std::string& name, const std::string& content) {
   std::string error;
-  if (!io::write_file_atomically((staging_ / name).string(), content, &error))
-    throw BadInput{fmt::format("--out {}: {}", target_.string(), error)};
+  if (!folder_->write(name, content, &error)) throw BadInput{fmt::format("--out {}: {}", target().string(), error)};
 }
 
-void OutputFolder::commit() {
-  std::error_code ec;
-  fs::path old = target_;
-  old += fmt::format(".old-{}", ::getpid());
-  const bool had = fs::exists(target_);
-  if (had) fs::rename(target_, old, ec);
-  if (ec) throw BadInput{fmt::format("--out {}: cannot replace it: {}", target_.string(), ec.message())};
-  fs::rename(staging_, target_, ec);
-  if (ec) throw BadInput{fmt::format("--out {}: cannot move the results into place: {}", target_.string(), ec.message())};
-  committed_ = true;
-  if (had) fs::remove_all(old, ec);
+bool OutputFolder::commit(io::RunOutcome outcome) {
+  std::string error;
+  io::CommitOutcome what = io::CommitOutcome::kWritten;
+  if (!folder_->commit(outcome, &what, &error)) throw BadInput{error};
+  return what == io::CommitOutcome::kWritten;
 }
 
 }  // namespace mavoid::apps

@@ -3,11 +3,13 @@
 // default geodetic origin, bad-input errors, and the output folder written atomically.
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mavoid/geometry/vec.hpp"
+#include "mavoid/io/output_folder.hpp"
 #include "mavoid/world/world.hpp"
 
 namespace mavoid::apps {
@@ -26,22 +28,23 @@ std::optional<std::vector<double>> parse_numbers(const std::string& text, std::s
 // "N,E,ALT" in metres as an NED point; throws BadInput naming the option.
 geometry::Vec3 parse_point(const std::string& text, const char* option);
 
-// Writes every file into a fresh folder beside the target, then swaps it into place, so that
-// an interrupted run never leaves a folder that looks complete.
+// The command line as main received it, recorded in each output's manifest.
+void set_command_line(int argc, const char* const* argv);
+const std::vector<std::string>& command_line();
+
+// io::OutputFolder for a subcommand: opened before any work, so that a folder the run may not
+// replace is refused at once; failures become BadInput naming the option.
 class OutputFolder {
  public:
-  explicit OutputFolder(const std::string& target);
-  ~OutputFolder();
-  OutputFolder(const OutputFolder&) = delete;
-  OutputFolder& operator=(const OutputFolder&) = delete;
+  // inputs: every file the run reads (none may lie inside the folder); force: --force.
+  OutputFolder(const std::string& target, const std::vector<std::string>& inputs, bool force);
   void write(const std::string& name, const std::string& content);
-  void commit();
-  [[nodiscard]] std::filesystem::path target() const { return target_; }
+  // Puts the output in place. A failed run leaves an earlier output as it was: then false.
+  bool commit(io::RunOutcome outcome = io::RunOutcome::kSucceeded);
+  [[nodiscard]] std::filesystem::path target() const { return folder_->target(); }
 
  private:
-  std::filesystem::path target_;
-  std::filesystem::path staging_;
-  bool committed_ = false;
+  std::unique_ptr<io::OutputFolder> folder_;
 };
 
 }  // namespace mavoid::apps

@@ -342,7 +342,10 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                  sc.flight.turn_radius_m, needed, sc.sim.autopilot.airspeed_mps, wind,
                                  geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad) - 5.0, std::ceil(needed));
     }
-    OutputFolder out(o.plan.out_dir);
+    std::vector<std::string> inputs = lw.inputs;
+    for (const std::string& f : {o.scenario_file, o.path_file}) inputs.push_back(f);
+    if (!vehicle::builtin_airframe(sc.airframe)) inputs.push_back(sc.airframe);
+    OutputFolder out(o.plan.out_dir, inputs, o.plan.force);
     out.write("world.json", io::world_to_json(w, lw.generator));
     const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
     const io::LocalFrame frame(origin);
@@ -376,8 +379,10 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       svg.title = fmt::format("mavoid fly: plan {}", planning::to_string(plan->status));
       out.write("plan.svg", io::render_plan_svg(w, *plan, plan->flight, svg));
       if (!plan->found()) {
-        out.commit();
+        const bool written = out.commit(io::RunOutcome::kFailed);
         std::cout << fmt::format("{}: {}\nno flight: nothing to fly\n", planning::to_string(plan->status), plan->message);
+        if (!written)
+          std::cout << "kept the earlier output in " << out.target().string() << " as it was: a failed run replaces none\n";
         return plan->status == planning::PlanStatus::kInvalidParameters ? 2 : 1;
       }
       mission.waypoints = plan->waypoints;
@@ -479,7 +484,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                  s.untrackable ? fmt::format(", {} begun on a side not trackable in time", s.untrackable) : "");
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
-                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html}\n";
+                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html,manifest.json}\n";
     }
     return 0;
   } catch (const BadInput& e) {

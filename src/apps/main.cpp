@@ -5,10 +5,14 @@
 #include <iostream>
 
 #include "campaign_command.hpp"
+#include "cli_support.hpp"
 #include "fly_command.hpp"
 #include "plan_command.hpp"
 
 int main(int argc, char** argv) {
+  // Before any thread starts: an interrupted run removes its half-written output folder.
+  mavoid::io::install_interrupt_cleanup();
+  mavoid::apps::set_command_line(argc, argv);
   CLI::App app{"mavoid: obstacle avoidance for small fixed-wing aircraft (Saunders et al. 2005)"};
   app.require_subcommand(1);
   mavoid::apps::PlanOptions plan;

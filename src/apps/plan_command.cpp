@@ -73,7 +73,10 @@ void add_plan_options(CLI::App& app, PlanOptions& o) {
   app.add_option("--time-limit", o.time_limit_s, "time budget, s")->capture_default_str();
   app.add_flag("--anytime", p.anytime, "keep improving until the budget ends; return the shortest path found");
   app.add_flag("--no-smooth", [&p](std::int64_t) { p.smooth = false; }, "skip path smoothing (§III.D)");
-  app.add_option("--out", o.out_dir, "output folder")->capture_default_str();
+  app.add_option("--out", o.out_dir, "output folder: new, empty, or an earlier output of mavoid's (its manifest.json)")
+      ->capture_default_str();
+  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write "
+                                   "(never a folder that holds this run's inputs)");
   app.add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -93,6 +96,7 @@ LoadedWorld load_world(const WorldOptions& o) {
       out.error = "--world cannot be combined with --dem or --buildings";
       return out;
     }
+    out.inputs.push_back(o.world_file);
     io::WorldReadResult r = io::load_world_file(o.world_file);
     if (!r.error.empty()) {
       out.error = r.error;
@@ -103,6 +107,7 @@ LoadedWorld load_world(const WorldOptions& o) {
       std::vector<std::string> paths;
       for (const std::string& p : r.dem_paths)
         paths.push_back(fs::path(p).is_absolute() ? p : (fs::path(o.world_file).parent_path() / p).string());
+      out.inputs.insert(out.inputs.end(), paths.begin(), paths.end());
       io::DemLoadResult dem = io::load_dem(paths, r.world->origin() ? r.world->origin() : origin, 0.0);
       if (!dem.error.empty()) {
         out.error = fmt::format("{}: terrain.paths: {}", o.world_file, dem.error);
@@ -122,6 +127,8 @@ LoadedWorld load_world(const WorldOptions& o) {
     return out;
   }
   if (!o.dem_files.empty() || !o.buildings_file.empty()) {
+    out.inputs.insert(out.inputs.end(), o.dem_files.begin(), o.dem_files.end());
+    if (!o.buildings_file.empty()) out.inputs.push_back(o.buildings_file);
     world::Terrain terrain = world::Terrain::flat();
     if (!o.dem_files.empty()) {
       io::DemLoadResult dem = io::load_dem(o.dem_files, origin, o.dem_spacing_m);
@@ -246,7 +253,7 @@ int run_plan(const PlanOptions& o) {
       throw BadInput{"--goal is required unless the world is a generated city"};
     }
 
-    OutputFolder out(o.out_dir);
+    OutputFolder out(o.out_dir, lw.inputs, o.force);
     const TimedPlan timed = plan_within(w, start, goal, params, o.seed, o.time_limit_s);
     const planning::PlanResult& result = timed.result;
     const double planning_s = timed.planning_s;
@@ -272,7 +279,7 @@ int run_plan(const PlanOptions& o) {
       out.write("path.plan", io::qgc_plan_json(result.waypoints, frame, qgc));
       out.write("path.kml", io::path_kml(result.waypoints, frame));
     }
-    out.commit();
+    const bool written = out.commit(result.found() ? io::RunOutcome::kSucceeded : io::RunOutcome::kFailed);
     if (!o.quiet) {
       if (result.found()) {
         std::cout << fmt::format("found a path: {} waypoints (the tree's path had {}), {:.1f} m, in {:.2f} ms; tree of {} nodes\n",
@@ -281,8 +288,11 @@ int run_plan(const PlanOptions& o) {
       } else {
         std::cout << fmt::format("{}: {}\n", planning::to_string(result.status), result.message);
       }
-      std::cout << "wrote " << fs::absolute(o.out_dir).string() << "/{world.json,path.json,plan.svg"
-                << (result.found() ? ",path.plan,path.kml" : "") << "}\n";
+      if (written)
+        std::cout << "wrote " << out.target().string() << "/{world.json,path.json,plan.svg"
+                  << (result.found() ? ",path.plan,path.kml" : "") << ",manifest.json}\n";
+      else
+        std::cout << "kept the earlier output in " << out.target().string() << " as it was: a failed run replaces none\n";
     }
     if (result.status == planning::PlanStatus::kInvalidParameters) return 2;
     return result.found() ? 0 : 1;

@@ -35,6 +35,7 @@ struct PlanOptions {
   std::uint64_t seed = 1;
   double time_limit_s = 1.0;
   std::string out_dir = "out/plan";
+  bool force = false;  // --force: replace a folder or file that is not mavoid's output
   bool quiet = false;
 };
 
@@ -60,6 +61,7 @@ struct LoadedWorld {
   std::optional<world::CityParams> generator;  // set when the world is a generated city
   std::string error;
   std::vector<std::string> notes;
+  std::vector<std::string> inputs;  // every file read, so that no output folder swallows one
 };
 LoadedWorld load_world(const WorldOptions& o);
 

@@ -2,7 +2,8 @@ find_package(yaml-cpp REQUIRED)  # Debian 12: libyaml-cpp-dev 0.7, imported targ
 
 add_library(mavoid_io
   gdal_support.cpp geodetic.cpp dem.cpp footprints.cpp          # GDAL/OGR and GeographicLib
-  world_json.cpp atomic_file.cpp path_export.cpp svg.cpp       # files written and read
+  world_json.cpp atomic_file.cpp output_folder.cpp             # files written and read
+  path_export.cpp svg.cpp
   scenario.cpp                                                 # scenario and airframe files (YAML)
   flight_report.cpp flight_svg.cpp                             # a simulated flight out to files
   campaign_svg.cpp)                                            # campaign pictures
@@ -33,3 +34,7 @@ endif()
 # campaign_report_test: the Wilson interval and the collision-rate picture of a campaign.
 set(MAVOID_TEST_LIBS mavoid_io fmt::fmt)
 mavoid_test(campaign_report_test campaign_report_test.cpp)
+
+# output_folder_test: what an output folder replaces, refuses and leaves behind.
+set(MAVOID_TEST_LIBS mavoid_io nlohmann_json::nlohmann_json)
+mavoid_test(output_folder_test output_folder_test.cpp)

@@ -1,0 +1,396 @@
+#include "mavoid/io/output_folder.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>  // renameat2 (glibc 2.28), RENAME_EXCHANGE
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "mavoid/io/atomic_file.hpp"
+
+namespace mavoid::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The staging folders open in this process, for the interrupt thread to remove. Never
+// destroyed, so that a signal during static destruction still finds them.
+std::mutex& registry_mutex() {
+  static auto* m = new std::mutex;
+  return *m;
+}
+std::vector<fs::path>& registry() {
+  static auto* r = new std::vector<fs::path>;
+  return *r;
+}
+
+void unregister_locked(const fs::path& p) {
+  auto& r = registry();
+  r.erase(std::remove(r.begin(), r.end(), p), r.end());
+}
+
+std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+bool read_whole(const fs::path& p, std::string* out) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *out = std::move(ss).str();
+  return !in.bad();
+}
+
+// True when `inner` is `outer` or lies inside it; both absolute and without symlinks.
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  const fs::path rel = inner.lexically_relative(outer);
+  if (rel.empty()) return false;
+  const std::string first = rel.begin()->string();
+  return first != "..";
+}
+
+// Absolute, symlinks resolved as far as the path exists, ".." folded, no trailing slash.
+fs::path resolved(const std::string& text, std::error_code& ec) {
+  std::string t = text;
+  while (t.size() > 1 && t.back() == '/') t.pop_back();
+  fs::path p = fs::weakly_canonical(fs::absolute(t, ec), ec);
+  if (ec) return {};
+  std::string s = p.lexically_normal().string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return fs::path(s);
+}
+
+bool process_alive(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+// The staging and left-over folders of earlier runs for this target whose process is gone:
+// "<name>.tmp-<pid>" (staging, or after an interrupted swap the replaced output) and
+// "<name>.old-<pid>" (what earlier versions left). Only folders that are provably mavoid's are
+// removed: those with the staging marker, and complete outputs of mavoid's.
+void remove_stale_staging(const fs::path& target) {
+  std::error_code ec;
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    for (const char* kind : {".tmp-", ".old-"}) {
+      const std::string prefix = name + kind;
+      if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string digits = entry.substr(prefix.size());
+      if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) || digits.size() > 9)
+        continue;
+      if (process_alive(std::stol(digits))) continue;
+      std::error_code e2;
+      if (!fs::is_directory(fs::symlink_status(it->path(), e2))) continue;
+      const bool marked = fs::is_regular_file(fs::symlink_status(it->path() / kStagingMarkerName, e2));
+      if (marked || check_owned_output(it->path()).owned) fs::remove_all(it->path(), e2);
+    }
+  }
+}
+
+fs::file_type type_of(const fs::path& p) {
+  std::error_code ec;
+  return fs::symlink_status(p, ec).type();
+}
+
+bool folder_is_empty(const fs::path& p) {
+  std::error_code ec;
+  return fs::directory_iterator(p, ec) == fs::directory_iterator() && !ec;
+}
+
+// Whether the target may be replaced by this run; empty when it may, else why not. Sets
+// *had_something when the target exists.
+std::string may_replace(const fs::path& target, bool force, bool* had_something) {
+  *had_something = false;
+  switch (type_of(target)) {
+    case fs::file_type::not_found: return "";
+    case fs::file_type::directory: {
+      if (folder_is_empty(target)) return "";
+      *had_something = true;
+      const OwnershipCheck own = check_owned_output(target);
+      if (own.owned || force) return "";
+      return fmt::format("it is a folder that mavoid did not write ({}); give a new folder, an earlier output folder "
+                         "of mavoid's, or --force to replace it",
+                         own.reason);
+    }
+    case fs::file_type::regular:
+      *had_something = true;
+      if (force) return "";
+      return "it is a file, not a folder; give a folder, or --force to replace the file";
+    default:
+      return "it is a device, pipe, socket or other special file, which mavoid never replaces";
+  }
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+OwnershipCheck check_owned_output(const fs::path& folder) {
+  OwnershipCheck out;
+  const fs::path manifest_path = folder / kManifestName;
+  if (type_of(manifest_path) != fs::file_type::regular) {
+    out.reason = fmt::format("it has no {}", kManifestName);
+    return out;
+  }
+  std::string text;
+  if (!read_whole(manifest_path, &text) || text.size() > (1u << 20)) {
+    out.reason = fmt::format("its {} cannot be read", kManifestName);
+    return out;
+  }
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (!doc.is_object() || doc.value("written_by", "") != "mavoid" || !doc.contains("files") || !doc["files"].is_array()) {
+    out.reason = fmt::format("its {} is not one of mavoid's", kManifestName);
+    return out;
+  }
+  struct Listed {
+    std::uintmax_t bytes;
+    std::string hash;
+  };
+  std::vector<std::pair<std::string, Listed>> listed;
+  for (const nlohmann::json& f : doc["files"]) {
+    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("bytes") ||
+        !f["bytes"].is_number_unsigned() || !f.contains("fnv1a64") || !f["fnv1a64"].is_string()) {
+      out.reason = fmt::format("its {} is not one of mavoid's", kManifestName);
+      return out;
+    }
+    listed.push_back({f["name"].get<std::string>(), {f["bytes"].get<std::uintmax_t>(), f["fnv1a64"].get<std::string>()}});
+  }
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name == kManifestName) continue;
+    const auto found = std::find_if(listed.begin(), listed.end(), [&](const auto& l) { return l.first == name; });
+    if (found == listed.end()) {
+      out.reason = fmt::format("it holds {}, which mavoid did not write", name);
+      return out;
+    }
+    if (type_of(it->path()) != fs::file_type::regular) {
+      out.reason = fmt::format("{} in it is no longer the file mavoid wrote", name);
+      return out;
+    }
+    std::string content;
+    if (!read_whole(it->path(), &content) || content.size() != found->second.bytes ||
+        hex64(fnv1a64(content)) != found->second.hash) {
+      out.reason = fmt::format("{} in it was changed after mavoid wrote it", name);
+      return out;
+    }
+  }
+  if (ec) {
+    out.reason = fmt::format("it cannot be listed: {}", ec.message());
+    return out;
+  }
+  out.owned = true;
+  return out;
+}
+
+std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& target, const OutputFolderOptions& options,
+                                                 std::string* error) {
+  install_interrupt_cleanup();
+  const std::string& opt = options.option_name;
+  auto refuse = [&](const std::string& why) {
+    *error = fmt::format("{} '{}': {}", opt, target, why);
+    return std::unique_ptr<OutputFolder>();
+  };
+  if (target.empty()) return refuse("expected the name of a folder to write the output to");
+  std::error_code ec;
+  const fs::path resolved_target = resolved(target, ec);
+  if (ec) return refuse(fmt::format("cannot resolve the path: {}", ec.message()));
+  if (resolved_target == resolved_target.root_path()) return refuse("the root folder is never an output folder");
+  const fs::path cwd = resolved(".", ec);
+  if (!ec && is_within(cwd, resolved_target))
+    return refuse(resolved_target == cwd
+                      ? "it is the current folder; mavoid replaces its output folder whole, so give a folder below or beside it"
+                      : "it holds the current folder; give a folder below or beside the current one");
+  for (const std::string& input : options.inputs) {
+    if (input.empty()) continue;
+    std::error_code e2;
+    const fs::path in = resolved(input, e2);
+    if (!e2 && is_within(in, resolved_target))
+      return refuse(fmt::format("it holds {}, an input of this run; write the output elsewhere", input));
+  }
+  std::unique_ptr<OutputFolder> out(new OutputFolder());
+  out->target_ = resolved_target;
+  out->options_ = options;
+  if (std::string why = may_replace(resolved_target, options.force, &out->had_earlier_output_); !why.empty())
+    return refuse(why);
+  const fs::path parent = resolved_target.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec || !fs::is_directory(parent)) return refuse(fmt::format("cannot create the folder {}: {}", parent.string(),
+                                                                 ec ? ec.message() : "a file is in the way"));
+  remove_stale_staging(resolved_target);
+  out->staging_ = resolved_target;
+  out->staging_ += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  if (type_of(out->staging_) != fs::file_type::not_found) {
+    // Left by an earlier process with this same id (ids are reused): removed if it is mavoid's.
+    if (type_of(out->staging_ / kStagingMarkerName) == fs::file_type::regular || check_owned_output(out->staging_).owned)
+      fs::remove_all(out->staging_, ec);
+    else
+      return refuse(fmt::format("{} is in the way and is not mavoid's", out->staging_.string()));
+  }
+  {
+    std::lock_guard<std::mutex> lock(registry_mutex());
+    if (!fs::create_directory(out->staging_, ec) || ec)
+      return refuse(fmt::format("cannot create {}: {}", out->staging_.string(), ec.message()));
+    registry().push_back(out->staging_);
+  }
+  std::string why;
+  if (!write_file_atomically((out->staging_ / kStagingMarkerName).string(), std::to_string(::getpid()) + "\n", &why))
+    return refuse(why);
+  return out;
+}
+
+OutputFolder::~OutputFolder() {
+  if (committed_ || staging_.empty()) return;
+  std::lock_guard<std::mutex> lock(registry_mutex());
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  unregister_locked(staging_);
+}
+
+bool OutputFolder::write(const std::string& name, std::string_view content, std::string* error) {
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." || name == kManifestName ||
+      name == kStagingMarkerName) {
+    *error = fmt::format("'{}' is not a file name an output may use", name);
+    return false;
+  }
+  if (committed_) {
+    *error = fmt::format("{}: the output was already put in place", name);
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(registry_mutex());
+  if (std::find(registry().begin(), registry().end(), staging_) == registry().end()) {
+    *error = "the run was interrupted";
+    return false;
+  }
+  if (!write_file_atomically((staging_ / name).string(), content, error)) return false;
+  const Written w{name, content.size(), fnv1a64(content)};
+  const auto same = std::find_if(written_.begin(), written_.end(), [&](const Written& x) { return x.name == name; });
+  if (same != written_.end()) *same = w;
+  else written_.push_back(w);
+  return true;
+}
+
+bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* error) {
+  std::lock_guard<std::mutex> lock(registry_mutex());
+  std::error_code ec;
+  if (committed_) {
+    *error = "the output was already put in place";
+    return false;
+  }
+  if (outcome == RunOutcome::kFailed && had_earlier_output_) {
+    fs::remove_all(staging_, ec);
+    unregister_locked(staging_);
+    committed_ = true;
+    *what = CommitOutcome::kKeptEarlier;
+    return true;
+  }
+  nlohmann::ordered_json manifest;
+  manifest["written_by"] = "mavoid";
+  manifest["format"] = 1;
+  manifest["run"] = outcome == RunOutcome::kSucceeded ? "succeeded" : "failed";
+  manifest["command_line"] = options_.command_line;
+  manifest["working_folder"] = fs::current_path(ec).string();  // where the command line's relative paths start
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const Written& w : written_)
+    files.push_back({{"name", w.name}, {"bytes", w.bytes}, {"fnv1a64", hex64(w.hash)}});
+  manifest["files"] = files;
+  if (!write_file_atomically((staging_ / kManifestName).string(), manifest.dump(2) + "\n", error)) return false;
+  fs::remove(staging_ / kStagingMarkerName, ec);
+
+  // The target may have changed while the run went on: the same test as when it was opened.
+  bool has_now = false;
+  if (std::string why = may_replace(target_, options_.force, &has_now); !why.empty()) {
+    fs::path kept = target_;
+    kept += fmt::format(".kept-{}", static_cast<long>(::getpid()));
+    fs::rename(staging_, kept, ec);
+    unregister_locked(staging_);
+    committed_ = true;
+    *error = fmt::format("{} '{}' changed while the run went on ({}), and was left as it is; the new output is in {}",
+                         options_.option_name, target_.string(), why, ec ? staging_.string() : kept.string());
+    return false;
+  }
+  if (!has_now) {
+    if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+      *error = fmt::format("{} '{}': cannot move the output into place: {}", options_.option_name, target_.string(),
+                           std::strerror(errno));
+      return false;
+    }
+  } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging_, ec);  // now the earlier output
+  } else {
+    // A file system without the atomic exchange: move the earlier output aside first.
+    fs::path old = target_;
+    old += fmt::format(".old-{}", static_cast<long>(::getpid()));
+    if (::rename(target_.c_str(), old.c_str()) != 0) {
+      *error = fmt::format("{} '{}': cannot move the earlier output aside: {}", options_.option_name, target_.string(),
+                           std::strerror(errno));
+      return false;
+    }
+    if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+      const int saved = errno;
+      ::rename(old.c_str(), target_.c_str());
+      *error = fmt::format("{} '{}': cannot move the output into place: {}", options_.option_name, target_.string(),
+                           std::strerror(saved));
+      return false;
+    }
+    fs::remove_all(old, ec);
+  }
+  if (const int dfd = ::open(target_.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+  unregister_locked(staging_);
+  committed_ = true;
+  *what = CommitOutcome::kWritten;
+  return true;
+}
+
+void install_interrupt_cleanup() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t set;
+    sigemptyset(&set);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      int sig = 0;
+      while (sigwait(&set, &sig) != 0) {
+      }
+      // Held until the process ends: no write or commit starts after the folders are gone.
+      registry_mutex().lock();
+      std::error_code ec;
+      for (const fs::path& p : registry()) fs::remove_all(p, ec);
+      registry().clear();
+      ::signal(sig, SIG_DFL);
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, sig);
+      pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+      ::raise(sig);
+      ::_exit(128 + sig);
+    }).detach();
+  });
+}
+
+}  // namespace mavoid::io
