@@ -121,7 +121,11 @@ int run_campaign(const CampaignOptions& o) {
     p.airspeed_mps = o.airspeed_mps;
     p.wind_fraction = o.wind_fraction;
     p.model = o.model == "6dof" ? vehicle::ModelKind::kSixDof : vehicle::ModelKind::kGuidance;
-    const io::AirframeLoad loaded = io::builtin_or_file_airframe(o.airframe);
+    if (p.model == vehicle::ModelKind::kGuidance && !o.airframe.empty())
+      throw BadInput{fmt::format("--airframe {} is flown only by --model 6dof; the guidance model has no airframe",
+                                 o.airframe)};
+    const std::string airframe = o.airframe.empty() ? "aerosonde" : o.airframe;
+    const io::AirframeLoad loaded = io::builtin_or_file_airframe(airframe);
     if (!loaded.ok()) throw BadInput{"--airframe: " + loaded.error};
     p.airframe = *loaded.airframe;
     p.seed = o.seed;
@@ -129,7 +133,7 @@ int run_campaign(const CampaignOptions& o) {
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
     if (o.threads > 1024) throw BadInput{fmt::format("--threads {} is out of range [0, 1024]", o.threads)};
     std::vector<std::string> inputs;
-    if (!vehicle::builtin_airframe(o.airframe)) inputs.push_back(o.airframe);
+    if (!vehicle::builtin_airframe(airframe)) inputs.push_back(airframe);
     OutputFolder out(o.out_dir, inputs, o.force);  // refused before any flight, not after them
 
     // Every (condition, ratio, placement) is one task; results land in their own slot, so the

@@ -15,7 +15,7 @@ struct CampaignOptions {
   double airspeed_mps = 20.0;                    // --airspeed
   double wind_fraction = 0.3;                    // --wind-fraction (windy condition)
   std::string model = "guidance";                // --model guidance|6dof
-  std::string airframe = "aerosonde";            // --airframe NAME|FILE (6-DOF only)
+  std::string airframe;                          // --airframe NAME|FILE (6-DOF only); empty: aerosonde
   std::string conditions = "exact,wind-noise";   // --conditions
   unsigned threads = 0;                          // --threads (0: every core)
   std::uint64_t seed = 1;                        // --seed

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "mavoid/geometry/vec.hpp"
 #include "mavoid/io/output_folder.hpp"
 #include "mavoid/world/world.hpp"
@@ -27,6 +29,12 @@ struct BadInput {
 std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t min_n, std::size_t max_n);
 // "N,E,ALT" in metres as an NED point; throws BadInput naming the option.
 geometry::Vec3 parse_point(const std::string& text, const char* option);
+
+// Every numeric option of the app and its subcommands parsed strictly, before the option's own
+// range check: no empty value, NaN, infinity or overflow; no minus sign for an unsigned count
+// (CLI11 2.1 would wrap "-1" to 2^64 - 1); a whole number given as "1e6" is taken as 1000000.
+// Each refusal names the option and the value.
+void harden_numeric_options(CLI::App& app);
 
 // The command line as main received it, recorded in each output's manifest.
 void set_command_line(int argc, const char* const* argv);

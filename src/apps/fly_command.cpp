@@ -83,9 +83,9 @@ void apply_plan_overrides(io::Scenario& sc, const PlanOptions& o, const CLI::App
   }
   if (given(cmd, "--turn-radius")) f.turn_radius_m = o.planner.flight.turn_radius_m;
   if (given(cmd, "--kappa")) f.kappa = o.planner.flight.kappa;
-  if (given(cmd, "--max-turn")) f.max_turn_rad = deg_to_rad(o.max_turn_deg);
-  if (given(cmd, "--max-climb")) f.max_climb_rad = deg_to_rad(o.max_climb_deg);
-  if (given(cmd, "--max-descent")) f.max_descent_rad = deg_to_rad(o.max_descent_deg);
+  if (o.max_turn_deg) f.max_turn_rad = deg_to_rad(*o.max_turn_deg);
+  if (o.max_climb_deg) f.max_climb_rad = deg_to_rad(*o.max_climb_deg);
+  if (o.max_descent_deg) f.max_descent_rad = deg_to_rad(*o.max_descent_deg);
   if (given(cmd, "--start-heading")) {
     if (!std::isfinite(*o.start_heading_deg)) throw BadInput{"--start-heading: expected a finite angle in degrees"};
     f.start_heading_rad = deg_to_rad(*o.start_heading_deg);
@@ -148,10 +148,17 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
       throw BadInput{fmt::format("--airspeed {} is out of range (0, 60] m/s", *o.airspeed_mps)};
     s.autopilot.airspeed_mps = *o.airspeed_mps;
   }
-  if (o.max_time_s) s.max_time_s = *o.max_time_s;
+  if (o.max_time_s) {
+    // 0 is the simulator's "not set"; given on the command line, it would be a default in disguise.
+    if (!(*o.max_time_s > 0.0 && *o.max_time_s <= 1e6))
+      throw BadInput{fmt::format("--max-time {} is out of range (0, 1e6] s (leave it out for 3 x the path at airspeed + 60 s)",
+                                 *o.max_time_s)};
+    s.max_time_s = *o.max_time_s;
+  }
   if (o.telemetry_rate_hz) {
-    if (!(*o.telemetry_rate_hz > 0.0 && *o.telemetry_rate_hz <= 1000.0))
-      throw BadInput{fmt::format("--telemetry-rate {} is out of range (0, 1000] Hz", *o.telemetry_rate_hz)};
+    if (!(*o.telemetry_rate_hz >= 1.0 / 60.0 && *o.telemetry_rate_hz <= 1000.0))
+      throw BadInput{fmt::format("--telemetry-rate {} is out of range [1/60, 1000] Hz (a row at least every minute)",
+                                 *o.telemetry_rate_hz)};
     s.telemetry_period_s = 1.0 / *o.telemetry_rate_hz;
   }
   if (o.real_time) sc.real_time = true;
@@ -296,8 +303,18 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     }
     WorldOptions world_options = world_options_of(sc);
     apply_world_overrides(world_options, o.plan.world, cmd);
+    if (!world_options.world_file.empty() || !world_options.dem_files.empty() || !world_options.buildings_file.empty())
+      for (const char* name : kCityOptions)
+        if (given(cmd, name))
+          throw BadInput{fmt::format("{} shapes a generated city, and this run's world is read from {}", name,
+                                     !world_options.world_file.empty() ? world_options.world_file
+                                     : !world_options.dem_files.empty() ? world_options.dem_files.front()
+                                                                        : world_options.buildings_file)};
     apply_plan_overrides(sc, o.plan, cmd);
     apply_sim_overrides(sc, o, cmd);
+    if (sc.sim.model == vehicle::ModelKind::kGuidance && given(cmd, "--airframe") && given(cmd, "--model"))
+      throw BadInput{"--airframe is not used by --model guidance (aircraft.guidance sets its responses); "
+                     "give one or the other"};
     if (!o.waypoints.empty()) {
       sc.waypoints = parse_waypoints(o.waypoints);
       if (!given(cmd, "--mode")) {
@@ -316,8 +333,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       sc.flight = path.flight;  // fly the corners the planner checked
     }
     if (std::string why = planning::validate(sc.planner); !why.empty()) throw BadInput{why};
-    if (!(sc.planner_time_limit_s > 0.0) || !std::isfinite(sc.planner_time_limit_s))
-      throw BadInput{fmt::format("--time-limit {} is out of range: must be > 0 s", sc.planner_time_limit_s)};
+    check_time_limit(sc.planner_time_limit_s);
     if (std::string why = sim::validate(sc.sim); !why.empty()) throw BadInput{why};
 
     LoadedWorld lw = load_world(world_options);

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   CLI::App* campaign_cmd = app.add_subcommand(
       "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
   mavoid::apps::add_campaign_options(*campaign_cmd, campaign);
+  mavoid::apps::harden_numeric_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -31,10 +32,17 @@ namespace {
 
 }  // namespace
 
+const std::vector<const char*> kCityOptions = {"--street-width", "--building-width", "--blocks", "--mean-height",
+                                               "--height-sd", "--built-fraction", "--city-seed"};
+
 void add_world_options(CLI::App& app, WorldOptions& o) {
-  app.add_option("--world", o.world_file, "world file (JSON, as written to OUT/world.json)");
-  app.add_option("--dem", o.dem_files, "terrain raster read by GDAL (GeoTIFF, ESRI ASCII grid, ...); repeat for adjacent tiles");
-  app.add_option("--buildings", o.buildings_file, "building footprints read by GDAL/OGR (GeoJSON, GeoPackage, OSM)");
+  CLI::Option* world_file =
+      app.add_option("--world", o.world_file, "world file (JSON, as written to OUT/world.json)");
+  CLI::Option* dem = app.add_option("--dem", o.dem_files,
+                                    "terrain raster read by GDAL (GeoTIFF, ESRI ASCII grid, ...); repeat for adjacent tiles");
+  CLI::Option* buildings =
+      app.add_option("--buildings", o.buildings_file, "building footprints read by GDAL/OGR (GeoJSON, GeoPackage, OSM)");
+  world_file->excludes(dem)->excludes(buildings);
   app.add_option("--origin", o.origin, "WGS-84 origin of the local frame, LAT,LON[,ALT] in degrees and metres");
   app.add_option("--dem-spacing", o.dem_spacing_m, "resample the DEM to this post spacing in metres (0 = native)");
   app.add_option("--default-building-height", o.default_building_height_m,
@@ -47,6 +55,9 @@ void add_world_options(CLI::App& app, WorldOptions& o) {
   app.add_option("--height-sd", c.height_sd_m, "generated city: building height standard deviation, m")->capture_default_str();
   app.add_option("--built-fraction", c.built_fraction, "generated city: fraction of blocks built, 0..1")->capture_default_str();
   app.add_option("--city-seed", c.seed, "generated city: seed")->capture_default_str();
+  // A city option beside a world read from files would be silently ignored: refuse the pair.
+  for (const char* name : kCityOptions)
+    for (CLI::Option* from_file : {world_file, dem, buildings}) from_file->excludes(app.get_option(name));
 }
 
 void add_plan_options(CLI::App& app, PlanOptions& o) {
@@ -70,7 +81,7 @@ void add_plan_options(CLI::App& app, PlanOptions& o) {
   app.add_option("--goal-bias", p.goal_bias, "probability of sampling the goal")->capture_default_str();
   app.add_option("--max-iterations", p.max_iterations, "iteration budget")->capture_default_str();
   app.add_option("--seed", o.seed, "planner seed")->capture_default_str();
-  app.add_option("--time-limit", o.time_limit_s, "time budget, s")->capture_default_str();
+  app.add_option("--time-limit", o.time_limit_s, "time budget, s, in (0, 1e6]")->capture_default_str();
   app.add_flag("--anytime", p.anytime, "keep improving until the budget ends; return the shortest path found");
   app.add_flag("--no-smooth", [&p](std::int64_t) { p.smooth = false; }, "skip path smoothing (§III.D)");
   app.add_option("--out", o.out_dir, "output folder: new, empty, or an earlier output of mavoid's (its manifest.json)")
@@ -175,6 +186,10 @@ LoadedWorld load_world(const WorldOptions& o) {
     out.world = std::move(w);
     return out;
   }
+  if (o.dem_spacing_m != 0.0) {
+    out.error = fmt::format("--dem-spacing {} applies only to a DEM (--dem, or a scenario's terrain rasters)", o.dem_spacing_m);
+    return out;
+  }
   if (std::string why = world::validate(o.city); !why.empty()) {
     out.error = "city: " + why;
     return out;
@@ -190,12 +205,19 @@ namespace {
 
 }  // namespace
 
+void check_time_limit(double time_limit_s) {
+  if (!(time_limit_s > 0.0 && time_limit_s <= kMaxTimeLimitS))
+    throw BadInput{fmt::format("--time-limit {} is out of range (0, {:g}] s", time_limit_s, kMaxTimeLimitS)};
+}
+
 TimedPlan plan_within(const world::World& w, const Vec3& start, const Vec3& goal,
                       const planning::PlannerParams& params, std::uint64_t seed, double time_limit_s) {
   geometry::Rng rng(seed);
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
-  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
+  // Bounded so that the deadline cannot overflow the clock's 64-bit nanoseconds (2.9e2 years).
+  const double budget_s = std::min(time_limit_s, kMaxTimeLimitS);
+  const Clock::time_point deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget_s));
   TimedPlan out;
   planning::PlanBudget budget{[&] { return Clock::now() >= deadline; },
                               [&] { out.first_path_s = std::chrono::duration<double>(Clock::now() - t0).count(); }};
@@ -219,17 +241,14 @@ int run_plan(const PlanOptions& o) {
     if (o.mode == "constant-climb") params.flight.mode = planning::AltitudeMode::kConstantClimb;
     else if (o.mode == "constant-height") params.flight.mode = planning::AltitudeMode::kConstantHeight;
     else params.flight.mode = planning::AltitudeMode::kConstantAltitude;
-    if (o.max_turn_deg != 0.0) params.flight.max_turn_rad = deg_to_rad(o.max_turn_deg);
-    if (o.max_climb_deg != 0.0) params.flight.max_climb_rad = deg_to_rad(o.max_climb_deg);
-    if (o.max_descent_deg != 0.0) params.flight.max_descent_rad = deg_to_rad(o.max_descent_deg);
+    if (o.max_turn_deg) params.flight.max_turn_rad = deg_to_rad(*o.max_turn_deg);
+    if (o.max_climb_deg) params.flight.max_climb_rad = deg_to_rad(*o.max_climb_deg);
+    if (o.max_descent_deg) params.flight.max_descent_rad = deg_to_rad(*o.max_descent_deg);
     if (o.start_heading_deg) {
       if (!std::isfinite(*o.start_heading_deg)) throw BadInput{"--start-heading: expected a finite angle in degrees"};
       params.flight.start_heading_rad = deg_to_rad(*o.start_heading_deg);
     }
-    if (!(o.time_limit_s > 0.0) || !std::isfinite(o.time_limit_s)) {
-      std::cerr << fmt::format("mavoid plan: --time-limit {} is out of range: must be > 0 s\n", o.time_limit_s);
-      return 2;
-    }
+    check_time_limit(o.time_limit_s);
     if (std::string why = planning::validate(params); !why.empty()) {
       std::cerr << "mavoid plan: " << why << "\n";
       return 2;

@@ -27,9 +27,10 @@ struct PlanOptions {
   std::string start;  // N,E,ALT
   std::string goal;
   std::string mode = "constant-altitude";
-  double max_turn_deg = 0.0;
-  double max_climb_deg = 0.0;
-  double max_descent_deg = 0.0;
+  // Unset: the planner's defaults. Set: used as given (0 is a value, not "the default").
+  std::optional<double> max_turn_deg;
+  std::optional<double> max_climb_deg;
+  std::optional<double> max_descent_deg;
   std::optional<double> start_heading_deg;
   planning::PlannerParams planner;
   std::uint64_t seed = 1;
@@ -40,11 +41,17 @@ struct PlanOptions {
 };
 
 void add_world_options(CLI::App& app, WorldOptions& o);
+// The options that shape a generated city, which apply to no other world.
+extern const std::vector<const char*> kCityOptions;
 void add_plan_options(CLI::App& app, PlanOptions& o);
 
 // Exit codes: 0 path found; 1 no path (start or goal invalid, or none within the budget);
 // 2 bad input (options or files), with a message on stderr naming what and where.
 int run_plan(const PlanOptions& o);
+
+// The planner's wall-clock budget: (0, kMaxTimeLimitS] s (about 11.6 days); throws BadInput.
+inline constexpr double kMaxTimeLimitS = 1e6;
+void check_time_limit(double time_limit_s);
 
 // The planner run against the wall clock: a time budget, and when the first path came.
 struct TimedPlan {

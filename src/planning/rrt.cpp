@@ -191,6 +191,13 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     result.message = why;
     return result;
   }
+  // A fixed-wing aircraft cannot fly a path with no horizontal leg (nor hover a climb).
+  if (const double apart_m = (horizontal(goal) - horizontal(start)).norm(); apart_m < kMinStartGoalDistanceM) {
+    result.status = PlanStatus::kGoalInvalid;
+    result.message = fmt::format("goal {} is {:.3g} m from the start horizontally; a path needs at least {:g} m",
+                                 where(goal_in), apart_m, kMinStartGoalDistanceM);
+    return result;
+  }
 
   const double step = step_used_m(params);
   const bool planar = fc.mode != AltitudeMode::kConstantClimb;

@@ -107,6 +107,22 @@ TEST(Rrt, InvalidEndpointsSayWhatAndWhere) {
   EXPECT_NE(r.message.find("kappa"), std::string::npos);
 }
 
+TEST(Rrt, AGoalOnTheStartOrStraightAboveItIsRefused) {
+  const world::World w = world::generate_city(paper_city(1));
+  PlannerParams climb = paper_params();
+  climb.flight.mode = AltitudeMode::kConstantClimb;
+  for (const PlannerParams& p : {paper_params(), climb}) {
+    for (const Vec3& goal : {ned_from(0, 0, 50), ned_from(0.5, 0.3, 50), ned_from(0, 0, 90)}) {
+      geometry::Rng rng(1);
+      const PlanResult r = plan_path(w, ned_from(0, 0, 50), goal, p, rng);
+      EXPECT_EQ(r.status, PlanStatus::kGoalInvalid) << r.message;
+      EXPECT_NE(r.message.find("from the start horizontally"), std::string::npos) << r.message;
+    }
+  }
+  geometry::Rng rng(1);
+  EXPECT_TRUE(plan_path(w, ned_from(0, 0, 50), ned_from(0, 5, 50), paper_params(), rng).found());
+}
+
 // Streets of 10 m with every block above the flight altitude: no 50 m-radius turn fits.
 world::World impossible_city() {
   world::CityParams c = paper_city(1);

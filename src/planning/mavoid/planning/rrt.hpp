@@ -68,6 +68,9 @@ struct PlanBudget {
   std::function<void()> on_first_path;
 };
 
+// A goal closer to the start than this horizontally is refused (kGoalInvalid): no leg to fly.
+inline constexpr double kMinStartGoalDistanceM = 1.0;
+
 PlanResult plan_path(const world::World& world, const Vec3& start_ned, const Vec3& goal_ned,
                      const PlannerParams& params, geometry::Rng& rng, const PlanBudget& budget = {});
 
