@@ -2,7 +2,7 @@ find_package(yaml-cpp REQUIRED)  # Debian 12: libyaml-cpp-dev 0.7, imported targ
 
 add_library(mavoid_io
   gdal_support.cpp geodetic.cpp dem.cpp footprints.cpp          # GDAL/OGR and GeographicLib
-  world_json.cpp atomic_file.cpp output_folder.cpp             # files written and read
+  world_json.cpp atomic_file.cpp output_folder.cpp input_file.cpp  # files written and read
   path_export.cpp svg.cpp
   scenario.cpp                                                 # scenario and airframe files (YAML)
   flight_report.cpp flight_svg.cpp                             # a simulated flight out to files
@@ -17,7 +17,7 @@ target_compile_options(mavoid_io PRIVATE ${MAVOID_WARNINGS})
 # gdal_io_test writes its own small rasters through GDAL, and reads the real data that
 # scripts/fetch-test-data.sh puts in test-data/ (MAVOID_TEST_DATA overrides the folder).
 set(MAVOID_TEST_LIBS mavoid_io GDAL::GDAL fmt::fmt)
-mavoid_test(io_test gdal_io_test.cpp export_test.cpp)
+mavoid_test(io_test gdal_io_test.cpp export_test.cpp input_file_test.cpp)
 if(TARGET io_test)
   target_compile_definitions(io_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
 endif()

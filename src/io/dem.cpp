@@ -1,3 +1,4 @@
+#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/dem.hpp"
 
 #include <cpl_error.h>
@@ -7,6 +8,7 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -183,12 +185,50 @@ struct Source {
   GDALDatasetUniquePtr ds;
 };
 
+// GDAL's ESRI ASCII grid driver reads a cell it cannot parse ("nan", "-", "1.2.3") as 0 m, a
+// pit that no one measured. Every cell token must be a finite number; missing cells are marked
+// with the header's NODATA_value, which GDAL does honour.
+std::string ascii_grid_problem(const std::string& path, std::size_t cols) {
+  std::string text, error;
+  if (!read_input_file(path, kMaxWorldFileBytes, &text, &error)) return error;
+  std::size_t pos = 0, cell = 0;
+  bool in_header = true;
+  while (pos < text.size()) {
+    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos])) != 0) ++pos;
+    if (pos >= text.size()) break;
+    std::size_t end = pos;
+    while (end < text.size() && std::isspace(static_cast<unsigned char>(text[end])) == 0) ++end;
+    const std::string token = text.substr(pos, end - pos);
+    pos = end;
+    if (in_header && std::isalpha(static_cast<unsigned char>(token.front())) != 0 &&
+        token.find_first_of("0123456789") == std::string::npos) {
+      std::string lower = token;
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (lower != "nan" && lower != "inf" && lower != "infinity") {
+        // A header keyword: skip its value.
+        while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos])) != 0) ++pos;
+        while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos])) == 0) ++pos;
+        continue;
+      }
+    }
+    in_header = false;
+    char* stop = nullptr;
+    const double v = std::strtod(token.c_str(), &stop);
+    if (stop != token.c_str() + token.size() || !std::isfinite(v))
+      return fmt::format("{}: the cell at row {}, column {} is '{}', not a finite height; mark missing cells with "
+                         "the header's NODATA_value",
+                         path, cell / cols + 1, cell % cols + 1, token);
+    ++cell;
+  }
+  return "";
+}
+
 // Opens and checks one file; on failure returns the message naming it.
 std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source& out) {
   gdal.clear();
   out.path = path;
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return fmt::format("{}: no such file", path);
+  if (std::string why = check_input_file(path, /*allow_folder=*/true); !why.empty()) return why;
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0) {
     return fmt::format("{}: empty file", path);
   }
@@ -201,6 +241,9 @@ std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source&
                        ds.GetRasterYSize());
   }
   if (ds.GetRasterCount() < 1) return fmt::format("{}: empty raster (no band)", path);
+  if (GDALDriver* driver = ds.GetDriver(); driver != nullptr && std::string(driver->GetDescription()) == "AAIGrid")
+    if (std::string why = ascii_grid_problem(path, static_cast<std::size_t>(ds.GetRasterXSize())); !why.empty())
+      return why;
   double gt[6];
   if (ds.GetGeoTransform(gt) != CE_None) {
     return fmt::format("{}: raster has no geotransform, so its cell size is unknown", path);

@@ -518,7 +518,7 @@ TEST(PathJson, BadFilesNameTheField) {
             std::string::npos);
   EXPECT_NE(io::parse_path_json(R"({"waypoints": [{"north_m": 0, "east_m": 0, "alt_m": 1}, {"north_m": 9, "east_m": 0, "alt_m": 1}],
              "flight_used": {"kappa": 3}})", "p.json").error.find("kappa"), std::string::npos);
-  EXPECT_NE(io::read_path_json("/nonexistent/p.json").error.find("cannot open"), std::string::npos);
+  EXPECT_NE(io::read_path_json("/nonexistent/p.json").error.find("/nonexistent/p.json: no such file"), std::string::npos);
 }
 
 }  // namespace

@@ -389,6 +389,12 @@ TEST(Scenario, WorldPathsResolveAgainstTheScenarioFolder) {
   EXPECT_EQ(s.flight.mode, planning::AltitudeMode::kConstantHeight);
 }
 
+TEST(ScenarioErrors, AFileWithSeveralDocumentsIsRefused) {
+  EXPECT_EQ(error_of(kMinimal + "---\n" + kMinimal),
+            "test.yaml: holds 2 YAML documents (separated by '---'); a file holds one");
+  EXPECT_TRUE(parse("---\n" + kMinimal).ok());  // one document with its start marker
+}
+
 TEST(ScenarioErrors, WrongTypeNamesFileAndField) {
   EXPECT_EQ(error_of(kMinimal + "aircraft: {airspeed_mps: fast}\n"), "test.yaml: aircraft.airspeed_mps: expected a number, got 'fast'");
   EXPECT_EQ(error_of(kMinimal + "aircraft: {airspeed_mps: '13'}\n"),

@@ -1,3 +1,4 @@
+#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/footprints.hpp"
 
 #include <cpl_error.h>
@@ -198,8 +199,8 @@ FootprintLoadResult load_footprints(const std::string& path,
   register_gdal_once();
   GdalErrorCapture gdal;
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    result.error = fmt::format("{}: no such file", path);
+  if (std::string why = check_input_file(path, /*allow_folder=*/true); !why.empty()) {
+    result.error = why;
     return result;
   }
   if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0) {

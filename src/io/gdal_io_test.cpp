@@ -319,6 +319,29 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   EXPECT_NE(d.error.find(nan_path), std::string::npos) << d.error;
   EXPECT_NE(d.error.find("NaN"), std::string::npos) << d.error;
 
+  // GDAL's ASCII grid driver reads these as 0 m; each is refused with its row and column.
+  for (const char* cell : {"nan", "NaN", "-nan", "inf", "-", "1.2.3", "4x"}) {
+    const std::string asc = dir.file("cells.asc");
+    write_text(asc, fmt::format("ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 30\nNODATA_value -9999\n"
+                                "1 2 3\n4 {} 6\n",
+                                cell));
+    const DemLoadResult g = load_dem({asc}, std::nullopt, 0.0);
+    EXPECT_FALSE(g.ok()) << cell;
+    EXPECT_NE(g.error.find("row 2, column 2"), std::string::npos) << g.error;
+    EXPECT_NE(g.error.find(asc), std::string::npos) << g.error;
+  }
+  {
+    // The header's nodata value and exponents are numbers; a border of nodata is cropped as before.
+    const std::string asc = dir.file("fine.asc");
+    write_text(asc, "NCOLS 3\nNROWS 3\nXLLCENTER 15\nYLLCENTER 15\nCELLSIZE 30\nNODATA_VALUE -9999\n"
+                    "-9999 -9999 -9999\n1e1 2.5E0 3\n4 5 6\n");
+    const DemLoadResult g = load_dem({asc}, std::nullopt, 0.0);
+    EXPECT_TRUE(g.ok()) << g.error;
+  }
+  // Not a regular file: a device, or a folder where a raster file belongs.
+  const DemLoadResult dev = load_dem({"/dev/zero"}, std::nullopt, 0.0);
+  EXPECT_NE(dev.error.find("/dev/zero: is a device"), std::string::npos) << dev.error;
+
   const std::string rotated = dir.file("rotated.tif");
   {
     GDALAllRegister();

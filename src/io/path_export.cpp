@@ -1,3 +1,4 @@
+#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/path_export.hpp"
 
 #include <fstream>
@@ -182,15 +183,10 @@ PathRead parse_path_json(const std::string& text, const std::string& label) {
 }
 
 PathRead read_path_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    PathRead out;
-    out.error = path + ": cannot open the file";
-    return out;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_path_json(text.str(), path);
+  std::string text;
+  PathRead out;
+  if (!read_input_file(path, kMaxSmallFileBytes, &text, &out.error)) return out;
+  return parse_path_json(text, path);
 }
 
 std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const QgcPlanOptions& o) {

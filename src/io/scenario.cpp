@@ -1,3 +1,4 @@
+#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/scenario.hpp"
 
 #include <charconv>
@@ -221,29 +222,22 @@ struct SyntaxError {
   std::string message;
 };
 YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     if (e.mark.is_null()) throw SyntaxError{fmt::format("{}: YAML syntax error: {}", file, e.msg)};
     throw SyntaxError{fmt::format("{}:{}: YAML syntax error: {} (column {})", file, e.mark.line + 1, e.msg, e.mark.column + 1)};
   }
+  // Only one document would be read; the others would be ignored without a word.
+  if (documents.size() > 1)
+    throw SyntaxError{fmt::format("{}: holds {} YAML documents (separated by '---'); a file holds one", file,
+                                  documents.size())};
+  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 bool read_text_file(const std::string& path, std::string* text, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::error_code ec;
-    *error = fs::exists(path, ec) ? fmt::format("{}: cannot be read", path) : fmt::format("{}: no such file", path);
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    *error = fmt::format("{}: read error", path);
-    return false;
-  }
-  *text = ss.str();
-  return true;
+  return read_input_file(path, kMaxSmallFileBytes, text, error);
 }
 
 // ------------------------------------------------------------------------------ airframes

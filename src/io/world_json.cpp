@@ -1,3 +1,4 @@
+#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/world_json.hpp"
 
 #include <cerrno>
@@ -446,20 +447,13 @@ WorldReadResult read_world_json(const std::string& text, const std::string& file
 
 WorldReadResult load_world_file(const std::string& path) {
   try {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    std::string text;
+    if (std::string error; !read_input_file(path, kMaxWorldFileBytes, &text, &error)) {
       WorldReadResult r;
-      r.error = fmt::format("{}: cannot open: {}", path, std::strerror(errno));
+      r.error = error;
       return r;
     }
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) {
-      WorldReadResult r;
-      r.error = fmt::format("{}: read error", path);
-      return r;
-    }
-    WorldReadResult r = read_world_json(buf.str(), path);
+    WorldReadResult r = read_world_json(text, path);
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
     for (std::string& p : r.dem_paths) {
       const std::filesystem::path dem(p);

@@ -165,6 +165,11 @@ std::string Simulation::init() {
   // Default budget: three times the trajectory at the slowest groundspeed the wind allows.
   const double slowest = std::max(airspeed - params_.wind.steady_ned_mps.head<2>().norm(), 0.25 * airspeed);
   max_time_s_ = params_.max_time_s > 0.0 ? params_.max_time_s : 3.0 * total_length / slowest + 60.0;
+  if (const double steps = max_time_s_ / params_.dt_s; steps > kMaxFlightSteps)
+    return fail(SimStatus::kBadInput,
+                fmt::format("the flight would take {:.3g} steps ({:.0f} s of flight at sim.dt_s = {:g} s), more than the "
+                            "{:.0e} a run may ask for; raise sim.dt_s or lower sim.max_time_s",
+                            steps, max_time_s_, params_.dt_s, kMaxFlightSteps));
   last_position_ = model_->state().position_ned_m;
   last_clearance_m_ = world_.clearance_m(last_position_, params_.clearance_search_m);
   result_.summary.min_clearance_m = last_clearance_m_;

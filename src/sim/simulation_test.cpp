@@ -283,6 +283,21 @@ TEST(Simulation, EventsNameEveryWaypointAndTelemetryIsPeriodic) {
   EXPECT_EQ(r.events.back().kind, EventKind::kFinished);
 }
 
+TEST(Simulation, AFlightThatWouldTakeTooManyStepsIsRefusedAtOnce) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 50), ned_from(800, 0, 50)};
+  SimParams p = guidance_params(1);
+  p.dt_s = 1e-9;  // within sim.dt_s's range, but 10^11 steps for this flight
+  FlightResult r = fly(w, m, p);
+  EXPECT_EQ(r.status, SimStatus::kBadInput);
+  EXPECT_NE(r.message.find("steps"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("sim.dt_s"), std::string::npos) << r.message;
+  p.max_time_s = 9e5;  // a given budget too: 9e8 steps at 1 ms
+  p.dt_s = 0.001;
+  EXPECT_EQ(fly(w, m, p).status, SimStatus::kBadInput);
+}
+
 TEST(Simulation, MissionsThatCannotBeFlownAreRejected) {
   const world::World w = world::generate_city(paper_city(1));
   Mission u_turn;  // a 180 deg turn has no kappa-corner

@@ -82,6 +82,9 @@ enum class EventKind {
 const char* to_string(EventKind kind);
 
 inline constexpr std::size_t kNoRecord = static_cast<std::size_t>(-1);
+// The most steps a flight may ask for (max_time_s / dt_s): about two minutes of 6-DOF stepping
+// on one core. A flight that would need more is refused at init, before it runs for hours.
+inline constexpr double kMaxFlightSteps = 1e8;
 
 struct Event {
   double t_s = 0.0;
