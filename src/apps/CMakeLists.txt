@@ -30,4 +30,7 @@ if(MAVOID_TESTS)
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 180)
+  add_test(NAME cli.numeric_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_options_test.sh $<TARGET_FILE:mavoid>
+           ${CMAKE_BINARY_DIR}/cli-options-test)
+  set_tests_properties(cli.numeric_options PROPERTIES LABELS cli TIMEOUT 300)
 endif()

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "mavoid/io/path_export.hpp"
+
 
 namespace mavoid::apps {
 
@@ -32,8 +34,8 @@ std::optional<std::vector<double>> parse_numbers(const std::string& text, std::s
 geometry::Vec3 parse_point(const std::string& text, const char* option) {
   const auto v = parse_numbers(text, 3, 3);
   if (!v) throw BadInput{fmt::format("{} '{}': expected N,E,ALT in metres, three finite numbers", option, text)};
-  if (std::abs((*v)[0]) > 1e6 || std::abs((*v)[1]) > 1e6 || (*v)[2] < -1000.0 || (*v)[2] > 20000.0)
-    throw BadInput{fmt::format("{} '{}': out of range: |N| and |E| at most 1e6 m, ALT in [-1000, 20000] m", option, text)};
+  if (std::string why = io::waypoint_out_of_range((*v)[0], (*v)[1], (*v)[2]); !why.empty())
+    throw BadInput{fmt::format("{} '{}': {}", option, text, why)};
   return geometry::ned_from((*v)[0], (*v)[1], (*v)[2]);
 }
 

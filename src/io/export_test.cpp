@@ -521,6 +521,29 @@ TEST(PathJson, BadFilesNameTheField) {
   EXPECT_NE(io::read_path_json("/nonexistent/p.json").error.find("/nonexistent/p.json: no such file"), std::string::npos);
 }
 
+// What --waypoints refuses, path.json refuses too: nothing is taken that the option would not take.
+TEST(PathJson, ValuesOutOfRangeOrOfTheWrongTypeAreRefusedNotIgnored) {
+  const std::string two_legs_after = R"(, {"north_m": 900, "east_m": 0, "alt_m": 50}])";
+  auto error_with = [&](const std::string& first, const std::string& rest = "") {
+    return io::parse_path_json(R"({"waypoints": [)" + first + two_legs_after + rest + "}", "p.json").error;
+  };
+  EXPECT_NE(error_with(R"({"north_m": 1e300, "east_m": 0, "alt_m": 50})").find("waypoints[0]: north"), std::string::npos);
+  EXPECT_NE(error_with(R"({"north_m": 0, "east_m": -1000001, "alt_m": 50})").find("at most 1e+06 m"), std::string::npos);
+  EXPECT_NE(error_with(R"({"north_m": 0, "east_m": 0, "alt_m": -1e4})").find("altitude -10000 m is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_with(R"({"north_m": 0, "east_m": 0, "alt_m": "50"})").find("waypoints[0].alt_m"), std::string::npos);
+  const std::string ok = R"({"north_m": 0, "east_m": 0, "alt_m": 50})";
+  EXPECT_EQ(error_with(ok), "");
+  EXPECT_NE(error_with(ok, R"(, "flight_used": {"start_heading_rad": "north"})").find("start_heading_rad"),
+            std::string::npos);
+  EXPECT_NE(error_with(ok, R"(, "flight_used": {"turn_radius_m": "50"})").find("flight_used.turn_radius_m"),
+            std::string::npos);
+  EXPECT_EQ(error_with(ok, R"(, "flight_used": {"start_heading_rad": null})"), "");
+  EXPECT_NE(error_with(ok, R"(, "origin": {"lat_deg": 200, "lon_deg": 0})").find("origin: expected lat_deg"),
+            std::string::npos);
+  EXPECT_EQ(error_with(ok, R"(, "origin": {"lat_deg": 40.2, "lon_deg": -111.6, "alt_m": 1400})"), "");
+}
+
 }  // namespace
 
 TEST(Svg, WellFormedWithArcsAndEscapedIds) {

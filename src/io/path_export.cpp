@@ -130,6 +130,15 @@ std::string path_json(const planning::PlanResult& r, const planning::PlannerPara
   }
 }
 
+std::string waypoint_out_of_range(double north_m, double east_m, double alt_m) {
+  if (!(std::abs(north_m) <= kMaxWaypointOffsetM && std::abs(east_m) <= kMaxWaypointOffsetM))
+    return fmt::format("north {:g} m, east {:g} m is out of range: |N| and |E| at most {:g} m", north_m, east_m,
+                       kMaxWaypointOffsetM);
+  if (!(alt_m >= kMinWaypointAltM && alt_m <= kMaxWaypointAltM))
+    return fmt::format("altitude {:g} m is out of range [{:g}, {:g}] m", alt_m, kMinWaypointAltM, kMaxWaypointAltM);
+  return "";
+}
+
 PathRead parse_path_json(const std::string& text, const std::string& label) {
   PathRead out;
   auto fail = [&](const std::string& what) {
@@ -142,13 +151,25 @@ PathRead parse_path_json(const std::string& text, const std::string& label) {
   if (j.contains("status") && j["status"] != "found")
     return fail(fmt::format("status: the plan found no path ({})", j["status"].dump()));
   if (!j.contains("waypoints") || !j["waypoints"].is_array()) return fail("waypoints: missing or not an array");
+  if (j.contains("origin")) {
+    // Not used to fly (the world's origin is), but a wrong one is a sign of a damaged file.
+    const auto& o = j["origin"];
+    auto angle = [&](const char* key, double limit) {
+      return o.is_object() && o.contains(key) && o[key].is_number() && std::abs(o[key].get<double>()) <= limit;
+    };
+    if (!angle("lat_deg", 90.0) || !angle("lon_deg", 180.0))
+      return fail(fmt::format("origin: expected lat_deg in [-90, 90] and lon_deg in [-180, 180], got {}", o.dump()));
+  }
   std::size_t i = 0;
   for (const auto& w : j["waypoints"]) {
     for (const char* key : {"north_m", "east_m", "alt_m"}) {
       if (!w.is_object() || !w.contains(key) || !w[key].is_number() || !std::isfinite(w[key].get<double>()))
         return fail(fmt::format("waypoints[{}].{}: expected a finite number", i, key));
     }
-    out.waypoints.push_back(geometry::ned_from(w["north_m"].get<double>(), w["east_m"].get<double>(), w["alt_m"].get<double>()));
+    const double n = w["north_m"].get<double>(), e = w["east_m"].get<double>(), a = w["alt_m"].get<double>();
+    if (std::string why = waypoint_out_of_range(n, e, a); !why.empty())
+      return fail(fmt::format("waypoints[{}]: {}", i, why));
+    out.waypoints.push_back(geometry::ned_from(n, e, a));
     ++i;
   }
   if (out.waypoints.size() < 2) return fail(fmt::format("waypoints: {} given, at least 2 needed", out.waypoints.size()));
@@ -157,7 +178,7 @@ PathRead parse_path_json(const std::string& text, const std::string& label) {
     const auto& f = j[section];
     auto number = [&](const char* key, double& into) -> bool {
       if (!f.contains(key)) return true;
-      if (!f[key].is_number()) return false;
+      if (!f[key].is_number() || !std::isfinite(f[key].get<double>())) return false;
       into = f[key].get<double>();
       return true;
     };
@@ -166,10 +187,14 @@ PathRead parse_path_json(const std::string& text, const std::string& label) {
              {"turn_radius_m", &c.turn_radius_m}, {"kappa", &c.kappa}, {"max_turn_rad", &c.max_turn_rad},
              {"max_climb_rad", &c.max_climb_rad}, {"max_descent_rad", &c.max_descent_rad},
              {"clearance_m", &c.clearance_m}, {"altitude_m", &c.altitude_m}, {"height_agl_m", &c.height_agl_m}}) {
-      if (!number(key, *into)) return fail(fmt::format("{}.{}: expected a number", section, key));
+      if (!number(key, *into)) return fail(fmt::format("{}.{}: expected a finite number", section, key));
     }
-    if (f.contains("start_heading_rad") && f["start_heading_rad"].is_number())
+    // path.json writes null for "no start heading" (NaN); anything else must be an angle.
+    if (f.contains("start_heading_rad") && !f["start_heading_rad"].is_null()) {
+      if (!f["start_heading_rad"].is_number() || !std::isfinite(f["start_heading_rad"].get<double>()))
+        return fail(fmt::format("{}.start_heading_rad: expected a finite angle in radians or null", section));
       c.start_heading_rad = f["start_heading_rad"].get<double>();
+    }
     if (f.contains("mode")) {
       const std::string mode = f["mode"].is_string() ? f["mode"].get<std::string>() : "";
       if (mode == mode_name(planning::AltitudeMode::kConstantClimb)) c.mode = planning::AltitudeMode::kConstantClimb;

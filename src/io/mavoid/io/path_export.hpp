@@ -31,6 +31,14 @@ const char* mode_name(planning::AltitudeMode mode);    // "constant-climb", ...
 //  "waypoints_before_smoothing", "waypoints_after_smoothing"}
 // with the members of extra (an object) added last; a member of extra replaces one of the
 // same name. NaN and infinity are written as null. Never throws.
+// Where a waypoint may be, in every file and option that gives one: |north|, |east| at most
+// kMaxWaypointOffsetM from the origin, altitude in [kMinWaypointAltM, kMaxWaypointAltM].
+inline constexpr double kMaxWaypointOffsetM = 1e6;
+inline constexpr double kMinWaypointAltM = -1000.0;
+inline constexpr double kMaxWaypointAltM = 20000.0;
+// Empty when (north, east, alt) is within those bounds; else what is out and the range.
+std::string waypoint_out_of_range(double north_m, double east_m, double alt_m);
+
 // A path read back from path.json: its waypoints and the flight constraints the planner used
 // ("flight_used"), so that the path is flown as it was planned.
 struct PathRead {
