@@ -1,7 +1,12 @@
-# libFuzzer targets, one per file parser (build with clang and -DMAVOID_FUZZ=ON; scripts/test.sh
-# runs each briefly on the seed corpus in corpus/).
+# libFuzzer targets, one per file parser and one for the command line (build with clang and
+# -DMAVOID_FUZZ=ON; scripts/test.sh runs each briefly on the seed corpus in corpus/, and
+# scripts/fuzz-long.sh for minutes each, keeping what it finds in the corpus).
 foreach(target fuzz_world_json fuzz_dem fuzz_footprints fuzz_scenario)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE mavoid_io GDAL::GDAL)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+add_executable(fuzz_cli fuzz_cli.cpp)
+target_link_libraries(fuzz_cli PRIVATE mavoid_apps)
+target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)

@@ -1,5 +1,5 @@
 # The command-line edge: option parsing and file output over the layers below.
-add_library(mavoid_apps cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp)
+add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mavoid_apps PUBLIC mavoid_io CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})

@@ -1,0 +1,23 @@
+#include "cli.hpp"
+
+#include "cli_support.hpp"
+
+namespace mavoid::apps {
+
+std::unique_ptr<Cli> make_cli() {
+  auto cli = std::make_unique<Cli>();
+  CLI::App& app = cli->app;
+  app.require_subcommand(1);
+  cli->plan_cmd = app.add_subcommand("plan", "plan a waypoint path with the a priori RRT planner (paper §III)");
+  add_plan_options(*cli->plan_cmd, cli->plan);
+  cli->fly_cmd = app.add_subcommand(
+      "fly", "fly a path in the simulator: 6-DOF or guidance model, wind, sensors, autopilot (paper §II, §VI.A)");
+  add_fly_options(*cli->fly_cmd, cli->fly);
+  cli->campaign_cmd = app.add_subcommand(
+      "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
+  add_campaign_options(*cli->campaign_cmd, cli->campaign);
+  harden_numeric_options(app);
+  return cli;
+}
+
+}  // namespace mavoid::apps
