@@ -163,6 +163,14 @@ LoadedWorld load_world(const WorldOptions& o) {
       for (const std::string& w : f.warnings) out.notes.push_back(w);
       if (f.origin) origin = f.origin;
       buildings = std::move(f.buildings);
+      if (buildings.empty() && terrain.is_flat()) {
+        std::string why;
+        for (std::size_t i = 0; i < std::min<std::size_t>(f.warnings.size(), 3); ++i)
+          why += (i == 0 ? " (" : "; ") + f.warnings[i];
+        out.error = fmt::format("{}: no building footprint could be read from it{}", o.buildings_file,
+                                why.empty() ? why : why + ")");
+        return out;
+      }
     }
     // Bounds: the terrain's extent, else the footprints' with a margin of 200 m round them.
     world::WorldBounds bounds;
@@ -180,7 +188,9 @@ LoadedWorld load_world(const WorldOptions& o) {
     bounds.max_alt_m = top + 300.0;
     world::World w(bounds, std::move(terrain), std::move(buildings), origin);
     if (std::string why = world::validate(w); !why.empty()) {
-      out.error = why;
+      std::string files;
+      for (const std::string& f : out.inputs) files += (files.empty() ? "" : ", ") + f;
+      out.error = fmt::format("the world read from {}: {}", files, why);
       return out;
     }
     out.world = std::move(w);

@@ -122,6 +122,10 @@ std::optional<std::string> field_text(const OGRFeature& f, int index) {
 
 }  // namespace
 
+// Taller than any building standing (the Burj Khalifa is 828 m): a height above it is a unit or
+// data error, not a building.
+constexpr double kMaxBuildingHeightM = 2000.0;
+
 std::optional<double> parse_length_m(std::string_view text) {
   std::string_view s = trim(text);
   auto value = take_number(s);
@@ -324,14 +328,14 @@ FootprintLoadResult load_footprints(const std::string& path,
     bool have_height = false;
     auto source = RingRecord::HeightSource::kDefault;
     if (auto h = tag(info.height_field, params.height_attribute)) {
-      if (auto metres = parse_length_m(*h); metres && *metres > 0.0) {
+      if (auto metres = parse_length_m(*h); metres && *metres > 0.0 && *metres <= kMaxBuildingHeightM) {
         height_m = *metres;
         have_height = true;
         source = RingRecord::HeightSource::kAttribute;
       } else {
         result.warnings.push_back(fmt::format(
-            "{}: feature {}: field '{}' = '{}' is not a positive length; ignored", path, id,
-            params.height_attribute, *h));
+            "{}: feature {}: field '{}' = '{}' is not a height in (0, {:g}] m; ignored", path, id,
+            params.height_attribute, *h, kMaxBuildingHeightM));
       }
     }
     if (!have_height) {
@@ -364,6 +368,16 @@ FootprintLoadResult load_footprints(const std::string& path,
       }
       if (info.to_wgs84 && n > 0 && !info.to_wgs84->Transform(n, xs.data(), ys.data())) {
         skip(fmt::format("feature {}: cannot transform its ring to WGS-84", rec.id));
+        continue;
+      }
+      // After the transform xs, ys are longitude and latitude (traditional GIS order).
+      bool on_earth = true;
+      for (std::size_t p = 0; p < xs.size() && on_earth; ++p)
+        on_earth = std::abs(ys[p]) <= 90.0 && std::abs(xs[p]) <= 180.0 && std::isfinite(xs[p]) && std::isfinite(ys[p]);
+      if (info.to_wgs84 && !on_earth) {
+        skip(fmt::format("feature {}: a point lies off the Earth (latitude outside [-90, 90] or longitude outside "
+                         "[-180, 180] degrees)",
+                         rec.id));
         continue;
       }
       for (std::size_t p = 0; p < xs.size(); ++p) rec.xy.push_back({xs[p], ys[p]});

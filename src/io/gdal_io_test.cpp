@@ -532,6 +532,24 @@ TEST(LoadFootprints, BadInputGivesErrorsNamingTheFileOrField) {
   EXPECT_NE(c.error.find("metres_per_level"), std::string::npos) << c.error;
 }
 
+TEST(LoadFootprints, ImpossibleHeightsAndPointsOffTheEarthAreNamedNotTaken) {
+  TempDir dir;
+  const std::string path = dir.file("odd.geojson");
+  write_text(path, feature_collection({polygon_feature(R"("height":"1e300")", square(50.0, 8.0, 5.0)),
+                                       polygon_feature(R"("height":"2500 m")", square(50.001, 8.0, 5.0)),
+                                       polygon_feature(R"("height":"20")", square(95.0, 8.0, 5.0)),
+                                       polygon_feature(R"("height":"20")", square(50.002, 8.0, 5.0))}));
+  const FootprintLoadResult r = load_footprints(path, std::nullopt, nullptr, {});
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.buildings.size(), 3U);  // the one at latitude 95 is skipped
+  EXPECT_EQ(r.heights_by_default, 2U);
+  std::string all;
+  for (const std::string& w : r.warnings) all += w + "\n";
+  EXPECT_NE(all.find("'1e300' is not a height in (0, 2000] m"), std::string::npos) << all;
+  EXPECT_NE(all.find("'2500 m' is not a height"), std::string::npos) << all;
+  EXPECT_NE(all.find("off the Earth"), std::string::npos) << all;
+}
+
 TEST(ParseLengthM, AcceptsOsmUnits) {
   EXPECT_EQ(parse_length_m("12"), 12.0);
   EXPECT_EQ(parse_length_m(" 12.5 m"), 12.5);
