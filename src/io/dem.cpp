@@ -223,6 +223,12 @@ std::string ascii_grid_problem(const std::string& path, std::size_t cols) {
   return "";
 }
 
+DemLoadResult fail(DemLoadResult& result, std::string message) {
+  result = {};
+  result.error = std::move(message);
+  return result;
+}
+
 // Opens and checks one file; on failure returns the message naming it.
 std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source& out) {
   gdal.clear();
@@ -389,6 +395,35 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
       origin = world::GeoOrigin{y, x, 0.0};
     }
     height_offset_m = -origin->alt_m;
+  }
+
+  // Bound the grid before any memory is asked for: the native posts, and those a spacing asks.
+  {
+    double gt[6];
+    input->GetGeoTransform(gt);
+    const double cols = input->GetRasterXSize(), rows = input->GetRasterYSize();
+    if (cols * rows > kMaxDemCells)
+      return fail(result, fmt::format("{}: {:.0f} x {:.0f} posts is more than the {:.0e} a terrain may hold; crop the raster "
+                              "(gdal_translate -projwin) or give a coarser --dem-spacing",
+                              names, cols, rows, kMaxDemCells));
+    if (spacing_m > 0.0) {
+      // The raster's extent in metres: degrees at the raster's middle latitude when geographic.
+      double metres_east = 1.0, metres_north = 1.0;
+      if (srs != nullptr && srs->IsGeographic()) {
+        const double lat_rad = (gt[3] + 0.5 * rows * gt[5]) * M_PI / 180.0;
+        metres_north = 111320.0;
+        metres_east = 111320.0 * std::max(std::cos(lat_rad), 0.01);
+      } else if (srs != nullptr) {
+        metres_east = metres_north = srs->GetLinearUnits();
+      }
+      const double width_m = cols * std::abs(gt[1]) * metres_east, height_m = rows * std::abs(gt[5]) * metres_north;
+      const double cells = std::ceil(width_m / spacing_m) * std::ceil(height_m / spacing_m);
+      if (cells > kMaxDemCells)
+        return fail(result, fmt::format("--dem-spacing {:g} m: {} ({:.0f} x {:.0f} m) would become {:.3g} posts, more than the "
+                                "{:.0e} a terrain may hold; the finest spacing for it is {:.3g} m",
+                                spacing_m, names, width_m, height_m, cells, kMaxDemCells,
+                                std::sqrt(width_m * height_m / kMaxDemCells) * 1.01));
+    }
   }
 
   // GDALWarp's defaults pick the output size; -et 0 makes it project every pixel exactly

@@ -338,6 +338,19 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
     const DemLoadResult g = load_dem({asc}, std::nullopt, 0.0);
     EXPECT_TRUE(g.ok()) << g.error;
   }
+  // A spacing that would ask for more posts than a terrain may hold is refused before the warp.
+  {
+    const std::string asc = dir.file("fine-spacing.asc");
+    write_asc(asc, 4, 4, 0.0, 0.0, 30.0, std::vector<double>(16, 5.0));
+    const DemLoadResult ok = load_dem({asc}, std::nullopt, 0.5);
+    EXPECT_TRUE(ok.ok()) << ok.error;
+    const DemLoadResult fine = load_dem({asc}, std::nullopt, 0.2);  // 3.6e5 posts: allowed
+    EXPECT_TRUE(fine.ok()) << fine.error;
+    const DemLoadResult too_fine = load_dem({asc}, std::nullopt, 1e-6);
+    EXPECT_FALSE(too_fine.ok());
+    EXPECT_NE(too_fine.error.find("--dem-spacing 1e-06 m"), std::string::npos) << too_fine.error;
+    EXPECT_NE(too_fine.error.find("finest spacing"), std::string::npos) << too_fine.error;
+  }
   // Not a regular file: a device, or a folder where a raster file belongs.
   const DemLoadResult dev = load_dem({"/dev/zero"}, std::nullopt, 0.0);
   EXPECT_NE(dev.error.find("/dev/zero: is a device"), std::string::npos) << dev.error;

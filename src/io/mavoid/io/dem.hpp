@@ -10,6 +10,10 @@
 
 namespace mavoid::io {
 
+// The most posts a terrain may hold (native or resampled): 4e7, about 640 MB while loading;
+// a 1-arc-second tile of 3601 x 3601 posts is 1.3e7.
+inline constexpr double kMaxDemCells = 4e7;
+
 struct DemLoadResult {
   std::optional<world::HeightGrid> grid;     // set on success
   std::optional<world::GeoOrigin> origin;    // the origin the grid is tied to, if any
