@@ -493,6 +493,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                mission.waypoints.size(), vehicle::to_string(sc.sim.model), s.end_reason, s.flight_time_s,
                                s.distance_flown_m, s.min_clearance_m, s.max_cross_track_m,
                                s.collision ? fmt::format("; COLLISION with {} at t = {:.1f} s", s.collision->obstacle, s.collision->t_s) : "");
+      if (!s.tracking_held) {
+        std::string what;
+        for (const std::string& e : s.tracking_exceeded) what += (what.empty() ? "" : "; ") + e;
+        std::cout << "tracking: NOT HELD: " << what << "\n";
+      }
       if (sc.sim.laser_enabled)
         std::cout << fmt::format("laser: {} shots, {} on unmapped obstacles; reactive planner {}: {} avoidance(s), {} resumed{}\n",
                                  s.laser_shots, s.obstacle_returns, sc.sim.reactive.avoid ? "on" : "off (--no-reactive)",

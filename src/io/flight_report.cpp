@@ -214,6 +214,19 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["min_clearance_at"] = point(s.min_clearance_t_s, s.min_clearance_position_ned_m);
   o["max_cross_track_m"] = number(s.max_cross_track_m);
   o["rms_cross_track_m"] = number(s.rms_cross_track_m);
+  o["max_altitude_error_m"] = number(s.max_altitude_error_m);
+  o["max_airspeed_error_mps"] = number(s.max_airspeed_error_mps);
+  o["min_airspeed_mps"] = number(s.min_airspeed_mps);
+  // Beside "collided": whether the aircraft flew the plan at all (a flight blown 1 900 m up by
+  // an updraft did not collide, and did not fly the plan either).
+  ojson tracking;
+  tracking["held"] = s.tracking_held;
+  tracking["max_cross_track_m"] = number(s.max_cross_track_tracking_m);  // without rejoins after avoidances
+  tracking["exceeded"] = s.tracking_exceeded;
+  tracking["bounds"] = {{"cross_track_m", number(s.cross_track_bound_m)},
+                        {"altitude_m", number(s.altitude_bound_m)},
+                        {"airspeed_mps", number(s.airspeed_bound_mps)}};
+  o["tracking"] = tracking;
   o["flight_time_s"] = number(s.flight_time_s);
   o["distance_flown_m"] = number(s.distance_flown_m);
   o["waypoints_reached"] = s.waypoints_reached;
@@ -264,6 +277,17 @@ std::string report_html(const nlohmann::json& summary, const ReportPage& page) {
   const bool collided = summary.contains("collided") && summary["collided"].is_boolean() && summary["collided"].get<bool>();
   out += collided ? "<p class=\"bad\">The aircraft collided (see the collision row and the red cross).</p>\n"
                   : "<p>No collision.</p>\n";
+  if (summary.contains("tracking") && summary["tracking"].is_object()) {
+    const nlohmann::json& t = summary["tracking"];
+    if (t.value("held", true)) {
+      out += "<p>The aircraft held the plan within its bounds (tracking row).</p>\n";
+    } else {
+      std::string what;
+      if (t.contains("exceeded") && t["exceeded"].is_array())
+        for (const auto& e : t["exceeded"]) what += (what.empty() ? "" : "; ") + (e.is_string() ? e.get<std::string>() : e.dump());
+      out += "<p class=\"bad\">The aircraft did not hold the plan: " + html_escape(what) + ".</p>\n";
+    }
+  }
   out += "<table>\n";
   if (summary.is_object()) {
     for (const auto& [key, value] : summary.items()) {

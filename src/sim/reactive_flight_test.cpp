@@ -69,6 +69,9 @@ TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
     EXPECT_LT(offset_at_building, 80.0) << what;
     EXPECT_LT(std::abs(r.telemetry.back().position_ned_m.y()), 3.0) << what;
     EXPECT_GT(r.summary.min_clearance_m, 2.0) << what;
+    // Avoiding and rejoining the path are not tracking errors: the plan was held.
+    EXPECT_GT(r.summary.max_cross_track_m, 15.0) << what;
+    EXPECT_TRUE(r.summary.tracking_held) << what << ": " << (r.summary.tracking_exceeded.empty() ? "" : r.summary.tracking_exceeded[0]);
     // The first avoidance began before the building, no later than 1.25 triangle_length from it.
     const auto first = std::find_if(r.events.begin(), r.events.end(), [](const Event& e) { return e.kind == EventKind::kAvoidance; });
     ASSERT_NE(first, r.events.end());

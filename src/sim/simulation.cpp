@@ -44,6 +44,12 @@ std::string validate(const SimParams& p) {
     return fmt::format("sim.dt_s = {} is out of range (0, 0.1]", p.dt_s);
   if (!(std::isfinite(p.max_time_s) && p.max_time_s >= 0.0 && p.max_time_s <= 1e6))
     return fmt::format("sim.max_time_s = {} is out of range [0, 1e6]", p.max_time_s);
+  for (const auto& [name, bound] : {std::pair{"cross_track_m", p.tracking.cross_track_m},
+                                    std::pair{"altitude_m", p.tracking.altitude_m}})
+    if (bound && !(*bound > 0.0 && *bound <= 1000.0))
+      return fmt::format("sim.tracking.{} = {} is out of range (0, 1000]", name, *bound);
+  if (!(p.tracking.airspeed_fraction > 0.0 && p.tracking.airspeed_fraction <= 1.0))
+    return fmt::format("sim.tracking.airspeed_fraction = {} is out of range (0, 1]", p.tracking.airspeed_fraction);
   if (!(std::isfinite(p.telemetry_period_s) && p.telemetry_period_s >= 0.0 && p.telemetry_period_s <= 60.0))
     return fmt::format("sim.telemetry_period_s = {} is out of range [0, 60]", p.telemetry_period_s);
   if (!(std::isfinite(p.clearance_period_s) && p.clearance_period_s >= 0.0 && p.clearance_period_s <= 60.0))
@@ -173,6 +179,15 @@ std::string Simulation::init() {
   last_position_ = model_->state().position_ned_m;
   last_clearance_m_ = world_.clearance_m(last_position_, params_.clearance_search_m);
   result_.summary.min_clearance_m = last_clearance_m_;
+  result_.summary.min_airspeed_mps = model_->state().airspeed_mps;
+  {
+    FlightSummary& summary = result_.summary;
+    const TrackingBounds& b = params_.tracking;
+    const double margin = std::max(mission_.flight.clearance_m, kMinTrackingBoundM);
+    summary.cross_track_bound_m = b.cross_track_m.value_or(margin);
+    summary.altitude_bound_m = b.altitude_m.value_or(margin);
+    summary.airspeed_bound_mps = b.airspeed_fraction * airspeed;
+  }
   result_.summary.min_clearance_position_ned_m = last_position_;
   result_.events.push_back({0.0, EventKind::kStart, last_position_, first.leg,
                             fmt::format("{} model, {:.1f} m/s, {} pieces", vehicle::to_string(model_->kind()),
@@ -250,13 +265,32 @@ bool Simulation::step() {
     summary.max_avoidance_offset_m =
         std::max(summary.max_avoidance_offset_m, manager.distance_to_trajectory_m(s.position_ned_m.head<2>()));
     summary.time_avoiding_s += params_.dt_s;
+    rejoining_ = true;
   } else if (!manager.finished()) {
     const double e = manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
     summary.max_cross_track_m = std::max(summary.max_cross_track_m, e);
+    if (rejoining_ && e <= summary.cross_track_bound_m) rejoining_ = false;
+    if (!rejoining_) summary.max_cross_track_tracking_m = std::max(summary.max_cross_track_tracking_m, e);
     cross_track_sq_sum_ += e * e;
     ++cross_track_count_;
   }
 
+  {
+    const double altitude_error = std::abs(geometry::altitude_of(s.position_ned_m) - autopilot_->status().altitude_cmd_m);
+    if (altitude_error > summary.max_altitude_error_m) {
+      summary.max_altitude_error_m = altitude_error;
+      max_altitude_error_t_s_ = t;
+    }
+    const double airspeed_error = std::abs(s.airspeed_mps - params_.autopilot.airspeed_mps);
+    if (airspeed_error > summary.max_airspeed_error_mps) {
+      summary.max_airspeed_error_mps = airspeed_error;
+      max_airspeed_error_t_s_ = t;
+    }
+    if (s.airspeed_mps < summary.min_airspeed_mps) {
+      summary.min_airspeed_mps = s.airspeed_mps;
+      min_airspeed_t_s_ = t;
+    }
+  }
   summary.max_navigation_error_m = std::max(
       summary.max_navigation_error_m,
       (autopilot_->estimate().position_ned_m.head<2>() - s.position_ned_m.head<2>()).norm());
@@ -387,9 +421,29 @@ void Simulation::finish(const std::string& reason, EventKind kind) {
   summary.flight_time_s = s.time_s;
   summary.rms_cross_track_m =
       cross_track_count_ > 0 ? std::sqrt(cross_track_sq_sum_ / static_cast<double>(cross_track_count_)) : 0.0;
+  judge_tracking();
   if (kind != EventKind::kCollision)
     result_.events.push_back({s.time_s, kind, s.position_ned_m, autopilot_->status().leg, reason});
   if (result_.telemetry.empty() || result_.telemetry.back().t_s < s.time_s) record_telemetry(s);
+}
+
+void Simulation::judge_tracking() {
+  FlightSummary& summary = result_.summary;
+  auto& out = summary.tracking_exceeded;
+  out.clear();
+  if (summary.max_cross_track_tracking_m > summary.cross_track_bound_m)
+    out.push_back(fmt::format("cross-track {:.1f} m > {:.1f} m", summary.max_cross_track_tracking_m,
+                              summary.cross_track_bound_m));
+  if (summary.max_altitude_error_m > summary.altitude_bound_m)
+    out.push_back(fmt::format("altitude error {:.1f} m > {:.1f} m at t = {:.1f} s", summary.max_altitude_error_m,
+                              summary.altitude_bound_m, max_altitude_error_t_s_));
+  if (summary.max_airspeed_error_mps > summary.airspeed_bound_mps)
+    out.push_back(fmt::format("airspeed error {:.1f} m/s > {:.1f} m/s at t = {:.1f} s", summary.max_airspeed_error_mps,
+                              summary.airspeed_bound_mps, max_airspeed_error_t_s_));
+  if (model_->kind() == vehicle::ModelKind::kSixDof && summary.min_airspeed_mps < params_.airframe.min_airspeed_mps)
+    out.push_back(fmt::format("airspeed {:.1f} m/s below the airframe's minimum {:.1f} m/s at t = {:.1f} s",
+                              summary.min_airspeed_mps, params_.airframe.min_airspeed_mps, min_airspeed_t_s_));
+  summary.tracking_held = out.empty();
 }
 
 FlightResult Simulation::take_result() { return std::move(result_); }

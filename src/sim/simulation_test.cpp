@@ -283,6 +283,45 @@ TEST(Simulation, EventsNameEveryWaypointAndTelemetryIsPeriodic) {
   EXPECT_EQ(r.events.back().kind, EventKind::kFinished);
 }
 
+// The tracking verdict: a flight that ends without a collision is not "fine" when the aircraft
+// could not hold the altitude, airspeed or path it was commanded.
+TEST(Simulation, TheTrackingVerdictSaysWhenThePlanWasNotHeld) {
+  const world::World w = world::generate_city(paper_city(1));
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 50), ned_from(0, 800, 50)};  // east, along the first street
+  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+    SimParams p = guidance_params(1);
+    p.model = model;
+    const std::string what = vehicle::to_string(model);
+    const FlightResult calm = fly(w, m, p);
+    ASSERT_EQ(calm.status, SimStatus::kOk) << calm.message;
+    EXPECT_TRUE(calm.summary.tracking_held) << what << ": " << calm.summary.tracking_exceeded.size();
+    EXPECT_EQ(calm.summary.altitude_bound_m, std::max(m.flight.clearance_m, kMinTrackingBoundM));
+    EXPECT_LT(calm.summary.max_altitude_error_m, calm.summary.altitude_bound_m);
+    EXPECT_LT(calm.summary.max_airspeed_error_mps, calm.summary.airspeed_bound_mps);
+
+    // A tighter bound than the flight kept is named, with the value that broke it.
+    SimParams tight = p;
+    tight.tracking.cross_track_m = 1e-4;
+    const FlightResult strict = fly(w, m, tight);
+    EXPECT_FALSE(strict.summary.tracking_held) << what;
+    ASSERT_FALSE(strict.summary.tracking_exceeded.empty());
+    EXPECT_NE(strict.summary.tracking_exceeded[0].find("cross-track"), std::string::npos);
+  }
+  // A 30 m/s updraft carries the 6-DOF aircraft far above its altitude without a collision.
+  SimParams updraft = guidance_params(1);
+  updraft.model = vehicle::ModelKind::kSixDof;
+  updraft.wind.steady_ned_mps = {0.0, 0.0, -30.0};
+  const FlightResult r = fly(w, m, updraft);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  EXPECT_FALSE(r.summary.collided);
+  EXPECT_FALSE(r.summary.tracking_held);
+  EXPECT_GT(r.summary.max_altitude_error_m, 100.0);
+  bool named = false;
+  for (const std::string& e : r.summary.tracking_exceeded) named = named || e.find("altitude error") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
 TEST(Simulation, AFlightThatWouldTakeTooManyStepsIsRefusedAtOnce) {
   const world::World w = world::generate_city(paper_city(1));
   Mission m;

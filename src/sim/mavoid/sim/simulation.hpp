@@ -32,6 +32,17 @@ struct Mission {
   planning::FlightConstraints flight;
 };
 
+// What "the aircraft held the plan" means, for the tracking verdict. The planner kept
+// clearance_m round every leg and corner, sideways and vertically, so an error beyond it is where
+// the plan's margin no longer covers the flight; unset bounds take that clearance (at least
+// kMinTrackingBoundM, so that a zero-clearance plan still has a bound that can be met).
+struct TrackingBounds {
+  std::optional<double> cross_track_m;   // horizontal, from the kappa-trajectory, outside avoidances
+  std::optional<double> altitude_m;      // from the commanded altitude, the whole flight
+  double airspeed_fraction = 0.25;       // |airspeed - commanded| at most this fraction of it
+};
+inline constexpr double kMinTrackingBoundM = 2.0;
+
 struct SimParams {
   double dt_s = 0.01;                 // 100 Hz
   double max_time_s = 0.0;            // 0: three times the path at the slowest groundspeed, plus 60 s
@@ -52,6 +63,7 @@ struct SimParams {
   bool laser_enabled = false;
   vehicle::LaserParams laser;
   vehicle::ReactiveParams reactive;
+  TrackingBounds tracking;
 };
 
 std::string validate(const SimParams& p);
@@ -144,6 +156,19 @@ struct FlightSummary {
   double distance_flown_m = 0.0;
   std::size_t waypoints_reached = 0;
   std::string end_reason;           // "finished", "collision", "timeout"
+  // How well the aircraft held the plan (true state against the autopilot's commands).
+  // max_cross_track_m without the rejoins after avoidances: from a resume until the aircraft is
+  // first back within the cross-track bound, it is returning to the plan on purpose.
+  double max_cross_track_tracking_m = 0.0;
+  double max_altitude_error_m = 0.0;   // |altitude - commanded altitude|
+  double max_airspeed_error_mps = 0.0; // |airspeed - commanded airspeed|
+  double min_airspeed_mps = 0.0;
+  // The tracking verdict: held when every error above stayed within SimParams::tracking's
+  // bounds (and, for the 6-DOF model, the airspeed never fell below the airframe's minimum);
+  // otherwise `tracking_exceeded` names each bound broken, with the worst value and when.
+  bool tracking_held = true;
+  std::vector<std::string> tracking_exceeded;
+  double cross_track_bound_m = 0.0, altitude_bound_m = 0.0, airspeed_bound_mps = 0.0;  // the bounds used
 };
 
 enum class SimStatus { kOk, kBadInput, kTrimFailed };
@@ -199,6 +224,9 @@ class Simulation {
   bool done_ = false;
   std::uint64_t steps_ = 0;
   double max_time_s_ = 0.0;
+  double max_altitude_error_t_s_ = 0.0, max_airspeed_error_t_s_ = 0.0, min_airspeed_t_s_ = 0.0;
+  bool rejoining_ = false;  // resumed after an avoidance, not yet back within the cross-track bound
+  void judge_tracking();
   double next_telemetry_s_ = 0.0, next_clearance_s_ = 0.0;
   double last_clearance_m_ = 0.0;
   double cross_track_sq_sum_ = 0.0;
