@@ -341,6 +341,50 @@ std::string validate_propeller(const Airframe& a) {
   return {};
 }
 
+// Ranges a real aircraft of this class has; docs/flight-simulation.md ("Physical ranges")
+// gives the source of each. A value outside is a typo or a unit error (c_d0 = 1e300 flew at
+// 75 m/s and "finished"), not an aircraft. Signs: the aircraft must be statically stable in
+// pitch and yaw and damped in pitch, roll and yaw, which is what the autopilot's loop design
+// assumes (Beard and McLain 2012, ch. 5-6; Nelson 1998, ch. 2-3).
+struct PhysicalRange {
+  const char* name;
+  double value;
+  double lo, hi;
+  bool lo_open, hi_open;
+};
+
+std::string validate_physical_ranges(const Airframe& a) {
+  const PhysicalRange ranges[] = {
+      {"mass_kg", a.mass_kg, 0.0, 1500.0, true, false},
+      {"wingspan_m", a.wingspan_m, 0.0, 40.0, true, false},
+      {"wing_area_m2", a.wing_area_m2, 0.0, 200.0, true, false},
+      {"chord_m", a.chord_m, 0.0, 10.0, true, false},
+      {"air_density_kgm3", a.air_density_kgm3, 0.3, 1.6, false, false},
+      {"c_l0", a.c_l0, -1.0, 1.5, false, false},
+      {"c_l_alpha", a.c_l_alpha, 0.0, 7.2, true, false},
+      {"c_d0", a.c_d0, 0.0, 0.5, false, false},
+      {"c_d_p", a.c_d_p, 0.0, 0.5, false, false},
+      {"c_d_alpha", a.c_d_alpha, 0.0, 5.0, false, false},
+      {"c_m_alpha", a.c_m_alpha, -20.0, 0.0, false, true},
+      {"c_m_q", a.c_m_q, -200.0, 0.0, false, true},
+      {"c_ell_p", a.c_ell_p, -5.0, 0.0, false, true},
+      {"c_ell_beta", a.c_ell_beta, -5.0, 0.0, false, false},
+      {"c_n_beta", a.c_n_beta, 0.0, 5.0, false, false},
+      {"c_n_r", a.c_n_r, -5.0, 0.0, false, true},
+      {"max_airspeed_mps", a.max_airspeed_mps, 0.0, 100.0, true, false},
+  };
+  for (const PhysicalRange& r : ranges) {
+    const bool above_lo = r.lo_open ? r.value > r.lo : r.value >= r.lo;
+    const bool below_hi = r.hi_open ? r.value < r.hi : r.value <= r.hi;
+    if (!(above_lo && below_hi)) {
+      return fmt::format("airframe '{}': {} = {} is out of the physical range {}{:g}, {:g}{} (docs/flight-simulation.md, "
+                         "\"Physical ranges\")",
+                         a.name, r.name, r.value, r.lo_open ? "(" : "[", r.lo, r.hi, r.hi_open ? ")" : "]");
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string validate(const Airframe& a) {
@@ -450,6 +494,7 @@ std::string validate(const Airframe& a) {
   if (a.propulsion == Propulsion::kPropellerPolynomial) {
     if (std::string bad = validate_propeller(a); !bad.empty()) return bad;
   }
+  if (std::string bad = validate_physical_ranges(a); !bad.empty()) return bad;
   const double jxz_sq = a.jxz_kgm2 * a.jxz_kgm2;
   if (!(a.jx_kgm2 * a.jz_kgm2 > jxz_sq)) {
     return fmt::format("airframe '{}': jxz_kgm2 = {} is out of range (must have jxz_kgm2^2 = {} "

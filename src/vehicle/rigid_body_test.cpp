@@ -286,6 +286,47 @@ TEST(Airframe, RejectsNegativeMassNamingTheField) {
   EXPECT_EQ(m, "airframe 'zagi': mass_kg = -1 is out of range (must be > 0)");
 }
 
+// Every built-in airframe lies inside the physical ranges; each range refuses a value just
+// outside it (both ends, where the end is finite) and takes one just inside.
+TEST(Airframe, PhysicalRangesTakeTheBuiltInsAndRefuseJustOutside) {
+  for (const char* name : {"aerosonde", "zagi", "ultrastick25e"}) EXPECT_EQ(validate(*builtin_airframe(name)), "") << name;
+  struct Case {
+    double Airframe::*field;
+    const char* name;
+    double lo, hi;
+    bool lo_open, hi_open;
+  };
+  const Case cases[] = {
+      {&Airframe::mass_kg, "mass_kg", 0.0, 1500.0, true, false},
+      {&Airframe::air_density_kgm3, "air_density_kgm3", 0.3, 1.6, false, false},
+      {&Airframe::c_d0, "c_d0", 0.0, 0.5, false, false},
+      {&Airframe::c_l_alpha, "c_l_alpha", 0.0, 7.2, true, false},
+      {&Airframe::c_m_alpha, "c_m_alpha", -20.0, 0.0, false, true},
+      {&Airframe::c_m_q, "c_m_q", -200.0, 0.0, false, true},
+      {&Airframe::c_ell_p, "c_ell_p", -5.0, 0.0, false, true},
+      {&Airframe::c_n_beta, "c_n_beta", 0.0, 5.0, false, false},
+      {&Airframe::c_n_r, "c_n_r", -5.0, 0.0, false, true},
+  };
+  for (const Case& c : cases) {
+    for (const double v : {c.lo - 1e-6, c.hi + 1e-6, c.lo_open ? c.lo : c.lo - 1.0, c.hi_open ? c.hi : c.hi + 1.0, 1e300}) {
+      Airframe a = aerosonde_airframe();
+      a.*c.field = v;
+      const std::string m = validate(a);
+      EXPECT_TRUE(contains(m, c.name)) << c.name << " = " << v << ": '" << m << "'";
+    }
+    for (const double v : {c.lo + 1e-3 * (c.hi - c.lo), c.hi - 1e-3 * (c.hi - c.lo)}) {
+      Airframe a = aerosonde_airframe();
+      a.*c.field = v;
+      const std::string m = validate(a);
+      EXPECT_FALSE(contains(m, std::string(c.name) + " =")) << c.name << " = " << v << ": " << m;
+    }
+  }
+  Airframe a = aerosonde_airframe();
+  a.c_d0 = -1.0;
+  EXPECT_EQ(validate(a), "airframe 'aerosonde': c_d0 = -1 is out of the physical range [0, 0.5] (docs/flight-simulation.md, "
+                         "\"Physical ranges\")");
+}
+
 TEST(Airframe, RejectsProductOfInertiaTooLarge) {
   Airframe a = zagi_airframe();
   a.jxz_kgm2 = std::sqrt(a.jx_kgm2 * a.jz_kgm2);  // Jx Jz - Jxz^2 = 0: singular inertia
