@@ -61,6 +61,8 @@ accepted plan "${quick[@]}" --time-limit 1e-3
 accepted plan "${quick[@]}" --time-limit 1e6
 outside plan "${quick[@]}" --time-limit 1.000001e6
 outside plan "${quick[@]}" --time-limit 1e10
+outside plan --blocks 3 --quiet --max-iterations 10000001
+accepted plan --blocks 3 --quiet --max-iterations 1e7
 outside plan "${quick[@]}" --max-turn 0
 accepted plan "${quick[@]}" --max-turn 90
 outside plan "${quick[@]}" --max-climb -1

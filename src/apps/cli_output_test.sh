@@ -90,7 +90,7 @@ quick_plan --out link/ --seed 3 || fail "--out through a symlink"
 # removes what the killed one left.
 for sig in INT TERM KILL; do
   rm -rf long
-  "$mavoid" plan --anytime --time-limit 20 --max-iterations 100000000 --quiet --out long &
+  "$mavoid" plan --anytime --time-limit 20 --max-iterations 10000000 --quiet --out long &
   pid=$!
   for _ in $(seq 100); do
     compgen -G "long.tmp-*" > /dev/null && break

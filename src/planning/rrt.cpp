@@ -28,7 +28,10 @@ std::string validate(const PlannerParams& p) {
   if (std::string why = validate(p.flight); !why.empty()) return why;
   if (!(p.step_m >= 0.0) || !std::isfinite(p.step_m)) return fmt::format("step_m = {} is out of range: must be >= 0", p.step_m);
   if (!(p.goal_bias >= 0.0 && p.goal_bias <= 1.0)) return fmt::format("goal_bias = {} is out of range: 0 to 1", p.goal_bias);
-  if (p.max_iterations == 0) return "max_iterations = 0 is out of range: must be >= 1";
+  if (p.max_iterations == 0 || p.max_iterations > kMaxIterations)
+    return fmt::format("max_iterations = {} is out of range [1, {:.0e}] (the tree grows by up to one node an "
+                       "iteration)",
+                       p.max_iterations, static_cast<double>(kMaxIterations));
   return {};
 }
 

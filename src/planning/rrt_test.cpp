@@ -105,6 +105,14 @@ TEST(Rrt, InvalidEndpointsSayWhatAndWhere) {
   r = plan_path(w, ned_from(0, 0, 50), ned_from(800, 800, 50), bad, rng);
   EXPECT_EQ(r.status, PlanStatus::kInvalidParameters);
   EXPECT_NE(r.message.find("kappa"), std::string::npos);
+  bad = paper_params();
+  for (const std::size_t n : {std::size_t{0}, kMaxIterations + 1, std::size_t{18446744073709551615ULL}}) {
+    bad.max_iterations = n;
+    r = plan_path(w, ned_from(0, 0, 50), ned_from(800, 800, 50), bad, rng);
+    EXPECT_EQ(r.status, PlanStatus::kInvalidParameters) << n;
+    EXPECT_NE(r.message.find("max_iterations"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("out of range [1, 1e+07]"), std::string::npos) << r.message;
+  }
 }
 
 TEST(Rrt, AGoalOnTheStartOrStraightAboveItIsRefused) {

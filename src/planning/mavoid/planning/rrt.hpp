@@ -68,6 +68,9 @@ struct PlanBudget {
   std::function<void()> on_first_path;
 };
 
+// The largest iteration budget: a tree of up to 1e7 nodes, about 1 GB with its index.
+inline constexpr std::size_t kMaxIterations = 10'000'000;
+
 // A goal closer to the start than this horizontally is refused (kGoalInvalid): no leg to fly.
 inline constexpr double kMinStartGoalDistanceM = 1.0;
 
