@@ -25,7 +25,7 @@ endif()
 # flight_io_test: scenario and airframe files, flight reports and pictures. It reads the shipped
 # scenarios/ and airframes/ from the source tree; FlightResults are made by hand, so it does not
 # depend on the simulator's behaviour.
-set(MAVOID_TEST_LIBS mavoid_io fmt::fmt)
+set(MAVOID_TEST_LIBS mavoid_io fmt::fmt yaml-cpp)
 mavoid_test(flight_io_test flight_io_test.cpp)
 if(TARGET flight_io_test)
   target_compile_definitions(flight_io_test PRIVATE MAVOID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "mavoid/io/flight_report.hpp"
 #include "mavoid/io/scenario.hpp"
@@ -387,6 +388,61 @@ TEST(Scenario, WorldPathsResolveAgainstTheScenarioFolder) {
   ASSERT_TRUE(s.origin.has_value());
   EXPECT_EQ(s.origin->alt_m, 0.0);
   EXPECT_EQ(s.flight.mode, planning::AltitudeMode::kConstantHeight);
+}
+
+// Every number in every shipped scenario, replaced in the file's text by a value that lies in
+// no field's range: the scenario must be refused, naming the field. The numbers are found by
+// walking the parsed files, so a field added to a shipped scenario is tested without this test
+// changing.
+struct NumberInFile {
+  std::string path;   // "mission.start[0]"
+  std::size_t offset;  // where its text starts in the file
+  std::size_t length;
+};
+
+void each_number(const YAML::Node& node, const std::string& path, std::vector<NumberInFile>& out) {
+  if (node.IsScalar()) {
+    const std::string text = node.Scalar();
+    char* end = nullptr;
+    std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size())
+      out.push_back({path, static_cast<std::size_t>(node.Mark().pos), text.size()});
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) each_number(node[i], fmt::format("{}[{}]", path, i), out);
+  } else if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it)
+      each_number(it->second, path.empty() ? it->first.as<std::string>() : path + "." + it->first.as<std::string>(), out);
+  }
+}
+
+TEST(ScenarioErrors, EveryNumberOfEveryShippedScenarioRefusesValuesOutsideAnyRange) {
+  std::size_t checked = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+    std::vector<NumberInFile> numbers;
+    each_number(YAML::Load(text), "", numbers);
+    ASSERT_FALSE(numbers.empty()) << entry.path();
+    for (const NumberInFile& n : numbers) {
+      ASSERT_EQ(YAML::Load(text.substr(n.offset, n.length)).Scalar(), text.substr(n.offset, n.length)) << n.path;
+      const std::string last = n.path.substr(n.path.find_last_of('.') + 1);
+      const std::string field = last.substr(0, last.find('['));
+      for (const char* bad : {".nan", ".inf", "-.inf", "1e309", "1e300", "-1e300", "''", "abc"}) {
+        std::string changed = text;
+        changed.replace(n.offset, n.length, bad);
+        const io::ScenarioLoad r = io::parse_scenario(changed, "s.yaml", (kSource / "scenarios").string());
+        EXPECT_FALSE(r.ok()) << entry.path().filename() << ": " << n.path << " = " << bad << " was accepted";
+        if (!r.ok()) {
+          EXPECT_NE(r.error.find(field), std::string::npos) << n.path << " = " << bad << ": " << r.error;
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100u);
 }
 
 TEST(ScenarioErrors, AFileWithSeveralDocumentsIsRefused) {
