@@ -1,5 +1,7 @@
 #include "fly_command.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -213,16 +215,30 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
 
 // Steps the simulation, paced by the wall clock when asked (the only clock in the flight).
 // truth: the world flown in; map: the one planned in, which the aircraft carries.
+// A flight that runs longer than a second of wall time shows its progress on a terminal.
 sim::FlightResult run_simulation(const world::World& truth, const world::World& map, const sim::Mission& m,
-                                 const sim::SimParams& p, bool real_time) {
-  if (!real_time) return sim::fly(truth, m, p, &map);
+                                 const sim::SimParams& p, bool real_time, bool quiet) {
   sim::Simulation simulation(truth, m, p, &map);
   if (!simulation.init().empty()) return simulation.take_result();
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const bool show = !quiet && ::isatty(STDERR_FILENO) != 0;
+  auto next_report = t0 + std::chrono::seconds(1);
+  bool reported = false;
+  std::uint64_t steps = 0;
   while (simulation.step()) {
-    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                           std::chrono::duration<double>(simulation.time_s())));
+    if (real_time)
+      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(simulation.time_s())));
+    if (show && (++steps & 1023U) == 0 && Clock::now() >= next_report) {
+      std::cerr << fmt::format("\rmavoid fly: {:.0f} s of at most {:.0f} s flown", simulation.time_s(),
+                               simulation.max_time_s())
+                << std::flush;
+      reported = true;
+      next_report = Clock::now() + std::chrono::milliseconds(500);
+    }
   }
+  if (reported) std::cerr << "\n";
   return simulation.take_result();
 }
 
@@ -427,7 +443,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       sc.popups.push_back(b);
     }
     const world::World truth = sc.popups.empty() ? w : sim::with_popups(w, sc.popups);
-    const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time);
+    const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time, o.plan.quiet);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (result.status != sim::SimStatus::kOk) throw BadInput{result.message};
 

@@ -199,6 +199,8 @@ class Simulation {
   bool step();
   [[nodiscard]] bool done() const { return done_; }
   [[nodiscard]] double time_s() const;
+  // The simulated time the flight may take at most (valid after init).
+  [[nodiscard]] double max_time_s() const { return max_time_s_; }
   [[nodiscard]] const vehicle::AircraftState& truth() const;
   [[nodiscard]] const vehicle::Autopilot& autopilot() const { return *autopilot_; }
   [[nodiscard]] const FlightResult& result() const { return result_; }
