@@ -84,13 +84,18 @@ quick_plan --out newdir/ || fail "--out newdir/"
 [ -f s3/s5/path.json ] || fail "--out ../s5 wrote no s3/s5/path.json"
 ln -s newdir link
 quick_plan --out link/ --seed 3 || fail "--out through a symlink"
-[ -L link ] && [ -f newdir/manifest.json ] || fail "--out through a symlink replaced the link"
+[ -L link ] || fail "--out through a symlink replaced the link"
+grep -q '"seed": 3' newdir/path.json || fail "--out through a symlink did not write into the folder it points to"
+ln -s plain.txt link-to-file
+refused "a link to a file" "symbolic link to a file" quick_plan --out link-to-file --force
 
 # 4. Interrupted runs: SIGINT and SIGTERM remove the staging folder; after kill -9, the next run
 # removes what the killed one left.
 for sig in INT TERM KILL; do
   rm -rf long
-  "$mavoid" plan --anytime --time-limit 20 --max-iterations 10000000 --quiet --out long &
+  # A script's background job starts with SIGINT ignored; a user's Ctrl-C reaches a foreground
+  # run with it at its default, as here.
+  env --default-signal=INT,TERM "$mavoid" plan --anytime --time-limit 20 --max-iterations 10000000 --quiet --out long &
   pid=$!
   for _ in $(seq 100); do
     compgen -G "long.tmp-*" > /dev/null && break
@@ -113,6 +118,18 @@ for sig in INT TERM KILL; do
   fi
   [ -e long ] && [ "$sig" != KILL ] && fail "$sig: an interrupted first run left a folder 'long'"
 done
+
+# A signal the caller set to be ignored (nohup, a script's background job) stays ignored.
+rm -rf ignored
+bash -c 'trap "" HUP INT; exec "$0" plan --anytime --time-limit 1.5 --max-iterations 10000000 --quiet --out ignored' \
+  "$mavoid" &
+pid=$!
+sleep 0.5
+kill -s HUP "$pid" 2>/dev/null
+kill -s INT "$pid" 2>/dev/null
+wait "$pid"
+rc=$?
+[ "$rc" -eq 0 ] && [ -f ignored/path.json ] || fail "an ignored SIGHUP/SIGINT ended the run (exit $rc)"
 
 # 5. The campaign is refused before any flight, not after them.
 start=$(date +%s)

@@ -1,9 +1,8 @@
 #include "cli_support.hpp"
 
-#include <cctype>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -41,33 +40,49 @@ geometry::Vec3 parse_point(const std::string& text, const char* option) {
 
 namespace {
 
-// The value as a finite double, or an empty optional: the whole text must be the number.
+// The value as a finite double, or an empty optional: the whole text must be one decimal
+// number (from_chars: no hexadecimal, no leading '+' or space; "1e-320" is a number, 1e309 not).
 std::optional<double> strict_double(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) != 0) return std::nullopt;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  double v = 0.0;
+  const char* first = text.c_str();
+  const char* last = first + text.size();
+  const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
+  if (text.empty() || end != last || ec == std::errc::invalid_argument || !std::isfinite(v)) return std::nullopt;
+  if (ec == std::errc::result_out_of_range && std::abs(v) > 1.0) return std::nullopt;  // overflow, not underflow
+  return v;
+}
+
+// Plain digits (with a '-' where allowed) as the exact 64-bit integer, or an empty optional.
+template <class Int>
+std::optional<Int> strict_integer(const std::string& text) {
+  Int v = 0;
+  const char* first = text.c_str();
+  const char* last = first + text.size();
+  const auto [end, ec] = std::from_chars(first, last, v);
+  if (text.empty() || end != last || ec != std::errc()) return std::nullopt;
   return v;
 }
 
 CLI::Validator finite_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        if (!strict_double(text)) return fmt::format("'{}' is not a finite number", text);
+        if (!strict_double(text)) return fmt::format("'{}' is not a finite decimal number", text);
         return "";
       },
       "FINITE");
 }
 
-// Whole numbers up to 2^53 (exactly representable, so "1e9" means 1000000000 exactly).
+// Whole numbers: digits exactly as 64-bit integers; a decimal or exponent form ("1e9") when it
+// is a whole number up to 2^53, where doubles are exact.
 CLI::Validator whole_number(bool allow_negative) {
   return CLI::Validator(
       [allow_negative](std::string& text) -> std::string {
-        constexpr double kLargest = 9007199254740992.0;  // 2^53
-        const std::string range = allow_negative ? "from -2^53 to 2^53" : "from 0 to 2^53";
+        const std::string range = allow_negative ? "from -2^63 to 2^63 - 1" : "from 0 to 2^64 - 1";
+        if (allow_negative ? strict_integer<std::int64_t>(text).has_value() : strict_integer<std::uint64_t>(text).has_value())
+          return "";
+        constexpr double kLargestExact = 9007199254740992.0;  // 2^53
         const auto v = strict_double(text);
-        if (!v || std::floor(*v) != *v || std::abs(*v) > kLargest || (!allow_negative && (*v < 0.0 || text.front() == '-')))
+        if (!v || std::floor(*v) != *v || std::abs(*v) > kLargestExact || (!allow_negative && (*v < 0.0 || text.front() == '-')))
           return fmt::format("'{}' is not a whole number {}", text, range);
         text = fmt::format("{:.0f}", *v);
         return "";

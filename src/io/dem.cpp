@@ -2,6 +2,7 @@
 #include "mavoid/io/dem.hpp"
 
 #include <cpl_error.h>
+#include <cpl_vsi.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -189,8 +191,13 @@ struct Source {
 // pit that no one measured. Every cell token must be a finite number; missing cells are marked
 // with the header's NODATA_value, which GDAL does honour.
 std::string ascii_grid_problem(const std::string& path, std::size_t cols) {
-  std::string text, error;
-  if (!read_input_file(path, kMaxWorldFileBytes, &text, &error)) return error;
+  // Through GDAL's virtual file layer, so that a grid inside a zip (/vsizip/...) is read too.
+  GByte* bytes = nullptr;
+  vsi_l_offset size = 0;
+  if (!VSIIngestFile(nullptr, path.c_str(), &bytes, &size, static_cast<GIntBig>(kMaxWorldFileBytes)))
+    return fmt::format("{}: cannot be read whole (larger than {} MiB, or unreadable)", path, kMaxWorldFileBytes >> 20);
+  const std::string text(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(size));
+  VSIFree(bytes);
   std::size_t pos = 0, cell = 0;
   bool in_header = true;
   while (pos < text.size()) {
@@ -212,9 +219,12 @@ std::string ascii_grid_problem(const std::string& path, std::size_t cols) {
       }
     }
     in_header = false;
-    char* stop = nullptr;
-    const double v = std::strtod(token.c_str(), &stop);
-    if (stop != token.c_str() + token.size() || !std::isfinite(v))
+    // Decimal only, as GDAL reads it: "0x10" would pass strtod and be read as 0 m.
+    double v = 0.0;
+    const char* first = token.c_str();
+    if (*first == '+') ++first;
+    const auto [stop, ec] = std::from_chars(first, token.c_str() + token.size(), v, std::chars_format::general);
+    if (stop != token.c_str() + token.size() || ec != std::errc() || !std::isfinite(v))
       return fmt::format("{}: the cell at row {}, column {} is '{}', not a finite height; mark missing cells with "
                          "the header's NODATA_value",
                          path, cell / cols + 1, cell % cols + 1, token);

@@ -320,7 +320,7 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   EXPECT_NE(d.error.find("NaN"), std::string::npos) << d.error;
 
   // GDAL's ASCII grid driver reads these as 0 m; each is refused with its row and column.
-  for (const char* cell : {"nan", "NaN", "-nan", "inf", "-", "1.2.3", "4x"}) {
+  for (const char* cell : {"nan", "NaN", "-nan", "inf", "-", "1.2.3", "4x", "0x10", "1e309"}) {
     const std::string asc = dir.file("cells.asc");
     write_text(asc, fmt::format("ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 30\nNODATA_value -9999\n"
                                 "1 2 3\n4 {} 6\n",

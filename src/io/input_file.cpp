@@ -1,5 +1,6 @@
 #include "mavoid/io/input_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -24,6 +25,25 @@ std::string check_input_file(const std::string& path, bool allow_folder) {
       return fmt::format("{}: cannot be examined: {}", path, ec ? ec.message() : "unknown error");
     default: return fmt::format("{}: is a device, pipe or socket, not a regular file", path);
   }
+}
+
+std::string on_disk_path(const std::string& path) {
+  if (path.rfind("/vsi", 0) != 0) return path;
+  const std::size_t slash = path.find('/', 1);
+  if (slash == std::string::npos) return path;
+  std::string rest = path.substr(slash + 1);
+  rest.erase(std::remove(rest.begin(), rest.end(), '{'), rest.end());  // "/vsizip/{archive}/member"
+  rest.erase(std::remove(rest.begin(), rest.end(), '}'), rest.end());
+  if (rest.rfind("/vsi", 0) == 0) return on_disk_path(rest);
+  // The longest leading part of the rest that is a file on disk.
+  std::string best = rest;
+  std::error_code ec;
+  for (std::size_t end = rest.find('/', 1); ; end = rest.find('/', end + 1)) {
+    const std::string prefix = rest.substr(0, end);
+    if (fs::is_regular_file(prefix, ec)) best = prefix;
+    if (end == std::string::npos) break;
+  }
+  return best;
 }
 
 bool read_input_file(const std::string& path, std::uintmax_t max_bytes, std::string* text, std::string* error) {

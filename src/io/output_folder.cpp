@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mavoid/io/atomic_file.hpp"
+#include "mavoid/io/input_file.hpp"
 
 namespace mavoid::io {
 
@@ -42,6 +43,16 @@ void unregister_locked(const fs::path& p) {
 }
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+fs::file_type type_of(const fs::path& p) {
+  std::error_code ec;
+  return fs::symlink_status(p, ec).type();
+}
+
+bool folder_is_empty(const fs::path& p) {
+  std::error_code ec;
+  return fs::directory_iterator(p, ec) == fs::directory_iterator() && !ec;
+}
 
 bool read_whole(const fs::path& p, std::string* out) {
   std::ifstream in(p, std::ios::binary);
@@ -76,40 +87,42 @@ bool process_alive(long pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
-// The staging and left-over folders of earlier runs for this target whose process is gone:
-// "<name>.tmp-<pid>" (staging, or after an interrupted swap the replaced output) and
-// "<name>.old-<pid>" (what earlier versions left). Only folders that are provably mavoid's are
-// removed: those with the staging marker, and complete outputs of mavoid's.
+// A folder "<name>.tmp-<pid>" that this program made as a staging folder: it holds the marker
+// with that pid (or, killed while writing it, the start of that pid), or it is empty (killed
+// between making the folder and writing the marker). Nothing else is ever removed as stale (a
+// user's "out.old-2024", or a complete output renamed by hand, stays).
+bool is_marked_staging(const fs::path& folder) {
+  const std::string entry = folder.filename().string();
+  const std::size_t dash = entry.rfind(".tmp-");
+  if (dash == std::string::npos) return false;
+  const std::string digits = entry.substr(dash + 5);
+  if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  if (type_of(folder) != fs::file_type::directory) return false;
+  if (folder_is_empty(folder)) return true;
+  if (type_of(folder / kStagingMarkerName) != fs::file_type::regular) return false;
+  std::string marker;
+  if (!read_whole(folder / kStagingMarkerName, &marker)) return false;
+  if (!marker.empty() && marker.back() == '\n') marker.pop_back();
+  return digits.compare(0, marker.size(), marker) == 0;
+}
+
+// The staging folders of earlier runs for this target whose process is gone (killed with -9).
 void remove_stale_staging(const fs::path& target) {
   std::error_code ec;
-  const fs::path parent = target.parent_path();
-  const std::string name = target.filename().string();
-  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+  const std::string prefix = target.filename().string() + ".tmp-";
+  for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
     const std::string entry = it->path().filename().string();
-    for (const char* kind : {".tmp-", ".old-"}) {
-      const std::string prefix = name + kind;
-      if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) continue;
-      const std::string digits = entry.substr(prefix.size());
-      if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) || digits.size() > 9)
-        continue;
-      if (process_alive(std::stol(digits))) continue;
-      std::error_code e2;
-      if (!fs::is_directory(fs::symlink_status(it->path(), e2))) continue;
-      const bool marked = fs::is_regular_file(fs::symlink_status(it->path() / kStagingMarkerName, e2));
-      if (marked || check_owned_output(it->path()).owned) fs::remove_all(it->path(), e2);
-    }
+    if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) continue;
+    if (!is_marked_staging(it->path())) continue;
+    const std::string digits = entry.substr(prefix.size());
+    if (process_alive(std::stol(digits))) continue;
+    std::error_code e2;
+    fs::remove_all(it->path(), e2);
   }
 }
 
-fs::file_type type_of(const fs::path& p) {
-  std::error_code ec;
-  return fs::symlink_status(p, ec).type();
-}
 
-bool folder_is_empty(const fs::path& p) {
-  std::error_code ec;
-  return fs::directory_iterator(p, ec) == fs::directory_iterator() && !ec;
-}
 
 // Whether the target may be replaced by this run; empty when it may, else why not. Sets
 // *had_something when the target exists.
@@ -159,7 +172,8 @@ OwnershipCheck check_owned_output(const fs::path& folder) {
     return out;
   }
   const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  if (!doc.is_object() || doc.value("written_by", "") != "mavoid" || !doc.contains("files") || !doc["files"].is_array()) {
+  if (!doc.is_object() || !doc.contains("written_by") || doc["written_by"] != "mavoid" || !doc.contains("files") ||
+      !doc["files"].is_array()) {
     out.reason = fmt::format("its {} is not one of mavoid's", kManifestName);
     return out;
   }
@@ -214,6 +228,17 @@ std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& target, cons
   };
   if (target.empty()) return refuse("expected the name of a folder to write the output to");
   std::error_code ec;
+  {
+    // A link to a folder names that folder; a link to anything else is refused, even forced
+    // (replacing it would replace a file somewhere else).
+    std::string given = target;
+    while (given.size() > 1 && given.back() == '/') given.pop_back();
+    if (type_of(given) == fs::file_type::symlink) {
+      const fs::file_type pointed = fs::status(given, ec).type();
+      if (pointed == fs::file_type::not_found) return refuse("it is a symbolic link to nothing");
+      if (pointed != fs::file_type::directory) return refuse("it is a symbolic link to a file, not to a folder");
+    }
+  }
   const fs::path resolved_target = resolved(target, ec);
   if (ec) return refuse(fmt::format("cannot resolve the path: {}", ec.message()));
   if (resolved_target == resolved_target.root_path()) return refuse("the root folder is never an output folder");
@@ -225,7 +250,7 @@ std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& target, cons
   for (const std::string& input : options.inputs) {
     if (input.empty()) continue;
     std::error_code e2;
-    const fs::path in = resolved(input, e2);
+    const fs::path in = resolved(on_disk_path(input), e2);
     if (!e2 && is_within(in, resolved_target))
       return refuse(fmt::format("it holds {}, an input of this run; write the output elsewhere", input));
   }
@@ -239,24 +264,26 @@ std::unique_ptr<OutputFolder> OutputFolder::open(const std::string& target, cons
   if (ec || !fs::is_directory(parent)) return refuse(fmt::format("cannot create the folder {}: {}", parent.string(),
                                                                  ec ? ec.message() : "a file is in the way"));
   remove_stale_staging(resolved_target);
-  out->staging_ = resolved_target;
-  out->staging_ += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
-  if (type_of(out->staging_) != fs::file_type::not_found) {
-    // Left by an earlier process with this same id (ids are reused): removed if it is mavoid's.
-    if (type_of(out->staging_ / kStagingMarkerName) == fs::file_type::regular || check_owned_output(out->staging_).owned)
-      fs::remove_all(out->staging_, ec);
-    else
-      return refuse(fmt::format("{} is in the way and is not mavoid's", out->staging_.string()));
-  }
+  fs::path staging = resolved_target;
+  staging += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  // Left by an earlier process with this same id (ids are reused): removed only if it is a
+  // staging folder of mavoid's; anything else there is refused, and kept.
+  if (type_of(staging) != fs::file_type::not_found && is_marked_staging(staging)) fs::remove_all(staging, ec);
+  if (type_of(staging) != fs::file_type::not_found)
+    return refuse(fmt::format("{} is in the way and is not a staging folder of mavoid's; move it away", staging.string()));
   {
     std::lock_guard<std::mutex> lock(registry_mutex());
-    if (!fs::create_directory(out->staging_, ec) || ec)
-      return refuse(fmt::format("cannot create {}: {}", out->staging_.string(), ec.message()));
+    if (!fs::create_directory(staging, ec) || ec)
+      return refuse(fmt::format("cannot create {}: {}", staging.string(), ec ? ec.message() : "it appeared meanwhile"));
+    out->staging_ = staging;  // from here on the folder is this run's, to remove when abandoned
     registry().push_back(out->staging_);
   }
-  std::string why;
-  if (!write_file_atomically((out->staging_ / kStagingMarkerName).string(), std::to_string(::getpid()) + "\n", &why))
-    return refuse(why);
+  // Written in place, not through a temporary name: a run killed while writing it leaves a marker
+  // that a later run still recognises (see is_marked_staging).
+  std::ofstream marker(out->staging_ / kStagingMarkerName, std::ios::binary);
+  marker << ::getpid() << "\n";
+  marker.close();
+  if (!marker) return refuse(fmt::format("cannot write {}", (out->staging_ / kStagingMarkerName).string()));
   return out;
 }
 
@@ -337,7 +364,21 @@ bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* 
       return false;
     }
   } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
-    fs::remove_all(staging_, ec);  // now the earlier output
+    // staging_ now holds what was the target. A file added to it between the check above and
+    // the exchange would be lost with it: check again, and swap back if it is not mavoid's now.
+    bool had = false;
+    if (std::string why = may_replace(staging_, options_.force, &had); !why.empty()) {
+      ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE);
+      fs::path kept = target_;
+      kept += fmt::format(".kept-{}", static_cast<long>(::getpid()));
+      fs::rename(staging_, kept, ec);
+      unregister_locked(staging_);
+      committed_ = true;
+      *error = fmt::format("{} '{}' changed while the run went on ({}), and was left as it is; the new output is in {}",
+                           options_.option_name, target_.string(), why, ec ? staging_.string() : kept.string());
+      return false;
+    }
+    fs::remove_all(staging_, ec);  // the earlier output
   } else {
     // A file system without the atomic exchange: move the earlier output aside first.
     fs::path old = target_;
@@ -371,7 +412,12 @@ void install_interrupt_cleanup() {
   std::call_once(once, [] {
     sigset_t set;
     sigemptyset(&set);
-    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    // A signal the parent set to be ignored (nohup, a script's background job) stays ignored.
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction now {};
+      if (::sigaction(s, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+      sigaddset(&set, s);
+    }
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
     std::thread([set] {
       int sig = 0;

@@ -258,7 +258,7 @@ TEST(OutputFolder, ALaterRunRemovesTheStagingLeftByAKilledRunAndNothingElse) {
   const long pid = dead_pid();
   const fs::path staged = dir.path() / ("run.tmp-" + std::to_string(pid));
   fs::create_directory(staged);
-  write_text(staged / kStagingMarkerName, "x");
+  write_text(staged / kStagingMarkerName, std::to_string(pid) + "\n");
   write_text(staged / "telemetry.csv", "half");
   // Named alike but not mavoid's: kept.
   const fs::path foreign = dir.path() / ("run.tmp-" + std::to_string(pid + 1000000));
@@ -266,17 +266,94 @@ TEST(OutputFolder, ALaterRunRemovesTheStagingLeftByAKilledRunAndNothingElse) {
   write_text(foreign / "data.txt", "user");
   const fs::path other_name = dir.path() / ("runs.tmp-" + std::to_string(pid));
   fs::create_directory(other_name);
-  write_text(other_name / kStagingMarkerName, "x");
+  write_text(other_name / kStagingMarkerName, std::to_string(pid) + "\n");
+  // Killed before the marker was written, or while writing it.
+  const long pid2 = dead_pid(), pid3 = dead_pid();
+  const fs::path empty = dir.path() / ("run.tmp-" + std::to_string(pid2));
+  fs::create_directory(empty);
+  const fs::path partial = dir.path() / ("run.tmp-" + std::to_string(pid3));
+  fs::create_directory(partial);
+  write_text(partial / kStagingMarkerName, std::to_string(pid3).substr(0, 2));
   ASSERT_EQ(run(out.string(), {{"a.txt", "x"}}), "");
   EXPECT_FALSE(fs::exists(staged));
+  EXPECT_FALSE(fs::exists(empty));
+  EXPECT_FALSE(fs::exists(partial));
   EXPECT_TRUE(fs::exists(foreign / "data.txt"));
   EXPECT_TRUE(fs::exists(other_name));  // another target's
   // A live process's staging is never touched.
   const fs::path live = dir.path() / ("run.tmp-" + std::to_string(::getppid()));
   fs::create_directory(live);
-  write_text(live / kStagingMarkerName, "x");
+  write_text(live / kStagingMarkerName, std::to_string(::getppid()) + "\n");
   ASSERT_EQ(run(out.string(), {{"a.txt", "y"}}), "");
   EXPECT_TRUE(fs::exists(live));
+}
+
+TEST(OutputFolder, OnlyMarkedStagingFoldersAreEverRemovedAsLeftOvers) {
+  TempDir dir;
+  const fs::path out = dir.path() / "res";
+  ASSERT_EQ(run(out.string(), {{"a.txt", "kept by hand"}}), "");
+  // A complete output renamed by hand to a staging-like or old-style name, and a folder of the
+  // user's at this process's own staging name: none is removed, and the last is refused.
+  const long pid = dead_pid();
+  fs::rename(out, dir.path() / ("res.tmp-" + std::to_string(pid)));
+  ASSERT_EQ(run(out.string(), {{"a.txt", "x"}}), "");
+  fs::rename(out, dir.path() / ("res.old-" + std::to_string(pid)));
+  const fs::path mine = dir.path() / ("res.tmp-" + std::to_string(::getpid()));
+  fs::create_directories(mine / "sub");
+  write_text(mine / "sub" / "f.txt", "precious");
+  const std::string error = run(out.string(), {{"a.txt", "y"}});
+  EXPECT_NE(error.find("is in the way"), std::string::npos) << error;
+  EXPECT_EQ(read(mine / "sub" / "f.txt"), "precious");
+  EXPECT_EQ(read(dir.path() / ("res.tmp-" + std::to_string(pid)) / "a.txt"), "kept by hand");
+  EXPECT_EQ(read(dir.path() / ("res.old-" + std::to_string(pid)) / "a.txt"), "x");
+  // A marker whose pid is not the folder's is not this program's marker either.
+  const fs::path odd = dir.path() / ("res.tmp-" + std::to_string(pid + 1));
+  fs::create_directory(odd);
+  write_text(odd / kStagingMarkerName, "12345\n");
+  fs::remove_all(mine);
+  ASSERT_EQ(run(out.string(), {{"a.txt", "z"}}), "");
+  EXPECT_TRUE(fs::exists(odd));
+}
+
+TEST(OutputFolder, AManifestOfTheWrongShapeIsNotMavoidsAndDoesNotThrow) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  fs::create_directory(out);
+  for (const char* manifest : {R"({"written_by": 1, "files": []})", R"({"written_by": "mavoid", "files": {}})",
+                               R"({"written_by": "mavoid", "files": [{"name": 3, "bytes": 1, "fnv1a64": "x"}]})",
+                               R"({"written_by": "mavoid", "files": [{"name": "a", "bytes": -1, "fnv1a64": "x"}]})",
+                               "[]", "not json", ""}) {
+    write_text(out / "manifest.json", manifest);
+    EXPECT_FALSE(check_owned_output(out).owned) << manifest;
+    const std::string error = run(out.string(), {{"a.txt", "x"}});
+    EXPECT_NE(error.find("did not write"), std::string::npos) << manifest << ": " << error;
+  }
+}
+
+TEST(OutputFolder, ALinkToAFileOrToNothingIsRefusedEvenForced) {
+  TempDir dir;
+  write_text(dir.path() / "notes.txt", "mine");
+  fs::create_symlink(dir.path() / "notes.txt", dir.path() / "to-file");
+  fs::create_symlink(dir.path() / "missing", dir.path() / "to-nothing");
+  OutputFolderOptions force;
+  force.force = true;
+  EXPECT_NE(run(dir.file("to-file"), {{"a.txt", "x"}}, force).find("symbolic link to a file"), std::string::npos);
+  EXPECT_NE(run(dir.file("to-nothing"), {{"a.txt", "x"}}, force).find("symbolic link to nothing"), std::string::npos);
+  EXPECT_EQ(read(dir.path() / "notes.txt"), "mine");
+}
+
+TEST(OutputFolder, AnInputReadThroughAGdalVirtualPathCountsAsAnInput) {
+  TempDir dir;
+  const fs::path precious = dir.path() / "precious";
+  fs::create_directory(precious);
+  write_text(precious / "dem.zip", "zip bytes");
+  OutputFolderOptions o;
+  o.force = true;
+  o.inputs = {"/vsizip/" + (precious / "dem.zip").string() + "/e.tif"};
+  EXPECT_NE(run(precious.string(), {{"a.txt", "x"}}, o).find("an input of this run"), std::string::npos);
+  o.inputs = {"/vsizip/{" + (precious / "dem.zip").string() + "}/e.tif"};
+  EXPECT_NE(run(precious.string(), {{"a.txt", "x"}}, o).find("an input of this run"), std::string::npos);
+  EXPECT_TRUE(fs::exists(precious / "dem.zip"));
 }
 
 TEST(OutputFolder, Fnv1a64MatchesThePublishedTestVectors) {

@@ -80,6 +80,39 @@ TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
   }
 }
 
+// A rejoin after an avoidance is not counted against the plan, but only for as long as flying
+// ten turn radii takes (at least 20 s): an aircraft that stays off the path after that is not
+// "held". With a bound it never gets within, the errors after the budget must count.
+TEST(ReactiveFlight, TheRejoinAfterAnAvoidanceIsExcusedForALimitedTimeOnly) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
+  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 1);
+  p.tracking.cross_track_m = 1e-9;
+  // Perfect sensors: before the avoidance the aircraft is on the line, so only the errors after
+  // the rejoin's budget can make the largest counted error.
+  vehicle::SensorParams& n = p.sensors;
+  n.gps_sigma_ne_m = n.gps_sigma_d_m = n.gps_velocity_sigma_mps = 0.0;
+  n.gyro_sigma_radps = n.attitude_sigma_rad = n.pitot_sigma_pa = n.baro_sigma_pa = n.rangefinder_sigma_m = 0.0;
+  const FlightResult r = fly(truth, straight_north(), p, &map);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  ASSERT_GE(r.summary.resumes, 1u);
+  double resume_t = 0.0;  // the last moment spent avoiding
+  for (const TelemetrySample& s : r.telemetry)
+    if (s.avoiding) resume_t = s.t_s;
+  ASSERT_GT(resume_t, 0.0);
+  const double budget_s = std::max(20.0, 10.0 * 30.0 / 20.0);
+  double after = 0.0;
+  for (const TelemetrySample& s : r.telemetry)
+    if (s.t_s > resume_t + budget_s + 0.5 && !s.avoiding) after = std::max(after, s.cross_track_m);
+  ASSERT_GT(after, 0.0) << "the flight ended within the rejoin budget; the test proves nothing";
+  double before = 0.0;
+  for (const TelemetrySample& s : r.telemetry)
+    if (!s.avoiding && s.t_s < resume_t - 10.0 && s.cross_track_m < 5.0) before = std::max(before, s.cross_track_m);
+  EXPECT_GT(after, 2.0 * before) << "before " << before << ", after " << after;
+  EXPECT_GE(r.summary.max_cross_track_tracking_m, after * 0.999);
+  EXPECT_FALSE(r.summary.tracking_held);
+}
+
 TEST(ReactiveFlight, PopUpsOnThePathStandWhereTheFractionSays) {
   const std::vector<Vec3> w = {ned_from(0, 0, 40), ned_from(300, 0, 40), ned_from(300, 100, 60)};
   EXPECT_EQ(point_along(w, 0.0), Vec2(0, 0));

@@ -187,6 +187,7 @@ std::string Simulation::init() {
     summary.cross_track_bound_m = b.cross_track_m.value_or(margin);
     summary.altitude_bound_m = b.altitude_m.value_or(margin);
     summary.airspeed_bound_mps = b.airspeed_fraction * airspeed;
+    rejoin_budget_s_ = std::max(20.0, 10.0 * mission_.flight.turn_radius_m / airspeed);
   }
   result_.summary.min_clearance_position_ned_m = last_position_;
   result_.events.push_back({0.0, EventKind::kStart, last_position_, first.leg,
@@ -266,11 +267,18 @@ bool Simulation::step() {
         std::max(summary.max_avoidance_offset_m, manager.distance_to_trajectory_m(s.position_ned_m.head<2>()));
     summary.time_avoiding_s += params_.dt_s;
     rejoining_ = true;
+    rejoin_started_t_s_ = t;
   } else if (!manager.finished()) {
     const double e = manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
     summary.max_cross_track_m = std::max(summary.max_cross_track_m, e);
     if (rejoining_ && e <= summary.cross_track_bound_m) rejoining_ = false;
-    if (!rejoining_) summary.max_cross_track_tracking_m = std::max(summary.max_cross_track_tracking_m, e);
+    // A rejoin may take as long as flying ten turn radii (at least 20 s); after that the error
+    // counts again, so an aircraft that never comes back is not "held".
+    if (rejoining_ && t - rejoin_started_t_s_ > rejoin_budget_s_) rejoining_ = false;
+    if (!rejoining_ && e > summary.max_cross_track_tracking_m) {
+      summary.max_cross_track_tracking_m = e;
+      max_cross_track_t_s_ = t;
+    }
     cross_track_sq_sum_ += e * e;
     ++cross_track_count_;
   }
@@ -432,8 +440,8 @@ void Simulation::judge_tracking() {
   auto& out = summary.tracking_exceeded;
   out.clear();
   if (summary.max_cross_track_tracking_m > summary.cross_track_bound_m)
-    out.push_back(fmt::format("cross-track {:.1f} m > {:.1f} m", summary.max_cross_track_tracking_m,
-                              summary.cross_track_bound_m));
+    out.push_back(fmt::format("cross-track {:.1f} m > {:.1f} m at t = {:.1f} s", summary.max_cross_track_tracking_m,
+                              summary.cross_track_bound_m, max_cross_track_t_s_));
   if (summary.max_altitude_error_m > summary.altitude_bound_m)
     out.push_back(fmt::format("altitude error {:.1f} m > {:.1f} m at t = {:.1f} s", summary.max_altitude_error_m,
                               summary.altitude_bound_m, max_altitude_error_t_s_));

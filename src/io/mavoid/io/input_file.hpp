@@ -17,6 +17,11 @@ inline constexpr std::uintmax_t kMaxSmallFileBytes = 16ull << 20;  // scenarios,
 // left to GDAL, and so are folders when allow_folder (a shapefile folder, an ArcInfo grid).
 std::string check_input_file(const std::string& path, bool allow_folder = false);
 
+// The file on disk that a path reads: itself, or for a GDAL virtual path the archive or file it
+// opens ("/vsizip/data/dem.zip/e.tif" reads "data/dem.zip"), so that an output folder can tell
+// whether it holds an input.
+std::string on_disk_path(const std::string& path);
+
 // Reads the whole file when check_input_file accepts it and it holds at most max_bytes; else
 // false with *error naming the file, what it is and the limit.
 bool read_input_file(const std::string& path, std::uintmax_t max_bytes, std::string* text, std::string* error);

@@ -158,7 +158,8 @@ struct FlightSummary {
   std::string end_reason;           // "finished", "collision", "timeout"
   // How well the aircraft held the plan (true state against the autopilot's commands).
   // max_cross_track_m without the rejoins after avoidances: from a resume until the aircraft is
-  // first back within the cross-track bound, it is returning to the plan on purpose.
+  // first back within the cross-track bound, it is returning to the plan on purpose (for as long
+  // as flying ten turn radii takes, at least 20 s; beyond that the error counts again).
   double max_cross_track_tracking_m = 0.0;
   double max_altitude_error_m = 0.0;   // |altitude - commanded altitude|
   double max_airspeed_error_mps = 0.0; // |airspeed - commanded airspeed|
@@ -228,6 +229,7 @@ class Simulation {
   double max_time_s_ = 0.0;
   double max_altitude_error_t_s_ = 0.0, max_airspeed_error_t_s_ = 0.0, min_airspeed_t_s_ = 0.0;
   bool rejoining_ = false;  // resumed after an avoidance, not yet back within the cross-track bound
+  double rejoin_started_t_s_ = 0.0, rejoin_budget_s_ = 20.0, max_cross_track_t_s_ = 0.0;
   void judge_tracking();
   double next_telemetry_s_ = 0.0, next_clearance_s_ = 0.0;
   double last_clearance_m_ = 0.0;
