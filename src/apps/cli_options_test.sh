@@ -83,6 +83,15 @@ rm -rf ok
 grep -q '"seed": 1000' ok/path.json || fail "--seed 1e3 did not reach path.json as 1000"
 grep -q '"max_climb_rad": 0.0' ok/path.json || fail "--max-climb 0 did not reach path.json as 0"
 checked=$((checked + 2))
+# Whole numbers are exact 64-bit integers (a double would round 2^53 + 1), and a number next to 0
+# is a number, not an error.
+rm -rf ok
+"$mavoid" plan "${quick[@]}" --seed 9007199254740993 --out ok > /dev/null 2>&1 || fail "--seed 2^53 + 1"
+grep -q '"seed": 9007199254740993' ok/path.json || fail "--seed 9007199254740993 did not reach path.json exactly"
+rm -rf ok
+"$mavoid" plan "${quick[@]}" --seed 18446744073709551615 --out ok > /dev/null 2>&1 || fail "--seed 2^64 - 1"
+accepted plan "${quick[@]}" --clearance 1e-320
+checked=$((checked + 2))
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures of $checked checks failed" >&2

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -48,7 +49,13 @@ std::optional<double> strict_double(const std::string& text) {
   const char* last = first + text.size();
   const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
   if (text.empty() || end != last || ec == std::errc::invalid_argument || !std::isfinite(v)) return std::nullopt;
-  if (ec == std::errc::result_out_of_range && std::abs(v) > 1.0) return std::nullopt;  // overflow, not underflow
+  // Out of range is overflow (refused) or underflow (a number next to 0, taken); from_chars
+  // leaves v untouched in both cases, strtod tells them apart.
+  if (ec == std::errc::result_out_of_range) {
+    const double near = std::strtod(text.c_str(), nullptr);
+    if (!std::isfinite(near) || std::abs(near) > 1.0) return std::nullopt;
+    return near;
+  }
   return v;
 }
 
