@@ -15,7 +15,7 @@ for target in "${targets[@]}"; do
   work=$(mktemp -d)
   cp fuzz/corpus/"$target"/* "$work"/
   echo "== fuzz_$target for $minutes min"
-  (cd build-fuzz && bin/fuzz_"$target" -max_total_time=$((minutes * 60)) -rss_limit_mb=4096 "$work" > fuzz_"$target"-long.log 2>&1) ||
+  (cd build-fuzz && bin/fuzz_"$target" -max_total_time=$((minutes * 60)) -rss_limit_mb=4096 -timeout=10 "$work" > fuzz_"$target"-long.log 2>&1) ||
     { tail -40 build-fuzz/fuzz_"$target"-long.log; exit 1; }
   before=$(ls fuzz/corpus/"$target" | wc -l)
   build-fuzz/bin/fuzz_"$target" -merge=1 fuzz/corpus/"$target" "$work" > /dev/null 2>&1

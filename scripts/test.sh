@@ -27,7 +27,7 @@ quietly cmake --build build-fuzz -j "$jobs" --target fuzz_world_json fuzz_dem fu
 for target in world_json dem footprints scenario cli; do
   work=$(mktemp -d)
   cp fuzz/corpus/"$target"/* "$work"/
-  build-fuzz/bin/fuzz_"$target" -max_total_time="${MAVOID_FUZZ_SECONDS:-20}" -rss_limit_mb=4096 \
+  build-fuzz/bin/fuzz_"$target" -max_total_time="${MAVOID_FUZZ_SECONDS:-20}" -rss_limit_mb=4096 -timeout=10 \
     "$work" > build-fuzz/fuzz_"$target".log 2>&1 || { tail -40 build-fuzz/fuzz_"$target".log; exit 1; }
   echo "fuzz_$target: $(grep -E '^Done [0-9]+ runs' build-fuzz/fuzz_"$target".log | tail -1), $(ls "$work" | wc -l) corpus files, no crash"
   rm -rf "$work"

@@ -1,5 +1,5 @@
-#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/dem.hpp"
+#include "mavoid/io/input_file.hpp"
 
 #include <cpl_error.h>
 #include <cpl_vsi.h>

@@ -449,6 +449,13 @@ TEST(ScenarioErrors, AFileWithSeveralDocumentsIsRefused) {
   EXPECT_EQ(error_of(kMinimal + "---\n" + kMinimal),
             "test.yaml: holds 2 YAML documents (separated by '---'); a file holds one");
   EXPECT_TRUE(parse("---\n" + kMinimal).ok());  // one document with its start marker
+  EXPECT_TRUE(parse("# comment\n---\n" + kMinimal + "...\n# end\n").ok());
+  EXPECT_EQ(error_of(kMinimal + "...\n" + kMinimal), "test.yaml: holds 2 YAML documents (separated by '---'); a file holds one");
+  EXPECT_EQ(error_of("--- 1\n---\n" + kMinimal),
+            "test.yaml: holds 2 YAML documents (separated by '---'); a file holds one");
+  // fuzz_scenario found a text on which yaml-cpp 0.7's LoadAll never returns; it must be refused.
+  const std::string stray = "# comment\n,#stray comma at the start of a line\nworld: {city: {}}\n";
+  EXPECT_FALSE(parse(stray).ok());
 }
 
 TEST(ScenarioErrors, WrongTypeNamesFileAndField) {

@@ -1,5 +1,5 @@
-#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/footprints.hpp"
+#include "mavoid/io/input_file.hpp"
 
 #include <cpl_error.h>
 #include <gdal_priv.h>

@@ -1,5 +1,5 @@
-#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/path_export.hpp"
+#include "mavoid/io/input_file.hpp"
 
 #include <fstream>
 #include <sstream>

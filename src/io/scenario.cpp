@@ -1,5 +1,5 @@
-#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/scenario.hpp"
+#include "mavoid/io/input_file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -221,19 +221,47 @@ std::string under(const std::string& section, const std::string& why) {
 struct SyntaxError {
   std::string message;
 };
+// How many YAML documents hold content: a "---" line starts one, a "..." line ends one (YAML 1.2
+// §9.1). Counted from the lines, not with YAML::LoadAll, which in yaml-cpp 0.7 loops forever on
+// some malformed input (found by fuzz_scenario).
+std::size_t documents_with_content(const std::string& text) {
+  std::size_t total = 0;
+  bool current_has_content = false;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    auto marker = [&](const char* m) {
+      return line.compare(0, 3, m) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+    };
+    auto is_content = [](const std::string& rest) {
+      const std::size_t first = rest.find_first_not_of(" \t");
+      return first != std::string::npos && rest[first] != '#';
+    };
+    if (marker("---")) {
+      if (current_has_content) ++total;
+      current_has_content = is_content(line.substr(3));
+    } else if (marker("...")) {
+      if (current_has_content) ++total;
+      current_has_content = false;
+    } else if (!line.empty() && line[0] != '%' && is_content(line)) {
+      current_has_content = true;
+    }
+  }
+  return total + (current_has_content ? 1 : 0);
+}
+
 YAML::Node load_yaml(const std::string& text, const std::string& file) {
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     if (e.mark.is_null()) throw SyntaxError{fmt::format("{}: YAML syntax error: {}", file, e.msg)};
     throw SyntaxError{fmt::format("{}:{}: YAML syntax error: {} (column {})", file, e.mark.line + 1, e.msg, e.mark.column + 1)};
   }
-  // Only one document would be read; the others would be ignored without a word.
-  if (documents.size() > 1)
-    throw SyntaxError{fmt::format("{}: holds {} YAML documents (separated by '---'); a file holds one", file,
-                                  documents.size())};
-  return documents.empty() ? YAML::Node() : documents.front();
+  // Only the first document would be read; the others would be ignored without a word.
+  if (const std::size_t n = documents_with_content(text); n > 1)
+    throw SyntaxError{fmt::format("{}: holds {} YAML documents (separated by '---'); a file holds one", file, n)};
+  return document;
 }
 
 bool read_text_file(const std::string& path, std::string* text, std::string* error) {

@@ -1,5 +1,5 @@
-#include "mavoid/io/input_file.hpp"
 #include "mavoid/io/world_json.hpp"
+#include "mavoid/io/input_file.hpp"
 
 #include <cerrno>
 #include <cmath>
