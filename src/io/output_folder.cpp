@@ -318,6 +318,20 @@ bool OutputFolder::write(const std::string& name, std::string_view content, std:
   return true;
 }
 
+// The target changed while the run went on (why): it is left as it is, and the new output is
+// renamed to "<target>.kept-<pid>", out of the way of the stale-staging clean-up.
+bool OutputFolder::keep_beside(const std::string& why, std::string* error) {
+  std::error_code ec;
+  fs::path kept = target_;
+  kept += fmt::format(".kept-{}", static_cast<long>(::getpid()));
+  fs::rename(staging_, kept, ec);
+  unregister_locked(staging_);
+  committed_ = true;
+  *error = fmt::format("{} '{}' changed while the run went on ({}), and was left as it is; the new output is in {}",
+                       options_.option_name, target_.string(), why, ec ? staging_.string() : kept.string());
+  return false;
+}
+
 bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* error) {
   std::lock_guard<std::mutex> lock(registry_mutex());
   std::error_code ec;
@@ -347,16 +361,7 @@ bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* 
 
   // The target may have changed while the run went on: the same test as when it was opened.
   bool has_now = false;
-  if (std::string why = may_replace(target_, options_.force, &has_now); !why.empty()) {
-    fs::path kept = target_;
-    kept += fmt::format(".kept-{}", static_cast<long>(::getpid()));
-    fs::rename(staging_, kept, ec);
-    unregister_locked(staging_);
-    committed_ = true;
-    *error = fmt::format("{} '{}' changed while the run went on ({}), and was left as it is; the new output is in {}",
-                         options_.option_name, target_.string(), why, ec ? staging_.string() : kept.string());
-    return false;
-  }
+  if (std::string why = may_replace(target_, options_.force, &has_now); !why.empty()) return keep_beside(why, error);
   if (!has_now) {
     if (::rename(staging_.c_str(), target_.c_str()) != 0) {
       *error = fmt::format("{} '{}': cannot move the output into place: {}", options_.option_name, target_.string(),
@@ -369,14 +374,7 @@ bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* 
     bool had = false;
     if (std::string why = may_replace(staging_, options_.force, &had); !why.empty()) {
       ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE);
-      fs::path kept = target_;
-      kept += fmt::format(".kept-{}", static_cast<long>(::getpid()));
-      fs::rename(staging_, kept, ec);
-      unregister_locked(staging_);
-      committed_ = true;
-      *error = fmt::format("{} '{}' changed while the run went on ({}), and was left as it is; the new output is in {}",
-                           options_.option_name, target_.string(), why, ec ? staging_.string() : kept.string());
-      return false;
+      return keep_beside(why, error);
     }
     fs::remove_all(staging_, ec);  // the earlier output
   } else {

@@ -77,6 +77,7 @@ class OutputFolder {
 
  private:
   OutputFolder() = default;
+  bool keep_beside(const std::string& why, std::string* error);  // called with the registry locked
   std::filesystem::path target_;   // resolved: absolute, no symlinks, no trailing slash
   std::filesystem::path staging_;
   OutputFolderOptions options_;
