@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -232,7 +233,7 @@ double PathManager::distance_to_trajectory_m(const Vec2& p) const {
   // so one step may pass two switch half-planes, and an aircraft inside a turn meets the next
   // piece before its half-plane. Measuring from the current piece alone read 0.4 m as 5.3 m.
   const std::size_t i = std::min(index_, pieces_.size() - 1);
-  double d = distance_to(pieces_[i]);
+  double d = std::numeric_limits<double>::infinity();
   for (std::size_t k = i >= 2 ? i - 2 : 0; k <= std::min(i + 1, pieces_.size() - 1); ++k)
     d = std::min(d, distance_to(pieces_[k]));
   return d;
