@@ -4,4 +4,4 @@ target_link_libraries(mavoid_world PUBLIC mavoid_geometry PRIVATE fmt::fmt)
 target_compile_options(mavoid_world PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_world fmt::fmt)
-mavoid_test(world_test terrain_test.cpp world_test.cpp city_test.cpp raycast_test.cpp)
+mavoid_test(world_test terrain_test.cpp placement_test.cpp world_test.cpp city_test.cpp raycast_test.cpp)

@@ -32,15 +32,58 @@ struct HeightGrid {
 // Why a HeightGrid cannot be used, or empty when it can.
 std::string validate(const HeightGrid& grid);
 
+// Continuous coordinates in a HeightGrid: u along columns, v along rows; post (r, c) is at
+// (u, v) = (c, r).
+struct GridCoord {
+  double u = 0.0;
+  double v = 0.0;
+};
+
+// Where a raster's posts lie in the local frame when the raster keeps its own grid (a DEM in
+// its own CRS: geographic degrees, UTM metres), so that no post is moved or re-interpolated.
+// A square lattice of control nodes in the local frame holds, at each node, the raster's
+// continuous grid coordinates there (computed exactly through the CRS transform). Between
+// nodes the map is affine on two triangles per lattice cell, split along the diagonal from
+// the cell's south-west to its north-east node: a straight leg then stays straight in grid
+// coordinates piece by piece, so every exact query of Terrain still holds. Beyond the lattice
+// the nearest cell's triangles extend. The io layer picks the step so that the map is within
+// a millimetre of the exact transform (docs/architecture.md, "Terrain from a raster").
+struct GridPlacement {
+  double south_m = 0.0;  // local north of lattice row 0 (the southern-most)
+  double west_m = 0.0;   // local east of lattice column 0
+  double step_m = 1.0;
+  std::size_t rows = 0;  // lattice nodes north-south
+  std::size_t cols = 0;  // lattice nodes west-east
+  std::vector<GridCoord> nodes;  // rows * cols, row-major
+  // The local box over which every point has raster posts around it (the raster's area in the
+  // local frame is not a box: this is the largest one inside it that the loader found).
+  Box2 extent;
+  // How far, at most, the lattice puts a point from where the exact transform puts it (m).
+  double max_error_m = 0.0;
+
+  [[nodiscard]] const GridCoord& node(std::size_t r, std::size_t c) const { return nodes[r * cols + c]; }
+};
+
+// Why a GridPlacement cannot be used with a grid of that many posts, or empty when it can.
+std::string validate(const GridPlacement& placement);
+
 class Terrain {
  public:
   // Flat ground at the given altitude.
   static Terrain flat(double height_m = 0.0);
   // Throws std::invalid_argument when validate(grid) is not empty.
   static Terrain from_grid(HeightGrid grid);
+  // A raster kept in its own grid, placed in the local frame by `placement`; the grid's
+  // north_of_row0_m, east_of_col0_m and spacings are then only nominal (the local position of
+  // post (0, 0) and the post spacing in metres, for messages). Throws std::invalid_argument
+  // when either does not validate.
+  static Terrain from_raster(HeightGrid grid, GridPlacement placement);
 
   [[nodiscard]] bool is_flat() const { return grid_.rows == 0; }
   [[nodiscard]] const HeightGrid& grid() const { return grid_; }
+  [[nodiscard]] const std::optional<GridPlacement>& placement() const { return placement_; }
+  // Continuous grid coordinates of a local (north, east) point (not clamped to the grid).
+  [[nodiscard]] GridCoord grid_coord(const Vec2& north_east) const;
   [[nodiscard]] double flat_height_m() const { return flat_height_m_; }
   // Area covered by posts; unbounded for flat terrain.
   [[nodiscard]] Box2 extent() const;
@@ -74,12 +117,32 @@ class Terrain {
   [[nodiscard]] std::pair<double, double> height_range_along(const Vec2& a, const Vec2& b) const;
 
  private:
-  // Calls fn(t0, t1, row, col) for each grid cell the segment crosses, in order.
+  // A piece [t0, t1] of the segment a-b over which the local-to-grid map is one affine map,
+  // with the grid coordinates that map gives a and b (so a point at t is ga + t (gb - ga)).
+  struct MapPiece {
+    double t0, t1;
+    GridCoord ga, gb;
+  };
+  void map_pieces(const Vec2& a, const Vec2& b, std::vector<MapPiece>& out) const;
+  // Calls fn(t0, t1, col, row, ga, gb) for each grid cell the segment crosses, in order.
   template <class Fn>
   void for_each_cell_piece(const Vec2& a, const Vec2& b, Fn&& fn) const;
+  // The ray walk of raycast over [s_begin, s_end] where grid coordinates are g0 + s (du, dv).
+  [[nodiscard]] std::optional<double> raycast_piece(const GridCoord& g0, double du, double dv, double alt0,
+                                                    double climb, double s_begin, double s_end) const;
+  template <class Pick>
+  [[nodiscard]] double extreme_in(const Box2& box, double init, Pick pick) const;
 
   double flat_height_m_ = 0.0;
   HeightGrid grid_;
+  std::optional<GridPlacement> placement_;
 };
+
+// An axis-aligned grid in the local frame, posts spacing_m apart over t.extent(), that bounds
+// t from above everywhere in that box: each post is the highest point of t over the (up to
+// four) cells around it, so each cell's bilinear surface, a mean of its posts, lies above
+// every point of t in the cell. A planner that keeps its margin over this grid keeps it over
+// t. t must not be flat; the grid is at most max_posts posts (throws std::invalid_argument).
+HeightGrid upper_bound_grid(const Terrain& t, double spacing_m, double max_posts);
 
 }  // namespace mavoid::world
