@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   VSILFILE* f = VSIFileFromMemBuffer(name, const_cast<GByte*>(data), static_cast<vsi_l_offset>(size), FALSE);
   if (!f) return 0;
   VSIFCloseL(f);
-  const mavoid::io::DemLoadResult r = mavoid::io::load_dem({name}, std::nullopt, 0.0);
+  const mavoid::io::DemLoadResult r = mavoid::io::load_dem({name}, std::nullopt);
   if (!r.grid && r.error.empty()) __builtin_trap();
   VSIUnlink(name);
   return 0;

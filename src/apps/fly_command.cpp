@@ -400,7 +400,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       } else {
         throw BadInput{"--goal is required unless the world is a generated city"};
       }
-      const TimedPlan timed = plan_within(w, start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);
+      const TimedPlan timed = plan_within(lw.planning_world(), start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);
       plan = timed.result;
       nlohmann::json extra;
       extra["planning_time_s"] = timed.planning_s;
@@ -427,7 +427,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
         mission.flight.altitude_m = geometry::altitude_of(first);
       if (mission.flight.mode == planning::AltitudeMode::kConstantHeight && mission.flight.height_agl_m == 0.0)
         mission.flight.height_agl_m = geometry::altitude_of(first) - w.terrain().height_at(geometry::horizontal(first));
-      check_given_path(w, mission, o.plan.quiet);
+      check_given_path(lw.planning_world(), mission, o.plan.quiet);
     }
     io::QgcPlanOptions qgc;
     qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(mission.waypoints.front()));

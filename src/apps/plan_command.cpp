@@ -26,6 +26,8 @@ namespace mavoid::apps {
 
 namespace fs = std::filesystem;
 using geometry::deg_to_rad;
+using geometry::Box2;
+using geometry::Vec2;
 using geometry::Vec3;
 
 namespace {
@@ -44,7 +46,9 @@ void add_world_options(CLI::App& app, WorldOptions& o) {
       app.add_option("--buildings", o.buildings_file, "building footprints read by GDAL/OGR (GeoJSON, GeoPackage, OSM)");
   world_file->excludes(dem)->excludes(buildings);
   app.add_option("--origin", o.origin, "WGS-84 origin of the local frame, LAT,LON[,ALT] in degrees and metres");
-  app.add_option("--dem-spacing", o.dem_spacing_m, "resample the DEM to this post spacing in metres (0 = native)");
+  app.add_option("--dem-spacing", o.dem_spacing_m,
+                 "plan over a grid of posts this many metres apart that bounds the DEM from above (faster, never "
+                 "optimistic; the simulator still flies the DEM itself); 0 plans over the DEM");
   app.add_option("--default-building-height", o.default_building_height_m,
                  "height of footprints with neither a height nor a levels attribute, m")->capture_default_str();
   world::CityParams& c = o.city;
@@ -91,8 +95,57 @@ void add_plan_options(CLI::App& app, PlanOptions& o) {
   app.add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
+namespace {
+
+// The world the planner sees with --dem-spacing: the truth's buildings over a coarser grid
+// that bounds its terrain from above, with a note of the height that costs.
+std::optional<world::World> planning_world_over(const world::World& truth, double spacing_m,
+                                                std::vector<std::string>& notes, std::string& why) {
+  const world::Terrain& t = truth.terrain();
+  const Box2 ext = t.extent();
+  const double cells = std::ceil((ext.max.x() - ext.min.x()) / spacing_m + 1.0) * std::ceil((ext.max.y() - ext.min.y()) / spacing_m + 1.0);
+  if (cells > io::kMaxDemCells) {
+    why = fmt::format("the terrain ({:.0f} x {:.0f} m) would become {:.3g} posts, more than the {:.0e} a terrain may hold; "
+                      "the finest spacing for it is {:.3g} m",
+                      ext.max.y() - ext.min.y(), ext.max.x() - ext.min.x(), cells, io::kMaxDemCells,
+                      std::sqrt((ext.max.x() - ext.min.x()) * (ext.max.y() - ext.min.y()) / io::kMaxDemCells) * 1.01);
+    return std::nullopt;
+  }
+  world::Terrain bound = world::Terrain::from_grid(world::upper_bound_grid(t, spacing_m, io::kMaxDemCells));
+  // The margin it costs, at the planning grid's posts and cell centres inside the terrain.
+  std::vector<double> above;
+  const world::HeightGrid& g = bound.grid();
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      for (const double half : {0.0, 0.5}) {
+        const Vec2 p(g.north_of_row0_m - (static_cast<double>(r) + half) * spacing_m,
+                     g.east_of_col0_m + (static_cast<double>(c) + half) * spacing_m);
+        if (ext.contains(p)) above.push_back(bound.height_at(p) - t.height_at(p));
+      }
+    }
+  }
+  if (!above.empty()) {
+    std::sort(above.begin(), above.end());
+    notes.push_back(fmt::format("--dem-spacing {:g} m: the planner flies over a grid that bounds the raster from above, "
+                                "a median {:.1f} m and at most {:.1f} m over it; the simulator flies the raster itself",
+                                spacing_m, above[above.size() / 2], above.back()));
+  }
+  world::World planning(truth.bounds(), std::move(bound), truth.buildings(), truth.origin());
+  if (std::string bad = world::validate(planning); !bad.empty()) {
+    why = bad;
+    return std::nullopt;
+  }
+  return planning;
+}
+
+}  // namespace
+
 LoadedWorld load_world(const WorldOptions& o) {
   LoadedWorld out;
+  if (!(o.dem_spacing_m >= 0.0 && o.dem_spacing_m <= 1e4)) {
+    out.error = fmt::format("--dem-spacing {} is out of range [0, 10000] m (0: plan over the raster itself)", o.dem_spacing_m);
+    return out;
+  }
   std::optional<world::GeoOrigin> origin;
   if (!o.origin.empty()) {
     const auto v = parse_numbers(o.origin, 2, 3);
@@ -119,12 +172,12 @@ LoadedWorld load_world(const WorldOptions& o) {
       for (const std::string& p : r.dem_paths)
         paths.push_back(fs::path(p).is_absolute() ? p : (fs::path(o.world_file).parent_path() / p).string());
       out.inputs.insert(out.inputs.end(), paths.begin(), paths.end());
-      io::DemLoadResult dem = io::load_dem(paths, r.world->origin() ? r.world->origin() : origin, 0.0);
+      io::DemLoadResult dem = io::load_dem(paths, r.world->origin() ? r.world->origin() : origin);
       if (!dem.error.empty()) {
         out.error = fmt::format("{}: terrain.paths: {}", o.world_file, dem.error);
         return out;
       }
-      world::World w(r.world->bounds(), world::Terrain::from_grid(std::move(*dem.grid)), r.world->buildings(),
+      world::World w(r.world->bounds(), dem.terrain(), r.world->buildings(),
                      dem.origin ? dem.origin : r.world->origin());
       if (std::string why = world::validate(w); !why.empty()) {
         out.error = fmt::format("{}: {}", o.world_file, why);
@@ -142,13 +195,13 @@ LoadedWorld load_world(const WorldOptions& o) {
     if (!o.buildings_file.empty()) out.inputs.push_back(o.buildings_file);
     world::Terrain terrain = world::Terrain::flat();
     if (!o.dem_files.empty()) {
-      io::DemLoadResult dem = io::load_dem(o.dem_files, origin, o.dem_spacing_m);
+      io::DemLoadResult dem = io::load_dem(o.dem_files, origin);
       if (!dem.error.empty()) {
         out.error = dem.error;
         return out;
       }
       for (const std::string& w : dem.warnings) out.notes.push_back(w);
-      terrain = world::Terrain::from_grid(std::move(*dem.grid));
+      terrain = dem.terrain();
       if (dem.origin) origin = dem.origin;
     }
     std::vector<world::Building> buildings;
@@ -192,6 +245,15 @@ LoadedWorld load_world(const WorldOptions& o) {
       for (const std::string& f : out.inputs) files += (files.empty() ? "" : ", ") + f;
       out.error = fmt::format("the world read from {}: {}", files, why);
       return out;
+    }
+    if (o.dem_spacing_m > 0.0 && !w.terrain().is_flat()) {
+      std::string why;
+      std::optional<world::World> planning = planning_world_over(w, o.dem_spacing_m, out.notes, why);
+      if (!planning) {
+        out.error = fmt::format("--dem-spacing {:g} m: {}", o.dem_spacing_m, why);
+        return out;
+      }
+      out.planning = std::move(planning);
     }
     out.world = std::move(w);
     return out;
@@ -283,7 +345,7 @@ int run_plan(const PlanOptions& o) {
     }
 
     OutputFolder out(o.out_dir, lw.inputs, o.force);
-    const TimedPlan timed = plan_within(w, start, goal, params, o.seed, o.time_limit_s);
+    const TimedPlan timed = plan_within(lw.planning_world(), start, goal, params, o.seed, o.time_limit_s);
     const planning::PlanResult& result = timed.result;
     const double planning_s = timed.planning_s;
     const double first_path_s = timed.first_path_s;

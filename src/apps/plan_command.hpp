@@ -64,7 +64,11 @@ TimedPlan plan_within(const world::World& w, const geometry::Vec3& start, const 
 
 // A world built from WorldOptions, or the reason it could not be.
 struct LoadedWorld {
-  std::optional<world::World> world;
+  std::optional<world::World> world;           // the truth: what the simulator flies in
+  // With --dem-spacing, the same world over a coarser terrain that bounds the raster from
+  // above (world::upper_bound_grid), for the planner; else empty and the planner uses world.
+  std::optional<world::World> planning;
+  [[nodiscard]] const world::World& planning_world() const { return planning ? *planning : *world; }
   std::optional<world::CityParams> generator;  // set when the world is a generated city
   std::string error;
   std::vector<std::string> notes;

@@ -14,17 +14,22 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <fmt/format.h>
 #include <memory>
 #include <mutex>
 #include <utility>
 
 #include "gdal_support.hpp"
+#include "mavoid/io/geodetic.hpp"
 
 namespace mavoid::io {
 namespace {
 
 using detail::GdalErrorCapture;
+using geometry::Box2;
+using geometry::Vec2;
+using geometry::Vec3;
 using detail::register_gdal_once;
 
 // A raster read into memory: band 1 as doubles, validity per cell, north-up geotransform.
@@ -327,22 +332,200 @@ std::string build_mosaic(std::vector<Source>& sources, const std::string& names,
   return {};
 }
 
-std::string fmt_deg(double v) { return fmt::format("{:.12f}", v); }
+// A raster's post lattice in its own CRS: the coordinates of post (0, 0) and the step from
+// one post to the next along a row (x) and down a column (y, negative for north-up).
+struct RasterAxes {
+  double x_of_col0, dx_per_col, y_of_row0, dy_per_row;
+};
+
+struct PlacementResult {
+  world::GridPlacement placement;
+  Vec2 post00_ne;  // the local position of post (0, 0)
+  double spacing_north_m = 0.0, spacing_east_m = 0.0;  // nominal, at the raster's middle
+  std::string error;
+};
+
+// The lattice may hold at most this many nodes (64 MB); a finer one is not needed before the
+// raster is far larger than a terrain may be.
+constexpr double kMaxLatticeNodes = 4e6;
+// The map is refined until a point's lattice position is within this of its exact one.
+constexpr double kPlacementToleranceM = 1e-3;
+// Beyond this the azimuthal projection's scale error grows past 1e-4 and the lattice past its bound.
+constexpr double kMaxPlacedSpanM = 1.0e6;
+
+PlacementResult place_raster(const OGRSpatialReference& raster_srs, const RasterAxes& ax, std::size_t rows,
+                             std::size_t cols, const world::GeoOrigin& origin, const std::string& names) {
+  PlacementResult out;
+  OGRSpatialReference srs(raster_srs);
+  srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  OGRSpatialReference wgs84;
+  wgs84.SetWellKnownGeogCS("WGS84");
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> to_wgs84(OGRCreateCoordinateTransformation(&srs, &wgs84));
+  std::unique_ptr<OGRCoordinateTransformation> from_wgs84(OGRCreateCoordinateTransformation(&wgs84, &srs));
+  if (!to_wgs84 || !from_wgs84) {
+    out.error = fmt::format("{}: no transformation between its CRS and WGS 84", names);
+    return out;
+  }
+  const LocalFrame frame(origin);
+  // Exact local positions of posts (batched through PROJ).
+  std::vector<double> xs, ys;
+  std::vector<int> ok;
+  const auto local_of_posts = [&](const std::vector<std::pair<double, double>>& row_col, std::vector<Vec2>& ne) {
+    xs.resize(row_col.size());
+    ys.resize(row_col.size());
+    ok.assign(row_col.size(), 0);
+    for (std::size_t i = 0; i < row_col.size(); ++i) {
+      xs[i] = ax.x_of_col0 + row_col[i].second * ax.dx_per_col;
+      ys[i] = ax.y_of_row0 + row_col[i].first * ax.dy_per_row;
+    }
+    if (!to_wgs84->Transform(static_cast<int>(row_col.size()), xs.data(), ys.data(), nullptr, ok.data())) return false;
+    ne.resize(row_col.size());
+    for (std::size_t i = 0; i < row_col.size(); ++i) {
+      if (ok[i] == 0) return false;
+      ne[i] = frame.to_north_east(ys[i], xs[i]);
+    }
+    return true;
+  };
+  // Exact grid coordinates of local points.
+  const auto grid_of_local = [&](const std::vector<Vec2>& ne, std::vector<world::GridCoord>& g) {
+    xs.resize(ne.size());
+    ys.resize(ne.size());
+    ok.assign(ne.size(), 0);
+    for (std::size_t i = 0; i < ne.size(); ++i) {
+      const Geodetic geo = frame.to_geodetic(Vec3(ne[i].x(), ne[i].y(), 0.0));
+      xs[i] = geo.lon_deg;
+      ys[i] = geo.lat_deg;
+    }
+    if (!from_wgs84->Transform(static_cast<int>(ne.size()), xs.data(), ys.data(), nullptr, ok.data())) return false;
+    g.resize(ne.size());
+    for (std::size_t i = 0; i < ne.size(); ++i) {
+      if (ok[i] == 0) return false;
+      g[i] = {(xs[i] - ax.x_of_col0) / ax.dx_per_col, (ys[i] - ax.y_of_row0) / ax.dy_per_row};
+    }
+    return true;
+  };
+
+  // The border posts: the raster's outline in the local frame.
+  std::vector<std::pair<double, double>> top, bottom, left, right;
+  for (std::size_t c = 0; c < cols; ++c) {
+    top.emplace_back(0.0, static_cast<double>(c));
+    bottom.emplace_back(static_cast<double>(rows - 1), static_cast<double>(c));
+  }
+  for (std::size_t rr = 0; rr < rows; ++rr) {
+    left.emplace_back(static_cast<double>(rr), 0.0);
+    right.emplace_back(static_cast<double>(rr), static_cast<double>(cols - 1));
+  }
+  std::vector<Vec2> top_ne, bottom_ne, left_ne, right_ne, middle_ne;
+  const double mid_r = std::floor(0.5 * static_cast<double>(rows - 1)), mid_c = std::floor(0.5 * static_cast<double>(cols - 1));
+  if (!local_of_posts(top, top_ne) || !local_of_posts(bottom, bottom_ne) || !local_of_posts(left, left_ne) ||
+      !local_of_posts(right, right_ne) || !local_of_posts({{mid_r, mid_c}, {mid_r, mid_c + 1}, {mid_r + 1, mid_c}}, middle_ne)) {
+    out.error = fmt::format("{}: its posts cannot be put into latitude and longitude", names);
+    return out;
+  }
+  Box2 outline;
+  for (const auto* edge : {&top_ne, &bottom_ne, &left_ne, &right_ne})
+    for (const Vec2& p : *edge) outline.extend(p);
+  if (outline.max.x() - outline.min.x() > kMaxPlacedSpanM || outline.max.y() - outline.min.y() > kMaxPlacedSpanM) {
+    out.error = fmt::format("{}: spans {:.0f} x {:.0f} km; the local frame serves areas up to {:.0f} km across, so crop "
+                            "the raster (gdal_translate -projwin)",
+                            names, (outline.max.x() - outline.min.x()) / 1e3, (outline.max.y() - outline.min.y()) / 1e3,
+                            kMaxPlacedSpanM / 1e3);
+    return out;
+  }
+  // The largest box inside the outline that this finds: below the northern edge's lowest
+  // point, above the southern edge's highest, and so on.
+  double north = std::numeric_limits<double>::infinity(), south = -north, west = -north, east = north;
+  for (const Vec2& p : top_ne) north = std::min(north, p.x());
+  for (const Vec2& p : bottom_ne) south = std::max(south, p.x());
+  for (const Vec2& p : left_ne) west = std::max(west, p.y());
+  for (const Vec2& p : right_ne) east = std::min(east, p.y());
+  if (!(north > south && east > west)) {
+    out.error = fmt::format("{}: its posts in the local frame hold no north-up box (the raster's grid is turned too far "
+                            "from north); warp it first (gdalwarp -t_srs)",
+                            names);
+    return out;
+  }
+  out.placement.extent = Box2{Vec2(south, west), Vec2(north, east)};
+  out.post00_ne = top_ne.front();
+  out.spacing_east_m = (middle_ne[1] - middle_ne[0]).norm();
+  out.spacing_north_m = (middle_ne[2] - middle_ne[0]).norm();
+
+  // The lattice: the coarsest step whose triangles keep every point within the tolerance of
+  // its exact place, checked at each cell's centre and its two triangles' centroids (where
+  // linear interpolation of a smooth map strays furthest).
+  std::vector<Vec2> probes_ne;
+  std::vector<world::GridCoord> probes;
+  for (double step = std::min(1000.0, std::max(outline.max.x() - outline.min.x(), outline.max.y() - outline.min.y()));;
+       step *= 0.5) {
+    world::GridPlacement p;
+    p.step_m = step;
+    p.south_m = outline.min.x() - step;
+    p.west_m = outline.min.y() - step;
+    p.rows = static_cast<std::size_t>(std::ceil((outline.max.x() + step - p.south_m) / step)) + 1;
+    p.cols = static_cast<std::size_t>(std::ceil((outline.max.y() + step - p.west_m) / step)) + 1;
+    std::vector<Vec2> nodes_ne;
+    nodes_ne.reserve(p.rows * p.cols);
+    for (std::size_t i = 0; i < p.rows; ++i)
+      for (std::size_t j = 0; j < p.cols; ++j)
+        nodes_ne.emplace_back(p.south_m + static_cast<double>(i) * step, p.west_m + static_cast<double>(j) * step);
+    if (!grid_of_local(nodes_ne, p.nodes)) {
+      out.error = fmt::format("{}: the local frame around it cannot be put into the raster's CRS", names);
+      return out;
+    }
+    static constexpr double kProbe[3][2] = {{0.5, 0.5}, {1.0 / 3.0, 2.0 / 3.0}, {2.0 / 3.0, 1.0 / 3.0}};
+    probes_ne.clear();
+    for (std::size_t i = 0; i + 1 < p.rows; ++i)
+      for (std::size_t j = 0; j + 1 < p.cols; ++j)
+        for (const auto& ab : kProbe)
+          probes_ne.emplace_back(p.south_m + (static_cast<double>(i) + ab[0]) * step,
+                                 p.west_m + (static_cast<double>(j) + ab[1]) * step);
+    if (!grid_of_local(probes_ne, probes)) {
+      out.error = fmt::format("{}: the local frame around it cannot be put into the raster's CRS", names);
+      return out;
+    }
+    double worst_m = 0.0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i + 1 < p.rows; ++i) {
+      for (std::size_t j = 0; j + 1 < p.cols; ++j) {
+        for (const auto& ab : kProbe) {
+          const double alpha = ab[0], beta = ab[1];
+          const world::GridCoord &n00 = p.node(i, j), &n01 = p.node(i, j + 1), &n10 = p.node(i + 1, j), &n11 = p.node(i + 1, j + 1);
+          world::GridCoord lin;
+          if (beta >= alpha) {
+            lin = {n00.u + beta * (n01.u - n00.u) + alpha * (n11.u - n01.u), n00.v + beta * (n01.v - n00.v) + alpha * (n11.v - n01.v)};
+          } else {
+            lin = {n00.u + alpha * (n10.u - n00.u) + beta * (n11.u - n10.u), n00.v + alpha * (n10.v - n00.v) + beta * (n11.v - n10.v)};
+          }
+          const world::GridCoord& exact = probes[k++];
+          worst_m = std::max(worst_m, std::hypot((lin.u - exact.u) * out.spacing_east_m, (lin.v - exact.v) * out.spacing_north_m));
+        }
+      }
+    }
+    p.max_error_m = worst_m;
+    const double finer_nodes = 4.0 * static_cast<double>(p.rows * p.cols);
+    if (worst_m <= kPlacementToleranceM || finer_nodes > kMaxLatticeNodes || step < 1.0) {
+      out.placement.south_m = p.south_m;
+      out.placement.west_m = p.west_m;
+      out.placement.step_m = p.step_m;
+      out.placement.rows = p.rows;
+      out.placement.cols = p.cols;
+      out.placement.nodes = std::move(p.nodes);
+      out.placement.max_error_m = worst_m;
+      return out;
+    }
+  }
+}
 
 }  // namespace
 
-DemLoadResult load_dem(const std::vector<std::string>& paths,
-                       std::optional<world::GeoOrigin> origin, double spacing_m) {
+DemLoadResult load_dem(const std::vector<std::string>& paths, std::optional<world::GeoOrigin> origin) {
   DemLoadResult result;
   if (paths.empty()) {
     result.error = "load_dem: no DEM file given";
     return result;
   }
   const std::string names = join_paths(paths);
-  if (!(spacing_m >= 0.0) || !std::isfinite(spacing_m)) {
-    result.error = fmt::format("{}: spacing_m must be >= 0 (0 = native), got {}", names, spacing_m);
-    return result;
-  }
   if (std::string why = detail::origin_problem(origin, names); !why.empty()) {
     result.error = why;
     return result;
@@ -384,99 +567,13 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
   }
 
   const OGRSpatialReference* srs = input->GetSpatialRef();
-  GDALDatasetUniquePtr warped;
-  double height_offset_m = 0.0;
-  if (srs != nullptr) {
-    if (!origin) {
-      double gt[6];
-      input->GetGeoTransform(gt);
-      double x = gt[0] + 0.5 * input->GetRasterXSize() * gt[1];
-      double y = gt[3] + 0.5 * input->GetRasterYSize() * gt[5];
-      OGRSpatialReference wgs84;
-      wgs84.SetWellKnownGeogCS("WGS84");
-      wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-      std::unique_ptr<OGRCoordinateTransformation> to_wgs84(
-          OGRCreateCoordinateTransformation(srs, &wgs84));
-      if (!to_wgs84 || !to_wgs84->Transform(1, &x, &y)) {
-        result.error = fmt::format("{}: cannot find the raster centre's latitude and longitude{}",
-                                   names, gdal.suffix());
-        return result;
-      }
-      origin = world::GeoOrigin{y, x, 0.0};
-    }
-    height_offset_m = -origin->alt_m;
-  }
-
-  // Bound the grid before any memory is asked for: the native posts, and those a spacing asks.
   {
-    double gt[6];
-    input->GetGeoTransform(gt);
     const double cols = input->GetRasterXSize(), rows = input->GetRasterYSize();
     if (cols * rows > kMaxDemCells)
       return fail(result, fmt::format("{}: {:.0f} x {:.0f} posts is more than the {:.0e} a terrain may hold; crop the raster "
-                              "(gdal_translate -projwin) or give a coarser --dem-spacing",
-                              names, cols, rows, kMaxDemCells));
-    if (spacing_m > 0.0) {
-      // The raster's extent in metres: degrees at the raster's middle latitude when geographic.
-      double metres_east = 1.0, metres_north = 1.0;
-      if (srs != nullptr && srs->IsGeographic()) {
-        const double lat_rad = (gt[3] + 0.5 * rows * gt[5]) * M_PI / 180.0;
-        metres_north = 111320.0;
-        metres_east = 111320.0 * std::max(std::cos(lat_rad), 0.01);
-      } else if (srs != nullptr) {
-        metres_east = metres_north = srs->GetLinearUnits();
-      }
-      const double width_m = cols * std::abs(gt[1]) * metres_east, height_m = rows * std::abs(gt[5]) * metres_north;
-      const double cells = std::ceil(width_m / spacing_m) * std::ceil(height_m / spacing_m);
-      if (cells > kMaxDemCells)
-        return fail(result, fmt::format("--dem-spacing {:g} m: {} ({:.0f} x {:.0f} m) would become {:.3g} posts, more than the "
-                                "{:.0e} a terrain may hold; the finest spacing for it is {:.3g} m",
-                                spacing_m, names, width_m, height_m, cells, kMaxDemCells,
-                                std::sqrt(width_m * height_m / kMaxDemCells) * 1.01));
-    }
+                                      "(gdal_translate -projwin)",
+                                      names, cols, rows, kMaxDemCells));
   }
-
-  // GDALWarp's defaults pick the output size; -et 0 makes it project every pixel exactly
-  // rather than through its interpolated approximation.
-  const bool resample = spacing_m > 0.0;
-  if (srs != nullptr || resample) {
-    CPLStringList args;
-    for (const char* a : {"-of", "MEM", "-ot", "Float64", "-r", "bilinear", "-dstnodata", "nan",
-                          "-et", "0"}) {
-      args.AddString(a);
-    }
-    if (srs != nullptr) {
-      args.AddString("-t_srs");
-      args.AddString(fmt::format("+proj=aeqd +lat_0={} +lon_0={} +x_0=0 +y_0=0 +datum=WGS84 "
-                                 "+units=m +no_defs",
-                                 fmt_deg(origin->lat_deg), fmt_deg(origin->lon_deg))
-                         .c_str());
-    }
-    if (resample) {
-      const std::string s = fmt::format("{:.17g}", spacing_m);
-      args.AddString("-tr");
-      args.AddString(s.c_str());
-      args.AddString(s.c_str());
-    }
-    std::unique_ptr<GDALWarpAppOptions, decltype(&GDALWarpAppOptionsFree)> options(
-        GDALWarpAppOptionsNew(args.List(), nullptr), &GDALWarpAppOptionsFree);
-    if (!options) {
-      result.error = fmt::format("{}: bad warp options{}", names, gdal.suffix());
-      return result;
-    }
-    GDALDatasetH in_handle = GDALDataset::ToHandle(input);
-    gdal.clear();
-    int usage_error = 0;
-    warped.reset(GDALDataset::FromHandle(
-        GDALWarp("", nullptr, 1, &in_handle, options.get(), &usage_error)));
-    if (!warped) {
-      result.error = fmt::format("{}: cannot warp into local metres{}", names, gdal.suffix());
-      return result;
-    }
-    input = warped.get();
-    alpha_band = 0;
-  }
-
   Raster r;
   CellCount nan_cells;
   if (std::string e = read_raster(*input, alpha_band, r, nan_cells); !e.empty()) {
@@ -484,13 +581,6 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
     return result;
   }
   make_north_up(r);
-  if (const CellCount holes = enclosed_invalid(r); holes.count > 0) {
-    result.error = fmt::format(
-        "{}: after resampling, {} cells inside the grid have no value (first at row {}, "
-        "column {})",
-        names, holes.count, holes.first_row, holes.first_col);
-    return result;
-  }
   const Window w = largest_valid_window(r);
   if (w.rows < 2 || w.cols < 2) {
     result.error = fmt::format(
@@ -504,24 +594,65 @@ DemLoadResult load_dem(const std::vector<std::string>& paths,
         "(nodata along the edge)",
         names, w.rows, r.rows, w.cols, r.cols));
   }
+  if (srs != nullptr && !origin) {
+    // The raster's centre, at sea level.
+    double x = r.gt[0] + 0.5 * static_cast<double>(r.cols) * r.gt[1];
+    double y = r.gt[3] + 0.5 * static_cast<double>(r.rows) * r.gt[5];
+    OGRSpatialReference from(*srs), wgs84;
+    from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    wgs84.SetWellKnownGeogCS("WGS84");
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    std::unique_ptr<OGRCoordinateTransformation> to_wgs84(OGRCreateCoordinateTransformation(&from, &wgs84));
+    if (!to_wgs84 || !to_wgs84->Transform(1, &x, &y)) {
+      result.error = fmt::format("{}: cannot find the raster centre's latitude and longitude{}", names, gdal.suffix());
+      return result;
+    }
+    origin = world::GeoOrigin{y, x, 0.0};
+  }
+  // Heights: metres above the raster's vertical datum, taken as mean sea level (SRTM, the
+  // Copernicus DEM, ASTER and national DEMs are), less the origin's height.
+  const double height_offset_m = srs != nullptr ? -origin->alt_m : 0.0;
 
   world::HeightGrid grid;
   grid.rows = w.rows;
   grid.cols = w.cols;
-  grid.spacing_east_m = r.gt[1];
-  grid.spacing_north_m = -r.gt[5];
-  // GDAL geotransforms locate pixel corners; a post is the value at the pixel's centre.
-  grid.east_of_col0_m = r.gt[0] + (static_cast<double>(w.col0) + 0.5) * r.gt[1];
-  grid.north_of_row0_m = r.gt[3] + (static_cast<double>(w.row0) + 0.5) * r.gt[5];
   grid.heights_m.reserve(w.rows * w.cols);
   for (std::size_t row = w.row0; row < w.row0 + w.rows; ++row) {
     for (std::size_t c = w.col0; c < w.col0 + w.cols; ++c) {
       grid.heights_m.push_back(r.values[row * r.cols + c] + height_offset_m);
     }
   }
+  // GDAL geotransforms locate pixel corners; a post is the value at the pixel's centre.
+  const double x_of_col0 = r.gt[0] + (static_cast<double>(w.col0) + 0.5) * r.gt[1];
+  const double y_of_row0 = r.gt[3] + (static_cast<double>(w.row0) + 0.5) * r.gt[5];
+  if (srs == nullptr) {
+    // Local metres already: x east, y north.
+    grid.spacing_east_m = r.gt[1];
+    grid.spacing_north_m = -r.gt[5];
+    grid.east_of_col0_m = x_of_col0;
+    grid.north_of_row0_m = y_of_row0;
+    result.grid = std::move(grid);
+    result.origin = origin;
+    return result;
+  }
+  // A raster with a CRS keeps its own grid: its posts are placed in the local frame, never
+  // re-gridded (docs/architecture.md, "Terrain from a raster").
+  const RasterAxes axes{x_of_col0, r.gt[1], y_of_row0, r.gt[5]};
+  PlacementResult placed = place_raster(*srs, axes, w.rows, w.cols, *origin, names);
+  if (!placed.error.empty()) return fail(result, placed.error + gdal.suffix());
+  grid.north_of_row0_m = placed.post00_ne.x();
+  grid.east_of_col0_m = placed.post00_ne.y();
+  grid.spacing_north_m = placed.spacing_north_m;
+  grid.spacing_east_m = placed.spacing_east_m;
   result.grid = std::move(grid);
+  result.placement = std::move(placed.placement);
   result.origin = origin;
   return result;
+}
+
+world::Terrain DemLoadResult::terrain() const {
+  if (!grid) throw std::logic_error("DemLoadResult::terrain: no grid (" + error + ")");
+  return placement ? world::Terrain::from_raster(*grid, *placement) : world::Terrain::from_grid(*grid);
 }
 
 }  // namespace mavoid::io

@@ -150,6 +150,49 @@ TEST(WorldJson, GridTerrainOriginAndLShapeRoundTrip) {
   EXPECT_EQ(r.world->buildings()[0].footprint.size(), 6u);
 }
 
+// A raster kept in its own grid keeps its placement through world.json: the same surface read back.
+TEST(WorldJson, PlacedRasterTerrainRoundTrips) {
+  world::HeightGrid g;
+  g.rows = 6;
+  g.cols = 7;
+  g.spacing_north_m = g.spacing_east_m = 30.0;
+  for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.heights_m.push_back(static_cast<double>((i * 37) % 11) * 4.5);
+  world::GridPlacement p;
+  p.south_m = -200.0;
+  p.west_m = -200.0;
+  p.step_m = 100.0;
+  p.rows = p.cols = 5;
+  for (std::size_t r = 0; r < p.rows; ++r)
+    for (std::size_t c = 0; c < p.cols; ++c) {
+      const double n = p.south_m + 100.0 * static_cast<double>(r), e = p.west_m + 100.0 * static_cast<double>(c);
+      // A grid turned 5 degrees and slightly bent.
+      p.nodes.push_back({(e * 0.996 + n * 0.087 + 1e-4 * e * n) / 30.0 + 3.0, (-n * 0.996 + e * 0.087) / 30.0 + 2.5});
+    }
+  p.extent = geometry::Box2{{-60.0, -80.0}, {60.0, 80.0}};
+  p.max_error_m = 4e-4;
+  world::WorldBounds b;
+  b.horizontal = p.extent;
+  b.min_alt_m = 0.0;
+  b.max_alt_m = 300.0;
+  const world::World w(b, world::Terrain::from_raster(g, p), {}, world::GeoOrigin{46.5, 7.5, 500.0});
+  const std::string text = io::world_to_json(w, std::nullopt);
+  const io::WorldReadResult r = io::read_world_json(text, "placed.json");
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_TRUE(r.world->terrain().placement().has_value());
+  EXPECT_EQ(r.world->terrain().placement()->max_error_m, 4e-4);
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 q(-60.0 + 120.0 * (k % 17) / 16.0, -80.0 + 160.0 * (k % 13) / 12.0);
+    EXPECT_EQ(r.world->terrain().height_at(q), w.terrain().height_at(q));
+  }
+  EXPECT_EQ(io::world_to_json(*r.world, std::nullopt), text);
+  // A placement with a node missing is refused, naming the field.
+  json j = json::parse(text);
+  j["terrain"]["placement"]["nodes_uv"].erase(0);
+  const io::WorldReadResult bad = io::read_world_json(j.dump(), "placed.json");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.error.find("terrain.placement.nodes_uv"), std::string::npos) << bad.error;
+}
+
 TEST(WorldJson, FileRoundTripThroughAtomicWrite) {
   TempDir dir;
   const fs::path file = dir.path() / "w.json";

@@ -129,7 +129,7 @@ TEST(LoadDem, GridWithoutCrsKeepsItsMetresAndValues) {
   const std::string path = dir.file("plane.asc");
   write_asc(path, cols, rows, xll, yll, cell, values);
 
-  const DemLoadResult native = load_dem({path}, std::nullopt, 0.0);
+  const DemLoadResult native = load_dem({path}, std::nullopt);
   ASSERT_TRUE(native.ok()) << native.error;
   EXPECT_FALSE(native.origin.has_value());
   const world::HeightGrid& g = *native.grid;
@@ -145,90 +145,75 @@ TEST(LoadDem, GridWithoutCrsKeepsItsMetresAndValues) {
     }
   }
 
-  // Bilinear resampling reproduces a plane exactly away from the edge, where GDAL has a full
-  // 2 x 2 neighbourhood of source posts.
+  // An origin given for a raster in local metres ties it to the globe and changes nothing else.
   const world::GeoOrigin given{-36.0, 174.0, 30.0};
-  const DemLoadResult fine = load_dem({path}, given, 2.5);
-  ASSERT_TRUE(fine.ok()) << fine.error;
-  ASSERT_TRUE(fine.origin.has_value());
-  EXPECT_EQ(fine.origin->lat_deg, given.lat_deg);
-  const world::HeightGrid& f = *fine.grid;
-  EXPECT_DOUBLE_EQ(f.spacing_east_m, 2.5);
-  EXPECT_DOUBLE_EQ(f.spacing_north_m, 2.5);
-  EXPECT_NEAR(static_cast<double>(f.cols), 2.0 * static_cast<double>(cols), 2.0);
-  EXPECT_NEAR(static_cast<double>(f.rows), 2.0 * static_cast<double>(rows), 2.0);
-  std::size_t checked = 0;
-  for (std::size_t r = 0; r < f.rows; ++r) {
-    for (std::size_t c = 0; c < f.cols; ++c) {
-      const double north = f.north_of_row0_m - static_cast<double>(r) * f.spacing_north_m;
-      const double east = f.east_of_col0_m + static_cast<double>(c) * f.spacing_east_m;
-      if (north < yll + cell || north > yll + (static_cast<double>(rows) - 1.0) * cell ||
-          east < xll + cell || east > xll + (static_cast<double>(cols) - 1.0) * cell) {
-        continue;
-      }
-      ASSERT_NEAR(f.at(r, c), plane_height(north, east), 1e-6) << r << "," << c;
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 1500U);
+  const DemLoadResult tied = load_dem({path}, given);
+  ASSERT_TRUE(tied.ok()) << tied.error;
+  ASSERT_TRUE(tied.origin.has_value());
+  EXPECT_EQ(tied.origin->lat_deg, given.lat_deg);
+  EXPECT_FALSE(tied.placement.has_value());
+  EXPECT_EQ(tied.grid->heights_m, g.heights_m);
 }
 
-TEST(LoadDem, GeographicRasterIsWarpedToLocalMetres) {
+TEST(LoadDem, GeographicRasterKeepsItsPostsAndPlacesThem) {
   TempDir dir;
   const int cols = 40;
   const int rows = 30;
   const double west = 7.0;
   const double north = 45.015;
   const double cell = 0.0005;  // about 55 m north-south, 39 m east-west
+  // A surface with a bend at every post, so that a post moved or re-interpolated shows.
   std::vector<float> values;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const double lat = north - (r + 0.5) * cell;
-      values.push_back(static_cast<float>(100.0 + 1000.0 * (lat - 45.0)));
-    }
-  }
-  const std::string path = dir.file("slope.tif");
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) values.push_back(static_cast<float>(100.0 + 37.0 * ((r * 7 + c * 3) % 5) + 0.5 * c));
+  const std::string path = dir.file("rough.tif");
   write_geotiff_4326(path, cols, rows, west, north, cell, values);
 
-  const DemLoadResult res = load_dem({path}, std::nullopt, 0.0);
+  const DemLoadResult res = load_dem({path}, std::nullopt);
   ASSERT_TRUE(res.ok()) << res.error;
   ASSERT_TRUE(res.origin.has_value());
   EXPECT_NEAR(res.origin->lat_deg, 45.0075, 1e-9);
   EXPECT_NEAR(res.origin->lon_deg, 7.01, 1e-9);
   EXPECT_EQ(res.origin->alt_m, 0.0);
+  ASSERT_TRUE(res.placement.has_value());
+  EXPECT_LT(res.placement->max_error_m, 1e-3);
+  EXPECT_EQ(res.grid->rows, static_cast<std::size_t>(rows));
+  EXPECT_EQ(res.grid->cols, static_cast<std::size_t>(cols));
+  EXPECT_NEAR(res.grid->spacing_north_m, 55.6, 0.5);
+  EXPECT_NEAR(res.grid->spacing_east_m, 39.3, 0.5);
 
-  const world::HeightGrid& g = *res.grid;
-  const Box2 box = g.extent();
-  // 0.015 deg of latitude at 45 deg = 1667 m; 0.02 deg of longitude = 1575 m.
-  EXPECT_NEAR(box.max.x() - box.min.x(), 1667.0 - g.spacing_north_m, 3.0 * g.spacing_north_m);
-  EXPECT_NEAR(box.max.y() - box.min.y(), 1575.0 - g.spacing_east_m, 3.0 * g.spacing_east_m);
-  EXPECT_NEAR(0.5 * (box.min.x() + box.max.x()), 0.0, g.spacing_north_m);
-  EXPECT_NEAR(0.5 * (box.min.y() + box.max.y()), 0.0, g.spacing_east_m);
-  EXPECT_GT(g.spacing_north_m, 20.0);
-  EXPECT_LT(g.spacing_north_m, 60.0);
+  const world::Terrain t = res.terrain();
+  const Box2 box = t.extent();
+  // Posts span 0.0145 deg of latitude (1611 m) and 0.0195 deg of longitude at 45 deg (1536 m).
+  EXPECT_NEAR(box.max.x() - box.min.x(), 1611.0, 5.0);
+  EXPECT_NEAR(box.max.y() - box.min.y(), 1536.0, 5.0);
+  EXPECT_NEAR(0.5 * (box.min.x() + box.max.x()), 0.0, 30.0);
+  EXPECT_NEAR(0.5 * (box.min.y() + box.max.y()), 0.0, 30.0);
 
-  // Heights follow latitude: check each post against the latitude of its position.
+  // Every post, found by its own latitude and longitude, is its own value; half-way between
+  // two posts along a row the surface is their mean.
   const LocalFrame frame(*res.origin);
-  double max_error = 0.0;
-  for (std::size_t r = 1; r + 1 < g.rows; ++r) {
-    for (std::size_t c = 1; c + 1 < g.cols; ++c) {
-      const double n = g.north_of_row0_m - static_cast<double>(r) * g.spacing_north_m;
-      const double e = g.east_of_col0_m + static_cast<double>(c) * g.spacing_east_m;
-      const double lat = frame.to_geodetic(Vec3(n, e, 0.0)).lat_deg;
-      if (lat > north - cell || lat < north - (rows - 1) * cell) continue;
-      max_error = std::max(max_error, std::abs(g.at(r, c) - (100.0 + 1000.0 * (lat - 45.0))));
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const double lat = north - (r + 0.5) * cell, lon = west + (c + 0.5) * cell;
+      ASSERT_NEAR(t.height_at(frame.to_north_east(lat, lon)), values[static_cast<std::size_t>(r * cols + c)], 0.01)
+          << r << "," << c;
+      if (c + 1 < cols) {
+        const double mid = 0.5 * (values[static_cast<std::size_t>(r * cols + c)] + values[static_cast<std::size_t>(r * cols + c + 1)]);
+        ASSERT_NEAR(t.height_at(frame.to_north_east(lat, lon + 0.5 * cell)), mid, 0.01) << r << "," << c;
+      }
     }
   }
-  EXPECT_LT(max_error, 0.01);
 
-  const DemLoadResult lifted = load_dem({path}, world::GeoOrigin{45.0075, 7.01, 20.0}, 25.0);
+  // An origin above the sea lowers every local altitude by its height, and moves no post.
+  const DemLoadResult lifted = load_dem({path}, world::GeoOrigin{45.0075, 7.01, 20.0});
   ASSERT_TRUE(lifted.ok()) << lifted.error;
-  EXPECT_DOUBLE_EQ(lifted.grid->spacing_east_m, 25.0);
-  EXPECT_DOUBLE_EQ(lifted.grid->spacing_north_m, 25.0);
-  const auto [lo, hi] = std::minmax_element(lifted.grid->heights_m.begin(),
-                                            lifted.grid->heights_m.end());
-  EXPECT_GT(*lo, 100.0 - 20.0 - 0.01);
-  EXPECT_LT(*hi, 115.0 - 20.0 + 0.01);
+  const world::Terrain tl = lifted.terrain();
+  for (int k = 0; k < 50; ++k) {
+    const double lat = north - (k % rows + 0.5) * cell, lon = west + (k % cols + 0.5) * cell;
+    const Vec2 ne = frame.to_north_east(lat, lon);
+    EXPECT_NEAR(tl.height_at(ne), t.height_at(ne) - 20.0, 1e-9);
+  }
 }
 
 TEST(LoadDem, NodataFrameIsCroppedAndHoleIsAnError) {
@@ -239,7 +224,7 @@ TEST(LoadDem, NodataFrameIsCroppedAndHoleIsAnError) {
   for (std::size_t r = 0; r < n; ++r) values[r * n + n - 1] = -9999.0;  // right column
   const std::string framed = dir.file("framed.asc");
   write_asc(framed, n, n, 0.0, 0.0, 1.0, values, "-9999");
-  const DemLoadResult ok = load_dem({framed}, std::nullopt, 0.0);
+  const DemLoadResult ok = load_dem({framed}, std::nullopt);
   ASSERT_TRUE(ok.ok()) << ok.error;
   EXPECT_EQ(ok.grid->rows, n - 1);
   EXPECT_EQ(ok.grid->cols, n - 1);
@@ -252,7 +237,7 @@ TEST(LoadDem, NodataFrameIsCroppedAndHoleIsAnError) {
   values[6 * n + 5] = -9999.0;
   const std::string holed = dir.file("holed.asc");
   write_asc(holed, n, n, 0.0, 0.0, 1.0, values, "-9999");
-  const DemLoadResult bad = load_dem({holed}, std::nullopt, 0.0);
+  const DemLoadResult bad = load_dem({holed}, std::nullopt);
   EXPECT_FALSE(bad.ok());
   EXPECT_NE(bad.error.find("holed.asc"), std::string::npos) << bad.error;
   EXPECT_NE(bad.error.find("2 nodata cells"), std::string::npos) << bad.error;
@@ -268,7 +253,7 @@ TEST(LoadDem, AdjacentTilesMosaicAndGapsAreErrors) {
   }
   write_asc(dir.file("w.asc"), 3, 4, 0.0, 0.0, 10.0, west);
   write_asc(dir.file("e.asc"), 3, 4, 30.0, 0.0, 10.0, east);
-  const DemLoadResult res = load_dem({dir.file("w.asc"), dir.file("e.asc")}, std::nullopt, 0.0);
+  const DemLoadResult res = load_dem({dir.file("w.asc"), dir.file("e.asc")}, std::nullopt);
   ASSERT_TRUE(res.ok()) << res.error;
   EXPECT_EQ(res.grid->rows, 4U);
   EXPECT_EQ(res.grid->cols, 6U);
@@ -283,7 +268,7 @@ TEST(LoadDem, AdjacentTilesMosaicAndGapsAreErrors) {
   write_asc(dir.file("low.asc"), 9, 2, 0.0, -20.0, 10.0, tall);
   const DemLoadResult gap = load_dem(
       {dir.file("w.asc"), dir.file("far.asc"), dir.file("tall.asc"), dir.file("low.asc")},
-      std::nullopt, 0.0);
+      std::nullopt);
   EXPECT_FALSE(gap.ok());
   EXPECT_NE(gap.error.find("no tile covers"), std::string::npos) << gap.error;
   EXPECT_NE(gap.error.find("far.asc"), std::string::npos) << gap.error;
@@ -292,20 +277,20 @@ TEST(LoadDem, AdjacentTilesMosaicAndGapsAreErrors) {
 TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   TempDir dir;
   const std::string missing = dir.file("missing.tif");
-  const DemLoadResult a = load_dem({missing}, std::nullopt, 0.0);
+  const DemLoadResult a = load_dem({missing}, std::nullopt);
   EXPECT_FALSE(a.ok());
   EXPECT_NE(a.error.find(missing), std::string::npos) << a.error;
 
   const std::string empty = dir.file("empty.asc");
   write_text(empty, "");
-  const DemLoadResult b = load_dem({empty}, std::nullopt, 0.0);
+  const DemLoadResult b = load_dem({empty}, std::nullopt);
   EXPECT_FALSE(b.ok());
   EXPECT_NE(b.error.find(empty), std::string::npos) << b.error;
   EXPECT_NE(b.error.find("empty file"), std::string::npos) << b.error;
 
   const std::string garbage = dir.file("garbage.tif");
   write_text(garbage, "this is not a raster\n");
-  const DemLoadResult c = load_dem({garbage}, std::nullopt, 0.0);
+  const DemLoadResult c = load_dem({garbage}, std::nullopt);
   EXPECT_FALSE(c.ok());
   EXPECT_NE(c.error.find(garbage), std::string::npos) << c.error;
   EXPECT_NE(c.error.find("GDAL: "), std::string::npos) << c.error;
@@ -314,7 +299,7 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   std::vector<float> values(16, 3.0F);
   values[5] = std::numeric_limits<float>::quiet_NaN();
   write_geotiff_4326(nan_path, 4, 4, 7.0, 45.0, 0.001, values);
-  const DemLoadResult d = load_dem({nan_path}, std::nullopt, 0.0);
+  const DemLoadResult d = load_dem({nan_path}, std::nullopt);
   EXPECT_FALSE(d.ok());
   EXPECT_NE(d.error.find(nan_path), std::string::npos) << d.error;
   EXPECT_NE(d.error.find("NaN"), std::string::npos) << d.error;
@@ -325,7 +310,7 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
     write_text(asc, fmt::format("ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 30\nNODATA_value -9999\n"
                                 "1 2 3\n4 {} 6\n",
                                 cell));
-    const DemLoadResult g = load_dem({asc}, std::nullopt, 0.0);
+    const DemLoadResult g = load_dem({asc}, std::nullopt);
     EXPECT_FALSE(g.ok()) << cell;
     EXPECT_NE(g.error.find("row 2, column 2"), std::string::npos) << g.error;
     EXPECT_NE(g.error.find(asc), std::string::npos) << g.error;
@@ -335,24 +320,11 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
     const std::string asc = dir.file("fine.asc");
     write_text(asc, "NCOLS 3\nNROWS 3\nXLLCENTER 15\nYLLCENTER 15\nCELLSIZE 30\nNODATA_VALUE -9999\n"
                     "-9999 -9999 -9999\n1e1 2.5E0 3\n4 5 6\n");
-    const DemLoadResult g = load_dem({asc}, std::nullopt, 0.0);
+    const DemLoadResult g = load_dem({asc}, std::nullopt);
     EXPECT_TRUE(g.ok()) << g.error;
   }
-  // A spacing that would ask for more posts than a terrain may hold is refused before the warp.
-  {
-    const std::string asc = dir.file("fine-spacing.asc");
-    write_asc(asc, 4, 4, 0.0, 0.0, 30.0, std::vector<double>(16, 5.0));
-    const DemLoadResult ok = load_dem({asc}, std::nullopt, 0.5);
-    EXPECT_TRUE(ok.ok()) << ok.error;
-    const DemLoadResult fine = load_dem({asc}, std::nullopt, 0.2);  // 3.6e5 posts: allowed
-    EXPECT_TRUE(fine.ok()) << fine.error;
-    const DemLoadResult too_fine = load_dem({asc}, std::nullopt, 1e-6);
-    EXPECT_FALSE(too_fine.ok());
-    EXPECT_NE(too_fine.error.find("--dem-spacing 1e-06 m"), std::string::npos) << too_fine.error;
-    EXPECT_NE(too_fine.error.find("finest spacing"), std::string::npos) << too_fine.error;
-  }
   // Not a regular file: a device, or a folder where a raster file belongs.
-  const DemLoadResult dev = load_dem({"/dev/zero"}, std::nullopt, 0.0);
+  const DemLoadResult dev = load_dem({"/dev/zero"}, std::nullopt);
   EXPECT_NE(dev.error.find("/dev/zero: is a device"), std::string::npos) << dev.error;
 
   const std::string rotated = dir.file("rotated.tif");
@@ -363,14 +335,12 @@ TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
     double gt[6] = {0.0, 1.0, 0.2, 10.0, 0.2, -1.0};
     ds->SetGeoTransform(gt);
   }
-  const DemLoadResult e = load_dem({rotated}, std::nullopt, 0.0);
+  const DemLoadResult e = load_dem({rotated}, std::nullopt);
   EXPECT_FALSE(e.ok());
   EXPECT_NE(e.error.find("rotated"), std::string::npos) << e.error;
 
-  const DemLoadResult f = load_dem({}, std::nullopt, 0.0);
+  const DemLoadResult f = load_dem({}, std::nullopt);
   EXPECT_FALSE(f.ok());
-  const DemLoadResult g = load_dem({nan_path}, std::nullopt, -1.0);
-  EXPECT_NE(g.error.find("spacing_m"), std::string::npos) << g.error;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -614,7 +584,7 @@ std::string real_file(const std::string& name) {
 
 TEST(RealData, VolcanoAsciiGrid) {
   REQUIRE_REAL_FILE(path, "volcano.asc");
-  const DemLoadResult res = load_dem({path}, std::nullopt, 0.0);
+  const DemLoadResult res = load_dem({path}, std::nullopt);
   ASSERT_TRUE(res.ok()) << res.error;
   EXPECT_FALSE(res.origin.has_value());
   const world::HeightGrid& g = *res.grid;
@@ -638,14 +608,14 @@ TEST(RealData, VolcanoAsciiGrid) {
 TEST(RealData, SanFranciscoTilesMosaicAndWarp) {
   REQUIRE_REAL_FILE(tile1, "elevation1.tif");
   REQUIRE_REAL_FILE(tile2, "elevation2.tif");
-  const DemLoadResult res = load_dem({tile1, tile2}, std::nullopt, 0.0);
+  const DemLoadResult res = load_dem({tile1, tile2}, std::nullopt);
   ASSERT_TRUE(res.ok()) << res.error;
   ASSERT_TRUE(res.origin.has_value());
   // The two 1 arc-second tiles together span 37.790-37.800 N, 122.409-122.397 W.
   EXPECT_NEAR(res.origin->lat_deg, 37.7953, 0.001);
   EXPECT_NEAR(res.origin->lon_deg, -122.4029, 0.001);
   const world::HeightGrid& g = *res.grid;
-  const Box2 box = g.extent();
+  const Box2 box = res.terrain().extent();
   EXPECT_NEAR(box.max.x() - box.min.x(), 1140.0, 100.0);  // 0.0103 deg of latitude
   EXPECT_NEAR(box.max.y() - box.min.y(), 1030.0, 100.0);  // 0.0128 deg of longitude
   EXPECT_NEAR(0.5 * (box.min.x() + box.max.x()), 0.0, 50.0);
@@ -662,9 +632,9 @@ TEST(RealData, SanFranciscoTilesMosaicAndWarp) {
   EXPECT_FALSE(res.warnings.empty());
 
   // The mosaic is wider than either tile alone.
-  const DemLoadResult one = load_dem({tile1}, res.origin, 0.0);
+  const DemLoadResult one = load_dem({tile1}, res.origin);
   ASSERT_TRUE(one.ok()) << one.error;
-  EXPECT_LT(one.grid->extent().max.y() - one.grid->extent().min.y(), 0.7 * (box.max.y() - box.min.y()));
+  EXPECT_LT(one.terrain().extent().max.y() - one.terrain().extent().min.y(), 0.7 * (box.max.y() - box.min.y()));
 }
 
 TEST(RealData, OsmBuildings) {

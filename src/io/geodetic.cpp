@@ -1,21 +1,28 @@
 #include "mavoid/io/geodetic.hpp"
 
+#include <GeographicLib/Geodesic.hpp>
+
 namespace mavoid::io {
 
 LocalFrame::LocalFrame(const world::GeoOrigin& origin)
-    : origin_(origin), enu_(origin.lat_deg, origin.lon_deg, origin.alt_m) {}
+    : origin_(origin), projection_(GeographicLib::Geodesic::WGS84()) {}
+
+Vec2 LocalFrame::to_north_east(double lat_deg, double lon_deg) const {
+  double east = 0.0, north = 0.0, azimuth = 0.0, scale = 0.0;
+  projection_.Forward(origin_.lat_deg, origin_.lon_deg, lat_deg, lon_deg, east, north, azimuth, scale);
+  return {north, east};
+}
 
 Vec3 LocalFrame::to_ned(double lat_deg, double lon_deg, double alt_m) const {
-  double east = 0.0;
-  double north = 0.0;
-  double up = 0.0;
-  enu_.Forward(lat_deg, lon_deg, alt_m, east, north, up);
-  return {north, east, -up};
+  const Vec2 ne = to_north_east(lat_deg, lon_deg);
+  return {ne.x(), ne.y(), -(alt_m - origin_.alt_m)};
 }
 
 Geodetic LocalFrame::to_geodetic(const Vec3& ned) const {
   Geodetic g;
-  enu_.Reverse(ned.y(), ned.x(), -ned.z(), g.lat_deg, g.lon_deg, g.alt_m);
+  double azimuth = 0.0, scale = 0.0;
+  projection_.Reverse(origin_.lat_deg, origin_.lon_deg, ned.y(), ned.x(), g.lat_deg, g.lon_deg, azimuth, scale);
+  g.alt_m = origin_.alt_m - ned.z();
   return g;
 }
 

@@ -213,7 +213,7 @@ world::GeoOrigin read_origin(const json& j, const std::string& path) {
 
 world::HeightGrid read_grid(const json& j, const std::string& path) {
   expect_keys(j, path, {"type", "north_of_row0_m", "east_of_col0_m", "spacing_north_m", "spacing_east_m", "rows",
-                        "cols", "heights_m"});
+                        "cols", "heights_m", "placement"});
   world::HeightGrid g;
   g.north_of_row0_m = number_member(j, path, "north_of_row0_m", -kMaxC, kMaxC);
   g.east_of_col0_m = number_member(j, path, "east_of_col0_m", -kMaxC, kMaxC);
@@ -245,6 +245,36 @@ world::HeightGrid read_grid(const json& j, const std::string& path) {
   return g;
 }
 
+// A raster kept in its own grid: the lattice that places its posts in the local frame.
+world::GridPlacement read_placement(const json& j, const std::string& path) {
+  expect_object(j, path);
+  expect_keys(j, path, {"south_m", "west_m", "step_m", "rows", "cols", "nodes_uv", "extent", "max_error_m"});
+  world::GridPlacement p;
+  p.south_m = number_member(j, path, "south_m", -kMaxC, kMaxC);
+  p.west_m = number_member(j, path, "west_m", -kMaxC, kMaxC);
+  p.step_m = number_member(j, path, "step_m", 0.0, kMaxC);
+  if (!(p.step_m > 0.0)) fail(member_path(path, "step_m"), fmt::format("must be greater than 0, got {}", p.step_m));
+  p.max_error_m = number_member(j, path, "max_error_m", 0.0, kMaxC);
+  const json& uv = require(j, path, "nodes_uv");
+  const std::string uvpath = member_path(path, "nodes_uv");
+  if (!uv.is_array()) fail(uvpath, fmt::format("expected an array of numbers, got {}", type_name(uv)));
+  const std::uint64_t n_nodes = std::max<std::uint64_t>(uv.size() / 2, 2);
+  p.rows = static_cast<std::size_t>(whole(require(j, path, "rows"), member_path(path, "rows"), 2, n_nodes));
+  p.cols = static_cast<std::size_t>(whole(require(j, path, "cols"), member_path(path, "cols"), 2, n_nodes));
+  if (p.rows > uv.size() / 2 / p.cols || 2 * p.rows * p.cols != uv.size())
+    fail(uvpath, fmt::format("has {} values; 2 x rows x cols = 2 x {} x {} are needed", uv.size(), p.rows, p.cols));
+  for (std::size_t i = 0; i < uv.size(); i += 2)
+    p.nodes.push_back({number(uv[i], index_path(uvpath, i), -kMaxC, kMaxC), number(uv[i + 1], index_path(uvpath, i + 1), -kMaxC, kMaxC)});
+  const json& ext = require(j, path, "extent");
+  const std::string epath = member_path(path, "extent");
+  expect_object(ext, epath);
+  expect_keys(ext, epath, {"north_min_m", "north_max_m", "east_min_m", "east_max_m"});
+  p.extent.extend(Vec2(number_member(ext, epath, "north_min_m", -kMaxC, kMaxC), number_member(ext, epath, "east_min_m", -kMaxC, kMaxC)));
+  p.extent.extend(Vec2(number_member(ext, epath, "north_max_m", -kMaxC, kMaxC), number_member(ext, epath, "east_max_m", -kMaxC, kMaxC)));
+  if (std::string why = world::validate(p); !why.empty()) fail(path, why);
+  return p;
+}
+
 // Returns the terrain; fills dem_paths for a "dem" terrain (flat until the caller loads the rasters).
 world::Terrain read_terrain(const json& j, const std::string& path, std::vector<std::string>& dem_paths) {
   expect_object(j, path);
@@ -253,7 +283,11 @@ world::Terrain read_terrain(const json& j, const std::string& path, std::vector<
     expect_keys(j, path, {"type", "height_m"});
     return world::Terrain::flat(number_member(j, path, "height_m", -kMaxC, kMaxC));
   }
-  if (type == "grid") return world::Terrain::from_grid(read_grid(j, path));
+  if (type == "grid") {
+    world::HeightGrid g = read_grid(j, path);
+    if (!j.contains("placement")) return world::Terrain::from_grid(std::move(g));
+    return world::Terrain::from_raster(std::move(g), read_placement(j["placement"], member_path(path, "placement")));
+  }
   if (type == "dem") {
     expect_keys(j, path, {"type", "paths"});
     const json& paths = require(j, path, "paths");
@@ -398,6 +432,23 @@ std::string world_to_json(const world::World& w, const std::optional<world::City
       terrain["cols"] = g.cols;
       terrain["heights_m"] = g.heights_m;
       row_length = g.cols;
+      if (const auto& p = w.terrain().placement()) {
+        ojson& placement = terrain["placement"];
+        placement["south_m"] = p->south_m;
+        placement["west_m"] = p->west_m;
+        placement["step_m"] = p->step_m;
+        placement["rows"] = p->rows;
+        placement["cols"] = p->cols;
+        ojson uv = ojson::array();
+        for (const world::GridCoord& n : p->nodes) {
+          uv.push_back(n.u);
+          uv.push_back(n.v);
+        }
+        placement["nodes_uv"] = std::move(uv);
+        placement["extent"] = {{"north_min_m", p->extent.min.x()}, {"north_max_m", p->extent.max.x()},
+                               {"east_min_m", p->extent.min.y()}, {"east_max_m", p->extent.max.y()}};
+        placement["max_error_m"] = p->max_error_m;
+      }
     }
     ojson& buildings = root["buildings"] = ojson::array();
     for (const world::Building& bd : w.buildings()) {

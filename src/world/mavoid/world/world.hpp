@@ -16,7 +16,7 @@ namespace mavoid::world {
 struct GeoOrigin {
   double lat_deg = 0.0;
   double lon_deg = 0.0;
-  double alt_m = 0.0;  // ellipsoidal height of the local frame's zero altitude
+  double alt_m = 0.0;  // height above mean sea level of the local frame's zero altitude
 };
 
 struct WorldBounds {
