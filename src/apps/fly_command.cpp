@@ -429,9 +429,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
         mission.flight.height_agl_m = geometry::altitude_of(first) - w.terrain().height_at(geometry::horizontal(first));
       check_given_path(lw.planning_world(), mission, o.plan.quiet);
     }
-    io::QgcPlanOptions qgc;
-    qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(mission.waypoints.front()));
-    out.write("path.plan", io::qgc_plan_json(mission.waypoints, frame, qgc));
+    {
+      const io::MissionFiles files = io::mission_files(mission.waypoints, mission.flight, w.terrain(), frame);
+      out.write("path.plan", files.plan);
+      if (!files.plan_amsl.empty()) out.write("path-amsl.plan", files.plan_amsl);
+    }
 
     const auto wall0 = std::chrono::steady_clock::now();
     for (const io::Scenario::PopupOnPath& p : sc.popups_on_path) {
@@ -521,7 +523,8 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                  s.untrackable ? fmt::format(", {} begun on a side not trackable in time", s.untrackable) : "");
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
-                << "path.plan,telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html,manifest.json}\n";
+                << (mission.flight.mode == planning::AltitudeMode::kConstantHeight ? "path.plan,path-amsl.plan," : "path.plan,")
+                << "telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html,manifest.json}\n";
     }
     return 0;
   } catch (const BadInput& e) {

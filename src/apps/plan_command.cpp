@@ -364,11 +364,24 @@ int run_plan(const PlanOptions& o) {
     io::SvgOptions svg;
     svg.title = fmt::format("mavoid plan: {}", planning::to_string(result.status));
     out.write("plan.svg", io::render_plan_svg(w, result, result.flight, svg));
+    std::string exported;
     if (result.found()) {
-      io::QgcPlanOptions qgc;
-      qgc.home_alt_m = w.terrain().height_at(geometry::horizontal(result.waypoints.front()));
-      out.write("path.plan", io::qgc_plan_json(result.waypoints, frame, qgc));
-      out.write("path.kml", io::path_kml(result.waypoints, frame));
+      const io::MissionFiles files = io::mission_files(result.waypoints, result.flight, w.terrain(), frame);
+      out.write("path.plan", files.plan);
+      exported = ",path.plan";
+      if (!files.plan_amsl.empty()) {
+        out.write("path-amsl.plan", files.plan_amsl);
+        exported += ",path-amsl.plan";
+        if (!o.quiet)
+          std::cerr << fmt::format("mavoid plan: note: path.plan holds the waypoints at {:g} m above the ground (terrain "
+                                   "frame, for autopilots with terrain data); path-amsl.plan holds them above mean sea "
+                                   "level with {} more points where a straight leg would pass closer than {:g} m to the "
+                                   "ground{}\n",
+                                   result.flight.height_agl_m, files.amsl_points_added, result.flight.clearance_m,
+                                   files.amsl_legs_lifted > 0 ? fmt::format(" ({} short legs raised above it)", files.amsl_legs_lifted) : "");
+      }
+      out.write("path.kml", files.kml);
+      exported += ",path.kml";
     }
     const bool written = out.commit(result.found() ? io::RunOutcome::kSucceeded : io::RunOutcome::kFailed);
     if (!o.quiet) {
@@ -380,8 +393,7 @@ int run_plan(const PlanOptions& o) {
         std::cout << fmt::format("{}: {}\n", planning::to_string(result.status), result.message);
       }
       if (written)
-        std::cout << "wrote " << out.target().string() << "/{world.json,path.json,plan.svg"
-                  << (result.found() ? ",path.plan,path.kml" : "") << ",manifest.json}\n";
+        std::cout << "wrote " << out.target().string() << "/{world.json,path.json,plan.svg" << exported << ",manifest.json}\n";
       else
         std::cout << "kept the earlier output in " << out.target().string() << " as it was: a failed run replaces none\n";
     }

@@ -460,7 +460,9 @@ TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
   const json& first = m["items"][0];
   EXPECT_EQ(first["type"], "SimpleItem");
   EXPECT_EQ(first["command"], 16);
-  EXPECT_EQ(first["frame"], 3);
+  EXPECT_EQ(first["frame"], 0);          // MAV_FRAME_GLOBAL: above mean sea level
+  EXPECT_EQ(first["AltitudeMode"], 2);   // QGroundControl's "Absolute"
+  EXPECT_EQ(m["globalPlanAltitudeMode"], 2);
   EXPECT_EQ(first["doJumpId"], 1);
   EXPECT_EQ(first["autoContinue"], true);
   EXPECT_TRUE(first["AMSLAltAboveTerrain"].is_null());
@@ -468,8 +470,8 @@ TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
   EXPECT_TRUE(first["params"][3].is_null());
   EXPECT_NEAR(first["params"][4].get<double>(), kProvo.lat_deg, 1e-9);
   EXPECT_NEAR(first["params"][5].get<double>(), kProvo.lon_deg, 1e-9);
-  // Home is the launch point on the ground (local altitude 0) below the first waypoint.
-  EXPECT_NEAR(first["Altitude"].get<double>(), 80.0, 1e-6);
+  // The origin's height above the sea plus the waypoint's local altitude, nothing else.
+  EXPECT_NEAR(first["Altitude"].get<double>(), kProvo.alt_m + 80.0, 1e-6);
   EXPECT_NEAR(m["plannedHomePosition"][0].get<double>(), kProvo.lat_deg, 1e-9);
   EXPECT_NEAR(m["plannedHomePosition"][2].get<double>(), kProvo.alt_m, 1e-6);
   // 100 m north: 100 m / 111.0 km per degree at 40 deg latitude (WGS-84 meridian arc).
@@ -477,9 +479,58 @@ TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
   EXPECT_NEAR(second["params"][4].get<double>() - kProvo.lat_deg, 0.0009, 0.00002);
   EXPECT_NEAR(second["params"][5].get<double>(), kProvo.lon_deg, 1e-9);
   EXPECT_EQ(second["doJumpId"], 2);
-  // The last waypoint is 90 m above home (less the tangent plane's drop at 720 m, ~4 cm).
-  EXPECT_NEAR(m["items"][4]["Altitude"].get<double>(), 90.0, 0.1);
+  // No tangent plane: 720 m away, a point 90 m up is 90 m above the origin's height.
+  EXPECT_NEAR(m["items"][4]["Altitude"].get<double>(), kProvo.alt_m + 90.0, 1e-6);
   EXPECT_EQ(m["items"][4]["params"][6], m["items"][4]["Altitude"]);
+}
+
+// A constant-height mission: terrain-frame items at the planned height over the ground, and
+// an AMSL copy whose straight legs keep the clearance over the same ground.
+TEST(QgcPlan, ConstantHeightMissionsGoOutInTheTerrainFrameAndAsDenseAmslLegs) {
+  const io::LocalFrame frame(kProvo);
+  world::HeightGrid g;
+  g.rows = g.cols = 21;
+  g.spacing_north_m = g.spacing_east_m = 50.0;
+  g.north_of_row0_m = 1000.0;
+  for (std::size_t r = 0; r < g.rows; ++r)
+    for (std::size_t c = 0; c < g.cols; ++c) g.heights_m.push_back(c == 10 ? 140.0 : 20.0 * std::sin(0.4 * static_cast<double>(r + c)));
+  const world::Terrain t = world::Terrain::from_grid(g);
+  planning::FlightConstraints flight;
+  flight.mode = planning::AltitudeMode::kConstantHeight;
+  flight.height_agl_m = 30.0;
+  flight.clearance_m = 8.0;
+  // Two waypoints on either side of the ridge along column 10, at 30 m over the ground.
+  const std::vector<Vec3> wps = {Vec3(500.0, 100.0, -(t.height_at({500.0, 100.0}) + 30.0)),
+                                 Vec3(520.0, 900.0, -(t.height_at({520.0, 900.0}) + 30.0))};
+  const io::MissionFiles files = io::mission_files(wps, flight, t, frame);
+  const json plan = json::parse(files.plan);
+  const json& items = plan["mission"]["items"];
+  ASSERT_EQ(items.size(), 2u);
+  for (const json& item : items) {
+    EXPECT_EQ(item["frame"], 10);
+    EXPECT_EQ(item["AltitudeMode"], 4);
+    EXPECT_NEAR(item["Altitude"].get<double>(), 30.0, 1e-9);
+  }
+  ASSERT_FALSE(files.plan_amsl.empty());
+  EXPECT_GT(files.amsl_points_added, 0u);
+  // Fly the AMSL legs straight, as an autopilot without terrain data does, over the terrain.
+  const json amsl = json::parse(files.plan_amsl);
+  std::vector<Vec3> legs;
+  for (const json& item : amsl["mission"]["items"]) {
+    EXPECT_EQ(item["frame"], 0);
+    legs.push_back(frame.to_ned(item["params"][4].get<double>(), item["params"][5].get<double>(), item["Altitude"].get<double>()));
+  }
+  ASSERT_EQ(legs.size(), 2 + files.amsl_points_added);
+  for (std::size_t i = 0; i + 1 < legs.size(); ++i)
+    for (int k = 0; k <= 500; ++k) {
+      const Vec3 q = legs[i] + (legs[i + 1] - legs[i]) * (k / 500.0);
+      ASSERT_GE(geometry::altitude_of(q) - t.height_at(geometry::horizontal(q)), 8.0 - 1e-3) << i << " " << k;
+    }
+  // The planned waypoints alone, flown straight, would hit the ridge: the reason for the copy.
+  EXPECT_FALSE(t.segment_clear(wps[0], wps[1], 0.0));
+  // A constant-altitude mission needs no copy.
+  flight.mode = planning::AltitudeMode::kConstantAltitude;
+  EXPECT_TRUE(io::mission_files(wps, flight, t, frame).plan_amsl.empty());
 }
 
 TEST(Kml, LineStringAndPlacemarks) {

@@ -1,4 +1,5 @@
 #include "mavoid/io/path_export.hpp"
+#include "mavoid/planning/terrain_legs.hpp"
 #include "mavoid/io/input_file.hpp"
 
 #include <fstream>
@@ -216,36 +217,34 @@ PathRead read_path_json(const std::string& path) {
 
 std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const QgcPlanOptions& o) {
   try {
+    const bool terrain_frame = o.altitudes == QgcPlanOptions::Altitudes::kTerrain;
+    if (waypoints.empty() || (terrain_frame && o.terrain == nullptr)) return {};
     ojson items = ojson::array();
-    ojson home = ojson::array({0.0, 0.0, 0.0});
-    if (!waypoints.empty()) {
-      const Vec3 launch(waypoints.front().x(), waypoints.front().y(), -o.home_alt_m);
-      const Geodetic h = frame.to_geodetic(launch);
-      home = ojson::array({h.lat_deg, h.lon_deg, h.alt_m});
-      for (std::size_t i = 0; i < waypoints.size(); ++i) {
-        const Geodetic g = frame.to_geodetic(waypoints[i]);
-        // Geodetic height difference, not the local z difference: the autopilot measures
-        // height along its own vertical, and the tangent plane drops below it with distance.
-        const double rel_alt_m = g.alt_m - h.alt_m;
-        ojson item;
-        item["AMSLAltAboveTerrain"] = nullptr;
-        item["Altitude"] = rel_alt_m;
-        item["AltitudeMode"] = 1;  // relative to home
-        item["autoContinue"] = true;
-        item["command"] = 16;  // MAV_CMD_NAV_WAYPOINT
-        item["doJumpId"] = i + 1;
-        item["frame"] = 3;  // MAV_FRAME_GLOBAL_RELATIVE_ALT
-        // param4 is the yaw angle; NaN (keep the current heading) is written as null.
-        item["params"] = ojson::array({o.hold_s, o.acceptance_radius_m, o.pass_radius_m, nullptr, g.lat_deg,
-                                       g.lon_deg, rel_alt_m});
-        item["type"] = "SimpleItem";
-        items.push_back(std::move(item));
-      }
+    const Vec3 launch(waypoints.front().x(), waypoints.front().y(), -o.home_alt_m);
+    const Geodetic h = frame.to_geodetic(launch);
+    ojson home = ojson::array({h.lat_deg, h.lon_deg, h.alt_m});
+    for (std::size_t i = 0; i < waypoints.size(); ++i) {
+      const Geodetic g = frame.to_geodetic(waypoints[i]);
+      const double alt_m =
+          terrain_frame ? geometry::altitude_of(waypoints[i]) - o.terrain->height_at(geometry::horizontal(waypoints[i])) : g.alt_m;
+      ojson item;
+      item["AMSLAltAboveTerrain"] = nullptr;
+      item["Altitude"] = alt_m;
+      item["AltitudeMode"] = terrain_frame ? 4 : 2;  // QGroundControl's TerrainFrame, Absolute
+      item["autoContinue"] = true;
+      item["command"] = 16;  // MAV_CMD_NAV_WAYPOINT
+      item["doJumpId"] = i + 1;
+      item["frame"] = terrain_frame ? 10 : 0;  // MAV_FRAME_GLOBAL_TERRAIN_ALT, MAV_FRAME_GLOBAL
+      // param4 is the yaw angle; NaN (keep the current heading) is written as null.
+      item["params"] = ojson::array({o.hold_s, o.acceptance_radius_m, o.pass_radius_m, nullptr, g.lat_deg,
+                                     g.lon_deg, alt_m});
+      item["type"] = "SimpleItem";
+      items.push_back(std::move(item));
     }
     ojson mission;
     mission["cruiseSpeed"] = o.cruise_speed_mps;
     mission["firmwareType"] = static_cast<int>(o.firmware);
-    mission["globalPlanAltitudeMode"] = 1;
+    mission["globalPlanAltitudeMode"] = terrain_frame ? 4 : 2;
     mission["hoverSpeed"] = o.hover_speed_mps;
     mission["items"] = std::move(items);
     mission["plannedHomePosition"] = std::move(home);
@@ -306,6 +305,35 @@ std::string path_kml(const std::vector<Vec3>& waypoints, const LocalFrame& frame
   } catch (const std::exception&) {
     return {};
   }
+}
+
+MissionFiles mission_files(const std::vector<Vec3>& waypoints, const planning::FlightConstraints& flight,
+                           const world::Terrain& terrain, const LocalFrame& frame, QgcPlanOptions qgc) {
+  MissionFiles out;
+  if (waypoints.empty()) return out;
+  qgc.home_alt_m = terrain.height_at(geometry::horizontal(waypoints.front()));
+  if (flight.mode != planning::AltitudeMode::kConstantHeight) {
+    qgc.altitudes = QgcPlanOptions::Altitudes::kAmsl;
+    out.plan = qgc_plan_json(waypoints, frame, qgc);
+    out.kml = path_kml(waypoints, frame);
+    return out;
+  }
+  QgcPlanOptions terrain_items = qgc;
+  terrain_items.altitudes = QgcPlanOptions::Altitudes::kTerrain;
+  terrain_items.terrain = &terrain;
+  out.plan = qgc_plan_json(waypoints, frame, terrain_items);
+  std::vector<geometry::Vec2> track;
+  for (const Vec3& w : waypoints) track.push_back(geometry::horizontal(w));
+  planning::TerrainLegsParams legs;
+  legs.height_agl_m = flight.height_agl_m;
+  legs.min_clearance_m = flight.clearance_m;
+  const planning::TerrainLegsResult dense = planning::straight_legs_over_terrain(terrain, track, legs);
+  out.amsl_points_added = dense.added;
+  out.amsl_legs_lifted = dense.lifted;
+  qgc.altitudes = QgcPlanOptions::Altitudes::kAmsl;
+  out.plan_amsl = qgc_plan_json(dense.waypoints, frame, qgc);
+  out.kml = path_kml(dense.waypoints, frame);
+  return out;
 }
 
 }  // namespace mavoid::io

@@ -63,23 +63,30 @@ struct QgcPlanOptions {
   double hold_s = 0.0;             // MAV_CMD_NAV_WAYPOINT param1
   double acceptance_radius_m = 0.0;  // param2; 0 lets the autopilot choose
   double pass_radius_m = 0.0;        // param3; 0 passes through the waypoint
-  // Local altitude of the launch point, straight below the first waypoint: the home that the
-  // autopilot measures relative altitudes from (the ground, not the first waypoint, so that a
-  // path planned at 50 m is flown 50 m above the launch point).
+  // Local altitude of the launch point, straight below the first waypoint (the ground there):
+  // the plan's home position.
   double home_alt_m = 0.0;
+  // How each item's altitude is given:
+  //   kAmsl     MAV_FRAME_GLOBAL (0), QGroundControl's "Absolute": height above mean sea
+  //             level, mavoid's own frame; the autopilot flies straight legs between them.
+  //   kTerrain  MAV_FRAME_GLOBAL_TERRAIN_ALT (10), "Terrain Frame": height above the ground,
+  //             which an autopilot with terrain data (ArduPilot) holds along the whole leg.
+  enum class Altitudes { kAmsl, kTerrain };
+  Altitudes altitudes = Altitudes::kAmsl;
+  const world::Terrain* terrain = nullptr;  // for kTerrain: the ground the heights are over
 };
 
-// One SimpleItem (MAV_CMD_NAV_WAYPOINT = 16, frame MAV_FRAME_GLOBAL_RELATIVE_ALT = 3) per
-// waypoint, the first included. Home (plannedHomePosition) is the launch point below the first
-// waypoint at options.home_alt_m; item altitudes are relative to it. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty
-// waypoint list gives a plan with no items (which QGroundControl refuses to load).
+// One SimpleItem (MAV_CMD_NAV_WAYPOINT = 16) per waypoint, the first included, in the frame of
+// options.altitudes. Home (plannedHomePosition) is the launch point below the first waypoint at
+// options.home_alt_m. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty waypoint
+// list, or kTerrain without a terrain, gives an empty string.
 std::string qgc_plan_json(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
                           const QgcPlanOptions& options = {});
 
 // KML 2.2 (OGC 07-147r2): a LineString through the waypoints and a Placemark per waypoint.
 struct KmlOptions {
   enum class Altitude {
-    kAbsolute,          // ellipsoidal height of each waypoint (see the note above)
+    kAbsolute,          // height of each waypoint above mean sea level, mavoid's own frame
     kRelativeToGround,  // local altitude minus the terrain's height below (needs terrain)
   };
   Altitude altitude = Altitude::kAbsolute;
@@ -92,6 +99,22 @@ struct KmlOptions {
 // such a line follows the terrain rather than the straight leg flown. Never throws.
 std::string path_kml(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
                      const KmlOptions& options = {});
+
+// What a planned mission goes out as, for a real autopilot and for a map.
+struct MissionFiles {
+  // path.plan: AMSL items, or for a height-above-ground (constant-height) mission items in the
+  // terrain frame at the planned height over the ground.
+  std::string plan;
+  // path-amsl.plan, constant-height missions only: AMSL items for an autopilot without terrain
+  // data, dense enough that every straight leg keeps the planner's clearance over the terrain
+  // (planning::straight_legs_over_terrain); empty otherwise.
+  std::string plan_amsl;
+  std::string kml;  // the legs flown: path.plan's for AMSL missions, path-amsl.plan's otherwise
+  std::size_t amsl_points_added = 0;
+  std::size_t amsl_legs_lifted = 0;
+};
+MissionFiles mission_files(const std::vector<geometry::Vec3>& waypoints_ned, const planning::FlightConstraints& flight,
+                           const world::Terrain& terrain, const LocalFrame& frame, QgcPlanOptions qgc = {});
 
 // Escapes &, <, >, " and ' for XML text and attributes, and replaces control characters that
 // XML 1.0 forbids with '?'.
