@@ -13,6 +13,12 @@ mavoid_test(real_data_plan_test real_data_plan_test.cpp)
 if(TARGET real_data_plan_test)
   target_compile_definitions(real_data_plan_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
 endif()
+# Reads the rasters a second time through GDAL itself, to check mavoid's terrain against them.
+set(MAVOID_TEST_LIBS mavoid_apps GDAL::GDAL fmt::fmt)
+mavoid_test(real_terrain_test real_terrain_test.cpp)
+if(TARGET real_terrain_test)
+  target_compile_definitions(real_terrain_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
+endif()
 
 # End-to-end tests of the program as a user runs it.
 if(MAVOID_TESTS)

@@ -114,7 +114,9 @@ void make_north_up(Raster& r) {
   r.gt[5] = -r.gt[5];
 }
 
-// Invalid cells that no 4-connected path of invalid cells joins to the raster's border.
+// Invalid cells that no path of invalid cells joins to the raster's border, a path stepping to
+// any of the 8 neighbours: the nodata round an irregular outline (a country, a coastline)
+// meets the outside only diagonally at the outline's inner corners.
 CellCount enclosed_invalid(const Raster& r) {
   std::vector<std::uint8_t> reached(r.valid.size(), 0);
   std::vector<std::size_t> stack;
@@ -138,10 +140,8 @@ CellCount enclosed_invalid(const Raster& r) {
     stack.pop_back();
     const std::size_t row = i / r.cols;
     const std::size_t col = i % r.cols;
-    if (row > 0) push(row - 1, col);
-    if (row + 1 < r.rows) push(row + 1, col);
-    if (col > 0) push(row, col - 1);
-    if (col + 1 < r.cols) push(row, col + 1);
+    for (std::size_t nr = row > 0 ? row - 1 : 0; nr <= std::min(row + 1, r.rows - 1); ++nr)
+      for (std::size_t nc = col > 0 ? col - 1 : 0; nc <= std::min(col + 1, r.cols - 1); ++nc) push(nr, nc);
   }
   CellCount enclosed;
   for (std::size_t i = 0; i < r.valid.size(); ++i) {
@@ -595,9 +595,9 @@ DemLoadResult load_dem(const std::vector<std::string>& paths, std::optional<worl
         names, w.rows, r.rows, w.cols, r.cols));
   }
   if (srs != nullptr && !origin) {
-    // The raster's centre, at sea level.
-    double x = r.gt[0] + 0.5 * static_cast<double>(r.cols) * r.gt[1];
-    double y = r.gt[3] + 0.5 * static_cast<double>(r.rows) * r.gt[5];
+    // The centre of the posts kept, at sea level.
+    double x = r.gt[0] + (static_cast<double>(w.col0) + 0.5 * static_cast<double>(w.cols)) * r.gt[1];
+    double y = r.gt[3] + (static_cast<double>(w.row0) + 0.5 * static_cast<double>(w.rows)) * r.gt[5];
     OGRSpatialReference from(*srs), wgs84;
     from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     wgs84.SetWellKnownGeogCS("WGS84");

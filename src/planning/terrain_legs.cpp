@@ -24,13 +24,14 @@ TerrainLegsResult straight_legs_over_terrain(const world::Terrain& terrain, cons
     while (!pending.empty()) {
       Vec3& a = out.waypoints.back();
       const Vec3 b = pending.back().first;
-      if (terrain.segment_clear(a, b, p.min_clearance_m)) {
+      const double length_m = (geometry::horizontal(b) - geometry::horizontal(a)).norm();
+      if (length_m <= p.max_leg_m && terrain.segment_clear(a, b, p.min_clearance_m)) {
         out.waypoints.push_back(b);
         pending.pop_back();
         continue;
       }
       const Vec2 ha = geometry::horizontal(a), hb = geometry::horizontal(b);
-      if ((hb - ha).norm() > p.min_leg_m) {
+      if (length_m > p.min_leg_m) {
         pending.emplace_back(at_height(0.5 * (ha + hb)), false);
         ++out.added;
         continue;

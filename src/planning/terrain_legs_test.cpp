@@ -79,9 +79,11 @@ TEST(TerrainLegs, EveryStraightLegKeepsTheClearanceOverManySeeds) {
 TEST(TerrainLegs, FlatGroundNeedsNoPointsAndAnEmptyTrackGivesNone) {
   const world::Terrain flat = world::Terrain::flat(120.0);
   planning::TerrainLegsParams p;
-  const auto r = planning::straight_legs_over_terrain(flat, {Vec2(0, 0), Vec2(5000, 0), Vec2(5000, 4000)}, p);
+  const auto r = planning::straight_legs_over_terrain(flat, {Vec2(0, 0), Vec2(1500, 0), Vec2(1500, 1900)}, p);
   ASSERT_EQ(r.waypoints.size(), 3U);
   EXPECT_EQ(r.added, 0U);
+  // Long legs are split however flat the ground: 5 km in legs of at most 2 km.
+  EXPECT_EQ(planning::straight_legs_over_terrain(flat, {Vec2(0, 0), Vec2(5000, 0)}, p).waypoints.size(), 5U);
   EXPECT_DOUBLE_EQ(geometry::altitude_of(r.waypoints[1]), 170.0);
   EXPECT_TRUE(planning::straight_legs_over_terrain(flat, {}, p).waypoints.empty());
 }

@@ -33,7 +33,7 @@ struct DemLoadResult {
 // resampled, so the surface between posts is the raster's own bilinear one and at each post
 // it is the post's value. The posts are placed in the local frame (io::LocalFrame: the
 // azimuthal equidistant projection about the origin) by a GridPlacement lattice within 1 mm
-// of the exact transform. The origin defaults to the raster's centre at sea level. Heights
+// of the exact transform. The origin defaults to the centre of the posts kept (after any crop) at sea level. Heights
 // become local altitudes, value - origin.alt_m, taking the raster's vertical datum to be mean
 // sea level, as SRTM's, the Copernicus DEM's and national DEMs' are.
 //

@@ -14,6 +14,10 @@ struct TerrainLegsParams {
   double height_agl_m = 50.0;    // each point's height over the terrain below it
   double min_clearance_m = 5.0;  // what every straight leg keeps over the terrain
   double min_leg_m = 10.0;       // legs are split no shorter than this; a shorter one is lifted
+  // Legs are split no longer than this, so that an autopilot's straight line between two
+  // latitudes and longitudes and the local frame's stay within 0.1 m of each other (they part
+  // by about L^2 tan(lat) / 8R).
+  double max_leg_m = 2000.0;
 };
 
 struct TerrainLegsResult {
