@@ -5,7 +5,6 @@
 #include <cpl_vsi.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
-#include <gdal_utils.h>
 #include <ogr_spatialref.h>
 
 #include <algorithm>
@@ -56,9 +55,8 @@ std::string join_paths(const std::vector<std::string>& paths) {
   return out;
 }
 
-// Reads band `band_index`; NaN and the band's nodata value become invalid cells. When
-// alpha_band > 0 that band's zero cells are invalid too (mosaic gaps, see build_mosaic).
-std::string read_raster(GDALDataset& ds, int alpha_band, Raster& out, CellCount& nan_cells) {
+// Reads band 1; NaN and the band's nodata value become invalid cells.
+std::string read_raster(GDALDataset& ds, Raster& out, CellCount& nan_cells) {
   out.cols = static_cast<std::size_t>(ds.GetRasterXSize());
   out.rows = static_cast<std::size_t>(ds.GetRasterYSize());
   if (ds.GetGeoTransform(out.gt) != CE_None) return "has no geotransform (cell size unknown)";
@@ -69,16 +67,6 @@ std::string read_raster(GDALDataset& ds, int alpha_band, Raster& out, CellCount&
                      ds.GetRasterXSize(), ds.GetRasterYSize(), GDT_Float64, 0, 0,
                      nullptr) != CE_None) {
     return "cannot read band 1";
-  }
-  std::vector<double> alpha;
-  if (alpha_band > 0) {
-    alpha.assign(n, 0.0);
-    if (ds.GetRasterBand(alpha_band)
-            ->RasterIO(GF_Read, 0, 0, ds.GetRasterXSize(), ds.GetRasterYSize(), alpha.data(),
-                       ds.GetRasterXSize(), ds.GetRasterYSize(), GDT_Float64, 0, 0,
-                       nullptr) != CE_None) {
-      return "cannot read the mosaic's coverage band";
-    }
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
@@ -94,7 +82,7 @@ std::string read_raster(GDALDataset& ds, int alpha_band, Raster& out, CellCount&
           nan_cells.first_col = i % out.cols;
         }
       }
-    } else if ((has_nodata != 0 && v == nodata) || (!alpha.empty() && alpha[i] == 0.0)) {
+    } else if (has_nodata != 0 && v == nodata) {
       out.valid[i] = 0;
     }
   }
@@ -190,6 +178,7 @@ bool is_rotated(const double gt[6]) { return gt[2] != 0.0 || gt[4] != 0.0; }
 struct Source {
   std::string path;
   GDALDatasetUniquePtr ds;
+  Raster raster;  // band 1, north-up
 };
 
 // GDAL's ESRI ASCII grid driver reads a cell it cannot parse ("nan", "-", "1.2.3") as 0 m, a
@@ -276,9 +265,13 @@ std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source&
   if (!(gt[1] > 0.0) || gt[5] == 0.0 || !std::isfinite(gt[0]) || !std::isfinite(gt[3])) {
     return fmt::format("{}: unusable geotransform (cell {} x {})", path, gt[1], gt[5]);
   }
+  if (static_cast<double>(ds.GetRasterXSize()) * ds.GetRasterYSize() > kMaxDemCells)
+    return fmt::format("{}: {} x {} posts is more than the {:.0e} a terrain may hold; crop the raster "
+                       "(gdal_translate -projwin)",
+                       path, ds.GetRasterXSize(), ds.GetRasterYSize(), kMaxDemCells);
   Raster r;
   CellCount nan_cells;
-  if (std::string e = read_raster(ds, 0, r, nan_cells); !e.empty()) {
+  if (std::string e = read_raster(ds, r, nan_cells); !e.empty()) {
     return fmt::format("{}: {}{}", path, e, gdal.suffix());
   }
   if (nan_cells.count > 0) {
@@ -294,12 +287,23 @@ std::string open_source(const std::string& path, GdalErrorCapture& gdal, Source&
   if (std::find(r.valid.begin(), r.valid.end(), std::uint8_t{1}) == r.valid.end()) {
     return fmt::format("{}: every cell is nodata", path);
   }
+  make_north_up(r);
+  out.raster = std::move(r);
   return {};
 }
 
-// Builds an in-memory VRT of the tiles with an alpha band marking where some tile covers.
-std::string build_mosaic(std::vector<Source>& sources, const std::string& names,
-                         GdalErrorCapture& gdal, GDALDatasetUniquePtr& out) {
+// A tile's area in its CRS: west, east, south, north edges of its pixels.
+struct TileBox {
+  double west, east, south, north;
+};
+TileBox tile_box(const Raster& r) {
+  return {r.gt[0], r.gt[0] + static_cast<double>(r.cols) * r.gt[1], r.gt[3] + static_cast<double>(r.rows) * r.gt[5], r.gt[3]};
+}
+
+// Tiles mosaic only when nothing would be resampled or guessed: one post spacing, posts on one
+// lattice, the same value wherever two tiles overlap, and every tile joined to the others by
+// a shared edge or an overlap (a tile off on its own would be cropped away, or leave a gap).
+std::string tile_problem(const std::vector<Source>& sources) {
   const OGRSpatialReference* first_srs = sources.front().ds->GetSpatialRef();
   for (std::size_t i = 1; i < sources.size(); ++i) {
     const OGRSpatialReference* srs = sources[i].ds->GetSpatialRef();
@@ -310,24 +314,107 @@ std::string build_mosaic(std::vector<Source>& sources, const std::string& names,
                          sources[i].path, sources.front().path);
     }
   }
-  std::vector<GDALDatasetH> handles;
-  for (auto& s : sources) handles.push_back(GDALDataset::ToHandle(s.ds.get()));
-  CPLStringList args;
-  args.AddString("-b");
-  args.AddString("1");
-  args.AddString("-addalpha");
-  args.AddString("-r");
-  args.AddString("bilinear");
-  std::unique_ptr<GDALBuildVRTOptions, decltype(&GDALBuildVRTOptionsFree)> options(
-      GDALBuildVRTOptionsNew(args.List(), nullptr), &GDALBuildVRTOptionsFree);
-  if (!options) return fmt::format("{}: bad mosaic options{}", names, gdal.suffix());
-  gdal.clear();
-  int usage_error = 0;
-  out.reset(GDALDataset::FromHandle(GDALBuildVRT("", static_cast<int>(handles.size()),
-                                                 handles.data(), nullptr, options.get(),
-                                                 &usage_error)));
-  if (!out) {
-    return fmt::format("{}: cannot mosaic the tiles{}", names, gdal.suffix());
+  const Raster& first = sources.front().raster;
+  const double dx = first.gt[1], dy = first.gt[5];
+  for (std::size_t i = 1; i < sources.size(); ++i) {
+    const Raster& r = sources[i].raster;
+    if (std::abs(r.gt[1] - dx) > 1e-9 * std::abs(dx) || std::abs(r.gt[5] - dy) > 1e-9 * std::abs(dy))
+      return fmt::format("{}: its posts are {:.9g} x {:.9g} apart, those of {} {:.9g} x {:.9g}; tiles of different "
+                         "resolutions are not mosaicked (resample one to the other's grid first, gdalwarp -tr -tap)",
+                         sources[i].path, r.gt[1], -r.gt[5], sources.front().path, dx, -dy);
+    const double cols_off = (r.gt[0] - first.gt[0]) / dx, rows_off = (r.gt[3] - first.gt[3]) / dy;
+    if (std::abs(cols_off - std::round(cols_off)) > 1e-6 || std::abs(rows_off - std::round(rows_off)) > 1e-6)
+      return fmt::format("{}: its posts lie {:.4f} columns and {:.4f} rows off the grid of {}; tiles must share one grid",
+                         sources[i].path, cols_off - std::round(cols_off), rows_off - std::round(rows_off), sources.front().path);
+  }
+  // Overlaps: equal values where both tiles have one.
+  const double tol = 1e-6 * std::max(std::abs(dx), std::abs(dy));
+  std::vector<std::vector<std::size_t>> joined(sources.size());
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    for (std::size_t j = i + 1; j < sources.size(); ++j) {
+      const Raster &a = sources[i].raster, &b = sources[j].raster;
+      const TileBox ba = tile_box(a), bb = tile_box(b);
+      const double w = std::max(ba.west, bb.west), e = std::min(ba.east, bb.east);
+      const double so = std::max(ba.south, bb.south), n = std::min(ba.north, bb.north);
+      const bool overlap = e - w > tol && n - so > tol;
+      const bool share_edge = (std::abs(e - w) <= tol && n - so > tol) || (std::abs(n - so) <= tol && e - w > tol);
+      if (share_edge || overlap) {
+        joined[i].push_back(j);
+        joined[j].push_back(i);
+      }
+      if (!overlap) continue;
+      const long col_shift = std::lround((b.gt[0] - a.gt[0]) / dx), row_shift = std::lround((b.gt[3] - a.gt[3]) / dy);
+      for (std::size_t rb = 0; rb < b.rows; ++rb) {
+        const long ra = static_cast<long>(rb) + row_shift;
+        if (ra < 0 || ra >= static_cast<long>(a.rows)) continue;
+        for (std::size_t cb = 0; cb < b.cols; ++cb) {
+          const long ca = static_cast<long>(cb) + col_shift;
+          if (ca < 0 || ca >= static_cast<long>(a.cols)) continue;
+          const std::size_t ia = static_cast<std::size_t>(ra) * a.cols + static_cast<std::size_t>(ca), ib = rb * b.cols + cb;
+          if (a.valid[ia] == 0 || b.valid[ib] == 0 || a.values[ia] == b.values[ib]) continue;
+          return fmt::format("{} and {} overlap and disagree: {} row {}, column {} is {:g} m, {} row {}, column {} is {:g} m; "
+                             "give tiles that agree where they overlap, or only one of them",
+                             sources[i].path, sources[j].path, sources[i].path, ra + 1, ca + 1, a.values[ia], sources[j].path,
+                             rb + 1, cb + 1, b.values[ib]);
+        }
+      }
+    }
+  }
+  // Joined: every tile reached from the first through shared edges and overlaps.
+  std::vector<std::uint8_t> reached(sources.size(), 0);
+  std::vector<std::size_t> stack{0};
+  reached[0] = 1;
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    for (std::size_t j : joined[i])
+      if (reached[j] == 0) {
+        reached[j] = 1;
+        stack.push_back(j);
+      }
+  }
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    if (reached[i] == 0)
+      return fmt::format("{}: shares no edge with, and does not overlap, {} or the tiles joined to it; tiles must be "
+                         "adjacent",
+                         sources[i].path, sources.front().path);
+  return {};
+}
+
+// The tiles on their common grid (tile_problem has checked there is one): each cell takes the
+// value of a tile that has one there (overlaps agree), or is nodata where none has.
+std::string mosaic_of(const std::vector<Source>& sources, const std::string& names, Raster& out) {
+  const Raster& first = sources.front().raster;
+  const double dx = first.gt[1], dy = first.gt[5];
+  TileBox all = tile_box(first);
+  for (const Source& src : sources) {
+    const TileBox t = tile_box(src.raster);
+    all = {std::min(all.west, t.west), std::max(all.east, t.east), std::min(all.south, t.south), std::max(all.north, t.north)};
+  }
+  const double cols = std::round((all.east - all.west) / dx), rows = std::round((all.north - all.south) / -dy);
+  if (cols * rows > kMaxDemCells)
+    return fmt::format("{}: their mosaic of {:.0f} x {:.0f} posts is more than the {:.0e} a terrain may hold", names, cols,
+                       rows, kMaxDemCells);
+  out = {};
+  out.cols = static_cast<std::size_t>(cols);
+  out.rows = static_cast<std::size_t>(rows);
+  out.gt[0] = all.west;
+  out.gt[1] = dx;
+  out.gt[3] = all.north;
+  out.gt[5] = dy;
+  out.values.assign(out.rows * out.cols, 0.0);
+  out.valid.assign(out.rows * out.cols, 0);
+  for (const Source& src : sources) {
+    const Raster& t = src.raster;
+    const std::size_t c0 = static_cast<std::size_t>(std::lround((t.gt[0] - all.west) / dx));
+    const std::size_t r0 = static_cast<std::size_t>(std::lround((t.gt[3] - all.north) / dy));
+    for (std::size_t rr = 0; rr < t.rows; ++rr)
+      for (std::size_t c = 0; c < t.cols; ++c) {
+        const std::size_t i = rr * t.cols + c, o = (r0 + rr) * out.cols + (c0 + c);
+        if (t.valid[i] == 0) continue;
+        out.values[o] = t.values[i];
+        out.valid[o] = 1;
+      }
   }
   return {};
 }
@@ -541,22 +628,13 @@ DemLoadResult load_dem(const std::vector<std::string>& paths, std::optional<worl
     }
   }
 
-  GDALDatasetUniquePtr mosaic;
-  GDALDataset* input = sources.front().ds.get();
-  int alpha_band = 0;
-  if (sources.size() > 1) {
-    if (std::string e = build_mosaic(sources, names, gdal, mosaic); !e.empty()) {
-      result.error = std::move(e);
-      return result;
-    }
-    input = mosaic.get();
-    alpha_band = 2;
-    Raster r;
-    CellCount nan_cells;
-    if (std::string e = read_raster(*input, alpha_band, r, nan_cells); !e.empty()) {
-      result.error = fmt::format("{}: mosaic {}{}", names, e, gdal.suffix());
-      return result;
-    }
+  const OGRSpatialReference* srs = sources.front().ds->GetSpatialRef();
+  Raster r;
+  if (sources.size() == 1) {
+    r = std::move(sources.front().raster);
+  } else {
+    if (std::string e = tile_problem(sources); !e.empty()) return fail(result, e);
+    if (std::string e = mosaic_of(sources, names, r); !e.empty()) return fail(result, e);
     if (const CellCount holes = enclosed_invalid(r); holes.count > 0) {
       result.error = fmt::format(
           "{}: the mosaic has {} cells inside it that no tile covers or that are nodata "
@@ -565,28 +643,25 @@ DemLoadResult load_dem(const std::vector<std::string>& paths, std::optional<worl
       return result;
     }
   }
-
-  const OGRSpatialReference* srs = input->GetSpatialRef();
-  {
-    const double cols = input->GetRasterXSize(), rows = input->GetRasterYSize();
-    if (cols * rows > kMaxDemCells)
-      return fail(result, fmt::format("{}: {:.0f} x {:.0f} posts is more than the {:.0e} a terrain may hold; crop the raster "
-                                      "(gdal_translate -projwin)",
-                                      names, cols, rows, kMaxDemCells));
-  }
-  Raster r;
-  CellCount nan_cells;
-  if (std::string e = read_raster(*input, alpha_band, r, nan_cells); !e.empty()) {
-    result.error = fmt::format("{}: {}{}", names, e, gdal.suffix());
-    return result;
-  }
-  make_north_up(r);
   const Window w = largest_valid_window(r);
   if (w.rows < 2 || w.cols < 2) {
     result.error = fmt::format(
         "{}: no valid rectangle of at least 2 x 2 posts (the largest is {} x {})", names,
         w.rows, w.cols);
     return result;
+  }
+  if (sources.size() > 1) {
+    // No tile left out whole by the crop.
+    const TileBox kept{r.gt[0] + static_cast<double>(w.col0) * r.gt[1], r.gt[0] + static_cast<double>(w.col0 + w.cols) * r.gt[1],
+                       r.gt[3] + static_cast<double>(w.row0 + w.rows) * r.gt[5], r.gt[3] + static_cast<double>(w.row0) * r.gt[5]};
+    for (const Source& src : sources) {
+      const TileBox t = tile_box(src.raster);
+      if (std::min(t.east, kept.east) - std::max(t.west, kept.west) <= 0.0 ||
+          std::min(t.north, kept.north) - std::max(t.south, kept.south) <= 0.0)
+        return fail(result, fmt::format("{}: the largest fully valid rectangle of the mosaic of {} leaves this tile out "
+                                        "entirely (nodata along their edges); give tiles that together cover a rectangle",
+                                        src.path, names));
+    }
   }
   if (w.rows != r.rows || w.cols != r.cols) {
     result.warnings.push_back(fmt::format(

@@ -274,6 +274,64 @@ TEST(LoadDem, AdjacentTilesMosaicAndGapsAreErrors) {
   EXPECT_NE(gap.error.find("far.asc"), std::string::npos) << gap.error;
 }
 
+// Tiles that cannot be put together without resampling, guessing or dropping one are refused,
+// naming the files; tiles that overlap and agree are taken.
+TEST(LoadDem, TilesThatDoNotFitAreRefusedNamingThem) {
+  TempDir dir;
+  const std::vector<double> base(4 * 3, 10.0);
+  write_asc(dir.file("w.asc"), 3, 4, 0.0, 0.0, 10.0, base);
+  const auto load = [&](std::initializer_list<const char*> names) {
+    std::vector<std::string> paths;
+    for (const char* n : names) paths.push_back(dir.file(n));
+    return load_dem(paths, std::nullopt);
+  };
+  const auto refused = [](const DemLoadResult& r, std::initializer_list<const char*> words) {
+    EXPECT_FALSE(r.ok());
+    for (const char* w : words) EXPECT_NE(r.error.find(w), std::string::npos) << "'" << w << "' not in: " << r.error;
+  };
+  // A gap that reaches the edge: the east tile 10 m beyond the west one.
+  write_asc(dir.file("apart.asc"), 3, 4, 40.0, 0.0, 10.0, base);
+  refused(load({"w.asc", "apart.asc"}), {"apart.asc", "shares no edge", "adjacent"});
+  // Twenty kilometres apart.
+  write_asc(dir.file("far.asc"), 3, 4, 20000.0, 0.0, 10.0, base);
+  refused(load({"w.asc", "far.asc"}), {"far.asc", "shares no edge"});
+  // Mixed resolutions.
+  write_asc(dir.file("fine.asc"), 6, 8, 30.0, 0.0, 5.0, std::vector<double>(48, 10.0));
+  refused(load({"w.asc", "fine.asc"}), {"fine.asc", "w.asc", "different resolutions"});
+  // Same resolution, posts half a cell off the first tile's grid.
+  write_asc(dir.file("shifted.asc"), 3, 4, 30.0, 5.0, 10.0, base);
+  refused(load({"w.asc", "shifted.asc"}), {"shifted.asc", "off the grid"});
+  // Overlapping by one column: agreeing is fine, disagreeing is named with the post.
+  std::vector<double> agree(4 * 3, 10.0);
+  write_asc(dir.file("agree.asc"), 3, 4, 20.0, 0.0, 10.0, agree);
+  const DemLoadResult ok = load({"w.asc", "agree.asc"});
+  ASSERT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.grid->cols, 5U);
+  std::vector<double> differ = agree;
+  differ[2 * 3 + 0] = 55.0;  // row 3, column 1 of the east tile: under the west tile's column 3
+  write_asc(dir.file("differ.asc"), 3, 4, 20.0, 0.0, 10.0, differ);
+  refused(load({"w.asc", "differ.asc"}), {"w.asc and ", "differ.asc", "disagree", "row 3, column 1 is 55 m"});
+  // Joined only by a corner: not adjacent.
+  write_asc(dir.file("corner.asc"), 3, 4, 30.0, 40.0, 10.0, base);
+  refused(load({"w.asc", "corner.asc"}), {"corner.asc", "shares no edge"});
+  // Adjacent, but a frame of nodata round the east tile leaves it outside the largest valid
+  // rectangle: refused, not dropped with a note.
+  std::vector<double> framed(4 * 3, -9999.0);
+  framed[1 * 3 + 1] = 10.0;
+  framed[2 * 3 + 1] = 10.0;
+  write_text(dir.file("thin.asc"), "");
+  {
+    std::string t = "ncols 3\nnrows 4\nxllcorner 30\nyllcorner 0\ncellsize 10\nNODATA_value -9999\n";
+    for (std::size_t r = 0; r < 4; ++r) {
+      for (std::size_t c = 0; c < 3; ++c) t += fmt::format("{} ", framed[r * 3 + c]);
+      t += "\n";
+    }
+    write_text(dir.file("thin.asc"), t);
+  }
+  write_asc(dir.file("wide.asc"), 3, 12, -30.0, -40.0, 10.0, std::vector<double>(36, 10.0));
+  refused(load({"w.asc", "thin.asc", "wide.asc"}), {"thin.asc", "leaves this tile out"});
+}
+
 TEST(LoadDem, BadFilesGiveErrorsNamingThem) {
   TempDir dir;
   const std::string missing = dir.file("missing.tif");
