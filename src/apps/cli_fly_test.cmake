@@ -254,3 +254,37 @@ string(JSON held GET "${summary}" tracking held)
 if(NOT held)
   message(FATAL_ERROR "the default flight did not hold the plan: ${summary}")
 endif()
+
+# The default job asks nothing of the aircraft beyond it, and its summary says how the flight
+# kept its envelope.
+string(JSON beyond LENGTH "${summary}" plan_beyond_aircraft)
+string(JSON stalls GET "${summary}" envelope stalls)
+if(NOT beyond EQUAL 0 OR NOT stalls EQUAL 0)
+  message(FATAL_ERROR "default flight: ${beyond} plan warnings, ${stalls} stalls")
+endif()
+
+# A height-above-ground plan over the volcano with climbs allowed beyond what the Aerosonde can
+# hold: a warning before take-off, the same in summary.json, and both exported missions.
+if(EXISTS ${DATA}/volcano.asc)
+  execute_process(COMMAND ${MAVOID} fly --dem ${DATA}/volcano.asc --mode constant-height --height-agl 40
+                  --max-climb 25 --turn-radius 40 --start 100,100,0 --goal 500,760,0 --out ${OUT}/steep
+                  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "warning: planned with climbs up to 25.0 deg")
+    message(FATAL_ERROR "fly with --max-climb 25: exit ${rc}, stderr: ${err}")
+  endif()
+  file(READ ${OUT}/steep/summary.json steep)
+  string(JSON beyond LENGTH "${steep}" plan_beyond_aircraft)
+  if(beyond LESS 1)
+    message(FATAL_ERROR "summary.json of the steep plan has no plan_beyond_aircraft entry")
+  endif()
+  foreach(f path.plan path-amsl.plan)
+    if(NOT EXISTS ${OUT}/steep/${f})
+      message(FATAL_ERROR "the constant-height flight did not write ${f}")
+    endif()
+  endforeach()
+  file(READ ${OUT}/steep/path.plan terrain_plan)
+  string(JSON frame GET "${terrain_plan}" mission items 0 frame)
+  if(NOT frame EQUAL 10)
+    message(FATAL_ERROR "path.plan of a constant-height mission: frame ${frame}, not 10 (terrain)")
+  endif()
+endif()

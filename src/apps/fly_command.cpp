@@ -1,4 +1,5 @@
 #include "fly_command.hpp"
+#include "mavoid/vehicle/rigid_body.hpp"
 
 #include <unistd.h>
 
@@ -245,6 +246,77 @@ sim::FlightResult run_simulation(const world::World& truth, const world::World& 
 // A path given by hand (--waypoints, --path, a scenario's) gets the planner's rules: a turn,
 // slope or leg the aircraft cannot fly is bad input; an obstacle in the way is only a note,
 // since flying into one is how a collision is studied.
+// Where the mission asks more of the aircraft than it can do: a turn radius tighter than it can
+// hold downwind, climbs or descents steeper than it can hold at its airspeed (the path's own,
+// and the limits it was planned with). One sentence each, with the numbers.
+std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim::Mission& m, const world::World& w) {
+  std::vector<std::string> out;
+  const double airspeed = sc.sim.autopilot.airspeed_mps;
+  const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
+  // 5 deg inside the bank limit, as the turn needs some bank to spare for gusts.
+  const double needed = vehicle::turn_radius_needed_m(airspeed, wind, sc.sim.autopilot.roll_limit_rad - deg_to_rad(5.0));
+  if (m.flight.turn_radius_m < needed)
+    out.push_back(fmt::format("turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold at {:.0f} m/s in "
+                              "{:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it",
+                              m.flight.turn_radius_m, needed, airspeed, wind,
+                              geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad) - 5.0, std::ceil(needed)));
+  double climb_rad = 0.0, descent_rad = 0.0;
+  std::string aircraft;
+  if (sc.sim.model == vehicle::ModelKind::kSixDof) {
+    const vehicle::ClimbEnvelope e = vehicle::climb_envelope(sc.sim.airframe, airspeed, sc.sim.autopilot.pitch_limit_rad);
+    if (!e.why.empty()) {
+      out.push_back(fmt::format("the {} cannot fly level at {:.0f} m/s: {}", sc.sim.airframe.name, airspeed, e.why));
+      return out;
+    }
+    climb_rad = e.max_climb_rad;
+    descent_rad = e.max_descent_rad;
+    aircraft = fmt::format("the {} holds at {:.0f} m/s with its pitch within {:.0f} deg", sc.sim.airframe.name, airspeed,
+                           geometry::rad_to_deg(sc.sim.autopilot.pitch_limit_rad));
+  } else {
+    climb_rad = std::asin(std::min(1.0, sc.sim.guidance.max_climb_rate_mps / airspeed));
+    descent_rad = std::asin(std::min(1.0, sc.sim.guidance.max_descent_rate_mps / airspeed));
+    aircraft = fmt::format("the guidance model holds at {:.0f} m/s ({:.1f} and {:.1f} m/s)", airspeed,
+                           sc.sim.guidance.max_climb_rate_mps, sc.sim.guidance.max_descent_rate_mps);
+  }
+  const double slack = deg_to_rad(0.5);
+  const auto deg = [](double rad) { return geometry::rad_to_deg(rad); };
+  // The limits matter only where the altitude changes (a constant-altitude mission ignores them).
+  const bool slopes = m.flight.mode != planning::AltitudeMode::kConstantAltitude;
+  if (slopes && (m.flight.max_climb_rad > climb_rad + slack || m.flight.max_descent_rad > descent_rad + slack))
+    out.push_back(fmt::format("planned with climbs up to {:.1f} deg and descents up to {:.1f} deg, beyond the {:.1f} and "
+                              "{:.1f} deg {}",
+                              deg(m.flight.max_climb_rad), deg(m.flight.max_descent_rad), deg(climb_rad), deg(descent_rad),
+                              aircraft));
+  // The path's own steepest legs: over the terrain's grade for a height-above-ground mission.
+  double path_climb = 0.0, path_descent = 0.0;
+  std::size_t climb_leg = 0, descent_leg = 0;
+  for (std::size_t i = 0; i + 1 < m.waypoints.size(); ++i) {
+    const Vec3 &a = m.waypoints[i], &b = m.waypoints[i + 1];
+    const double run = (geometry::horizontal(b) - geometry::horizontal(a)).norm();
+    if (!(run > 0.0)) continue;
+    double up = 0.0, down = 0.0;
+    if (m.flight.mode == planning::AltitudeMode::kConstantHeight) {
+      up = down = std::atan(w.terrain().max_grade_along(geometry::horizontal(a), geometry::horizontal(b)));
+    } else {
+      const double g = std::atan((geometry::altitude_of(b) - geometry::altitude_of(a)) / run);
+      up = std::max(g, 0.0);
+      down = std::max(-g, 0.0);
+    }
+    if (up > path_climb) path_climb = up, climb_leg = i + 1;
+    if (down > path_descent) path_descent = down, descent_leg = i + 1;
+  }
+  if (path_climb > climb_rad + slack)
+    out.push_back(fmt::format("leg {} climbs at {:.1f} deg{}, steeper than the {:.1f} deg {}", climb_leg, deg(path_climb),
+                              m.flight.mode == planning::AltitudeMode::kConstantHeight ? " (the ground's grade under it)" : "",
+                              deg(climb_rad), aircraft));
+  if (path_descent > descent_rad + slack)
+    out.push_back(fmt::format("leg {} descends at {:.1f} deg{}, steeper than the {:.1f} deg {}", descent_leg,
+                              deg(path_descent),
+                              m.flight.mode == planning::AltitudeMode::kConstantHeight ? " (the ground's grade under it)" : "",
+                              deg(descent_rad), aircraft));
+  return out;
+}
+
 void check_given_path(const world::World& w, const sim::Mission& m, bool quiet) {
   world::WorldBounds everywhere;
   everywhere.horizontal.extend(Vec2{-1e7, -1e7});
@@ -363,17 +435,6 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
                    " it cannot hold a banked turn; ultrastick25e is the small airframe that can (docs/flight-simulation.md)\n";
 
-    {
-      // A turn radius tighter than the aircraft can hold downwind, 5 deg inside its bank limit.
-      const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
-      const double needed = vehicle::turn_radius_needed_m(sc.sim.autopilot.airspeed_mps, wind,
-                                                          sc.sim.autopilot.roll_limit_rad - deg_to_rad(5.0));
-      if (sc.flight.turn_radius_m < needed && !o.plan.quiet)
-        std::cerr << fmt::format("mavoid fly: note: turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold "
-                                 "at {:.0f} m/s in {:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it\n",
-                                 sc.flight.turn_radius_m, needed, sc.sim.autopilot.airspeed_mps, wind,
-                                 geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad) - 5.0, std::ceil(needed));
-    }
     std::vector<std::string> inputs = lw.inputs;
     for (const std::string& f : {o.scenario_file, o.path_file}) inputs.push_back(f);
     if (!vehicle::builtin_airframe(sc.airframe)) inputs.push_back(sc.airframe);
@@ -429,6 +490,10 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
         mission.flight.height_agl_m = geometry::altitude_of(first) - w.terrain().height_at(geometry::horizontal(first));
       check_given_path(lw.planning_world(), mission, o.plan.quiet);
     }
+    // Before take-off: where the plan asks more than this aircraft can do.
+    const std::vector<std::string> beyond = plan_beyond_aircraft(sc, mission, w);
+    if (!o.plan.quiet)
+      for (const std::string& b : beyond) std::cerr << "mavoid fly: warning: " << b << "\n";
     {
       const io::MissionFiles files = io::mission_files(mission.waypoints, mission.flight, w.terrain(), frame);
       out.write("path.plan", files.plan);
@@ -452,6 +517,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     io::FlightInfo info = io::flight_info(sc, mission.waypoints);
     nlohmann::json summary = io::summary_json(result, info);
     summary["wall_time_s"] = wall_s;
+    summary["plan_beyond_aircraft"] = beyond;
     summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
     summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
     {

@@ -227,6 +227,16 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
                         {"altitude_m", number(s.altitude_bound_m)},
                         {"airspeed_mps", number(s.airspeed_bound_mps)}};
   o["tracking"] = tracking;
+  // Where the flight left what was planned, episode by episode (the events hold each one).
+  ojson envelope;
+  envelope["stalls"] = s.stalls;
+  envelope["stall_time_s"] = number(s.stall_time_s);
+  envelope["max_alpha_deg"] = number(geometry::rad_to_deg(s.max_alpha_rad));
+  envelope["saturations"] = s.saturations;
+  envelope["saturation_time_s"] = number(s.saturation_time_s);
+  envelope["altitude_excursions"] = s.altitude_excursions;
+  envelope["altitude_excursion_time_s"] = number(s.altitude_excursion_time_s);
+  o["envelope"] = envelope;
   o["flight_time_s"] = number(s.flight_time_s);
   o["distance_flown_m"] = number(s.distance_flown_m);
   o["waypoints_reached"] = s.waypoints_reached;
@@ -287,6 +297,23 @@ std::string report_html(const nlohmann::json& summary, const ReportPage& page) {
         for (const auto& e : t["exceeded"]) what += (what.empty() ? "" : "; ") + (e.is_string() ? e.get<std::string>() : e.dump());
       out += "<p class=\"bad\">The aircraft did not hold the plan: " + html_escape(what) + ".</p>\n";
     }
+  }
+  if (summary.contains("envelope") && summary["envelope"].is_object()) {
+    const nlohmann::json& e = summary["envelope"];
+    std::string what;
+    const auto count = [&](const char* key, const char* time_key, const char* name) {
+      const std::size_t n = e.value(key, std::size_t{0});
+      if (n > 0) what += fmt::format("{}{} {} ({:.1f} s)", what.empty() ? "" : "; ", n, name, e.value(time_key, 0.0));
+    };
+    count("stalls", "stall_time_s", "stall(s)");
+    count("saturations", "saturation_time_s", "surface saturation(s) of 1 s or more");
+    count("altitude_excursions", "altitude_excursion_time_s", "altitude excursion(s) beyond the bound");
+    if (!what.empty()) out += "<p class=\"bad\">The flight left its envelope: " + html_escape(what) + " (events.jsonl has each).</p>\n";
+  }
+  if (summary.contains("plan_beyond_aircraft") && summary["plan_beyond_aircraft"].is_array() && !summary["plan_beyond_aircraft"].empty()) {
+    std::string what;
+    for (const auto& e : summary["plan_beyond_aircraft"]) what += (what.empty() ? "" : "; ") + (e.is_string() ? e.get<std::string>() : e.dump());
+    out += "<p class=\"bad\">The plan asks more than this aircraft can do: " + html_escape(what) + ".</p>\n";
   }
   out += "<table>\n";
   if (summary.is_object()) {

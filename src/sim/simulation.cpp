@@ -35,6 +35,9 @@ const char* to_string(EventKind kind) {
     case EventKind::kTimeout: return "timeout";
     case EventKind::kLaserShot: return "laser";
     case EventKind::kAvoidance: return "avoidance";
+    case EventKind::kStall: return "stall";
+    case EventKind::kSaturation: return "saturation";
+    case EventKind::kAltitudeError: return "altitude_error";
   }
   return "?";
 }
@@ -299,6 +302,7 @@ bool Simulation::step() {
       min_airspeed_t_s_ = t;
     }
   }
+  track_envelope(s, std::abs(geometry::altitude_of(s.position_ned_m) - autopilot_->status().altitude_cmd_m));
   summary.max_navigation_error_m = std::max(
       summary.max_navigation_error_m,
       (autopilot_->estimate().position_ned_m.head<2>() - s.position_ned_m.head<2>()).norm());
@@ -421,9 +425,87 @@ void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   result_.telemetry.push_back(row);
 }
 
+namespace {
+constexpr double kStallCountsAfterS = 0.2;
+constexpr double kSaturationCountsAfterS = 1.0;
+constexpr double kAltitudeErrorCountsAfterS = 1.0;
+}  // namespace
+
+void Simulation::track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind,
+                               double min_duration_s, const vehicle::AircraftState& s) {
+  const double t = s.time_s;
+  const auto event = [&](std::string detail) {
+    result_.events.push_back({t, kind, s.position_ned_m, autopilot_->status().leg, std::move(detail)});
+  };
+  FlightSummary& summary = result_.summary;
+  const auto add = [&](double duration_s) {
+    if (kind == EventKind::kStall) {
+      ++summary.stalls;
+      summary.stall_time_s += duration_s;
+    } else if (kind == EventKind::kSaturation) {
+      ++summary.saturations;
+      summary.saturation_time_s += duration_s;
+    } else {
+      ++summary.altitude_excursions;
+      summary.altitude_excursion_time_s += duration_s;
+    }
+  };
+  if (now) {
+    if (!e.on) e = {true, false, t, value, what};
+    e.worst = std::max(e.worst, value);
+    if (!e.counted && t - e.start_t_s >= min_duration_s) {
+      e.counted = true;
+      event(fmt::format("{} since t = {:.1f} s", e.what, e.start_t_s));
+    }
+    return;
+  }
+  if (!e.on) return;
+  e.on = false;
+  if (!e.counted) return;
+  add(t - e.start_t_s);
+  event(fmt::format("{} ended after {:.1f} s (worst {:.1f} {})", e.what, t - e.start_t_s,
+                    kind == EventKind::kAltitudeError ? e.worst : geometry::rad_to_deg(e.worst),
+                    kind == EventKind::kAltitudeError ? "m" : "deg"));
+}
+
+void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude_error_m) {
+  FlightSummary& summary = result_.summary;
+  if (model_->kind() == vehicle::ModelKind::kSixDof) {
+    const vehicle::Airframe& a = params_.airframe;
+    const double alpha = std::abs(s.alpha_rad);
+    summary.max_alpha_rad = std::max(summary.max_alpha_rad, alpha);
+    track_episode(stall_, alpha > a.alpha0_rad,
+                  alpha, fmt::format("angle of attack beyond the {:.1f} deg stall", geometry::rad_to_deg(a.alpha0_rad)),
+                  EventKind::kStall, kStallCountsAfterS, s);
+    // A surface at its limit: the loops ask for more than the aircraft has.
+    const vehicle::ControlSurfaces& u = last_commands_.surfaces;
+    std::string at_limit;
+    double worst = 0.0;
+    const auto check = [&](const char* name, double value, double limit) {
+      if (limit > 0.0 && std::abs(value) >= limit * (1.0 - 1e-9)) {
+        at_limit += (at_limit.empty() ? "" : ", ") + std::string(name);
+        worst = std::max(worst, std::abs(value));
+      }
+    };
+    check("elevator", u.elevator_rad, a.elevator_limit_rad);
+    check("aileron", u.aileron_rad, a.aileron_limit_rad);
+    if (a.has_rudder) check("rudder", u.rudder_rad, a.rudder_limit_rad);
+    track_episode(saturation_, !at_limit.empty(), worst,
+                  saturation_.on ? saturation_.what : at_limit + " at its limit", EventKind::kSaturation,
+                  kSaturationCountsAfterS, s);
+  }
+  track_episode(altitude_excursion_, altitude_error_m > summary.altitude_bound_m, altitude_error_m,
+                fmt::format("altitude more than {:.1f} m off its command", summary.altitude_bound_m),
+                EventKind::kAltitudeError, kAltitudeErrorCountsAfterS, s);
+}
+
 void Simulation::finish(const std::string& reason, EventKind kind) {
   done_ = true;
   const vehicle::AircraftState& s = model_->state();
+  // Episodes still going at the end are closed and counted.
+  for (auto [episode, k] : {std::pair{&stall_, EventKind::kStall}, std::pair{&saturation_, EventKind::kSaturation},
+                            std::pair{&altitude_excursion_, EventKind::kAltitudeError}})
+    track_episode(*episode, false, 0.0, episode->what, k, 0.0, s);
   FlightSummary& summary = result_.summary;
   summary.end_reason = reason;
   summary.flight_time_s = s.time_s;

@@ -440,5 +440,44 @@ TEST(Simulation, ConstantHeightOverRollingTerrainIsHeld) {
   }
 }
 
+// A climb far steeper than the aircraft can hold: the altitude falls behind its command, and
+// the flight says so, as events (one when an episode has lasted long enough to count, one when
+// it ends) and in the summary's envelope figures, which add up to the events.
+TEST(Envelope, AClimbBeyondTheAircraftIsReportedAsEpisodes) {
+  const world::World open(world::WorldBounds{geometry::Box2{{-500, -500}, {3000, 3000}}, 0.0, 3000.0},
+                          world::Terrain::flat(0.0), {});
+  Mission m;
+  m.flight.mode = planning::AltitudeMode::kConstantClimb;
+  m.flight.turn_radius_m = 80.0;
+  m.waypoints = {ned_from(0, 0, 100), ned_from(800, 0, 560), ned_from(2000, 0, 560)};  // 30 deg up
+  SimParams p;
+  p.model = vehicle::ModelKind::kSixDof;
+  const FlightResult r = fly(open, m, p);
+  ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+  const FlightSummary& s = r.summary;
+  EXPECT_GE(s.altitude_excursions, 1U);
+  EXPECT_GT(s.altitude_excursion_time_s, 1.0);
+  std::size_t altitude_events = 0, saturation_events = 0, stall_events = 0;
+  double last_t = -1.0;
+  for (const Event& e : r.events) {
+    EXPECT_GE(e.t_s, last_t);  // events stay in time order
+    last_t = e.t_s;
+    altitude_events += e.kind == EventKind::kAltitudeError ? 1 : 0;
+    saturation_events += e.kind == EventKind::kSaturation ? 1 : 0;
+    stall_events += e.kind == EventKind::kStall ? 1 : 0;
+  }
+  EXPECT_EQ(altitude_events, 2 * s.altitude_excursions);
+  EXPECT_EQ(saturation_events, 2 * s.saturations);
+  EXPECT_EQ(stall_events, 2 * s.stalls);
+  EXPECT_GT(s.max_alpha_rad, 0.0);
+
+  // A level mission well inside the envelope has none of them.
+  Mission level = m;
+  level.flight.mode = planning::AltitudeMode::kConstantAltitude;
+  level.waypoints = {ned_from(0, 0, 100), ned_from(800, 0, 100), ned_from(2000, 0, 100)};
+  const FlightResult calm = fly(open, level, p);
+  EXPECT_EQ(calm.summary.altitude_excursions + calm.summary.saturations + calm.summary.stalls, 0U);
+}
+
 }  // namespace
 }  // namespace mavoid::sim

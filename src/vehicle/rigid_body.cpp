@@ -548,6 +548,31 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
   return result;
 }
 
+ClimbEnvelope climb_envelope(const Airframe& a, double airspeed_mps, double max_pitch_rad) {
+  ClimbEnvelope out;
+  const auto trims = [&](double gamma_rad) {
+    const TrimResult t = compute_trim(a, {airspeed_mps, gamma_rad, 0.0});
+    return t.ok && std::abs(t.pitch_rad) <= max_pitch_rad;
+  };
+  if (const TrimResult level = compute_trim(a, {airspeed_mps, 0.0, 0.0}); !level.ok) {
+    out.why = level.message;
+    return out;
+  }
+  // The trims that exist form one interval of flight-path angles round level flight.
+  const auto edge = [&](double sign) {
+    double lo = 0.0, hi = sign * 80.0 * std::numbers::pi / 180.0;
+    if (trims(hi)) return std::abs(hi);
+    while (std::abs(hi - lo) > 0.05 * std::numbers::pi / 180.0) {
+      const double mid = 0.5 * (lo + hi);
+      (trims(mid) ? lo : hi) = mid;
+    }
+    return std::abs(lo);
+  };
+  out.max_climb_rad = edge(1.0);
+  out.max_descent_rad = edge(-1.0);
+  return out;
+}
+
 TransferFunctions transfer_functions(const Airframe& a, const TrimResult& trim) {
   TransferFunctions tf;
   const RigidBodyState& x = trim.state;

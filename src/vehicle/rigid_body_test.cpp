@@ -850,5 +850,40 @@ TEST(Control, CommandsAreClampedToTheAirframeLimits) {
   EXPECT_EQ(m1.state().throttle, 0.0);
 }
 
+
+// The climb envelope is where trims stop existing (or stop being flyable within the pitch
+// limit): one just inside each edge, none just beyond it.
+TEST(ClimbEnvelope, EdgesAreWhereTrimsStopExisting) {
+  const double one_deg = std::numbers::pi / 180.0;
+  for (const auto& [a, airspeed] : {std::pair{aerosonde_airframe(), 25.0}, std::pair{ultrastick25e_airframe(), 18.0}}) {
+    for (const double pitch_limit : {20.0 * one_deg, std::numeric_limits<double>::infinity()}) {
+      const ClimbEnvelope e = climb_envelope(a, airspeed, pitch_limit);
+      ASSERT_TRUE(e.why.empty()) << e.why;
+      const auto holds = [&](double gamma) {
+        const TrimResult t = compute_trim(a, {airspeed, gamma, 0.0});
+        return t.ok && std::abs(t.pitch_rad) <= pitch_limit;
+      };
+      EXPECT_GT(e.max_climb_rad, 2.0 * one_deg) << a.name;
+      EXPECT_GT(e.max_descent_rad, 2.0 * one_deg) << a.name;
+      EXPECT_TRUE(holds(e.max_climb_rad - 0.1 * one_deg)) << a.name;
+      EXPECT_TRUE(holds(-(e.max_descent_rad - 0.1 * one_deg))) << a.name;
+      if (e.max_climb_rad < 79.0 * one_deg) {
+        EXPECT_FALSE(holds(e.max_climb_rad + 0.5 * one_deg)) << a.name;
+      }
+      if (e.max_descent_rad < 79.0 * one_deg) {
+        EXPECT_FALSE(holds(-(e.max_descent_rad + 0.5 * one_deg))) << a.name;
+      }
+      if (std::isfinite(pitch_limit)) {
+        EXPECT_LT(e.max_climb_rad, pitch_limit) << a.name;
+      }
+      std::printf("%s at %.0f m/s, pitch within %.0f deg: climbs %.1f deg, descends %.1f deg\n", a.name.c_str(), airspeed,
+                  pitch_limit / one_deg, e.max_climb_rad / one_deg, e.max_descent_rad / one_deg);
+    }
+  }
+  // Too slow to fly level at all: no envelope, and why.
+  const ClimbEnvelope slow = climb_envelope(aerosonde_airframe(), 5.0);
+  EXPECT_EQ(slow.max_climb_rad, 0.0);
+  EXPECT_FALSE(slow.why.empty());
+}
 }  // namespace
 }  // namespace mavoid::vehicle

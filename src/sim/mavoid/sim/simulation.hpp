@@ -90,6 +90,11 @@ enum class EventKind {
   kStart, kWaypointSwitch, kPieceSwitch, kCollision, kFinished, kTimeout,
   kLaserShot,   // record: index into FlightResult::laser
   kAvoidance,   // record: index into FlightResult::decisions
+  // The flight leaving what was planned (FlightSummary's envelope figures): each is reported
+  // twice, once it has lasted long enough to count and when it ends.
+  kStall,           // angle of attack beyond the airframe's stall (6-DOF), for 0.2 s or more
+  kSaturation,      // a control surface at its limit for 1 s or more (6-DOF)
+  kAltitudeError,   // altitude off the command by more than the tracking bound for 1 s or more
 };
 const char* to_string(EventKind kind);
 
@@ -169,6 +174,14 @@ struct FlightSummary {
   // otherwise `tracking_exceeded` names each bound broken, with the worst value and when.
   bool tracking_held = true;
   std::vector<std::string> tracking_exceeded;
+  // The flight leaving what was planned, episode by episode (see EventKind::kStall ...).
+  std::size_t stalls = 0;
+  double stall_time_s = 0.0;
+  double max_alpha_rad = 0.0;           // largest |angle of attack| (6-DOF; 0 for the guidance model)
+  std::size_t saturations = 0;
+  double saturation_time_s = 0.0;
+  std::size_t altitude_excursions = 0;
+  double altitude_excursion_time_s = 0.0;
   double cross_track_bound_m = 0.0, altitude_bound_m = 0.0, airspeed_bound_mps = 0.0;  // the bounds used
 };
 
@@ -228,6 +241,18 @@ class Simulation {
   std::uint64_t steps_ = 0;
   double max_time_s_ = 0.0;
   double max_altitude_error_t_s_ = 0.0, max_airspeed_error_t_s_ = 0.0, min_airspeed_t_s_ = 0.0;
+  // An episode of stall, saturation or altitude error: when it began, how bad it got.
+  struct Episode {
+    bool on = false;
+    bool counted = false;  // lasted long enough, its first event sent
+    double start_t_s = 0.0;
+    double worst = 0.0;
+    std::string what;
+  };
+  Episode stall_, saturation_, altitude_excursion_;
+  void track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind, double min_duration_s,
+                     const vehicle::AircraftState& s);
+  void track_envelope(const vehicle::AircraftState& s, double altitude_error_m);
   bool rejoining_ = false;  // resumed after an avoidance, not yet back within the cross-track bound
   double rejoin_started_t_s_ = 0.0, rejoin_budget_s_ = 20.0, max_cross_track_t_s_ = 0.0;
   void judge_tracking();

@@ -5,6 +5,7 @@
 // propulsion eq. 4.18, wind through the airspeed vector), integrated by classical RK4.
 // Trim (ch. 5.3) is computed by Newton's method on the trim equations, not tabulated.
 #include <array>
+#include <limits>
 #include <string>
 
 #include "mavoid/vehicle/airframe.hpp"
@@ -45,6 +46,20 @@ struct TrimResult {
   double residual = 0.0;    // norm of the trim equations' residual at the solution
 };
 TrimResult compute_trim(const Airframe& a, const TrimRequest& request);
+
+// The steepest steady climb and descent the airframe holds at this airspeed in still air: the
+// flight-path angles up to which a trim exists within the throttle's range (full throttle
+// climbing, idle descending), the surfaces' limits, short of stall, and with the pitch within
+// max_pitch_rad (the autopilot's pitch command limit: a steady climb pitches to gamma + alpha).
+// Found by bisection on compute_trim, to 0.05 deg. Both 0 with `why` set when not even level
+// flight trims.
+struct ClimbEnvelope {
+  double max_climb_rad = 0.0;
+  double max_descent_rad = 0.0;  // positive, a descent's depression
+  std::string why;
+};
+ClimbEnvelope climb_envelope(const Airframe& a, double airspeed_mps,
+                             double max_pitch_rad = std::numeric_limits<double>::infinity());
 
 // Coefficients of the linear transfer functions about a trim (Beard and McLain §5.4), which
 // the autopilot's gains are designed from (ch. 6):
