@@ -10,7 +10,7 @@ seed: 1
 
 world:
   dem: [../test-data/elevation1.tif]
-  origin: [37.7952778, -122.4059722, 0]   # the tile's centre (gdalinfo), ellipsoidal height 0
+  origin: [37.7952778, -122.4059722, 0]   # the tile's centre (gdalinfo), at mean sea level
 
 mission:
   start: [-500, -220, 0]

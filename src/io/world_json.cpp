@@ -26,7 +26,7 @@ using geometry::Vec2;
 constexpr const char* kFormat = "mavoid-world";
 constexpr int kVersion = 1;
 constexpr double kMaxC = kMaxWorldCoordinate_m;
-// The origin's ellipsoidal height: from below the Dead Sea shore to far above any aircraft.
+// The origin's height above mean sea level: from below the Dead Sea shore to far above any aircraft.
 constexpr double kMaxOriginAlt_m = 1.0e5;
 
 // ---------------------------------------------------------------------------------- writing

@@ -6,9 +6,9 @@
 // passes a default one (it says which in its output), so such files put the city at an
 // arbitrary but fixed place on the globe.
 //
-// Altitudes: the local frame's zero is GeoOrigin::alt_m, an ellipsoidal height. QGroundControl
-// and KML "absolute" expect heights above mean sea level; the geoid undulation (tens of
-// metres) is not applied, so absolute heights are off by it. Relative altitudes are exact.
+// Altitudes: the local frame's zero is GeoOrigin::alt_m above mean sea level (io::LocalFrame),
+// which is what QGroundControl's "Absolute" (MAV_FRAME_GLOBAL) and KML's "absolute" hold, so
+// heights go out unchanged.
 #include <string>
 #include <string_view>
 #include <vector>
