@@ -426,6 +426,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
 
     LoadedWorld lw = load_world(world_options);
     if (!lw.error.empty()) throw BadInput{lw.error};
+    check_planning_grid(lw, sc.flight.mode);
     const world::World& w = *lw.world;
     if (!o.plan.quiet)
       for (const std::string& n : lw.notes) std::cerr << "mavoid fly: note: " << n << "\n";

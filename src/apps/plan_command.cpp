@@ -188,6 +188,19 @@ LoadedWorld load_world(const WorldOptions& o) {
       out.world = std::move(r.world);
     }
     out.generator = r.generator;
+    if (o.dem_spacing_m > 0.0) {
+      if (out.world->terrain().is_flat()) {
+        out.error = fmt::format("--dem-spacing {:g}: {} has flat terrain, and the option applies only to a DEM",
+                                o.dem_spacing_m, o.world_file);
+        return out;
+      }
+      std::string why;
+      out.planning = planning_world_over(*out.world, o.dem_spacing_m, out.notes, why);
+      if (!out.planning) {
+        out.error = fmt::format("--dem-spacing {:g} m: {}", o.dem_spacing_m, why);
+        return out;
+      }
+    }
     return out;
   }
   if (!o.dem_files.empty() || !o.buildings_file.empty()) {
@@ -277,6 +290,13 @@ namespace {
 
 }  // namespace
 
+void check_planning_grid(const LoadedWorld& lw, planning::AltitudeMode mode) {
+  if (lw.planning && mode == planning::AltitudeMode::kConstantHeight)
+    throw BadInput{"--dem-spacing does not apply to --mode constant-height: the aircraft holds its height over the "
+                   "raster itself, so a planning grid above the raster would check the buildings beside its path too "
+                   "high; plan over the raster (leave --dem-spacing out)"};
+}
+
 void check_time_limit(double time_limit_s) {
   if (!(time_limit_s > 0.0 && time_limit_s <= kMaxTimeLimitS))
     throw BadInput{fmt::format("--time-limit {} is out of range (0, {:g}] s", time_limit_s, kMaxTimeLimitS)};
@@ -321,6 +341,7 @@ int run_plan(const PlanOptions& o) {
       params.flight.start_heading_rad = deg_to_rad(*o.start_heading_deg);
     }
     check_time_limit(o.time_limit_s);
+    check_planning_grid(lw, params.flight.mode);
     if (std::string why = planning::validate(params); !why.empty()) {
       std::cerr << "mavoid plan: " << why << "\n";
       return 2;

@@ -75,5 +75,7 @@ struct LoadedWorld {
   std::vector<std::string> inputs;  // every file read, so that no output folder swallows one
 };
 LoadedWorld load_world(const WorldOptions& o);
+// A planning grid (--dem-spacing) does not go with a height-above-ground mission; throws BadInput.
+void check_planning_grid(const LoadedWorld& lw, planning::AltitudeMode mode);
 
 }  // namespace mavoid::apps

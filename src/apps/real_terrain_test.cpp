@@ -117,19 +117,31 @@ struct Case {
   double planning_spacing_m;  // for the upper-bound planning grid
 };
 
-class RealTerrain : public ::testing::TestWithParam<Case> {};
+class RealTerrain : public ::testing::TestWithParam<Case> {
+ protected:
+  // The case's rasters as `mavoid plan --dem ... [--dem-spacing]` loads them; empty when one
+  // is missing (the test then skips).
+  std::optional<apps::LoadedWorld> load(double planning_spacing_m) const {
+    apps::WorldOptions o;
+    for (const std::string& f : GetParam().files) {
+      if (!std::filesystem::exists(data(f))) return std::nullopt;
+      o.dem_files.push_back(data(f));
+    }
+    o.dem_spacing_m = planning_spacing_m;
+    return apps::load_world(o);
+  }
+};
+#define LOAD_OR_SKIP(lw, spacing)                                                        \
+  const std::optional<apps::LoadedWorld> lw##_loaded = load(spacing);                    \
+  if (!lw##_loaded) GTEST_SKIP() << "test data missing; run scripts/fetch-test-data.sh"; \
+  const apps::LoadedWorld& lw = *lw##_loaded;                                            \
+  ASSERT_TRUE(lw.error.empty()) << lw.error
 
 // At every post the simulator's surface is the post's value to 1 cm, and the planner's grid
 // (with --dem-spacing) is never below it.
 TEST_P(RealTerrain, EveryPostIsItsOwnValueAndThePlannerNeverSeesItLower) {
   const Case& k = GetParam();
-  for (const std::string& f : k.files)
-    if (!std::filesystem::exists(data(f))) GTEST_SKIP() << data(f) << " is missing; run scripts/fetch-test-data.sh";
-  apps::WorldOptions o;
-  for (const std::string& f : k.files) o.dem_files.push_back(data(f));
-  o.dem_spacing_m = k.planning_spacing_m;
-  const apps::LoadedWorld lw = apps::load_world(o);
-  ASSERT_TRUE(lw.error.empty()) << lw.error;
+  LOAD_OR_SKIP(lw, k.planning_spacing_m);
   ASSERT_TRUE(lw.planning.has_value());
   const world::Terrain& truth = lw.world->terrain();
   const world::Terrain& planning = lw.planning->terrain();
@@ -170,12 +182,7 @@ TEST_P(RealTerrain, EveryPostIsItsOwnValueAndThePlannerNeverSeesItLower) {
 // items at the planned height, and the AMSL legs flown straight keep the clearance.
 TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectly) {
   const Case& k = GetParam();
-  for (const std::string& f : k.files)
-    if (!std::filesystem::exists(data(f))) GTEST_SKIP() << data(f) << " is missing; run scripts/fetch-test-data.sh";
-  apps::WorldOptions o;
-  for (const std::string& f : k.files) o.dem_files.push_back(data(f));
-  const apps::LoadedWorld lw = apps::load_world(o);
-  ASSERT_TRUE(lw.error.empty()) << lw.error;
+  LOAD_OR_SKIP(lw, 0.0);
   const world::World& w = *lw.world;
   std::vector<std::unique_ptr<RawRaster>> tiles;
   for (const std::string& f : k.files) tiles.push_back(read_raw(data(f)));

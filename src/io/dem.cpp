@@ -435,10 +435,15 @@ struct PlacementResult {
 // The lattice may hold at most this many nodes (64 MB); a finer one is not needed before the
 // raster is far larger than a terrain may be.
 constexpr double kMaxLatticeNodes = 4e6;
-// The map is refined until a point's lattice position is within this of its exact one.
+// The map is refined until a point's lattice position is within this of its exact one; where
+// the node budget stops the refinement first, up to kPlacementLimitM is accepted with a note,
+// and beyond it the raster is refused (a raster across the antimeridian in 0-360 degrees of
+// longitude is one such).
 constexpr double kPlacementToleranceM = 1e-3;
-// Beyond this the azimuthal projection's scale error grows past 1e-4 and the lattice past its bound.
-constexpr double kMaxPlacedSpanM = 1.0e6;
+constexpr double kPlacementLimitM = 1e-2;
+// No post farther than this from the origin: the azimuthal projection's scale error is
+// rho^2 / 6R^2, 1e-3 at 500 km.
+constexpr double kMaxPlacedSpanM = 5.0e5;
 
 PlacementResult place_raster(const OGRSpatialReference& raster_srs, const RasterAxes& ax, std::size_t rows,
                              std::size_t cols, const world::GeoOrigin& origin, const std::string& names) {
@@ -513,11 +518,13 @@ PlacementResult place_raster(const OGRSpatialReference& raster_srs, const Raster
   Box2 outline;
   for (const auto* edge : {&top_ne, &bottom_ne, &left_ne, &right_ne})
     for (const Vec2& p : *edge) outline.extend(p);
-  if (outline.max.x() - outline.min.x() > kMaxPlacedSpanM || outline.max.y() - outline.min.y() > kMaxPlacedSpanM) {
-    out.error = fmt::format("{}: spans {:.0f} x {:.0f} km; the local frame serves areas up to {:.0f} km across, so crop "
-                            "the raster (gdal_translate -projwin)",
-                            names, (outline.max.x() - outline.min.x()) / 1e3, (outline.max.y() - outline.min.y()) / 1e3,
-                            kMaxPlacedSpanM / 1e3);
+  double farthest_m = 0.0;
+  for (const auto* edge : {&top_ne, &bottom_ne, &left_ne, &right_ne})
+    for (const Vec2& p : *edge) farthest_m = std::max(farthest_m, p.norm());
+  if (!(farthest_m <= kMaxPlacedSpanM)) {
+    out.error = fmt::format("{}: its posts reach {:.0f} km from the origin ({:.6f}, {:.6f}); the local frame serves up "
+                            "to {:.0f} km round it, so crop the raster (gdal_translate -projwin) or move the origin",
+                            names, farthest_m / 1e3, origin.lat_deg, origin.lon_deg, kMaxPlacedSpanM / 1e3);
     return out;
   }
   // The largest box inside the outline that this finds: below the northern edge's lowest
@@ -591,6 +598,13 @@ PlacementResult place_raster(const OGRSpatialReference& raster_srs, const Raster
     }
     p.max_error_m = worst_m;
     const double finer_nodes = 4.0 * static_cast<double>(p.rows * p.cols);
+    if (worst_m > kPlacementToleranceM && (finer_nodes > kMaxLatticeNodes || step < 1.0) && !(worst_m <= kPlacementLimitM)) {
+      out.error = fmt::format("{}: its grid cannot be placed in the local frame within {:g} m (the finest lattice that "
+                              "fits, {:g} m, is {:.3g} m off the exact transform); a raster across the antimeridian "
+                              "or round a pole is not supported: crop or reproject it (gdalwarp -t_srs)",
+                              names, kPlacementLimitM, step, worst_m);
+      return out;
+    }
     if (worst_m <= kPlacementToleranceM || finer_nodes > kMaxLatticeNodes || step < 1.0) {
       out.placement.south_m = p.south_m;
       out.placement.west_m = p.west_m;
@@ -715,6 +729,10 @@ DemLoadResult load_dem(const std::vector<std::string>& paths, std::optional<worl
   const RasterAxes axes{x_of_col0, r.gt[1], y_of_row0, r.gt[5]};
   PlacementResult placed = place_raster(*srs, axes, w.rows, w.cols, *origin, names);
   if (!placed.error.empty()) return fail(result, placed.error + gdal.suffix());
+  if (placed.placement.max_error_m > kPlacementToleranceM)
+    result.warnings.push_back(fmt::format("{}: placed in the local frame within {:.1f} mm of the exact transform (the "
+                                          "lattice's node budget stopped its refinement)",
+                                          names, 1e3 * placed.placement.max_error_m));
   grid.north_of_row0_m = placed.post00_ne.x();
   grid.east_of_col0_m = placed.post00_ne.y();
   grid.spacing_north_m = placed.spacing_north_m;

@@ -216,6 +216,23 @@ TEST(LoadDem, GeographicRasterKeepsItsPostsAndPlacesThem) {
   }
 }
 
+// A raster the lattice cannot place within 1 cm is refused, not clamped: one across the
+// antimeridian in longitudes past 180, and one reaching farther from the origin than the frame serves.
+TEST(LoadDem, RastersTheFrameCannotHoldAreRefused) {
+  TempDir dir;
+  const std::vector<float> flat(20 * 10, 100.0f);
+  const std::string across = dir.file("across.tif");
+  write_geotiff_4326(across, 20, 10, 179.95, 10.0, 0.005, flat);
+  const DemLoadResult a = load_dem({across}, std::nullopt);
+  EXPECT_FALSE(a.ok());
+  EXPECT_NE(a.error.find("antimeridian"), std::string::npos) << a.error;
+  const std::string near = dir.file("near.tif");
+  write_geotiff_4326(near, 20, 10, 7.0, 46.0, 0.005, flat);
+  const DemLoadResult b = load_dem({near}, world::GeoOrigin{40.0, 7.0, 0.0});  // 670 km south of it
+  EXPECT_FALSE(b.ok());
+  EXPECT_NE(b.error.find("km from the origin"), std::string::npos) << b.error;
+}
+
 TEST(LoadDem, NodataFrameIsCroppedAndHoleIsAnError) {
   TempDir dir;
   const std::size_t n = 12;

@@ -429,41 +429,46 @@ namespace {
 constexpr double kStallCountsAfterS = 0.2;
 constexpr double kSaturationCountsAfterS = 1.0;
 constexpr double kAltitudeErrorCountsAfterS = 1.0;
+constexpr double kEpisodeGapS = 0.5;
 }  // namespace
 
 void Simulation::track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind,
-                               double min_duration_s, const vehicle::AircraftState& s) {
+                               double min_duration_s, const vehicle::AircraftState& s, bool closing, bool count_short) {
   const double t = s.time_s;
   const auto event = [&](std::string detail) {
     result_.events.push_back({t, kind, s.position_ned_m, autopilot_->status().leg, std::move(detail)});
   };
-  FlightSummary& summary = result_.summary;
-  const auto add = [&](double duration_s) {
-    if (kind == EventKind::kStall) {
-      ++summary.stalls;
-      summary.stall_time_s += duration_s;
-    } else if (kind == EventKind::kSaturation) {
-      ++summary.saturations;
-      summary.saturation_time_s += duration_s;
-    } else {
-      ++summary.altitude_excursions;
-      summary.altitude_excursion_time_s += duration_s;
-    }
+  const auto begin_event = [&] {
+    e.counted = true;
+    event(fmt::format("{} since t = {:.1f} s", e.what, e.start_t_s));
   };
-  if (now) {
-    if (!e.on) e = {true, false, t, value, what};
+  if (now && !closing) {
+    if (!e.on) e = {true, false, t, t, value, what};
+    e.last_on_t_s = t;
     e.worst = std::max(e.worst, value);
-    if (!e.counted && t - e.start_t_s >= min_duration_s) {
-      e.counted = true;
-      event(fmt::format("{} since t = {:.1f} s", e.what, e.start_t_s));
-    }
+    if (!e.counted && t - e.start_t_s >= min_duration_s) begin_event();
     return;
   }
   if (!e.on) return;
+  if (!closing && t - e.last_on_t_s < kEpisodeGapS) return;
   e.on = false;
-  if (!e.counted) return;
-  add(t - e.start_t_s);
-  event(fmt::format("{} ended after {:.1f} s (worst {:.1f} {})", e.what, t - e.start_t_s,
+  if (!e.counted) {
+    if (!(closing && count_short)) return;  // too short to count
+    begin_event();
+  }
+  FlightSummary& summary = result_.summary;
+  const double duration_s = e.last_on_t_s - e.start_t_s;
+  if (kind == EventKind::kStall) {
+    ++summary.stalls;
+    summary.stall_time_s += duration_s;
+  } else if (kind == EventKind::kSaturation) {
+    ++summary.saturations;
+    summary.saturation_time_s += duration_s;
+  } else {
+    ++summary.altitude_excursions;
+    summary.altitude_excursion_time_s += duration_s;
+  }
+  event(fmt::format("{} ended after {:.1f} s (worst {:.1f} {})", e.what, duration_s,
                     kind == EventKind::kAltitudeError ? e.worst : geometry::rad_to_deg(e.worst),
                     kind == EventKind::kAltitudeError ? "m" : "deg"));
 }
@@ -502,10 +507,12 @@ void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude
 void Simulation::finish(const std::string& reason, EventKind kind) {
   done_ = true;
   const vehicle::AircraftState& s = model_->state();
-  // Episodes still going at the end are closed and counted.
+  // Episodes still going at the end are closed: counted if they had lasted long enough, or if
+  // the flight ended in a collision (a stall just before it is part of its story).
   for (auto [episode, k] : {std::pair{&stall_, EventKind::kStall}, std::pair{&saturation_, EventKind::kSaturation},
                             std::pair{&altitude_excursion_, EventKind::kAltitudeError}})
-    track_episode(*episode, false, 0.0, episode->what, k, 0.0, s);
+    track_episode(*episode, false, 0.0, episode->what, k, 0.0, s, /*closing=*/true,
+                  /*count_short=*/kind == EventKind::kCollision);
   FlightSummary& summary = result_.summary;
   summary.end_reason = reason;
   summary.flight_time_s = s.time_s;

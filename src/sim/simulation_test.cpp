@@ -477,6 +477,9 @@ TEST(Envelope, AClimbBeyondTheAircraftIsReportedAsEpisodes) {
   level.waypoints = {ned_from(0, 0, 100), ned_from(800, 0, 100), ned_from(2000, 0, 100)};
   const FlightResult calm = fly(open, level, p);
   EXPECT_EQ(calm.summary.altitude_excursions + calm.summary.saturations + calm.summary.stalls, 0U);
+  for (const Event& e : calm.events)
+    if (e.kind == EventKind::kStall || e.kind == EventKind::kSaturation || e.kind == EventKind::kAltitudeError)
+      ADD_FAILURE() << e.t_s << " " << to_string(e.kind) << ": " << e.detail;
 }
 
 }  // namespace

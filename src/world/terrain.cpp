@@ -111,7 +111,8 @@ LatticeCoord to_lattice(const GridPlacement& p, const Vec2& ne) {
 }
 
 // The triangle holding lattice point (x, y): its cell, clamped onto the lattice, and which
-// half (the one north-west of the diagonal, holding nodes 00, 01, 11, when y' >= x').
+// half (the one south-east of the diagonal, holding nodes 00, 01, 11, when y' >= x'; node 01
+// is one step east of node 00, node 10 one step north).
 Affine2 triangle_affine(const GridPlacement& p, double x, double y) {
   const std::size_t i = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(p.rows - 2)));
   const std::size_t j = static_cast<std::size_t>(std::clamp(std::floor(y), 0.0, static_cast<double>(p.cols - 2)));
@@ -122,8 +123,8 @@ Affine2 triangle_affine(const GridPlacement& p, double x, double y) {
   const GridCoord& n10 = p.node(i + 1, j);
   const GridCoord& n11 = p.node(i + 1, j + 1);
   // Within the cell, with alpha north and beta east in [0, 1]:
-  //   upper triangle (beta >= alpha): P = n00 + beta (n01 - n00) + alpha (n11 - n01)
-  //   lower triangle:                 P = n00 + alpha (n10 - n00) + beta (n11 - n10)
+  //   south-east triangle (beta >= alpha): P = n00 + beta (n01 - n00) + alpha (n11 - n01)
+  //   north-west triangle:                 P = n00 + alpha (n10 - n00) + beta (n11 - n10)
   const bool upper = yb >= xa;
   const double du_a = upper ? n11.u - n01.u : n10.u - n00.u;
   const double dv_a = upper ? n11.v - n01.v : n10.v - n00.v;
@@ -228,10 +229,12 @@ void Terrain::for_each_cell_piece(const Vec2& a, const Vec2& b, Fn&& fn) const {
     ts.clear();
     ts.push_back(piece.t0);
     ts.push_back(piece.t1);
+    // Only the grid lines crossed within this piece (p0 + t (p1 - p0) for t in [t0, t1]).
     auto add_crossings = [&](double p0, double p1, std::size_t n_posts) {
       if (p0 == p1) return;
-      const double lo = std::max(std::ceil(std::min(p0, p1)), 0.0);
-      const double hi = std::min(std::floor(std::max(p0, p1)), static_cast<double>(n_posts - 1));
+      const double q0 = p0 + piece.t0 * (p1 - p0), q1 = p0 + piece.t1 * (p1 - p0);
+      const double lo = std::max(std::ceil(std::min(q0, q1)), 0.0);
+      const double hi = std::min(std::floor(std::max(q0, q1)), static_cast<double>(n_posts - 1));
       for (double k = lo; k <= hi; k += 1.0) {
         const double t = (k - p0) / (p1 - p0);
         if (t > piece.t0 && t < piece.t1) ts.push_back(t);

@@ -242,16 +242,21 @@ class Simulation {
   double max_time_s_ = 0.0;
   double max_altitude_error_t_s_ = 0.0, max_airspeed_error_t_s_ = 0.0, min_airspeed_t_s_ = 0.0;
   // An episode of stall, saturation or altitude error: when it began, how bad it got.
+  // Gaps shorter than kEpisodeGapS do not end it (a surface chattering at its limit is one
+  // saturation, not many too short to count).
   struct Episode {
     bool on = false;
     bool counted = false;  // lasted long enough, its first event sent
     double start_t_s = 0.0;
+    double last_on_t_s = 0.0;
     double worst = 0.0;
     std::string what;
   };
   Episode stall_, saturation_, altitude_excursion_;
+  // closing: the flight ends, so an open episode ends now; count_short: and counts however
+  // short it was (a collision ended the flight).
   void track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind, double min_duration_s,
-                     const vehicle::AircraftState& s);
+                     const vehicle::AircraftState& s, bool closing = false, bool count_short = false);
   void track_envelope(const vehicle::AircraftState& s, double altitude_error_m);
   bool rejoining_ = false;  // resumed after an avoidance, not yet back within the cross-track bound
   double rejoin_started_t_s_ = 0.0, rejoin_budget_s_ = 20.0, max_cross_track_t_s_ = 0.0;
