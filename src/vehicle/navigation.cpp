@@ -1,5 +1,6 @@
 #include "mavoid/vehicle/navigation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mavoid::vehicle {
@@ -31,8 +32,13 @@ const NavigationEstimate& Navigator::update(const SensorReadings& r, double dt_s
     est_.airspeed_mps = r.airspeed_mps;
     last_fix_time_s_ = r.gps.time_s;
     est_.initialised = true;
+    samples_ = 1;
     return est_;
   }
+  // Until the low-pass filters' memory is full, each new sample weighs 1/n: the estimate is the
+  // mean of the samples so far, not one raw first reading decayed (a growing-memory start).
+  ++samples_;
+  const double mean_gain = 1.0 / static_cast<double>(samples_);
   // Horizontal: dead reckoning on the last GPS velocity, reset to each new fix carried
   // forward by the time since it was taken.
   if (r.gps.fresh && r.gps.time_s != last_fix_time_s_) {
@@ -45,10 +51,10 @@ const NavigationEstimate& Navigator::update(const SensorReadings& r, double dt_s
     est_.position_ned_m.x() += est_.velocity_ned_mps.x() * dt_s;
     est_.position_ned_m.y() += est_.velocity_ned_mps.y() * dt_s;
   }
-  const double ka = low_pass_gain(p_.altitude_filter_hz, dt_s);
+  const double ka = std::max(mean_gain, low_pass_gain(p_.altitude_filter_hz, dt_s));
   const double altitude = est_.altitude_m() + ka * (r.baro_altitude_m - est_.altitude_m());
   est_.position_ned_m.z() = -altitude;
-  const double kv = low_pass_gain(p_.airspeed_filter_hz, dt_s);
+  const double kv = std::max(mean_gain, low_pass_gain(p_.airspeed_filter_hz, dt_s));
   est_.airspeed_mps += kv * (r.airspeed_mps - est_.airspeed_mps);
   return est_;
 }

@@ -38,6 +38,7 @@ class Navigator {
   NavigationParams p_;
   NavigationEstimate est_;
   double last_fix_time_s_ = -1.0;
+  std::size_t samples_ = 0;  // barometer and pitot samples taken so far
 };
 
 }  // namespace mavoid::vehicle
