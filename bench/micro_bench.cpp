@@ -157,6 +157,34 @@ const world::World& hills() {
   return w;
 }
 
+// The same hills kept in a raster's own grid, turned 2 deg from north and slightly bent (as a
+// UTM raster's grid is in the local frame), placed by a 125 m lattice: what a DEM with a CRS costs.
+const world::World& hills_placed() {
+  static const world::World w = [] {
+    const world::Terrain& axis = hills().terrain();
+    world::HeightGrid g = axis.grid();
+    const double turn = 2.0 * geometry::kPi / 180.0;
+    world::GridPlacement p;
+    p.south_m = -250.0;
+    p.west_m = -250.0;
+    p.step_m = 125.0;
+    p.rows = p.cols = 13;
+    for (std::size_t r = 0; r < p.rows; ++r) {
+      for (std::size_t c = 0; c < p.cols; ++c) {
+        const double n = p.south_m + 125.0 * static_cast<double>(r), e = p.west_m + 125.0 * static_cast<double>(c);
+        const double x = e * std::cos(turn) + n * std::sin(turn) + 1e-6 * e * n;
+        const double y = n * std::cos(turn) - e * std::sin(turn);
+        p.nodes.push_back({x / 5.0, (995.0 - y) / 5.0});
+      }
+    }
+    p.extent = geometry::Box2{{40.0, 40.0}, {955.0, 955.0}};
+    world::Terrain t = world::Terrain::from_raster(std::move(g), std::move(p));
+    const world::WorldBounds bounds{t.extent(), -100.0, 500.0};
+    return world::World(bounds, std::move(t), {});
+  }();
+  return w;
+}
+
 // 20..80 m above the ground, looking 0.1..0.6 rad down, any heading: most meet the ground.
 const std::vector<Ray>& terrain_rays() {
   static const std::vector<Ray> rays = [] {
@@ -196,6 +224,12 @@ void raycast_terrain(benchmark::State& state) { run_rays(state, hills(), terrain
 BENCHMARK(raycast_terrain);
 void raycast_terrain_bisection(benchmark::State& state) { run_rays(state, hills(), terrain_rays(), bisection_raycast); }
 BENCHMARK(raycast_terrain_bisection);
+void raycast_terrain_placed(benchmark::State& state) { run_rays(state, hills_placed(), terrain_rays(), analytic); }
+BENCHMARK(raycast_terrain_placed);
+void raycast_terrain_placed_bisection(benchmark::State& state) {
+  run_rays(state, hills_placed(), terrain_rays(), bisection_raycast);
+}
+BENCHMARK(raycast_terrain_placed_bisection);
 
 }  // namespace
 
