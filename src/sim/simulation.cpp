@@ -479,8 +479,12 @@ void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude
     const vehicle::Airframe& a = params_.airframe;
     const double alpha = std::abs(s.alpha_rad);
     summary.max_alpha_rad = std::max(summary.max_alpha_rad, alpha);
-    track_episode(stall_, alpha > a.alpha0_rad,
-                  alpha, fmt::format("angle of attack beyond the {:.1f} deg stall", geometry::rad_to_deg(a.alpha0_rad)),
+    // The episodes' descriptions are written only when one begins (this runs every step).
+    const bool stalled = alpha > a.alpha0_rad;
+    track_episode(stall_, stalled, alpha,
+                  stalled && !stall_.on
+                      ? fmt::format("angle of attack beyond the {:.1f} deg stall", geometry::rad_to_deg(a.alpha0_rad))
+                      : std::string(),
                   EventKind::kStall, kStallCountsAfterS, s);
     // A surface at its limit: the loops ask for more than the aircraft has.
     const vehicle::ControlSurfaces& u = last_commands_.surfaces;
@@ -496,11 +500,14 @@ void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude
     check("aileron", u.aileron_rad, a.aileron_limit_rad);
     if (a.has_rudder) check("rudder", u.rudder_rad, a.rudder_limit_rad);
     track_episode(saturation_, !at_limit.empty(), worst,
-                  saturation_.on ? saturation_.what : at_limit + " at its limit", EventKind::kSaturation,
+                  saturation_.on || at_limit.empty() ? std::string() : at_limit + " at its limit", EventKind::kSaturation,
                   kSaturationCountsAfterS, s);
   }
-  track_episode(altitude_excursion_, altitude_error_m > summary.altitude_bound_m, altitude_error_m,
-                fmt::format("altitude more than {:.1f} m off its command", summary.altitude_bound_m),
+  const bool off = altitude_error_m > summary.altitude_bound_m;
+  track_episode(altitude_excursion_, off, altitude_error_m,
+                off && !altitude_excursion_.on
+                    ? fmt::format("altitude more than {:.1f} m off its command", summary.altitude_bound_m)
+                    : std::string(),
                 EventKind::kAltitudeError, kAltitudeErrorCountsAfterS, s);
 }
 
