@@ -579,22 +579,9 @@ PlacementResult place_raster(const OGRSpatialReference& raster_srs, const Raster
       return out;
     }
     double worst_m = 0.0;
-    std::size_t k = 0;
-    for (std::size_t i = 0; i + 1 < p.rows; ++i) {
-      for (std::size_t j = 0; j + 1 < p.cols; ++j) {
-        for (const auto& ab : kProbe) {
-          const double alpha = ab[0], beta = ab[1];
-          const world::GridCoord &n00 = p.node(i, j), &n01 = p.node(i, j + 1), &n10 = p.node(i + 1, j), &n11 = p.node(i + 1, j + 1);
-          world::GridCoord lin;
-          if (beta >= alpha) {
-            lin = {n00.u + beta * (n01.u - n00.u) + alpha * (n11.u - n01.u), n00.v + beta * (n01.v - n00.v) + alpha * (n11.v - n01.v)};
-          } else {
-            lin = {n00.u + alpha * (n10.u - n00.u) + beta * (n11.u - n10.u), n00.v + alpha * (n10.v - n00.v) + beta * (n11.v - n10.v)};
-          }
-          const world::GridCoord& exact = probes[k++];
-          worst_m = std::max(worst_m, std::hypot((lin.u - exact.u) * out.spacing_east_m, (lin.v - exact.v) * out.spacing_north_m));
-        }
-      }
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      const world::GridCoord lin = world::grid_coord(p, probes_ne[k]);
+      worst_m = std::max(worst_m, std::hypot((lin.u - probes[k].u) * out.spacing_east_m, (lin.v - probes[k].v) * out.spacing_north_m));
     }
     p.max_error_m = worst_m;
     const double finer_nodes = 4.0 * static_cast<double>(p.rows * p.cols);

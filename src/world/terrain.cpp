@@ -154,10 +154,13 @@ std::size_t clamp_cell(double x, std::size_t n_posts) {
 }
 }  // namespace
 
+GridCoord grid_coord(const GridPlacement& p, const Vec2& ne) {
+  const LatticeCoord l = to_lattice(p, ne);
+  return triangle_affine(p, l.x, l.y).at(ne);
+}
+
 GridCoord Terrain::grid_coord(const Vec2& ne) const {
-  if (!placement_) return to_grid(grid_, ne);
-  const LatticeCoord l = to_lattice(*placement_, ne);
-  return triangle_affine(*placement_, l.x, l.y).at(ne);
+  return placement_ ? world::grid_coord(*placement_, ne) : to_grid(grid_, ne);
 }
 
 void Terrain::map_pieces(const Vec2& a, const Vec2& b, std::vector<MapPiece>& out) const {

@@ -67,6 +67,9 @@ struct GridPlacement {
 // Why a GridPlacement cannot be used with a grid of that many posts, or empty when it can.
 std::string validate(const GridPlacement& placement);
 
+// The placement's map: grid coordinates of a local (north, east) point (not clamped).
+GridCoord grid_coord(const GridPlacement& placement, const Vec2& north_east);
+
 class Terrain {
  public:
   // Flat ground at the given altitude.
