@@ -8,7 +8,7 @@
 # side is clear of the mapped buildings and the 2-D planner of the paper cannot avoid it
 # (docs/reactive.md, "Limits").
 name: paper-city-popups
-description: Paper city at 50 m in 30 % wind with two 100 m pop-up towers on the planned path; laser 3 Hz, triangles 90 x 35 m
+description: Paper city at 50 m in 30 % wind with two 100 m pop-up towers on the planned path; laser 3 Hz, triangles 120 x 35 m
 seed: 1
 
 world:
@@ -19,7 +19,7 @@ mission:
   goal: [800, 800, 50]
   mode: constant-altitude
   altitude_m: 50
-  turn_radius_m: 60          # as paper-city-wind.yaml: the downwind radius the aircraft can hold
+  turn_radius_m: 69          # as paper-city-wind.yaml: the downwind radius the aircraft can hold
   kappa: 1
   clearance_m: 5
 
@@ -43,5 +43,7 @@ laser:
   rate_hz: 3
 
 reactive:
-  triangle_length_m: 90
-  triangle_width_m: 35       # r_t is the mission's 60 m: triangle_length is 1.5 r_t, below Theorem V.1's 3 r_t
+  # r_t is the mission's 69 m: triangle_length is 1.7 r_t, below Theorem V.1's 3 r_t. Fig. 10's
+  # 90 m (1.3 r_t here) left the aircraft sides step 5 found it could not track in time.
+  triangle_length_m: 120
+  triangle_width_m: 35

@@ -16,7 +16,7 @@ mission:
   goal: [800, 800, 50]
   mode: constant-altitude
   altitude_m: 50
-  turn_radius_m: 60          # 50 m in still air; downwind the groundspeed is 26 m/s: (20 + 6)^2 / (g tan 50 deg) = 58 m
+  turn_radius_m: 69          # 50 m in still air; downwind the groundspeed is 26 m/s: (20 + 6)^2 / (g tan 45 deg) = 69 m
   kappa: 1
   clearance_m: 5
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "cli_support.hpp"
 #include "mavoid/io/campaign_report.hpp"
 #include "mavoid/io/scenario.hpp"
+#include "mavoid/sim/city_campaign.hpp"
 #include "mavoid/sim/theorem_campaign.hpp"
 
 namespace mavoid::apps {
@@ -69,6 +71,43 @@ class Progress {
   bool enabled_, tty_;
   int last_tenth_ = 0;
 };
+
+// Runs task(i) for i in [0, count) on `threads` workers, showing progress; each result lands in
+// its own slot, so the files do not depend on the number of threads. A task that throws is
+// reported by on_error(i, what) instead of terminating.
+template <class Task, class OnError>
+double run_on_every_core(std::size_t count, unsigned threads, bool show_progress, Task task, OnError on_error) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<std::thread> workers;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (unsigned k = 0; k < std::min<std::size_t>(threads, count); ++k) {
+    workers.emplace_back([&] {
+      for (std::size_t i = next++; i < count; i = next++) {
+        try {
+          task(i);
+        } catch (const std::exception& e) {
+          on_error(i, e.what());
+        }
+        ++done;
+      }
+    });
+  }
+  Progress progress(count, show_progress);
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  while (done.load() < count) {
+    progress.show(done.load(), elapsed());
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (std::thread& w : workers) w.join();
+  progress.show(count, elapsed());
+  progress.finish();
+  return elapsed();
+}
+
+unsigned worker_threads(unsigned asked) {
+  if (asked > 1024) throw BadInput{fmt::format("--threads {} is out of range [0, 1024]", asked)};
+  return asked > 0 ? asked : std::max(1u, std::thread::hardware_concurrency());
+}
 
 std::string runs_csv(const std::vector<TheoremOutcome>& outcomes, double turn_radius_m) {
   std::string out =
@@ -131,7 +170,7 @@ int run_campaign(const CampaignOptions& o) {
     p.seed = o.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
-    if (o.threads > 1024) throw BadInput{fmt::format("--threads {} is out of range [0, 1024]", o.threads)};
+    const unsigned threads = worker_threads(o.threads);
     std::vector<std::string> inputs;
     if (!vehicle::builtin_airframe(airframe)) inputs.push_back(airframe);
     OutputFolder out(o.out_dir, inputs, o.force);  // refused before any flight, not after them
@@ -143,35 +182,13 @@ int run_campaign(const CampaignOptions& o) {
       for (const double ratio : p.ratios)
         for (std::size_t i = 0; i < p.placements; ++i) cases.push_back(sim::theorem_case(p, i, ratio, condition));
     std::vector<TheoremOutcome> outcomes(cases.size());
-    const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-    std::atomic<std::size_t> next{0}, done{0};
-    std::vector<std::thread> workers;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (unsigned k = 0; k < std::min<std::size_t>(threads, cases.size()); ++k) {
-      workers.emplace_back([&] {
-        for (std::size_t i = next++; i < cases.size(); i = next++) {
-          // Nothing below should throw; if it does, the flight says so instead of terminating.
-          try {
-            outcomes[i] = sim::run_theorem_case(p, cases[i]);
-          } catch (const std::exception& e) {
-            outcomes[i].c = cases[i];
-            outcomes[i].status = sim::SimStatus::kBadInput;
-            outcomes[i].message = e.what();
-          }
-          ++done;
-        }
-      });
-    }
-    Progress progress(cases.size(), o.progress && !o.quiet);
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    while (done.load() < cases.size()) {
-      progress.show(done.load(), elapsed());
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    for (std::thread& w : workers) w.join();
-    progress.show(cases.size(), elapsed());
-    progress.finish();
-    const double wall_s = elapsed();
+    const double wall_s = run_on_every_core(
+        cases.size(), threads, o.progress && !o.quiet, [&](std::size_t i) { outcomes[i] = sim::run_theorem_case(p, cases[i]); },
+        [&](std::size_t i, const char* what) {
+          outcomes[i].c = cases[i];
+          outcomes[i].status = sim::SimStatus::kBadInput;
+          outcomes[i].message = what;
+        });
     for (const TheoremOutcome& flight : outcomes)
       if (flight.status != sim::SimStatus::kOk) throw BadInput{fmt::format("a flight could not start: {}", flight.message)};
 
@@ -267,6 +284,195 @@ int run_campaign(const CampaignOptions& o) {
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "mavoid campaign: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace mavoid::apps
+
+namespace mavoid::apps {
+
+namespace {
+
+std::vector<sim::CityAircraft> parse_aircraft(const std::string& text) {
+  std::vector<sim::CityAircraft> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const std::size_t colon = item.rfind(':');
+    if (colon == std::string::npos || colon == 0)
+      throw BadInput{fmt::format("--aircraft '{}': '{}' is not NAME:AIRSPEED (an airframe name or file, and m/s)", text, item)};
+    const std::string name = item.substr(0, colon);
+    const auto speed = parse_numbers(item.substr(colon + 1), 1, 1);
+    if (!speed) throw BadInput{fmt::format("--aircraft '{}': the airspeed of '{}' is not a finite number", text, item)};
+    const io::AirframeLoad loaded = io::builtin_or_file_airframe(name);
+    if (!loaded.ok()) throw BadInput{fmt::format("--aircraft '{}': {}", text, loaded.error)};
+    sim::CityAircraft a{*loaded.airframe, (*speed)[0]};
+    if (!(a.airspeed_mps >= a.airframe.min_airspeed_mps && a.airspeed_mps <= a.airframe.max_airspeed_mps))
+      throw BadInput{fmt::format("--aircraft '{}': {} m/s is outside the {} envelope [{}, {}] m/s", text, a.airspeed_mps,
+                                 a.airframe.name, a.airframe.min_airspeed_mps, a.airframe.max_airspeed_mps)};
+    out.push_back(std::move(a));
+  }
+  if (out.empty()) throw BadInput{fmt::format("--aircraft '{}': name at least one NAME:AIRSPEED", text)};
+  return out;
+}
+
+std::vector<sim::CityAutopilot> parse_autopilots(const std::string& text) {
+  std::vector<sim::CityAutopilot> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item == "holding") out.push_back(sim::CityAutopilot::kHolding);
+    else if (item == "book") out.push_back(sim::CityAutopilot::kBook);
+    else throw BadInput{fmt::format("--autopilots '{}': '{}' is not one of: holding, book", text, item)};
+  }
+  if (out.empty()) throw BadInput{fmt::format("--autopilots '{}': name at least one of holding, book", text)};
+  return out;
+}
+
+// The q-quantile of sorted values by the nearest-rank rule (0 for none).
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+}
+
+}  // namespace
+
+void add_city_campaign_options(CLI::App& app, CityCampaignOptions& o) {
+  app.add_option("--cities", o.cities, "random paper cities, each with its own wind direction (default 200)");
+  app.add_option("--turn-radius", o.turn_radius_m, "the turn radius asked for, m (default 50, §VII.A)");
+  app.add_option("--wind-speed", o.wind_speed_mps, "steady wind, m/s, from a random direction per city (default 6: 30 % of 20 m/s)");
+  app.add_option("--gusts", o.gusts, "Dryden gusts: light (default), moderate or off")->check(CLI::IsMember({"light", "moderate", "off"}));
+  app.add_option("--aircraft", o.aircraft,
+                 "aircraft to fly, NAME|FILE:AIRSPEED comma-separated (default aerosonde:20,ultrastick25e:17)");
+  app.add_option("--autopilots", o.autopilots,
+                 "holding (today's, planning for the radius the aircraft holds) and/or book (the PI altitude loop, the radius asked); default both");
+  app.add_option("--threads", o.threads, "worker threads (default: every core)");
+  app.add_option("--seed", o.seed, "the campaign's seed: cities, winds, plans and every flight's noise follow from it");
+  app.add_option("--out", o.out_dir, "output folder (default out/city-campaign): new, empty, or an earlier output of mavoid's");
+  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
+  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+}
+
+int run_city_campaign(const CityCampaignOptions& o) {
+  try {
+    sim::CityCampaignParams p;
+    p.cities = o.cities;
+    p.turn_radius_m = o.turn_radius_m;
+    p.wind_speed_mps = o.wind_speed_mps;
+    p.gusts = o.gusts;
+    p.seed = o.seed;
+    if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
+    const std::vector<sim::CityAircraft> aircraft = parse_aircraft(o.aircraft);
+    const std::vector<sim::CityAutopilot> autopilots = parse_autopilots(o.autopilots);
+    const unsigned threads = worker_threads(o.threads);
+    std::vector<std::string> inputs;
+    for (const sim::CityAircraft& a : aircraft)
+      if (!vehicle::builtin_airframe(a.airframe.name) && std::filesystem::exists(a.airframe.name)) inputs.push_back(a.airframe.name);
+    OutputFolder out(o.out_dir, inputs, o.force);
+
+    struct Task {
+      std::size_t aircraft, autopilot;
+      sim::CityCase c;
+    };
+    std::vector<Task> tasks;
+    for (std::size_t a = 0; a < aircraft.size(); ++a)
+      for (std::size_t k = 0; k < autopilots.size(); ++k)
+        for (std::size_t i = 0; i < p.cities; ++i) tasks.push_back({a, k, sim::city_case(p, i)});
+    std::vector<sim::CityOutcome> outcomes(tasks.size());
+    const double wall_s = run_on_every_core(
+        tasks.size(), threads, o.progress && !o.quiet,
+        [&](std::size_t i) {
+          outcomes[i] = sim::run_city_case(p, tasks[i].c, aircraft[tasks[i].aircraft], autopilots[tasks[i].autopilot]);
+        },
+        [&](std::size_t i, const char* what) {
+          outcomes[i].c = tasks[i].c;
+          outcomes[i].status = sim::SimStatus::kBadInput;
+          outcomes[i].message = what;
+        });
+    for (const sim::CityOutcome& flight : outcomes)
+      if (flight.planned && flight.status != sim::SimStatus::kOk)
+        throw BadInput{fmt::format("a flight could not start: {}", flight.message)};
+
+    std::string runs =
+        "airframe,airspeed_mps,autopilot,city,city_seed,wind_n_mps,wind_e_mps,planned,turn_radius_m,collided,obstacle,"
+        "completed,tracking_held,max_altitude_error_m,max_cross_track_m,max_navigation_error_m,min_clearance_m,flight_time_s\n";
+    for (const sim::CityOutcome& f : outcomes)
+      runs += fmt::format("{},{:.1f},{},{},{},{:.3f},{:.3f},{},{:.1f},{},\"{}\",{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f}\n", f.airframe,
+                          f.airspeed_mps, sim::to_string(f.autopilot), f.c.index, f.c.city_seed, f.c.wind_ned_mps.x(),
+                          f.c.wind_ned_mps.y(), f.planned ? 1 : 0, f.turn_radius_m, f.collided ? 1 : 0, f.obstacle,
+                          f.completed ? 1 : 0, f.tracking_held ? 1 : 0, f.max_altitude_error_m, f.max_cross_track_m,
+                          f.max_navigation_error_m, f.min_clearance_m, f.flight_time_s);
+
+    // Per aircraft and autopilot: the largest error of each flight, summarised over the flights.
+    nlohmann::ordered_json groups = nlohmann::ordered_json::array();
+    std::string table =
+        "| aircraft | autopilot | turn radius, m | flights | no plan | collisions | tracking held | altitude error, m: median / p95 / max | "
+        "cross-track, m: median / p95 / max |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t a = 0; a < aircraft.size(); ++a) {
+      for (std::size_t k = 0; k < autopilots.size(); ++k) {
+        std::vector<double> alt, xt, radius;
+        std::size_t flights = 0, unplanned = 0, collisions = 0, held = 0;
+        for (std::size_t i = 0; i < tasks.size(); ++i) {
+          if (tasks[i].aircraft != a || tasks[i].autopilot != k) continue;
+          const sim::CityOutcome& f = outcomes[i];
+          if (!f.planned) {
+            ++unplanned;
+            continue;
+          }
+          ++flights;
+          collisions += f.collided ? 1 : 0;
+          held += f.tracking_held ? 1 : 0;
+          alt.push_back(f.max_altitude_error_m);
+          xt.push_back(f.max_cross_track_m);
+          radius.push_back(f.turn_radius_m);
+        }
+        for (std::vector<double>* v : {&alt, &xt, &radius}) std::sort(v->begin(), v->end());
+        const std::string name = fmt::format("{} at {:.0f} m/s", aircraft[a].airframe.name, aircraft[a].airspeed_mps);
+        const std::string radius_text = radius.empty() || radius.front() == radius.back()
+                                            ? fmt::format("{:.0f}", radius.empty() ? 0.0 : radius.front())
+                                            : fmt::format("{:.0f}-{:.0f}", radius.front(), radius.back());
+        table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} | {:.2f} / {:.2f} / {:.2f} |\n", name,
+                             sim::to_string(autopilots[k]), radius_text, flights, unplanned, collisions, held, quantile(alt, 0.5),
+                             quantile(alt, 0.95), quantile(alt, 1.0), quantile(xt, 0.5), quantile(xt, 0.95), quantile(xt, 1.0));
+        groups.push_back({{"airframe", aircraft[a].airframe.name},
+                          {"airspeed_mps", aircraft[a].airspeed_mps},
+                          {"autopilot", sim::to_string(autopilots[k])},
+                          {"flights", flights},
+                          {"no_plan", unplanned},
+                          {"collisions", collisions},
+                          {"tracking_held", held},
+                          {"turn_radius_m", {radius.empty() ? 0.0 : radius.front(), radius.empty() ? 0.0 : radius.back()}},
+                          {"max_altitude_error_m", {{"median", quantile(alt, 0.5)}, {"p95", quantile(alt, 0.95)}, {"max", quantile(alt, 1.0)}}},
+                          {"max_cross_track_m", {{"median", quantile(xt, 0.5)}, {"p95", quantile(xt, 0.95)}, {"max", quantile(xt, 1.0)}}}});
+      }
+    }
+    nlohmann::ordered_json doc;
+    doc["campaign"] = "flights through random paper cities in wind and gusts (Saunders et al. 2005, sections VI.B and VII.A)";
+    doc["parameters"] = {{"cities", p.cities},         {"turn_radius_asked_m", p.turn_radius_m}, {"wind_speed_mps", p.wind_speed_mps},
+                         {"gusts", p.gusts},           {"altitude_m", p.altitude_m},             {"clearance_m", p.clearance_m},
+                         {"max_iterations", p.max_iterations}, {"seed", p.seed}};
+    doc["flights"] = outcomes.size();
+    doc["threads"] = threads;
+    doc["wall_time_s"] = wall_s;
+    doc["groups"] = groups;
+    out.write("runs.csv", runs);
+    out.write("summary.json", doc.dump(2) + "\n");
+    out.write("table.md", table);
+    out.commit();
+    if (!o.quiet) {
+      std::cout << fmt::format("{} cases in {:.1f} s on {} threads; per flight, its largest error:\n", outcomes.size(), wall_s, threads)
+                << table;
+      std::cout << "wrote " << out.target().string() << "/{runs.csv,summary.json,table.md,manifest.json}\n";
+    }
+    return 0;
+  } catch (const BadInput& e) {
+    std::cerr << "mavoid city-campaign: " << e.message << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mavoid city-campaign: " << e.what() << "\n";
     return 2;
   }
 }

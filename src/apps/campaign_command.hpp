@@ -27,6 +27,26 @@ struct CampaignOptions {
 
 void add_campaign_options(CLI::App& app, CampaignOptions& o);
 
+// mavoid city-campaign: flights through random paper cities in wind and gusts, by each aircraft
+// and autopilot asked for (sim::CityCampaignParams): collisions and tracking errors.
+struct CityCampaignOptions {
+  std::size_t cities = 200;                      // --cities
+  double turn_radius_m = 50.0;                   // --turn-radius (asked)
+  double wind_speed_mps = 6.0;                   // --wind-speed
+  std::string gusts = "light";                   // --gusts
+  std::string aircraft = "aerosonde:20,ultrastick25e:17";  // --aircraft NAME|FILE:AIRSPEED,...
+  std::string autopilots = "holding,book";       // --autopilots
+  unsigned threads = 0;
+  std::uint64_t seed = 1;
+  std::string out_dir = "out/city-campaign";
+  bool force = false;
+  bool progress = true;
+  bool quiet = false;
+};
+
+void add_city_campaign_options(CLI::App& app, CityCampaignOptions& o);
+int run_city_campaign(const CityCampaignOptions& o);
+
 // Exit codes: 0 the campaign ran (its findings are in the files); 2 bad input.
 int run_campaign(const CampaignOptions& o);
 

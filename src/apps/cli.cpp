@@ -16,6 +16,10 @@ std::unique_ptr<Cli> make_cli() {
   cli->campaign_cmd = app.add_subcommand(
       "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
   add_campaign_options(*cli->campaign_cmd, cli->campaign);
+  cli->city_campaign_cmd = app.add_subcommand(
+      "city-campaign",
+      "flights through random paper cities in wind and gusts, per aircraft and autopilot: collisions and tracking errors (§VII.A)");
+  add_city_campaign_options(*cli->city_campaign_cmd, cli->city_campaign);
   harden_numeric_options(app);
   return cli;
 }

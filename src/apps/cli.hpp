@@ -17,9 +17,11 @@ struct Cli {
   PlanOptions plan;
   FlyOptions fly;
   CampaignOptions campaign;
+  CityCampaignOptions city_campaign;
   CLI::App* plan_cmd = nullptr;
   CLI::App* fly_cmd = nullptr;
   CLI::App* campaign_cmd = nullptr;
+  CLI::App* city_campaign_cmd = nullptr;
 };
 
 // Built on the heap: the options' storage must not move once CLI11 holds pointers to it.

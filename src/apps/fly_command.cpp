@@ -253,13 +253,14 @@ std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim:
   std::vector<std::string> out;
   const double airspeed = sc.sim.autopilot.airspeed_mps;
   const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
-  // 5 deg inside the bank limit, as the turn needs some bank to spare for gusts.
-  const double needed = vehicle::turn_radius_needed_m(airspeed, wind, sc.sim.autopilot.roll_limit_rad - deg_to_rad(5.0));
+  // Downwind, with the autopilot's bank reserve unused (for the entry's overshoot and gusts).
+  const double needed = vehicle::holdable_turn_radius_m(sc.sim.autopilot, wind);
   if (m.flight.turn_radius_m < needed)
     out.push_back(fmt::format("turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold at {:.0f} m/s in "
                               "{:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it",
                               m.flight.turn_radius_m, needed, airspeed, wind,
-                              geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad) - 5.0, std::ceil(needed)));
+                              geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad - sc.sim.autopilot.turn_bank_reserve_rad),
+                              std::ceil(needed)));
   double climb_rad = 0.0, descent_rad = 0.0;
   std::string aircraft;
   if (sc.sim.model == vehicle::ModelKind::kSixDof) {
@@ -370,6 +371,9 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_option("--triangle-width", o.triangle_width_m, "the reactive planner's triangle_width, m (default 35; Fig. 12 used 55)");
   app.add_option("--reactive-turn-radius", o.reactive_turn_radius_m,
                  "r_t, the turn radius the reactive planner assumes, m (default: the mission's)");
+  app.add_flag("--tight-turns", o.tight_turns,
+               "when planning, keep --turn-radius even when it is tighter than the aircraft holds in this wind (default: "
+               "plan with the radius it holds, and say so)");
   app.add_flag("--no-reactive", o.no_reactive, "fly the same run blind: the laser scans and records, the aircraft never turns away");
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
@@ -448,6 +452,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     sim::Mission mission;
     mission.flight = sc.flight;
     std::optional<planning::PlanResult> plan;
+    std::optional<double> turn_radius_asked_m;
     if (!sc.waypoints.empty()) {
       mission.waypoints = sc.waypoints;
     } else {
@@ -462,6 +467,17 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       } else {
         throw BadInput{"--goal is required unless the world is a generated city"};
       }
+      // Plan for the aircraft that flies it: at least the turn radius it holds in this wind.
+      const double asked_radius_m = sc.planner.flight.turn_radius_m;
+      const double holdable_m = std::ceil(vehicle::holdable_turn_radius_m(sc.sim.autopilot, sc.sim.wind.steady_ned_mps.head<2>().norm()));
+      if (asked_radius_m < holdable_m && !o.tight_turns) {
+        sc.planner.flight.turn_radius_m = holdable_m;
+        if (!o.plan.quiet)
+          std::cerr << fmt::format("mavoid fly: note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
+                                   "downwind in this wind (asked {:.0f} m; --tight-turns plans with it)\n",
+                                   holdable_m, asked_radius_m);
+      }
+      turn_radius_asked_m = asked_radius_m;
       const TimedPlan timed = plan_within(lw.planning_world(), start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);
       plan = timed.result;
       nlohmann::json extra;
@@ -519,6 +535,8 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     nlohmann::json summary = io::summary_json(result, info);
     summary["wall_time_s"] = wall_s;
     summary["plan_beyond_aircraft"] = beyond;
+    summary["turn_radius_m"] = mission.flight.turn_radius_m;
+    summary["turn_radius_asked_m"] = turn_radius_asked_m ? nlohmann::json(*turn_radius_asked_m) : nlohmann::json(nullptr);
     summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
     summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
     {

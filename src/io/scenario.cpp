@@ -629,7 +629,7 @@ void read_autopilot(const Section& top, Scenario& sc) {
                   {"roll_limit_deg", "pitch_limit_deg", "roll_error_max_deg", "roll_damping", "course_bandwidth_separation",
                    "course_damping", "pitch_error_max_deg", "pitch_damping", "altitude_bandwidth_separation", "altitude_damping",
                    "course_max_natural_freq_radps", "altitude_max_natural_freq_radps", "airspeed_natural_freq_radps", "airspeed_damping",
-                   "dutch_roll_damping_min", "yaw_damper_washout_s", "stall_margin_deg", "follower"});
+                   "dutch_roll_damping_min", "yaw_damper_washout_s", "stall_margin_deg", "climb_rate_feedback", "turn_bank_reserve_deg", "follower"});
   s.degrees("roll_limit_deg", &a.roll_limit_rad, open_closed(0.0, 80.0));
   s.degrees("pitch_limit_deg", &a.pitch_limit_rad, open_closed(0.0, 45.0));
   s.degrees("roll_error_max_deg", &a.roll_error_max_rad, open_closed(0.0, 90.0));
@@ -646,6 +646,8 @@ void read_autopilot(const Section& top, Scenario& sc) {
   s.number("dutch_roll_damping_min", &a.dutch_roll_damping_min, closed(0.0, 2.0));
   s.number("yaw_damper_washout_s", &a.yaw_damper_washout_s, open_closed(0.0, 100.0));
   s.degrees("stall_margin_deg", &a.stall_margin_rad, closed(0.0, 10.0));
+  s.number("climb_rate_feedback", &a.climb_rate_feedback, closed(0.0, 10.0));
+  s.degrees("turn_bank_reserve_deg", &a.turn_bank_reserve_rad, closed(0.0, 30.0));
   s.number("airspeed_damping", &a.airspeed_damping, open_closed(0.0, 10.0));
   if (const YAML::Node* f = s.find("follower")) {
     const Section fs_(*f, "autopilot.follower", {"course_inf_deg", "k_line_per_m", "k_orbit"});

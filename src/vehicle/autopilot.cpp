@@ -35,6 +35,7 @@ std::string validate(const AutopilotParams& p) {
            check("pitch_damping", p.pitch_damping, 0.0, 5.0, true),
            check("altitude_bandwidth_separation", p.altitude_bandwidth_separation, 1.0, 100.0, false),
            check("altitude_damping", p.altitude_damping, 0.0, 5.0, true),
+           check("climb_rate_feedback", p.climb_rate_feedback, 0.0, 10.0, false),
            check("course_max_natural_freq_radps", p.course_max_natural_freq_radps, 0.0, 50.0, true),
            check("altitude_max_natural_freq_radps", p.altitude_max_natural_freq_radps, 0.0, 50.0, true),
            check("airspeed_natural_freq_radps", p.airspeed_natural_freq_radps, 0.0, 50.0, true),
@@ -43,12 +44,16 @@ std::string validate(const AutopilotParams& p) {
            check("yaw_damper_washout_s", p.yaw_damper_washout_s, 0.0, 100.0, true),
            check("stall_margin_rad", p.stall_margin_rad, 0.0, 10.0 * deg, false),
            check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
+           check("turn_bank_reserve_rad", p.turn_bank_reserve_rad, 0.0, 30.0 * deg, false),
            check("follower.course_inf_rad", p.follower.course_inf_rad, 0.0, 90.0 * deg, true),
            check("follower.k_line_per_m", p.follower.k_line_per_m, 0.0, 10.0, true),
            check("follower.k_orbit", p.follower.k_orbit, 0.0, 100.0, true),
        }) {
     if (!m.empty()) return m;
   }
+  if (!(p.turn_bank_reserve_rad < p.roll_limit_rad - 5.0 * deg))
+    return fmt::format("autopilot.turn_bank_reserve_rad = {:.1f} deg leaves less than 5 deg of the {:.1f} deg roll limit to turn with",
+                       p.turn_bank_reserve_rad / deg, p.roll_limit_rad / deg);
   if (p.follower.course_inf_rad >= geometry::kPi / 2.0)
     return "autopilot.follower.course_inf_rad must be below 90 deg (Nelson et al. 2007)";
   return {};
@@ -57,6 +62,10 @@ std::string validate(const AutopilotParams& p) {
 double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad) {
   const double groundspeed = airspeed_mps + std::abs(wind_speed_mps);
   return groundspeed * groundspeed / (kGravity * std::tan(bank_rad));
+}
+
+double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps) {
+  return turn_radius_needed_m(p.airspeed_mps, wind_speed_mps, p.roll_limit_rad - p.turn_bank_reserve_rad);
 }
 
 // The yaw damper's gain. Nelson, "Flight Stability and Automatic Control" (2nd ed., 1998),
@@ -136,6 +145,7 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   const double wn_alt = std::min(wn_pitch / p.altitude_bandwidth_separation, p.altitude_max_natural_freq_radps);
   g.ki_altitude = wn_alt * wn_alt / (g.pitch_dc_gain * va);
   g.kp_altitude = 2.0 * p.altitude_damping * wn_alt / (g.pitch_dc_gain * va);
+  g.kd_altitude = p.climb_rate_feedback;
   // Airspeed with throttle (eqs. 6.38-6.39).
   const double wn_v = p.airspeed_natural_freq_radps;
   g.ki_throttle = wn_v * wn_v / tf.a_v2;
@@ -281,8 +291,14 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   const double gamma_ff = std::asin(std::clamp(climb_ff / std::max(e.airspeed_mps, 1.0), -0.9, 0.9));
   const double bank = std::min(std::abs(e.roll_rad), 1.2);
   const double turn_ff = g_.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0);
+  // (the estimated climb rate is -v_down; the commanded one the leg's)
+  // Not over terrain at constant height: there the command moves with the ground under the
+  // aircraft, whose rate the autopilot does not know, and damping the climb would lag the hills.
+  const double flight_path_error = flight_.mode == planning::AltitudeMode::kConstantHeight
+                                       ? 0.0
+                                       : (climb_ff + e.velocity_ned_mps.z()) / std::max(e.airspeed_mps, 1.0);
   double pitch_cmd = g_.trim_pitch_rad + gamma_ff + turn_ff + g_.kp_altitude * altitude_error +
-                     g_.ki_altitude * altitude_integral_;
+                     g_.ki_altitude * altitude_integral_ + g_.kd_altitude * flight_path_error;
   const double pitch_limited = std::clamp(pitch_cmd, -p_.pitch_limit_rad, p_.pitch_limit_rad);
   if (pitch_limited == pitch_cmd) altitude_integral_ += altitude_error * dt_s;
   pitch_cmd = pitch_limited;

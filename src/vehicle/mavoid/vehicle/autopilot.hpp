@@ -34,6 +34,14 @@ struct AutopilotParams {
   double pitch_damping = 0.7;
   double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
   double altitude_damping = 1.0;
+  // Climb-rate feedback in the altitude loop: pitch command per radian of flight-path error,
+  // (commanded - estimated climb rate) / airspeed, the rate estimated from the GPS velocity.
+  // A vertical gust w changes the angle of attack by w / V_a at once and the aircraft rises or
+  // sinks with the air; the book's PI loop on the altitude error answers only once the error has
+  // built up. The flight-path error is TECS's inner signal (Lambregts 1983). 0 is the book's loop.
+  // Measured over 40 windy, gusty paper cities on the Aerosonde: 2 halved the median of the
+  // largest altitude error per flight (docs/flight-simulation.md, "Holding the altitude").
+  double climb_rate_feedback = 2.0;
   // Ceilings on the outer loops' natural frequencies, whatever W gives. Successive loop
   // closure puts each outer loop W below the loop inside it; on a small, light airframe the
   // inner loops are fast (the Ultra Stick 25e's pitch loop closes at 28 rad/s, the Aerosonde's
@@ -60,6 +68,12 @@ struct AutopilotParams {
   // Pieces switch this many seconds of groundspeed before their end half-plane, so the bank
   // for the next piece is building as it begins (turn anticipation).
   double switch_lead_s = 0.3;
+  // The bank a plan leaves unused at the downwind groundspeed (holdable_turn_radius_m): the
+  // course loop overshoots the arc's bank by about this on entering a corner, and gusts need
+  // some. Measured over 40 windy, gusty paper cities on the Aerosonde: plans for 5 deg below the
+  // limit (58 m) saturated the roll in downwind turns and lost up to 5.4 m of altitude; for
+  // 10 deg (69 m), 3.1 m (docs/flight-simulation.md, "Wind and the turn radius").
+  double turn_bank_reserve_rad = 10.0 * 3.14159265358979323846 / 180.0;
   PathFollowerParams follower;
 };
 
@@ -71,6 +85,11 @@ std::string validate(const AutopilotParams& p);
 // at least this (docs/flight-simulation.md, "Wind and the turn radius").
 double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad);
 
+// The tightest turn radius this autopilot holds in a steady wind of this speed: the radius
+// needed downwind at its roll limit less turn_bank_reserve_rad. `mavoid fly` plans with at least
+// this.
+double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps);
+
 // The gains of every loop; designed once before flight, from the airframe's transfer functions
 // (6-DOF) or the guidance model's time constants.
 struct AutopilotGains {
@@ -78,6 +97,7 @@ struct AutopilotGains {
   double kp_course = 0, ki_course = 0;
   double kp_pitch = 0, kd_pitch = 0, pitch_dc_gain = 1;
   double kp_altitude = 0, ki_altitude = 0;
+  double kd_altitude = 0;              // pitch per rad of flight-path error (AutopilotParams::climb_rate_feedback)
   double kp_throttle = 0, ki_throttle = 0;
   double k_yaw_damper = 0;             // rudder per rad/s of washed-out yaw rate (0: none)
   double rudder_limit_rad = 0;

@@ -1,0 +1,110 @@
+#include "mavoid/sim/city_campaign.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mavoid/geometry/random.hpp"
+#include "mavoid/planning/rrt.hpp"
+
+namespace mavoid::sim {
+
+namespace {
+// Streams drawn from the campaign seed (geometry::derive_seed): cities and winds, plans, flights.
+constexpr std::uint64_t kCaseStream = 0x63697479636d7031ULL;
+constexpr std::uint64_t kPlannerStream = 0x63697479636d7032ULL;
+constexpr std::uint64_t kFlightStream = 0x63697479636d7033ULL;
+}  // namespace
+
+std::string validate(const CityCampaignParams& p) {
+  if (p.cities < 1 || p.cities > 1000000) return fmt::format("cities = {} is out of range [1, 1000000]", p.cities);
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
+  if (!in(p.turn_radius_m, 0.0, 1000.0)) return fmt::format("turn_radius_m = {} is out of range (0, 1000]", p.turn_radius_m);
+  if (!(std::isfinite(p.wind_speed_mps) && p.wind_speed_mps >= 0.0 && p.wind_speed_mps <= 30.0))
+    return fmt::format("wind_speed_mps = {} is out of range [0, 30]", p.wind_speed_mps);
+  bool ok = false;
+  (void)vehicle::dryden_preset(p.gusts, p.altitude_m, &ok);
+  if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", p.gusts);
+  if (!in(p.altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", p.altitude_m);
+  if (!(std::isfinite(p.clearance_m) && p.clearance_m >= 0.0 && p.clearance_m <= 100.0))
+    return fmt::format("clearance_m = {} is out of range [0, 100]", p.clearance_m);
+  if (p.max_iterations < 1 || p.max_iterations > 100000000)
+    return fmt::format("max_iterations = {} is out of range [1, 1e8]", p.max_iterations);
+  return world::validate(p.city);
+}
+
+const char* to_string(CityAutopilot a) {
+  switch (a) {
+    case CityAutopilot::kHolding: return "holding";
+    case CityAutopilot::kBook: return "book";
+  }
+  return "?";
+}
+
+CityCase city_case(const CityCampaignParams& p, std::size_t index) {
+  CityCase c;
+  c.index = index;
+  geometry::Rng rng(geometry::derive_seed(geometry::derive_seed(p.seed, kCaseStream), index));
+  c.city_seed = rng();
+  const Vec2 w = p.wind_speed_mps * geometry::unit_from_heading(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+  c.wind_ned_mps = {w.x(), w.y(), 0.0};
+  c.planner_seed = geometry::derive_seed(geometry::derive_seed(p.seed, kPlannerStream), index);
+  c.flight_seed = geometry::derive_seed(geometry::derive_seed(p.seed, kFlightStream), index);
+  return c;
+}
+
+CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const CityAircraft& aircraft,
+                          CityAutopilot autopilot) {
+  CityOutcome out;
+  out.c = c;
+  out.airframe = aircraft.airframe.name;
+  out.airspeed_mps = aircraft.airspeed_mps;
+  out.autopilot = autopilot;
+
+  SimParams s;
+  s.model = vehicle::ModelKind::kSixDof;
+  s.airframe = aircraft.airframe;
+  s.seed = c.flight_seed;
+  s.telemetry_period_s = 1.0;
+  s.autopilot.airspeed_mps = aircraft.airspeed_mps;
+  s.wind.steady_ned_mps = c.wind_ned_mps;
+  s.wind.gusts = vehicle::dryden_preset(p.gusts, p.altitude_m);
+  if (autopilot == CityAutopilot::kBook) s.autopilot.climb_rate_feedback = 0.0;
+
+  world::CityParams city = p.city;
+  city.seed = c.city_seed;
+  const world::World w = world::generate_city(city);
+  planning::PlannerParams planner;
+  planner.flight.altitude_m = p.altitude_m;
+  planner.flight.clearance_m = p.clearance_m;
+  planner.flight.turn_radius_m = p.turn_radius_m;
+  if (autopilot == CityAutopilot::kHolding)
+    planner.flight.turn_radius_m =
+        std::max(p.turn_radius_m, std::ceil(vehicle::holdable_turn_radius_m(s.autopilot, p.wind_speed_mps)));
+  planner.max_iterations = p.max_iterations;
+  out.turn_radius_m = planner.flight.turn_radius_m;
+  const double far = static_cast<double>(city.blocks_per_side) * world::city_pitch_m(city);
+  geometry::Rng rng(c.planner_seed);
+  const planning::PlanResult plan = planning::plan_path(w, geometry::ned_from(0, 0, p.altitude_m),
+                                                        geometry::ned_from(far, far, p.altitude_m), planner, rng);
+  if (!plan.found()) {
+    out.message = plan.message;
+    return out;
+  }
+  out.planned = true;
+  const FlightResult r = fly(w, Mission{plan.waypoints, plan.flight}, s);
+  out.status = r.status;
+  out.message = r.message;
+  out.collided = r.summary.collided;
+  if (r.summary.collision) out.obstacle = r.summary.collision->obstacle;
+  out.completed = r.summary.completed;
+  out.tracking_held = r.summary.tracking_held;
+  out.max_altitude_error_m = r.summary.max_altitude_error_m;
+  out.max_cross_track_m = r.summary.max_cross_track_tracking_m;
+  out.max_navigation_error_m = r.summary.max_navigation_error_m;
+  out.min_clearance_m = r.summary.min_clearance_m;
+  out.flight_time_s = r.summary.flight_time_s;
+  return out;
+}
+
+}  // namespace mavoid::sim

@@ -1,0 +1,76 @@
+#pragma once
+// Flights through random paper cities (§VI.B, §VII.A): does a found plan, flown in wind and
+// gusts by the aircraft it was planned for, stay clear of the roofs and walls, and how far does
+// the aircraft stray from it? Each case is one city with a wind from a random direction; each
+// is flown by every aircraft and autopilot asked for, so the comparison is paired:
+//  - kHolding: today's autopilot (climb-rate feedback in the altitude loop), planned with at
+//    least the turn radius the aircraft holds downwind in that wind (holdable_turn_radius_m);
+//  - kBook: the book's PI altitude loop (climb_rate_feedback 0), planned with the radius asked,
+//    as mavoid did before it planned for the aircraft.
+// Pure: no threads, clocks or files (the city-campaign command runs the cases on every core).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mavoid/sim/simulation.hpp"
+#include "mavoid/world/city.hpp"
+
+namespace mavoid::sim {
+
+struct CityCampaignParams {
+  std::size_t cities = 200;
+  double turn_radius_m = 50.0;      // asked (§VII.A)
+  double wind_speed_mps = 6.0;      // steady, from a random direction per city (30 % of 20 m/s)
+  std::string gusts = "light";      // Dryden preset (vehicle::dryden_preset): light, moderate or off
+  double altitude_m = 50.0;         // constant-altitude flight, start and goal at opposite corners
+  double clearance_m = 5.0;
+  std::size_t max_iterations = 20000;  // the planner's budget (an iteration count: no clock)
+  world::CityParams city;           // the paper's city; its seed is each case's
+  std::uint64_t seed = 1;
+};
+
+std::string validate(const CityCampaignParams& p);
+
+enum class CityAutopilot { kHolding, kBook };
+const char* to_string(CityAutopilot a);  // "holding", "book"
+
+struct CityAircraft {
+  vehicle::Airframe airframe;
+  double airspeed_mps = 20.0;
+};
+
+struct CityCase {
+  std::size_t index = 0;
+  std::uint64_t city_seed = 0;
+  Vec3 wind_ned_mps{Vec3::Zero()};
+  std::uint64_t planner_seed = 0, flight_seed = 0;
+};
+
+// The case of this index: drawn from the campaign seed and the index alone.
+CityCase city_case(const CityCampaignParams& p, std::size_t index);
+
+struct CityOutcome {
+  CityCase c;
+  std::string airframe;
+  double airspeed_mps = 0.0;
+  CityAutopilot autopilot = CityAutopilot::kHolding;
+  bool planned = false;               // false: the planner found no path (no flight)
+  double turn_radius_m = 0.0;         // planned with
+  SimStatus status = SimStatus::kOk;
+  std::string message;
+  bool collided = false;
+  std::string obstacle;
+  bool completed = false;
+  bool tracking_held = false;
+  double max_altitude_error_m = 0.0;
+  double max_cross_track_m = 0.0;     // outside avoidances (none here): FlightSummary::max_cross_track_tracking_m
+  double max_navigation_error_m = 0.0;
+  double min_clearance_m = 0.0;
+  double flight_time_s = 0.0;
+};
+
+// Plans the case's city for this aircraft and autopilot, and flies it (6-DOF).
+CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const CityAircraft& aircraft,
+                          CityAutopilot autopilot);
+
+}  // namespace mavoid::sim
