@@ -33,6 +33,9 @@ if(MAVOID_TESTS)
   add_test(NAME cli.campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
            -DOUT=${CMAKE_BINARY_DIR}/cli-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_test.cmake)
   set_tests_properties(cli.campaign PROPERTIES LABELS cli TIMEOUT 120)
+  add_test(NAME cli.city_campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
+           -DOUT=${CMAKE_BINARY_DIR}/cli-city-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_city_campaign_test.cmake)
+  set_tests_properties(cli.city_campaign PROPERTIES LABELS cli TIMEOUT 120)
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 180)

@@ -168,6 +168,10 @@ TEST(Simulation, TurnRadiusNeededCoversTheDownwindGroundspeed) {
   EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, 6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
   EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, -6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
   EXPECT_EQ(windy_turn_radius_m(), 58.0);
+  // What mavoid fly plans with: the roll limit (55 deg) less the 10 deg bank reserve.
+  const vehicle::AutopilotParams ap;
+  EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 6.0), 26.0 * 26.0 / 9.81, 0.05);
+  EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 0.0), 20.0 * 20.0 / 9.81, 0.05);
 }
 
 TEST(Simulation, TheSameSeedGivesTheSameFlightAndAnotherSeedAnother) {

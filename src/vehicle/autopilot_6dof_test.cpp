@@ -85,12 +85,13 @@ struct Loops {
     return std::clamp(g.trim.elevator_rad + g.kp_pitch * (pitch_cmd - s.pitch_rad) - g.kd_pitch * s.body_rates_radps.y(),
                       g.elevator_min_rad, g.elevator_max_rad);
   }
-  // Altitude hold -> pitch command (trim pitch and bank feed-forward plus PI, eqs. 6.26-6.27).
+  // Altitude hold -> pitch command (trim pitch and bank feed-forward plus PI, eqs. 6.26-6.27,
+  // and the climb-rate feedback toward level flight).
   double pitch_cmd(double altitude_cmd, const AircraftState& s) {
     const double e = altitude_cmd - s.altitude_m();
     const double bank = std::min(std::abs(s.roll_rad), 1.2);
     const double raw = g.trim_pitch_rad + g.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0) + g.kp_altitude * e +
-                       g.ki_altitude * altitude_integral;
+                       g.ki_altitude * altitude_integral - g.kd_altitude * s.climb_rate_mps() / s.airspeed_mps;
     const double limited = std::clamp(raw, -p.pitch_limit_rad, p.pitch_limit_rad);
     if (limited == raw) altitude_integral += e * kDt6;
     return limited;
@@ -310,12 +311,13 @@ TEST(SixDofLoops, AltitudeHoldClimbsAndDescendsTwentyMetres) {
   struct Case {
     double step_m, rise_max_s, overshoot_max, settle_max_s, airspeed_dev_max;
   };
-  // Measured: +20 m: 90 % at 6.0 s, overshoot 8.2 % (1.6 m), within 1 m from 9.95 s, airspeed
-  //   19.50..20.83 m/s (0.83 m/s off).
-  //           -20 m: 90 % at 2.7 s, overshoot 19.5 % (3.9 m), within 1 m from 6.06 s, airspeed
-  //   18.27..21.72 m/s (1.73 m/s off: beyond the 1.5 m/s wanted; the pitch command saturates
-  //   at -20 deg, 30 deg below the 9.9 deg trim pitch, throttle falls to 0.10).
-  for (const Case c : {Case{20.0, 7.5, 0.15, 12.0, 1.5}, Case{-20.0, 4.0, 0.25, 8.0, 2.0}}) {
+  // Measured, with the climb-rate feedback (2) and e_theta^max 8 deg: +20 m: 90 % at 6.16 s,
+  //   overshoot 7.9 %, within 1 m from 11.4 s, airspeed 0.50 m/s off.
+  //           -20 m: 90 % at 3.05 s, overshoot 18.7 %, within 1 m from 9.4 s, airspeed 1.61 m/s
+  //   off (the pitch command saturates at -20 deg, 30 deg below the 9.9 deg trim pitch).
+  // The book's loop settled sooner (9.95 s and 6.06 s): the feedback damps the climb it asks
+  // for, the price of rejecting the gusts' vertical air (docs/flight-simulation.md).
+  for (const Case c : {Case{20.0, 7.5, 0.15, 12.5, 1.5}, Case{-20.0, 4.0, 0.25, 10.5, 2.0}}) {
     Plane plane;
     Loops loops;
     const double h_c = kStartAlt + c.step_m;

@@ -138,7 +138,7 @@ struct Loops {
     const double e = altitude_cmd - s.altitude_m();
     const double bank = std::min(std::abs(s.roll_rad), 1.2);
     const double raw = g.trim_pitch_rad + g.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0) + g.kp_altitude * e +
-                       g.ki_altitude * altitude_integral;
+                       g.ki_altitude * altitude_integral - g.kd_altitude * s.climb_rate_mps() / s.airspeed_mps;
     const double limited = std::clamp(raw, -p.pitch_limit_rad, p.pitch_limit_rad);
     if (limited == raw) altitude_integral += e * kDt;
     return limited;
@@ -271,12 +271,13 @@ TEST(UltraStickDesign, TrimAndGainsAtSeventeenMetresPerSecond) {
   EXPECT_LT(d.gains.kd_pitch, 0.0);
   EXPECT_GT(d.gains.kp_altitude, 0.0);
   EXPECT_GT(d.gains.kp_throttle, 0.0);
-  // Measured: roll loop 16.99 rad/s, pitch loop 28.23 rad/s, K_theta_DC 0.654 (eq. 6.24).
+  // Measured: roll loop 16.99 rad/s, pitch loop 30.45 rad/s, K_theta_DC 0.703 (eq. 6.24), with
+  // e_theta^max 8 deg (28.23 rad/s and 0.654 with the book's 10).
   EXPECT_NEAR(d.wn_roll(), 17.0, 0.5);
-  EXPECT_NEAR(d.wn_pitch(), 28.2, 0.5);
+  EXPECT_NEAR(d.wn_pitch(), 30.45, 0.5);
   const double dc = d.gains.kp_pitch * d.tf.a_theta3 / (d.tf.a_theta2 + d.gains.kp_pitch * d.tf.a_theta3);
   EXPECT_NEAR(d.gains.pitch_dc_gain, dc, 1e-12);
-  EXPECT_NEAR(d.gains.pitch_dc_gain, 0.654, 0.01);
+  EXPECT_NEAR(d.gains.pitch_dc_gain, 0.703, 0.01);
 }
 
 TEST(UltraStickDesign, OuterLoopCeilingsBindOnTheUltraStickButNotOnTheAerosonde) {
@@ -484,11 +485,12 @@ TEST(UltraStickLoops, AltitudeHoldClimbsAndDescendsTwentyMetres) {
   struct Case {
     double step_m, rise_max_s, overshoot_max, settle_max_s, airspeed_dev_max;
   };
-  // Measured: +20 m: 90 % at 4.71 s, overshoot 2.9 % (0.58 m), within 1 m from 4.94 s, airspeed
-  //   within 0.94 m/s (the throttle reaches 0.97).
-  //           -20 m: 90 % at 2.69 s, overshoot 3.5 % (0.70 m), within 1 m from 2.82 s, airspeed
-  //   up to 3.07 m/s over (the throttle at 0 does not hold it). Roll within 0.57 deg.
-  for (const Case c : {Case{20.0, 7.0, 0.07, 7.5, 1.5}, Case{-20.0, 4.0, 0.08, 4.25, 4.0}}) {
+  // Measured, with the climb-rate feedback (2) and e_theta^max 8 deg: +20 m: 90 % at 4.76 s,
+  //   overshoot 5.1 %, within 1 m from 7.44 s, airspeed within 0.79 m/s.
+  //           -20 m: 90 % at 2.83 s, overshoot 7.5 %, within 1 m from 6.52 s, airspeed up to
+  //   2.71 m/s over (the throttle at 0 does not hold it). The book's loop: 4.94 s and 2.82 s
+  //   to within 1 m, overshoot 2.9 % and 3.5 %.
+  for (const Case c : {Case{20.0, 7.0, 0.07, 8.0, 1.5}, Case{-20.0, 4.0, 0.09, 7.0, 4.0}}) {
     Plane plane;
     Loops loops;
     const double h_c = kStartAlt + c.step_m;

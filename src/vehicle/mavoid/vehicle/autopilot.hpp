@@ -30,7 +30,10 @@ struct AutopilotParams {
   double roll_damping = 0.9;                                           // zeta_phi
   double course_bandwidth_separation = 8.0;                            // W_chi (§6.3.2)
   double course_damping = 1.0;
-  double pitch_error_max_rad = 10.0 * 3.14159265358979323846 / 180.0;  // e_theta^max (§6.4.1)
+  // e_theta^max (§6.4.1). The book's example takes 10 deg; 8 (a stiffer pitch loop) kept the
+  // Aerosonde's altitude in the windy city campaign (p95 of the largest error per flight 3.2 m
+  // to 2.4 m over 200 cities); 5-6 overshot the angle of attack into the stall in hard turns.
+  double pitch_error_max_rad = 8.0 * 3.14159265358979323846 / 180.0;
   double pitch_damping = 0.7;
   double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
   double altitude_damping = 1.0;
