@@ -69,7 +69,10 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   s.autopilot.airspeed_mps = aircraft.airspeed_mps;
   s.wind.steady_ned_mps = c.wind_ned_mps;
   s.wind.gusts = vehicle::dryden_preset(p.gusts, p.altitude_m);
-  if (autopilot == CityAutopilot::kBook) s.autopilot.climb_rate_feedback = 0.0;
+  if (autopilot == CityAutopilot::kBook) {
+    s.autopilot.climb_rate_feedback = 0.0;
+    s.autopilot.pitch_error_max_rad = geometry::deg_to_rad(10.0);  // the book's example, and mavoid's before
+  }
 
   world::CityParams city = p.city;
   city.seed = c.city_seed;

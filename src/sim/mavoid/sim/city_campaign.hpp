@@ -5,8 +5,8 @@
 // is flown by every aircraft and autopilot asked for, so the comparison is paired:
 //  - kHolding: today's autopilot (climb-rate feedback in the altitude loop), planned with at
 //    least the turn radius the aircraft holds downwind in that wind (holdable_turn_radius_m);
-//  - kBook: the book's PI altitude loop (climb_rate_feedback 0), planned with the radius asked,
-//    as mavoid did before it planned for the aircraft.
+//  - kBook: the book's PI altitude loop (climb_rate_feedback 0, e_theta^max 10 deg), planned
+//    with the radius asked, as mavoid flew before it planned for the aircraft.
 // Pure: no threads, clocks or files (the city-campaign command runs the cases on every core).
 #include <cstdint>
 #include <string>
