@@ -397,12 +397,14 @@ int run_city_campaign(const CityCampaignOptions& o) {
         throw BadInput{fmt::format("a flight could not start: {}", flight.message)};
 
     std::string runs =
-        "airframe,airspeed_mps,autopilot,city,city_seed,wind_n_mps,wind_e_mps,planned,turn_radius_m,collided,obstacle,"
+        "airframe,airspeed_mps,autopilot,city,city_seed,wind_n_mps,wind_e_mps,planned,turn_radius_m,clearance_m,"
+        "trial_max_cross_track_m,trial_max_altitude_error_m,collided,obstacle,"
         "completed,tracking_held,max_altitude_error_m,max_cross_track_m,max_navigation_error_m,min_clearance_m,flight_time_s\n";
     for (const sim::CityOutcome& f : outcomes)
-      runs += fmt::format("{},{:.1f},{},{},{},{:.3f},{:.3f},{},{:.1f},{},\"{}\",{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f}\n", f.airframe,
-                          f.airspeed_mps, sim::to_string(f.autopilot), f.c.index, f.c.city_seed, f.c.wind_ned_mps.x(),
-                          f.c.wind_ned_mps.y(), f.planned ? 1 : 0, f.turn_radius_m, f.collided ? 1 : 0, f.obstacle,
+      runs += fmt::format("{},{:.1f},{},{},{},{:.3f},{:.3f},{},{:.1f},{:.1f},{:.3f},{:.3f},{},\"{}\",{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f}\n",
+                          f.airframe, f.airspeed_mps, sim::to_string(f.autopilot), f.c.index, f.c.city_seed, f.c.wind_ned_mps.x(),
+                          f.c.wind_ned_mps.y(), f.planned ? 1 : 0, f.turn_radius_m, f.clearance_m, f.trial_max_cross_track_m,
+                          f.trial_max_altitude_error_m, f.collided ? 1 : 0, f.obstacle,
                           f.completed ? 1 : 0, f.tracking_held ? 1 : 0, f.max_altitude_error_m, f.max_cross_track_m,
                           f.max_navigation_error_m, f.min_clearance_m, f.flight_time_s);
 

@@ -21,6 +21,7 @@
 #include "mavoid/io/svg.hpp"
 #include "mavoid/io/world_json.hpp"
 #include "mavoid/sim/simulation.hpp"
+#include "mavoid/sim/tracking_trial.hpp"
 #include "mavoid/vehicle/wind.hpp"
 
 namespace mavoid::apps {
@@ -243,6 +244,15 @@ sim::FlightResult run_simulation(const world::World& truth, const world::World& 
   return simulation.take_result();
 }
 
+// The aircraft's tracking trial (sim::fly_tracking_trial) for a course this long.
+sim::TrackingTrial run_tracking_trial(const io::Scenario& sc, const planning::FlightConstraints& flight, double course_m) {
+  sim::TrackingTrialParams p;
+  p.course_m = std::clamp(course_m, 500.0, 1.0e6);
+  const sim::TrackingTrial t = sim::fly_tracking_trial(sc.sim, flight, p);
+  if (t.status != sim::SimStatus::kOk) throw BadInput{t.message};
+  return t;
+}
+
 // A path given by hand (--waypoints, --path, a scenario's) gets the planner's rules: a turn,
 // slope or leg the aircraft cannot fly is bad input; an obstacle in the way is only a note,
 // since flying into one is how a collision is studied.
@@ -371,9 +381,9 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_option("--triangle-width", o.triangle_width_m, "the reactive planner's triangle_width, m (default 35; Fig. 12 used 55)");
   app.add_option("--reactive-turn-radius", o.reactive_turn_radius_m,
                  "r_t, the turn radius the reactive planner assumes, m (default: the mission's)");
-  app.add_flag("--tight-turns", o.tight_turns,
-               "when planning, keep --turn-radius even when it is tighter than the aircraft holds in this wind (default: "
-               "plan with the radius it holds, and say so)");
+  app.add_flag("--as-asked", o.as_asked,
+               "when planning, keep --turn-radius and --clearance even when the aircraft cannot hold them in this wind "
+               "(default: plan with the radius it holds and the clearance its tracking trial needs, and say so)");
   app.add_flag("--no-reactive", o.no_reactive, "fly the same run blind: the laser scans and records, the aircraft never turns away");
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
@@ -452,7 +462,8 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     sim::Mission mission;
     mission.flight = sc.flight;
     std::optional<planning::PlanResult> plan;
-    std::optional<double> turn_radius_asked_m;
+    std::optional<double> turn_radius_asked_m, clearance_asked_m;
+    std::optional<sim::TrackingTrial> trial;
     if (!sc.waypoints.empty()) {
       mission.waypoints = sc.waypoints;
     } else {
@@ -467,17 +478,36 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       } else {
         throw BadInput{"--goal is required unless the world is a generated city"};
       }
-      // Plan for the aircraft that flies it: at least the turn radius it holds in this wind.
-      const double asked_radius_m = sc.planner.flight.turn_radius_m;
+      // Plan for the aircraft that flies it: at least the turn radius it holds in this wind, and
+      // a clearance that covers the errors its tracking trial measures.
+      planning::FlightConstraints& f = sc.planner.flight;
+      const double asked_radius_m = f.turn_radius_m, asked_clearance_m = f.clearance_m;
       const double holdable_m = std::ceil(vehicle::holdable_turn_radius_m(sc.sim.autopilot, sc.sim.wind.steady_ned_mps.head<2>().norm()));
-      if (asked_radius_m < holdable_m && !o.tight_turns) {
-        sc.planner.flight.turn_radius_m = holdable_m;
+      if (asked_radius_m < holdable_m && !o.as_asked) {
+        f.turn_radius_m = holdable_m;
         if (!o.plan.quiet)
           std::cerr << fmt::format("mavoid fly: note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
-                                   "downwind in this wind (asked {:.0f} m; --tight-turns plans with it)\n",
+                                   "downwind in this wind (asked {:.0f} m; --as-asked plans with it)\n",
                                    holdable_m, asked_radius_m);
       }
+      planning::FlightConstraints trial_flight = f;
+      if (trial_flight.altitude_m == 0.0) trial_flight.altitude_m = geometry::altitude_of(start);
+      if (trial_flight.height_agl_m == 0.0)
+        trial_flight.height_agl_m = geometry::altitude_of(start) - w.terrain().height_at(geometry::horizontal(start));
+      trial = run_tracking_trial(sc, trial_flight, sim::kPathPerStraightLine * (geometry::horizontal(goal) - geometry::horizontal(start)).norm());
+      // Beyond this the trial says the aircraft does not hold a plan at all in these conditions
+      // (a 30 m/s updraft carries it away): no clearance helps, and the warning below says so.
+      constexpr double kLargestTrialClearanceM = 20.0;
+      if (trial->needed_clearance_m > asked_clearance_m && trial->needed_clearance_m <= kLargestTrialClearanceM && !o.as_asked) {
+        f.clearance_m = trial->needed_clearance_m;
+        if (!o.plan.quiet)
+          std::cerr << fmt::format("mavoid fly: note: planning with a {:.1f} m clearance: in its tracking trial the aircraft "
+                                   "strayed up to {:.1f} m from the path and {:.1f} m from the altitude (asked {:.1f} m; "
+                                   "--as-asked plans with it)\n",
+                                   f.clearance_m, trial->max_cross_track_m, trial->max_altitude_error_m, asked_clearance_m);
+      }
       turn_radius_asked_m = asked_radius_m;
+      clearance_asked_m = asked_clearance_m;
       const TimedPlan timed = plan_within(lw.planning_world(), start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);
       plan = timed.result;
       nlohmann::json extra;
@@ -508,7 +538,14 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       check_given_path(lw.planning_world(), mission, o.plan.quiet);
     }
     // Before take-off: where the plan asks more than this aircraft can do.
-    const std::vector<std::string> beyond = plan_beyond_aircraft(sc, mission, w);
+    std::vector<std::string> beyond = plan_beyond_aircraft(sc, mission, w);
+    if (!trial) trial = run_tracking_trial(sc, mission.flight, planning::path_length_m(mission.waypoints));
+    if (mission.flight.clearance_m < trial->needed_clearance_m)
+      beyond.push_back(fmt::format("clearance {:.1f} m is less than the {:.1f} m the aircraft needs: in its tracking trial "
+                                   "({} flights) it strayed up to {:.1f} m from the path and {:.1f} m from the altitude; "
+                                   "--clearance {:.1f} plans for it",
+                                   mission.flight.clearance_m, trial->needed_clearance_m, trial->flights,
+                                   trial->max_cross_track_m, trial->max_altitude_error_m, trial->needed_clearance_m));
     if (!o.plan.quiet)
       for (const std::string& b : beyond) std::cerr << "mavoid fly: warning: " << b << "\n";
     {
@@ -537,6 +574,12 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     summary["plan_beyond_aircraft"] = beyond;
     summary["turn_radius_m"] = mission.flight.turn_radius_m;
     summary["turn_radius_asked_m"] = turn_radius_asked_m ? nlohmann::json(*turn_radius_asked_m) : nlohmann::json(nullptr);
+    summary["clearance_m"] = mission.flight.clearance_m;
+    summary["clearance_asked_m"] = clearance_asked_m ? nlohmann::json(*clearance_asked_m) : nlohmann::json(nullptr);
+    summary["tracking_trial"] = {{"flights", trial->flights},
+                                 {"max_cross_track_m", trial->max_cross_track_m},
+                                 {"max_altitude_error_m", trial->max_altitude_error_m},
+                                 {"needed_clearance_m", trial->needed_clearance_m}};
     summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
     summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
     {

@@ -33,7 +33,7 @@ struct FlyOptions {
   std::optional<double> triangle_width_m;   // --triangle-width
   std::optional<double> reactive_turn_radius_m;  // --reactive-turn-radius (r_t)
   bool no_reactive = false;             // --no-reactive: scan, but never leave the path
-  bool tight_turns = false;             // --tight-turns: plan with the turn radius asked even when the aircraft cannot hold it
+  bool as_asked = false;                // --as-asked: plan with the turn radius and clearance asked even when the aircraft cannot hold them
 };
 
 void add_fly_options(CLI::App& app, FlyOptions& o);

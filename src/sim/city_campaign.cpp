@@ -6,6 +6,7 @@
 
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/rrt.hpp"
+#include "mavoid/sim/tracking_trial.hpp"
 
 namespace mavoid::sim {
 
@@ -87,6 +88,22 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   planner.max_iterations = p.max_iterations;
   out.turn_radius_m = planner.flight.turn_radius_m;
   const double far = static_cast<double>(city.blocks_per_side) * world::city_pitch_m(city);
+  if (autopilot == CityAutopilot::kHolding) {
+    // and a clearance that covers the errors it is measured to have, in this wind.
+    TrackingTrialParams trial_params;
+    trial_params.course_m = kPathPerStraightLine * std::sqrt(2.0) * far;
+    const TrackingTrial trial = fly_tracking_trial(s, planner.flight, trial_params);
+    if (trial.status != SimStatus::kOk) {
+      out.status = trial.status;
+      out.message = trial.message;
+      out.planned = true;  // reported as a flight that could not start
+      return out;
+    }
+    out.trial_max_cross_track_m = trial.max_cross_track_m;
+    out.trial_max_altitude_error_m = trial.max_altitude_error_m;
+    planner.flight.clearance_m = std::max(p.clearance_m, trial.needed_clearance_m);
+  }
+  out.clearance_m = planner.flight.clearance_m;
   geometry::Rng rng(c.planner_seed);
   const planning::PlanResult plan = planning::plan_path(w, geometry::ned_from(0, 0, p.altitude_m),
                                                         geometry::ned_from(far, far, p.altitude_m), planner, rng);

@@ -4,7 +4,8 @@
 // the aircraft stray from it? Each case is one city with a wind from a random direction; each
 // is flown by every aircraft and autopilot asked for, so the comparison is paired:
 //  - kHolding: today's autopilot (climb-rate feedback in the altitude loop), planned with at
-//    least the turn radius the aircraft holds downwind in that wind (holdable_turn_radius_m);
+//    least the turn radius the aircraft holds downwind in that wind (holdable_turn_radius_m)
+//    and a clearance that covers the errors its tracking trial measured (fly_tracking_trial);
 //  - kBook: the book's PI altitude loop (climb_rate_feedback 0, e_theta^max 10 deg), planned
 //    with the radius asked, as mavoid flew before it planned for the aircraft.
 // Pure: no threads, clocks or files (the city-campaign command runs the cases on every core).
@@ -56,6 +57,8 @@ struct CityOutcome {
   CityAutopilot autopilot = CityAutopilot::kHolding;
   bool planned = false;               // false: the planner found no path (no flight)
   double turn_radius_m = 0.0;         // planned with
+  double clearance_m = 0.0;           // planned with
+  double trial_max_cross_track_m = 0.0, trial_max_altitude_error_m = 0.0;  // holding: its tracking trial's
   SimStatus status = SimStatus::kOk;
   std::string message;
   bool collided = false;
