@@ -315,6 +315,24 @@ std::string report_html(const nlohmann::json& summary, const ReportPage& page) {
     for (const auto& e : summary["plan_beyond_aircraft"]) what += (what.empty() ? "" : "; ") + (e.is_string() ? e.get<std::string>() : e.dump());
     out += "<p class=\"bad\">The plan asks more than this aircraft can do: " + html_escape(what) + ".</p>\n";
   }
+  // What mavoid fly changed to plan for this aircraft (docs/flight-simulation.md).
+  const auto raised = [&](const char* key, const char* asked_key) {
+    return summary.contains(key) && summary[key].is_number() && summary.contains(asked_key) && summary[asked_key].is_number() &&
+           summary[key].get<double>() > summary[asked_key].get<double>();
+  };
+  std::string planned_for;
+  if (raised("turn_radius_m", "turn_radius_asked_m"))
+    planned_for += fmt::format("a {:.0f} m turn radius (asked {:.0f} m), the tightest it holds downwind",
+                               summary["turn_radius_m"].get<double>(), summary["turn_radius_asked_m"].get<double>());
+  if (raised("clearance_m", "clearance_asked_m") && summary.contains("tracking_trial") && summary["tracking_trial"].is_object()) {
+    const nlohmann::json& t = summary["tracking_trial"];
+    planned_for += fmt::format("{}a {:.1f} m clearance (asked {:.1f} m): in its tracking trial it strayed up to {:.1f} m "
+                               "from the path and {:.1f} m from the altitude",
+                               planned_for.empty() ? "" : "; ", summary["clearance_m"].get<double>(),
+                               summary["clearance_asked_m"].get<double>(), t.value("max_cross_track_m", 0.0),
+                               t.value("max_altitude_error_m", 0.0));
+  }
+  if (!planned_for.empty()) out += "<p>Planned for this aircraft in this wind: " + html_escape(planned_for) + ".</p>\n";
   out += "<table>\n";
   if (summary.is_object()) {
     for (const auto& [key, value] : summary.items()) {
