@@ -34,9 +34,13 @@ const sim::Mission& paper_mission() {
 }
 
 // The whole loop. Counter realtime_x: simulated seconds per wall second (median over reps).
-void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe = false) {
+void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe = false, bool book_loops = false) {
   sim::SimParams p;
   p.model = model;
+  if (book_loops) {  // the baseline of the altitude-holding work: the book's PI altitude loop
+    p.autopilot.climb_rate_feedback = 0.0;
+    p.autopilot.pitch_error_max_rad = geometry::deg_to_rad(10.0);
+  }
   if (small_airframe) {  // scenarios/paper-city-small.yaml's aircraft, without its pop-ups
     p.airframe = vehicle::ultrastick25e_airframe();
     p.autopilot.airspeed_mps = 17.0;
@@ -110,11 +114,13 @@ void reactive_decide_avoiding(benchmark::State& state) {
 BENCHMARK(reactive_decide_avoiding)->Arg(10)->Arg(100)->Arg(1000);
 
 void fly_6dof(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof); }
+void fly_6dof_book_loops(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof, false, true); }
 void fly_guidance(benchmark::State& s) { fly(s, vehicle::ModelKind::kGuidance); }
 // The Ultra Stick 25e: its propeller's speed is solved at every force evaluation (four per
 // RK4 step), and it has the yaw damper.
 void fly_6dof_ultrastick(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof, true); }
 BENCHMARK(fly_6dof)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fly_6dof_book_loops)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_ultrastick)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_guidance)->Unit(benchmark::kMillisecond)->UseRealTime();
 
