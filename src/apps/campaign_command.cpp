@@ -149,7 +149,7 @@ void add_campaign_options(CLI::App& app, CampaignOptions& o) {
 }
 
 int run_campaign(const CampaignOptions& o) {
-  try {
+  return run_command("campaign", [&]() -> int {
     sim::TheoremCampaignParams p;
     const auto ratios = parse_numbers(o.ratios, 1, 1000);
     if (!ratios) throw BadInput{fmt::format("--ratios '{}': expected comma-separated finite numbers", o.ratios)};
@@ -279,13 +279,7 @@ int run_campaign(const CampaignOptions& o) {
       std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg,manifest.json}\n";
     }
     return 0;
-  } catch (const BadInput& e) {
-    std::cerr << "mavoid campaign: " << e.message << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mavoid campaign: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace mavoid::apps
@@ -357,7 +351,7 @@ void add_city_campaign_options(CLI::App& app, CityCampaignOptions& o) {
 }
 
 int run_city_campaign(const CityCampaignOptions& o) {
-  try {
+  return run_command("city-campaign", [&]() -> int {
     sim::CityCampaignParams p;
     p.cities = o.cities;
     p.turn_radius_m = o.turn_radius_m;
@@ -470,13 +464,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
       std::cout << "wrote " << out.target().string() << "/{runs.csv,summary.json,table.md,manifest.json}\n";
     }
     return 0;
-  } catch (const BadInput& e) {
-    std::cerr << "mavoid city-campaign: " << e.message << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mavoid city-campaign: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace mavoid::apps

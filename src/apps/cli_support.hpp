@@ -2,7 +2,9 @@
 // Small pieces shared by the mavoid subcommands: number lists from the command line, the
 // default geodetic origin, bad-input errors, and the output folder written atomically.
 #include <cstddef>
+#include <exception>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +26,20 @@ inline constexpr world::GeoOrigin kDefaultOrigin{40.2466, -111.6493, 1400.0};
 struct BadInput {
   std::string message;
 };
+
+// A command's body, run so that bad input (BadInput), or anything else thrown below, is printed
+// as "mavoid NAME: message" with exit code 2 instead of ending the program.
+template <class Body>
+int run_command(const char* name, Body body) {
+  try {
+    return body();
+  } catch (const BadInput& e) {
+    std::cerr << "mavoid " << name << ": " << e.message << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "mavoid " << name << ": " << e.what() << "\n";
+  }
+  return 2;
+}
 
 // "a,b,c" as between min_n and max_n finite numbers, or nullopt.
 std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t min_n, std::size_t max_n);

@@ -389,7 +389,7 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
 }
 
 int run_fly(const FlyOptions& o, const CLI::App& cmd) {
-  try {
+  return run_command("fly", [&]() -> int {
     // The scenario: a file, or the paper's city planned corner to corner.
     io::Scenario sc;
     if (!o.scenario_file.empty()) {
@@ -655,14 +655,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                 << "telemetry.csv,events.jsonl,summary.json,ground_track.svg,altitude_profile.svg,report.html,manifest.json}\n";
     }
     return 0;
-  } catch (const BadInput& e) {
-    std::cerr << "mavoid fly: " << e.message << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    // Nothing below should throw; if something does, fail cleanly rather than abort.
-    std::cerr << "mavoid fly: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace mavoid::apps

@@ -319,7 +319,7 @@ TimedPlan plan_within(const world::World& w, const Vec3& start, const Vec3& goal
 }
 
 int run_plan(const PlanOptions& o) {
-  try {
+  return run_command("plan", [&]() -> int {
     LoadedWorld lw = load_world(o.world);
     if (!lw.error.empty()) {
       std::cerr << "mavoid plan: " << lw.error << "\n";
@@ -420,10 +420,7 @@ int run_plan(const PlanOptions& o) {
     }
     if (result.status == planning::PlanStatus::kInvalidParameters) return 2;
     return result.found() ? 0 : 1;
-  } catch (const BadInput& e) {
-    std::cerr << "mavoid plan: " << e.message << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace mavoid::apps
