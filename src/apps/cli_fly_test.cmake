@@ -341,3 +341,13 @@ foreach(run held:OFF tight:ON)
     message(FATAL_ERROR "report.html does not say what was planned for the aircraft")
   endif()
 endforeach()
+
+# An aircraft that holds no banked turn at its airspeed (the Aerosonde at 15 m/s holds 21.4 deg
+# short of its stall stop, less a 21 deg reserve) is refused before planning, with the reason.
+file(WRITE ${OUT}/no-turn.yaml "world:\n  city: {}\nmission:\n  start: [0, 0, 50]\n  goal: [800, 800, 50]\n"
+     "aircraft:\n  airspeed_mps: 15\nautopilot:\n  roll_limit_deg: 40\n  turn_bank_reserve_deg: 21\n")
+execute_process(COMMAND ${MAVOID} fly --scenario ${OUT}/no-turn.yaml --out ${OUT}/no-turn RESULT_VARIABLE rc
+                ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "holds no banked turn at 15 m/s" OR EXISTS ${OUT}/no-turn)
+  message(FATAL_ERROR "an aircraft that holds no turn: exit ${rc} (expected 2), stderr '${err}'")
+endif()

@@ -264,13 +264,18 @@ std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim:
   const double airspeed = sc.sim.autopilot.airspeed_mps;
   const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
   // Downwind, with the autopilot's bank reserve unused (for the entry's overshoot and gusts).
-  const double needed = vehicle::holdable_turn_radius_m(sc.sim.autopilot, wind);
-  if (m.flight.turn_radius_m < needed)
+  const vehicle::Airframe* airframe = sc.sim.model == vehicle::ModelKind::kSixDof ? &sc.sim.airframe : nullptr;
+  const double needed = vehicle::holdable_turn_radius_m(sc.sim.autopilot, wind, airframe);
+  const double bank_deg =
+      geometry::rad_to_deg(vehicle::holdable_bank_rad(sc.sim.autopilot, airframe) - sc.sim.autopilot.turn_bank_reserve_rad);
+  if (!std::isfinite(needed))
+    out.push_back(fmt::format("the aircraft holds no banked turn at {:.0f} m/s: {:.1f} deg of bank, less its {:.0f} deg "
+                              "reserve, short of its stall stop", airspeed, bank_deg + geometry::rad_to_deg(sc.sim.autopilot.turn_bank_reserve_rad),
+                              geometry::rad_to_deg(sc.sim.autopilot.turn_bank_reserve_rad)));
+  else if (m.flight.turn_radius_m < needed)
     out.push_back(fmt::format("turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold at {:.0f} m/s in "
                               "{:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it",
-                              m.flight.turn_radius_m, needed, airspeed, wind,
-                              geometry::rad_to_deg(sc.sim.autopilot.roll_limit_rad - sc.sim.autopilot.turn_bank_reserve_rad),
-                              std::ceil(needed)));
+                              m.flight.turn_radius_m, needed, airspeed, wind, bank_deg, std::ceil(needed)));
   double climb_rad = 0.0, descent_rad = 0.0;
   std::string aircraft;
   if (sc.sim.model == vehicle::ModelKind::kSixDof) {
@@ -482,7 +487,14 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       // a clearance that covers the errors its tracking trial measures.
       planning::FlightConstraints& f = sc.planner.flight;
       const double asked_radius_m = f.turn_radius_m, asked_clearance_m = f.clearance_m;
-      const double holdable_m = std::ceil(vehicle::holdable_turn_radius_m(sc.sim.autopilot, sc.sim.wind.steady_ned_mps.head<2>().norm()));
+      const double holdable_m = std::ceil(vehicle::holdable_turn_radius_m(
+          sc.sim.autopilot, sc.sim.wind.steady_ned_mps.head<2>().norm(),
+          sc.sim.model == vehicle::ModelKind::kSixDof ? &sc.sim.airframe : nullptr));
+      if (!std::isfinite(holdable_m) && !o.as_asked)
+        throw BadInput{fmt::format("the {} holds no banked turn at {:.0f} m/s short of its stall stop (angle of attack "
+                                   "{:.1f} deg): fly it faster, or --as-asked plans with --turn-radius anyway",
+                                   sc.sim.airframe.name, sc.sim.autopilot.airspeed_mps,
+                                   geometry::rad_to_deg(sc.sim.airframe.alpha0_rad - sc.sim.autopilot.stall_margin_rad))};
       if (asked_radius_m < holdable_m && !o.as_asked) {
         f.turn_radius_m = holdable_m;
         if (!o.plan.quiet)

@@ -84,7 +84,7 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   planner.flight.turn_radius_m = p.turn_radius_m;
   if (autopilot == CityAutopilot::kHolding)
     planner.flight.turn_radius_m =
-        std::max(p.turn_radius_m, std::ceil(vehicle::holdable_turn_radius_m(s.autopilot, p.wind_speed_mps)));
+        std::max(p.turn_radius_m, std::ceil(vehicle::holdable_turn_radius_m(s.autopilot, p.wind_speed_mps, &s.airframe)));
   planner.max_iterations = p.max_iterations;
   out.turn_radius_m = planner.flight.turn_radius_m;
   const double far = static_cast<double>(city.blocks_per_side) * world::city_pitch_m(city);

@@ -172,6 +172,19 @@ TEST(Simulation, TurnRadiusNeededCoversTheDownwindGroundspeed) {
   const vehicle::AutopilotParams ap;
   EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 6.0), 26.0 * 26.0 / 9.81, 0.05);
   EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 0.0), 20.0 * 20.0 / 9.81, 0.05);
+  // The 6-DOF Aerosonde holds 58.6 deg at 20 m/s, above the limit: the limit binds. At 15 m/s it
+  // holds 21.4 deg, so 11.4 deg with the reserve; and an airframe that holds no turn, none.
+  const vehicle::Airframe aerosonde = vehicle::aerosonde_airframe();
+  EXPECT_EQ(vehicle::holdable_turn_radius_m(ap, 6.0, &aerosonde), vehicle::holdable_turn_radius_m(ap, 6.0));
+  vehicle::AutopilotParams slow = ap;
+  slow.airspeed_mps = 15.0;
+  const double bank = vehicle::holdable_bank_rad(slow, &aerosonde) - slow.turn_bank_reserve_rad;
+  EXPECT_NEAR(geometry::rad_to_deg(bank), 11.4, 0.2);
+  EXPECT_NEAR(vehicle::holdable_turn_radius_m(slow, 0.0, &aerosonde), 15.0 * 15.0 / (9.81 * std::tan(bank)), 1e-9);
+  vehicle::AutopilotParams reserved = slow;
+  reserved.turn_bank_reserve_rad = geometry::deg_to_rad(21.0);
+  reserved.roll_limit_rad = geometry::deg_to_rad(40.0);
+  EXPECT_TRUE(std::isinf(vehicle::holdable_turn_radius_m(reserved, 0.0, &aerosonde)));
 }
 
 TEST(Simulation, TheSameSeedGivesTheSameFlightAndAnotherSeedAnother) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -64,8 +65,15 @@ double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double b
   return groundspeed * groundspeed / (kGravity * std::tan(bank_rad));
 }
 
-double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps) {
-  return turn_radius_needed_m(p.airspeed_mps, wind_speed_mps, p.roll_limit_rad - p.turn_bank_reserve_rad);
+double holdable_bank_rad(const AutopilotParams& p, const Airframe* airframe) {
+  if (airframe == nullptr) return p.roll_limit_rad;
+  return sustained_bank_rad(*airframe, p.airspeed_mps, airframe->alpha0_rad - p.stall_margin_rad, p.roll_limit_rad);
+}
+
+double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps, const Airframe* airframe) {
+  const double bank = holdable_bank_rad(p, airframe) - p.turn_bank_reserve_rad;
+  if (!(bank >= geometry::kPi / 180.0)) return std::numeric_limits<double>::infinity();
+  return turn_radius_needed_m(p.airspeed_mps, wind_speed_mps, bank);
 }
 
 // The yaw damper's gain. Nelson, "Flight Stability and Automatic Control" (2nd ed., 1998),

@@ -573,6 +573,23 @@ ClimbEnvelope climb_envelope(const Airframe& a, double airspeed_mps, double max_
   return out;
 }
 
+double sustained_bank_rad(const Airframe& a, double airspeed_mps, double alpha_max_rad, double max_bank_rad) {
+  constexpr double kGravityMps2 = 9.81;
+  const auto holds = [&](double bank_rad) {
+    const double radius = bank_rad > 0.0 ? airspeed_mps * airspeed_mps / (kGravityMps2 * std::tan(bank_rad)) : 0.0;
+    const TrimResult t = compute_trim(a, {airspeed_mps, 0.0, radius});
+    return t.ok && t.alpha_rad <= alpha_max_rad;
+  };
+  if (!holds(0.0)) return 0.0;
+  if (holds(max_bank_rad)) return max_bank_rad;
+  double lo = 0.0, hi = max_bank_rad;  // the trims that exist form one interval of banks from level
+  while (hi - lo > 0.05 * std::numbers::pi / 180.0) {
+    const double mid = 0.5 * (lo + hi);
+    (holds(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 TransferFunctions transfer_functions(const Airframe& a, const TrimResult& trim) {
   TransferFunctions tf;
   const RigidBodyState& x = trim.state;

@@ -885,5 +885,36 @@ TEST(ClimbEnvelope, EdgesAreWhereTrimsStopExisting) {
   EXPECT_EQ(slow.max_climb_rad, 0.0);
   EXPECT_FALSE(slow.why.empty());
 }
+
+// The steepest level turn: where a trim stops existing short of the angle-of-attack stop.
+TEST(SustainedBank, IsWhereALevelTurnStopsTrimmingShortOfTheStallStop) {
+  const double one_deg = std::numbers::pi / 180.0;
+  for (const auto& [a, airspeed] : {std::pair{aerosonde_airframe(), 15.0}, std::pair{aerosonde_airframe(), 20.0},
+                                    std::pair{ultrastick25e_airframe(), 12.0}, std::pair{ultrastick25e_airframe(), 14.0},
+                                    std::pair{zagi_airframe(), 16.0}}) {
+    const double alpha_max = a.alpha0_rad - 3.0 * one_deg;
+    const double bank = sustained_bank_rad(a, airspeed, alpha_max, 80.0 * one_deg);
+    const auto holds = [&](double phi) {
+      const TrimResult t = compute_trim(a, {airspeed, 0.0, airspeed * airspeed / (9.81 * std::tan(phi))});
+      return t.ok && t.alpha_rad <= alpha_max;
+    };
+    ASSERT_GT(bank, 5.0 * one_deg) << a.name << " at " << airspeed;
+    ASSERT_LT(bank, 79.0 * one_deg) << a.name << " at " << airspeed;
+    EXPECT_TRUE(holds(bank - 0.1 * one_deg)) << a.name << " at " << airspeed;
+    EXPECT_FALSE(holds(bank + 0.5 * one_deg)) << a.name << " at " << airspeed;
+  }
+  // Measured: the Aerosonde holds 58.6 deg at 20 m/s (above the autopilot's 55 deg limit) but
+  // 21.4 deg at 15 m/s; faster, steeper.
+  const auto aerosonde = [&](double v) {
+    return sustained_bank_rad(aerosonde_airframe(), v, aerosonde_airframe().alpha0_rad - 3.0 * one_deg, 80.0 * one_deg);
+  };
+  EXPECT_NEAR(aerosonde(20.0) / one_deg, 58.6, 0.2);
+  EXPECT_NEAR(aerosonde(15.0) / one_deg, 21.4, 0.2);
+  EXPECT_LT(aerosonde(15.0), aerosonde(20.0));
+  EXPECT_LT(aerosonde(20.0), aerosonde(25.0));
+  // Capped at the bank asked for, and 0 where not even level flight trims.
+  EXPECT_EQ(sustained_bank_rad(aerosonde_airframe(), 25.0, 0.4, 30.0 * one_deg), 30.0 * one_deg);
+  EXPECT_EQ(sustained_bank_rad(aerosonde_airframe(), 5.0, 0.4, 30.0 * one_deg), 0.0);
+}
 }  // namespace
 }  // namespace mavoid::vehicle

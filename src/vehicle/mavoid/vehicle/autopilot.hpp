@@ -88,10 +88,18 @@ std::string validate(const AutopilotParams& p);
 // at least this (docs/flight-simulation.md, "Wind and the turn radius").
 double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad);
 
+struct Airframe;  // airframe.hpp
+
+// The steepest bank this autopilot holds in a level turn: its roll limit, or less where the
+// airframe (given for the 6-DOF model) cannot trim a level turn that steep at the airspeed with
+// the angle of attack short of the stall stop, alpha0 - stall_margin_rad (sustained_bank_rad:
+// the Aerosonde at 20 m/s holds 58.6 deg, at 15 m/s 21.4 deg).
+double holdable_bank_rad(const AutopilotParams& p, const Airframe* airframe);
+
 // The tightest turn radius this autopilot holds in a steady wind of this speed: the radius
-// needed downwind at its roll limit less turn_bank_reserve_rad. `mavoid fly` plans with at least
-// this.
-double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps);
+// needed downwind at holdable_bank_rad less turn_bank_reserve_rad; infinite when that leaves
+// under 1 deg. `mavoid fly` plans with at least this.
+double holdable_turn_radius_m(const AutopilotParams& p, double wind_speed_mps, const Airframe* airframe = nullptr);
 
 // The gains of every loop; designed once before flight, from the airframe's transfer functions
 // (6-DOF) or the guidance model's time constants.

@@ -61,6 +61,13 @@ struct ClimbEnvelope {
 ClimbEnvelope climb_envelope(const Airframe& a, double airspeed_mps,
                              double max_pitch_rad = std::numeric_limits<double>::infinity());
 
+// The steepest bank of a level coordinated turn the airframe holds at this airspeed in still
+// air: a trim exists (throttle, surfaces and stall as compute_trim checks them) with the angle
+// of attack at most alpha_max_rad (the autopilot's stall stop trims at alpha0 less its margin).
+// Found by bisection on compute_trim to 0.05 deg, up to max_bank_rad; 0 when not even level
+// flight trims so.
+double sustained_bank_rad(const Airframe& a, double airspeed_mps, double alpha_max_rad, double max_bank_rad);
+
 // Coefficients of the linear transfer functions about a trim (Beard and McLain §5.4), which
 // the autopilot's gains are designed from (ch. 6):
 //   phi = a_phi2 / (s (s + a_phi1)) delta_a,  theta = a_theta3 / (s^2 + a_theta1 s + a_theta2) delta_e,
