@@ -533,6 +533,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       if (!plan->found()) {
         const bool written = out.commit(io::RunOutcome::kFailed);
         std::cout << fmt::format("{}: {}\nno flight: nothing to fly\n", planning::to_string(plan->status), plan->message);
+        if (f.turn_radius_m > asked_radius_m || f.clearance_m > asked_clearance_m)
+          std::cout << fmt::format("(planned for the aircraft with a {:.0f} m turn radius and a {:.1f} m clearance, asked {:.0f} m "
+                                   "and {:.1f} m: a wider street, a larger --max-iterations or --time-limit, or --as-asked "
+                                   "to fly what it cannot hold)\n",
+                                   f.turn_radius_m, f.clearance_m, asked_radius_m, asked_clearance_m);
         if (!written)
           std::cout << "kept the earlier output in " << out.target().string() << " as it was: a failed run replaces none\n";
         return plan->status == planning::PlanStatus::kInvalidParameters ? 2 : 1;
