@@ -405,11 +405,11 @@ int run_city_campaign(const CityCampaignOptions& o) {
     // Per aircraft and autopilot: the largest error of each flight, summarised over the flights.
     nlohmann::ordered_json groups = nlohmann::ordered_json::array();
     std::string table =
-        "| aircraft | autopilot | turn radius, m | flights | no plan | collisions | tracking held | altitude error, m: median / p95 / max | "
-        "cross-track, m: median / p95 / max |\n|---|---|---|---|---|---|---|---|---|\n";
+        "| aircraft | autopilot | turn radius, m | clearance, m: median (range) | flights | no plan | collisions | tracking held | "
+        "altitude error, m: median / p95 / max | cross-track, m: median / p95 / max |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t a = 0; a < aircraft.size(); ++a) {
       for (std::size_t k = 0; k < autopilots.size(); ++k) {
-        std::vector<double> alt, xt, radius;
+        std::vector<double> alt, xt, radius, clearance;
         std::size_t flights = 0, unplanned = 0, collisions = 0, held = 0;
         for (std::size_t i = 0; i < tasks.size(); ++i) {
           if (tasks[i].aircraft != a || tasks[i].autopilot != k) continue;
@@ -424,14 +424,17 @@ int run_city_campaign(const CityCampaignOptions& o) {
           alt.push_back(f.max_altitude_error_m);
           xt.push_back(f.max_cross_track_m);
           radius.push_back(f.turn_radius_m);
+          clearance.push_back(f.clearance_m);
         }
-        for (std::vector<double>* v : {&alt, &xt, &radius}) std::sort(v->begin(), v->end());
+        for (std::vector<double>* v : {&alt, &xt, &radius, &clearance}) std::sort(v->begin(), v->end());
         const std::string name = fmt::format("{} at {:.0f} m/s", aircraft[a].airframe.name, aircraft[a].airspeed_mps);
         const std::string radius_text = radius.empty() || radius.front() == radius.back()
                                             ? fmt::format("{:.0f}", radius.empty() ? 0.0 : radius.front())
                                             : fmt::format("{:.0f}-{:.0f}", radius.front(), radius.back());
-        table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} | {:.2f} / {:.2f} / {:.2f} |\n", name,
-                             sim::to_string(autopilots[k]), radius_text, flights, unplanned, collisions, held, quantile(alt, 0.5),
+        const std::string clearance_text =
+            fmt::format("{:.1f} ({:.1f}-{:.1f})", quantile(clearance, 0.5), quantile(clearance, 0.0), quantile(clearance, 1.0));
+        table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} | {:.2f} / {:.2f} / {:.2f} |\n", name,
+                             sim::to_string(autopilots[k]), radius_text, clearance_text, flights, unplanned, collisions, held, quantile(alt, 0.5),
                              quantile(alt, 0.95), quantile(alt, 1.0), quantile(xt, 0.5), quantile(xt, 0.95), quantile(xt, 1.0));
         groups.push_back({{"airframe", aircraft[a].airframe.name},
                           {"airspeed_mps", aircraft[a].airspeed_mps},
@@ -441,6 +444,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
                           {"collisions", collisions},
                           {"tracking_held", held},
                           {"turn_radius_m", {radius.empty() ? 0.0 : radius.front(), radius.empty() ? 0.0 : radius.back()}},
+                          {"clearance_m", {{"median", quantile(clearance, 0.5)}, {"min", quantile(clearance, 0.0)}, {"max", quantile(clearance, 1.0)}}},
                           {"max_altitude_error_m", {{"median", quantile(alt, 0.5)}, {"p95", quantile(alt, 0.95)}, {"max", quantile(alt, 1.0)}}},
                           {"max_cross_track_m", {{"median", quantile(xt, 0.5)}, {"p95", quantile(xt, 0.95)}, {"max", quantile(xt, 1.0)}}}});
       }

@@ -32,7 +32,7 @@ struct AutopilotParams {
   double course_damping = 1.0;
   // e_theta^max (§6.4.1). The book's example takes 10 deg; 8 (a stiffer pitch loop) kept the
   // Aerosonde's altitude in the windy city campaign (p95 of the largest error per flight 3.2 m
-  // to 2.4 m over 200 cities); 5-6 overshot the angle of attack into the stall in hard turns.
+  // to 2.4 m over 200 cities); with 5 or 6 one flight in 200 fell 25-32 m and hit a building.
   double pitch_error_max_rad = 8.0 * 3.14159265358979323846 / 180.0;
   double pitch_damping = 0.7;
   double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
@@ -74,7 +74,7 @@ struct AutopilotParams {
   // The bank a plan leaves unused at the downwind groundspeed (holdable_turn_radius_m): the
   // course loop overshoots the arc's bank by about this on entering a corner, and gusts need
   // some. Measured over 40 windy, gusty paper cities on the Aerosonde: plans for 5 deg below the
-  // limit (58 m) saturated the roll in downwind turns and lost up to 5.4 m of altitude; for
+  // limit (58 m) saturated the roll in downwind turns and lost up to 5.5 m of altitude; for
   // 10 deg (69 m), 3.1 m (docs/flight-simulation.md, "Wind and the turn radius").
   double turn_bank_reserve_rad = 10.0 * 3.14159265358979323846 / 180.0;
   PathFollowerParams follower;
