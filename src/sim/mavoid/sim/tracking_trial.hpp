@@ -19,8 +19,10 @@ struct TrackingTrialParams {
   // legs are each at least three turn radii, so a corner's arcs fit between them.
   double course_m = 2000.0;
   // The clearance needed is this factor times the largest error seen, rounded up to 0.5 m:
-  // a few trials see less than the worst of many missions (in the windy city campaign the
-  // largest of 200 flights was 1.2-1.3 times the largest of three trials).
+  // a few trials see less than the worst of many missions. Over the windy city campaign (396
+  // flights) a flight's largest error was a median 0.64 of its trial's and beyond 1.3 times it
+  // in 25 (p95 1.35, worst 2.1); with the asked 5 m as the floor, 7 strayed beyond their
+  // clearance.
   double margin = 1.3;
 };
 
