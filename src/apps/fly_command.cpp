@@ -487,37 +487,26 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       // a clearance that covers the errors its tracking trial measures.
       planning::FlightConstraints& f = sc.planner.flight;
       const double asked_radius_m = f.turn_radius_m, asked_clearance_m = f.clearance_m;
-      const double holdable_m = std::ceil(vehicle::holdable_turn_radius_m(
-          sc.sim.autopilot, sc.sim.wind.steady_ned_mps.head<2>().norm(),
-          sc.sim.model == vehicle::ModelKind::kSixDof ? &sc.sim.airframe : nullptr));
-      if (!std::isfinite(holdable_m) && !o.as_asked)
+      const sim::AircraftPlanning fit = sim::plan_for_aircraft(
+          sc.sim, f, (geometry::horizontal(goal) - geometry::horizontal(start)).norm(), geometry::altitude_of(start),
+          geometry::altitude_of(start) - w.terrain().height_at(geometry::horizontal(start)), o.as_asked);
+      if (fit.holds_no_turn && !o.as_asked)
         throw BadInput{fmt::format("the {} holds no banked turn at {:.0f} m/s short of its stall stop (angle of attack "
                                    "{:.1f} deg): fly it faster, or --as-asked plans with --turn-radius anyway",
                                    sc.sim.airframe.name, sc.sim.autopilot.airspeed_mps,
                                    geometry::rad_to_deg(sc.sim.airframe.alpha0_rad - sc.sim.autopilot.stall_margin_rad))};
-      if (asked_radius_m < holdable_m && !o.as_asked) {
-        f.turn_radius_m = holdable_m;
-        if (!o.plan.quiet)
-          std::cerr << fmt::format("mavoid fly: note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
-                                   "downwind in this wind (asked {:.0f} m; --as-asked plans with it)\n",
-                                   holdable_m, asked_radius_m);
-      }
-      planning::FlightConstraints trial_flight = f;
-      if (trial_flight.altitude_m == 0.0) trial_flight.altitude_m = geometry::altitude_of(start);
-      if (trial_flight.height_agl_m == 0.0)
-        trial_flight.height_agl_m = geometry::altitude_of(start) - w.terrain().height_at(geometry::horizontal(start));
-      trial = run_tracking_trial(sc, trial_flight, sim::kPathPerStraightLine * (geometry::horizontal(goal) - geometry::horizontal(start)).norm());
-      // Beyond this the trial says the aircraft does not hold a plan at all in these conditions
-      // (a 30 m/s updraft carries it away): no clearance helps, and the warning below says so.
-      constexpr double kLargestTrialClearanceM = 20.0;
-      if (trial->needed_clearance_m > asked_clearance_m && trial->needed_clearance_m <= kLargestTrialClearanceM && !o.as_asked) {
-        f.clearance_m = trial->needed_clearance_m;
-        if (!o.plan.quiet)
-          std::cerr << fmt::format("mavoid fly: note: planning with a {:.1f} m clearance: in its tracking trial the aircraft "
-                                   "strayed up to {:.1f} m from the path and {:.1f} m from the altitude (asked {:.1f} m; "
-                                   "--as-asked plans with it)\n",
-                                   f.clearance_m, trial->max_cross_track_m, trial->max_altitude_error_m, asked_clearance_m);
-      }
+      if (fit.status != sim::SimStatus::kOk) throw BadInput{fit.message};
+      trial = fit.trial;
+      f = fit.flight;
+      if (fit.radius_raised && !o.plan.quiet)
+        std::cerr << fmt::format("mavoid fly: note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
+                                 "downwind in this wind (asked {:.0f} m; --as-asked plans with it)\n",
+                                 f.turn_radius_m, asked_radius_m);
+      if (fit.clearance_raised && !o.plan.quiet)
+        std::cerr << fmt::format("mavoid fly: note: planning with a {:.1f} m clearance: in its tracking trial the aircraft "
+                                 "strayed up to {:.1f} m from the path and {:.1f} m from the altitude (asked {:.1f} m; "
+                                 "--as-asked plans with it)\n",
+                                 f.clearance_m, trial->max_cross_track_m, trial->max_altitude_error_m, asked_clearance_m);
       turn_radius_asked_m = asked_radius_m;
       clearance_asked_m = asked_clearance_m;
       const TimedPlan timed = plan_within(lw.planning_world(), start, goal, sc.planner, sc.planner_seed, sc.planner_time_limit_s);

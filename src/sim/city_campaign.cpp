@@ -82,27 +82,22 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   planner.flight.altitude_m = p.altitude_m;
   planner.flight.clearance_m = p.clearance_m;
   planner.flight.turn_radius_m = p.turn_radius_m;
-  if (autopilot == CityAutopilot::kHolding)
-    planner.flight.turn_radius_m =
-        std::max(p.turn_radius_m, std::ceil(vehicle::holdable_turn_radius_m(s.autopilot, p.wind_speed_mps, &s.airframe)));
   planner.max_iterations = p.max_iterations;
-  out.turn_radius_m = planner.flight.turn_radius_m;
   const double far = static_cast<double>(city.blocks_per_side) * world::city_pitch_m(city);
   if (autopilot == CityAutopilot::kHolding) {
-    // and a clearance that covers the errors it is measured to have, in this wind.
-    TrackingTrialParams trial_params;
-    trial_params.course_m = kPathPerStraightLine * std::sqrt(2.0) * far;
-    const TrackingTrial trial = fly_tracking_trial(s, planner.flight, trial_params);
-    if (trial.status != SimStatus::kOk) {
-      out.status = trial.status;
-      out.message = trial.message;
+    // As mavoid fly plans: for the radius the aircraft holds and the clearance its trial needs.
+    const AircraftPlanning fit = plan_for_aircraft(s, planner.flight, std::sqrt(2.0) * far, p.altitude_m, p.altitude_m, false);
+    if (fit.status != SimStatus::kOk) {
+      out.status = fit.status;
+      out.message = fit.message;
       out.planned = true;  // reported as a flight that could not start
       return out;
     }
-    out.trial_max_cross_track_m = trial.max_cross_track_m;
-    out.trial_max_altitude_error_m = trial.max_altitude_error_m;
-    planner.flight.clearance_m = std::max(p.clearance_m, trial.needed_clearance_m);
+    planner.flight = fit.flight;
+    out.trial_max_cross_track_m = fit.trial.max_cross_track_m;
+    out.trial_max_altitude_error_m = fit.trial.max_altitude_error_m;
   }
+  out.turn_radius_m = planner.flight.turn_radius_m;
   out.clearance_m = planner.flight.clearance_m;
   geometry::Rng rng(c.planner_seed);
   const planning::PlanResult plan = planning::plan_path(w, geometry::ned_from(0, 0, p.altitude_m),

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "mavoid/geometry/random.hpp"
+#include "mavoid/vehicle/autopilot.hpp"
 
 namespace mavoid::sim {
 
@@ -71,6 +72,37 @@ TrackingTrial fly_tracking_trial(const SimParams& sim, const planning::FlightCon
   }
   const double worst = p.margin * std::max(out.max_cross_track_m, out.max_altitude_error_m);
   out.needed_clearance_m = 0.5 * std::ceil(2.0 * worst);
+  return out;
+}
+
+AircraftPlanning plan_for_aircraft(const SimParams& sim, const planning::FlightConstraints& asked, double straight_line_m,
+                                   double start_altitude_m, double start_height_agl_m, bool keep_asked) {
+  AircraftPlanning out;
+  out.flight = asked;
+  out.holdable_turn_radius_m = std::ceil(vehicle::holdable_turn_radius_m(
+      sim.autopilot, sim.wind.steady_ned_mps.head<2>().norm(),
+      sim.model == vehicle::ModelKind::kSixDof ? &sim.airframe : nullptr));
+  out.holds_no_turn = !std::isfinite(out.holdable_turn_radius_m);
+  if (asked.turn_radius_m < out.holdable_turn_radius_m && !keep_asked) {
+    out.flight.turn_radius_m = out.holdable_turn_radius_m;
+    out.radius_raised = true;
+  }
+  planning::FlightConstraints trial_flight = out.flight;
+  if (trial_flight.altitude_m == 0.0) trial_flight.altitude_m = start_altitude_m;
+  if (trial_flight.height_agl_m == 0.0) trial_flight.height_agl_m = start_height_agl_m;
+  TrackingTrialParams p;
+  p.course_m = std::clamp(kPathPerStraightLine * straight_line_m, 500.0, 1.0e6);
+  out.trial = fly_tracking_trial(sim, trial_flight, p);
+  if (out.trial.status != SimStatus::kOk) {
+    out.status = out.trial.status;
+    out.message = out.trial.message;
+    return out;
+  }
+  if (out.trial.needed_clearance_m > asked.clearance_m && out.trial.needed_clearance_m <= kLargestTrialClearanceM &&
+      !keep_asked) {
+    out.flight.clearance_m = out.trial.needed_clearance_m;
+    out.clearance_raised = true;
+  }
   return out;
 }
 

@@ -48,4 +48,28 @@ struct TrackingTrial {
 TrackingTrial fly_tracking_trial(const SimParams& sim, const planning::FlightConstraints& flight,
                                  const TrackingTrialParams& p = {});
 
+// The constraints to plan with for the aircraft that flies them, as `mavoid fly` and the city
+// campaign plan: at least the turn radius it holds downwind in the steady wind
+// (vehicle::holdable_turn_radius_m, rounded up to the metre), and at least the clearance its
+// tracking trial needs, unless keep_asked. The trial flies the raised radius on a course
+// kPathPerStraightLine times straight_line_m long (at least 500 m); an altitude or height
+// target of 0 (the start's, to the planner) is flown at start_altitude_m or
+// start_height_agl_m. A trial needing more than kLargestTrialClearanceM says the aircraft does
+// not hold a plan at all in these conditions (a 30 m/s updraft carries it away): no clearance
+// helps, and the asked one is kept.
+inline constexpr double kLargestTrialClearanceM = 20.0;
+
+struct AircraftPlanning {
+  SimStatus status = SimStatus::kOk;   // kBadInput: the trial could not fly (message says why)
+  std::string message;
+  planning::FlightConstraints flight;  // to plan with
+  bool holds_no_turn = false;          // the holdable radius is infinite (the asked one is kept)
+  double holdable_turn_radius_m = 0.0;
+  bool radius_raised = false, clearance_raised = false;
+  TrackingTrial trial;
+};
+
+AircraftPlanning plan_for_aircraft(const SimParams& sim, const planning::FlightConstraints& asked, double straight_line_m,
+                                   double start_altitude_m, double start_height_agl_m, bool keep_asked);
+
 }  // namespace mavoid::sim
