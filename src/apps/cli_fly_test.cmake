@@ -70,28 +70,44 @@ foreach(s ${scenarios})
   endif()
 endforeach()
 
-# The reactive scenarios (paper §IV-VI): each pop-up is seen, avoided and the mission resumed.
+# The reactive scenarios (paper §IV-VI): each pop-up is seen and avoided, on a triangle side
+# trackable in time or by a mission replanned in flight round it.
 foreach(name fig10 fig12 paper-city-popups paper-city-small)
   file(READ ${OUT}/scenario-${name}/summary.json summary)
   string(JSON collided GET "${summary}" collided)
   string(JSON completed GET "${summary}" completed)
   string(JSON avoidances GET "${summary}" avoidances)
   string(JSON resumes GET "${summary}" resumes)
+  string(JSON replans GET "${summary}" replans)
   string(JSON n_popups LENGTH "${summary}" popups)
   string(JSON untrackable GET "${summary}" untrackable_avoidances)
-  # One avoidance and one resume per pop-up, each begun on a side trackable in time.
-  if(collided OR NOT completed OR NOT avoidances EQUAL n_popups OR NOT resumes EQUAL n_popups OR n_popups EQUAL 0
-     OR NOT untrackable EQUAL 0)
+  math(EXPR handled "${avoidances} + ${replans}")
+  if(collided OR NOT completed OR handled LESS n_popups OR n_popups EQUAL 0 OR NOT untrackable EQUAL 0)
     message(FATAL_ERROR "scenario ${name}: collided ${collided}, completed ${completed}, ${avoidances} avoidances, "
-                        "${resumes} resumes and ${untrackable} untrackable for ${n_popups} pop-ups")
+                        "${replans} replans and ${untrackable} untrackable for ${n_popups} pop-ups")
   endif()
-  file(STRINGS ${OUT}/scenario-${name}/events.jsonl decisions REGEX "\"decision\":\"avoid\".*\"chosen\":[{]")
-  if(NOT decisions)
-    message(FATAL_ERROR "scenario ${name}: no avoid decision with its chosen side in events.jsonl")
+  # The paper's own figures, on open ground or over low buildings, are the triangles' alone:
+  # one avoidance and one resume per pop-up, no replan.
+  if(name MATCHES "^fig1" AND (NOT avoidances EQUAL n_popups OR NOT resumes EQUAL n_popups OR NOT replans EQUAL 0))
+    message(FATAL_ERROR "scenario ${name}: ${avoidances} avoidances, ${resumes} resumes, ${replans} replans for ${n_popups} pop-ups")
   endif()
   file(READ ${OUT}/scenario-${name}/ground_track.svg svg)
-  if(NOT svg MATCHES "class=\"popup\"" OR NOT svg MATCHES "avoid-side chosen")
-    message(FATAL_ERROR "scenario ${name}: ground_track.svg shows no pop-up or no side flown")
+  if(NOT svg MATCHES "class=\"popup\"")
+    message(FATAL_ERROR "scenario ${name}: ground_track.svg shows no pop-up")
+  endif()
+  if(avoidances GREATER 0)
+    file(STRINGS ${OUT}/scenario-${name}/events.jsonl decisions REGEX "\"decision\":\"avoid\".*\"chosen\":[{]")
+    if(NOT decisions OR NOT svg MATCHES "avoid-side chosen")
+      message(FATAL_ERROR "scenario ${name}: no avoid decision with its chosen side in events.jsonl, or no side flown in the picture")
+    endif()
+  endif()
+  if(replans GREATER 0)
+    # The replan's record: the mission before and after, and the prisms round the laser points.
+    file(STRINGS ${OUT}/scenario-${name}/events.jsonl decisions
+         REGEX "\"decision\":\"replan\".*\"mission_after_nea_m\":[[].*\"obstacle_footprints_ne_m\":[[][[]")
+    if(NOT decisions OR NOT svg MATCHES "class=\"replan-path\"" OR NOT svg MATCHES "class=\"replan-prism\"")
+      message(FATAL_ERROR "scenario ${name}: a replan without its record in events.jsonl or its path in the picture")
+    endif()
   endif()
 endforeach()
 # The small airframe by name, from the scenario and from the command line.

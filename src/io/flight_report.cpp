@@ -161,6 +161,29 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     } else {
       o["chosen"] = nullptr;
     }
+    if (d.decision.replan_tried) {
+      // The replan in flight: the prisms round the laser points, the mission before and the
+      // one found (null when none was).
+      ojson replan;
+      replan["cause"] = vehicle::to_string(d.decision.replan_cause);
+      replan["status"] = vehicle::to_string(d.decision.replan_status);
+      replan["iterations"] = d.decision.replan_iterations;
+      auto path = [](const std::vector<Vec3>& w) {
+        ojson a = ojson::array();
+        for (const Vec3& p : w) a.push_back(ned_alt(p));
+        return a;
+      };
+      replan["mission_before_nea_m"] = path(d.mission_before);
+      replan["mission_after_nea_m"] = d.mission_after.empty() ? ojson(nullptr) : path(d.mission_after);
+      ojson prisms = ojson::array();
+      for (const world::Building& b : d.replan_obstacles) {
+        ojson footprint = ojson::array();
+        for (const Vec2& v : b.footprint.vertices) footprint.push_back(ne(v));
+        prisms.push_back(std::move(footprint));
+      }
+      replan["obstacle_footprints_ne_m"] = std::move(prisms);
+      o["replan"] = std::move(replan);
+    }
   }
 }
 
@@ -247,6 +270,8 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["untrackable_avoidances"] = s.untrackable;
   o["untrackable_switches"] = s.untrackable_switches;
   o["blocked_decisions"] = s.blocked;
+  o["replans"] = s.replans;
+  o["replans_failed"] = s.replans_failed;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
   o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();

@@ -34,6 +34,8 @@ constexpr const char* kHitObstacleColour = "#e00000";
 constexpr const char* kHitKnownColour = "#7a7a7a";
 constexpr const char* kHitBelowColour = "#4fc3f7";
 constexpr const char* kResumeColour = "#1b7f3a";
+constexpr const char* kReplanColour = "#00a86b";    // a mission replanned in flight
+constexpr const char* kPrismColour = "#c2185b";     // the prisms round laser points it planned round
 constexpr std::size_t kAllDecisionsUpTo = 20;       // more than this: details for the first few only
 constexpr std::size_t kDetailedDecisions = 6;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -187,8 +189,57 @@ const char* decision_class(vehicle::ReactiveDecision::Kind k) {
     case vehicle::ReactiveDecision::Kind::kResume: return "resume";
     case vehicle::ReactiveDecision::Kind::kUntrackable: return "untrackable";
     case vehicle::ReactiveDecision::Kind::kBlocked: return "blocked";
+    case vehicle::ReactiveDecision::Kind::kReplan: return "replan";
   }
   return "other";
+}
+
+// The replans in flight: the prisms each planned round (outlined), the mission it left (thin,
+// dashed) and the one it flew (bold), from the decision on. Returns what it drew.
+struct ReplanDrawn {
+  bool prisms = false, paths = false, left = false;
+};
+ReplanDrawn draw_replans(std::string& out, const MapView& v, const sim::FlightResult& r) {
+  ReplanDrawn drawn;
+  std::string prisms, left, flown;
+  auto polyline = [&](const std::vector<Vec3>& w) {
+    std::string pts;
+    for (const Vec3& p : w)
+      if (finite(geometry::horizontal(p))) pts += (pts.empty() ? "" : " ") + v.xy(geometry::horizontal(p));
+    return pts;
+  };
+  for (const sim::DecisionRecord& d : r.decisions) {
+    if (!d.decision.replan_tried) continue;
+    for (const world::Building& b : d.replan_obstacles) {
+      std::string pts;
+      for (const Vec2& q : b.footprint.vertices)
+        if (finite(q)) pts += (pts.empty() ? "" : " ") + v.xy(q);
+      if (pts.empty()) continue;
+      prisms += fmt::format("<polygon class=\"replan-prism\" points=\"{}\"/>\n", pts);
+      drawn.prisms = true;
+    }
+    if (d.mission_after.size() >= 2) {
+      left += fmt::format("<polyline class=\"replan-left\" points=\"{}\"><title>t = {} s: the mission before the replan"
+                          "</title></polyline>\n",
+                          polyline(d.mission_before), num(d.decision.t_s, 1));
+      flown += fmt::format("<polyline class=\"replan-path\" points=\"{}\"><title>t = {} s: replanned round {} laser points, "
+                           "{} waypoints</title></polyline>\n",
+                           polyline(d.mission_after), num(d.decision.t_s, 1), d.replan_obstacles.size(), d.mission_after.size());
+      drawn.paths = drawn.left = true;
+    }
+  }
+  if (!prisms.empty())
+    out += fmt::format("<g id=\"replan-prisms\" fill=\"{0}\" fill-opacity=\"0.08\" stroke=\"{0}\" stroke-width=\"0.8\" "
+                       "stroke-opacity=\"0.6\">\n{1}</g>\n",
+                       kPrismColour, prisms);
+  if (!left.empty())
+    out += fmt::format("<g id=\"replan-left\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.2\" stroke-dasharray=\"2 3\">\n{}</g>\n",
+                       kLegColour, left);
+  if (!flown.empty())
+    out += fmt::format("<g id=\"replan-paths\" fill=\"none\" stroke=\"{}\" stroke-width=\"2.6\" stroke-opacity=\"0.85\" "
+                       "stroke-linejoin=\"round\">\n{}</g>\n",
+                       kReplanColour, flown);
+  return drawn;
 }
 
 bool same_side(const reactive::AvoidanceSide& a, const reactive::AvoidanceSide& b) {
@@ -480,6 +531,7 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
       out += fmt::format("<g id=\"avoid-chosen\" stroke=\"{}\" stroke-width=\"3.4\" stroke-linecap=\"round\">\n{}</g>\n",
                          kAvoidColour, chosen);
   }
+  const ReplanDrawn replans = draw_replans(out, v, r);
   out += "</g>\n";  // map
   frame_map(out, v);
 
@@ -653,6 +705,13 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
                            lg.sx, lg.ly, lg.sx + 30.0, lg.ly, kSideColour),
                "side crossed by a triangle");
     if (drew_resume) lg.entry(lg.dot_symbol("#ffffff", 5, kResumeColour), "resume the mission");
+    if (replans.paths) lg.entry(lg.line_symbol(kReplanColour, 2.6, ""), "mission replanned in flight");
+    if (replans.left) lg.entry(lg.line_symbol(kLegColour, 1.2, "2 3"), "mission it replaced");
+    if (replans.prisms)
+      lg.entry(fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"30\" height=\"14\" fill=\"{}\" fill-opacity=\"0.08\" stroke=\"{}\" "
+                           "stroke-width=\"0.8\"/>\n",
+                           lg.sx, lg.ly - 7.0, kPrismColour, kPrismColour),
+               "laser point grown for the replan");
     if (drew_beams)
       lg.entry(fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"1\" "
                            "stroke-opacity=\"0.5\"/>\n",

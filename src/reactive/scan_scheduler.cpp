@@ -40,7 +40,13 @@ ScanAim ScanScheduler::aim_at(const Vec3& target, const AircraftPose& pose, Scan
   return aim;
 }
 
-ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side) {
+double ScanScheduler::look_ahead_m(int k) const {
+  const int steps = std::max(params_.look_ahead_steps, 1);
+  const double frac = steps > 1 ? static_cast<double>(k) / (steps - 1) : 0.0;
+  return params_.look_ahead_min_m + frac * (params_.laser_range_m - params_.look_ahead_min_m);
+}
+
+ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead) {
   const Vec2 here = geometry::horizontal(pose.position_ned_m);
   // Behind the track, not the nose: a crabbing or side-slipping aircraft still flies along its course.
   const bool has_course = std::isfinite(pose.course_rad) && std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0;
@@ -97,9 +103,9 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
   for (int k = 0; k < steps; ++k) {
     const int step = trajectory_step_;
     trajectory_step_ = (trajectory_step_ + 1) % steps;
-    const double frac = steps > 1 ? static_cast<double>(step) / (steps - 1) : 0.0;
-    const double distance = params_.look_ahead_min_m + frac * (params_.laser_range_m - params_.look_ahead_min_m);
-    const Vec2 p = predict_position(here, track_rad, v, pose.roll_rad, distance / v);
+    const double distance = look_ahead_m(step);
+    const bool on_path = params_.follow_path && path_ahead != nullptr && path_ahead[step].allFinite();
+    const Vec2 p = on_path ? path_ahead[step] : predict_position(here, track_rad, v, pose.roll_rad, distance / v);
     target = Vec3{p.x(), p.y(), pose.position_ned_m.z()};
     if (!scanned(target, memory)) break;
   }

@@ -144,9 +144,13 @@ TEST(ReactiveFlight, MappedBuildingsBesideThePathAreKnownAndNotAvoided) {
   // them from its map and flies straight on.
   const world::World map = open_field({box({500, 45}, 40, 40, 60, "east"), box({500, -45}, 40, 40, 60, "west")});
   SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 2);
+  // Eq. 7 as printed: its look-ahead wanders with the bank and meets them; along the path the
+  // trajectory scan would not look their way at all.
+  p.reactive.scan.follow_path = false;
   const FlightResult r = fly(map, straight_north(), p, &map);
   EXPECT_FALSE(r.summary.collided);
   EXPECT_EQ(r.summary.avoidances, 0u);
+  EXPECT_EQ(r.summary.replans, 0u);
   EXPECT_EQ(r.summary.obstacle_returns, 0u);
   std::size_t known = 0;
   for (const LaserRecord& l : r.laser) known += l.seen_as == vehicle::ReturnKind::kKnown ? 1 : 0;

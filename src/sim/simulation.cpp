@@ -200,6 +200,8 @@ std::string Simulation::init() {
   next_telemetry_s_ = params_.telemetry_period_s;
   next_clearance_s_ = params_.clearance_period_s;
   last_piece_ = autopilot_->manager().index();
+  mission_version_ = autopilot_->status().mission_version;
+  flown_waypoints_ = autopilot_->mission_waypoints();
   return {};
 }
 
@@ -243,6 +245,12 @@ bool Simulation::step() {
 
   // Path-manager transitions.
   const vehicle::PathManager& manager = autopilot_->manager();
+  if (autopilot_->status().mission_version != mission_version_) {
+    // Replanned in flight: the new mission's pieces from its first.
+    mission_version_ = autopilot_->status().mission_version;
+    flown_waypoints_ = autopilot_->mission_waypoints();
+    last_piece_ = manager.index();
+  }
   while (last_piece_ < manager.index()) {
     const auto& ended = manager.pieces()[last_piece_];
     ++last_piece_;
@@ -337,7 +345,7 @@ bool Simulation::step() {
   }
   if (manager.finished()) {
     summary.completed = true;
-    summary.waypoints_reached = mission_.waypoints.size() - 1;
+    summary.waypoints_reached = flown_waypoints_.size() - 1;
     finish("finished", EventKind::kFinished);
     return false;
   }
@@ -356,13 +364,20 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
     if (autopilot_->last_return() == vehicle::ReturnKind::kObstacle) ++summary.obstacle_returns;
   }
   const vehicle::ReactiveGuidance* reactive = autopilot_->reactive();
-  if (!reactive || reactive->decision_count() == decisions_seen_) return;
+  if (!reactive) return;
+  summary.replans_failed = reactive->replans_run() - summary.replans;
+  if (reactive->decision_count() == decisions_seen_) return;
   decisions_seen_ = reactive->decision_count();
   const vehicle::ReactiveDecision& d = reactive->last_decision();
-  DecisionRecord rec{d, {}, {}};
+  DecisionRecord rec{d, {}, {}, {}, {}, {}};
   if (d.kind != vehicle::ReactiveDecision::Kind::kResume) {
     rec.points = reactive->points();
-    rec.sides = reactive->sides();
+    if (d.kind != vehicle::ReactiveDecision::Kind::kReplan) rec.sides = reactive->sides();
+  }
+  if (d.replan_tried) {
+    rec.mission_before = flown_waypoints_;
+    rec.replan_obstacles = reactive->last_replan().obstacles;
+    if (d.kind == vehicle::ReactiveDecision::Kind::kReplan) rec.mission_after = autopilot_->mission_waypoints();
   }
   switch (d.kind) {
     case vehicle::ReactiveDecision::Kind::kAvoid: ++summary.avoidances; break;
@@ -370,6 +385,10 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
     case vehicle::ReactiveDecision::Kind::kSwitch: summary.untrackable_switches += d.side.trackable ? 0 : 1; break;
     case vehicle::ReactiveDecision::Kind::kResume: ++summary.resumes; break;
     case vehicle::ReactiveDecision::Kind::kBlocked: ++summary.blocked; break;
+    case vehicle::ReactiveDecision::Kind::kReplan:
+      ++summary.replans;
+      --summary.replans_failed;
+      break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {
@@ -379,6 +398,14 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
   std::string detail;
   if (d.kind == vehicle::ReactiveDecision::Kind::kResume) {
     detail = "obstacles behind: back to the mission path";
+  } else if (d.kind == vehicle::ReactiveDecision::Kind::kReplan) {
+    const vehicle::ReplanResult& r = reactive->last_replan();
+    detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "
+                         "mission at its waypoint {}",
+                         d.replan_cause == vehicle::ReactiveDecision::ReplanCause::kStreet
+                             ? "no triangle side clear of the map in this street"
+                             : "no side both clear of the map and trackable",
+                         r.obstacles.size(), r.iterations, r.waypoints.size(), r.rejoin_waypoint);
   } else {
     detail = fmt::format("{} points within reach, {} sides: {} crossed, {} not trackable in time", d.points_considered,
                          rec.sides.size(), crossed, untrackable);
@@ -386,6 +413,8 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
       detail += fmt::format("; flying the {} side from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), tracked from {:.0f} m ({})",
                             d.side.side < 0 ? "left" : "right", d.side.apex.x(), d.side.apex.y(), d.side.end.x(),
                             d.side.end.y(), d.side.cost_m, d.side.case_one ? "case 1" : "case 2");
+    if (d.replan_tried)
+      detail += fmt::format("; a replan was tried first and found none ({})", vehicle::to_string(d.replan_status));
   }
   result_.events.push_back({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg,
                             std::move(detail), result_.decisions.size()});
@@ -411,7 +440,7 @@ void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   row.altitude_cmd_m = steps_ == 0 ? manager.pieces().front().start_alt_m : st.altitude_cmd_m;
   row.course_cmd_rad = st.course_cmd_rad;
   row.roll_cmd_rad = st.roll_cmd_rad;
-  row.active_waypoint = manager.finished() ? mission_.waypoints.size() - 1 : manager.current().leg;
+  row.active_waypoint = manager.finished() ? flown_waypoints_.size() - 1 : manager.current().leg;
   row.path_kind = st.path_kind;
   row.clearance_m = last_clearance_m_;
   row.terrain_height_m = world_.terrain().height_at(geometry::horizontal(s.position_ned_m));
@@ -596,7 +625,7 @@ Vec2 point_along(const std::vector<Vec3>& waypoints, double fraction) {
 }
 
 world::World with_popups(const world::World& map, const std::vector<PopupBox>& popups) {
-  std::vector<world::Building> buildings = map.buildings();
+  std::vector<world::Building> buildings;
   for (std::size_t i = 0; i < popups.size(); ++i) {
     const PopupBox& p = popups[i];
     const Vec2 half{0.5 * p.width_n_m, 0.5 * p.width_e_m};
@@ -609,7 +638,7 @@ world::World with_popups(const world::World& map, const std::vector<PopupBox>& p
     b.id = p.id.empty() ? fmt::format("popup {}", i + 1) : p.id;
     buildings.push_back(std::move(b));
   }
-  return world::World(map.bounds(), map.terrain(), std::move(buildings), map.origin());
+  return map.with_buildings(buildings);
 }
 
 }  // namespace mavoid::sim

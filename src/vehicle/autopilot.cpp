@@ -186,9 +186,21 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   const std::string error = manager_.load(waypoints, flight.turn_radius_m, flight.kappa,
                                           flight.has_start_heading() ? flight.start_heading_rad
                                                                      : std::numeric_limits<double>::quiet_NaN());
+  const std::uint32_t version = status_.mission_version;
   status_ = {};
+  status_.mission_version = version + 1;
   course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
+  if (error.empty()) mission_waypoints_ = waypoints;
   return error;
+}
+
+bool Autopilot::replace_mission(const std::vector<Vec3>& waypoints, double course_rad) {
+  PathManager fresh;
+  if (!fresh.load(waypoints, flight_.turn_radius_m, flight_.kappa, course_rad).empty()) return false;
+  manager_ = std::move(fresh);
+  mission_waypoints_ = waypoints;
+  ++status_.mission_version;
+  return true;
 }
 
 // Step 1's psi_d. On a leg it is the vector field's course toward it. On a corner's arc that
@@ -225,9 +237,7 @@ reactive::AircraftPose Autopilot::pose() const {
 
 reactive::ScanAim Autopilot::laser_aim() {
   if (!reactive_) return {};
-  const bool on_mission = !manager_.pieces().empty() && !manager_.finished();
-  const FollowPath* path = on_mission ? &manager_.current().path : nullptr;
-  return reactive_->aim(pose(), path);
+  return reactive_->aim(pose(), &manager_);
 }
 
 ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
@@ -270,8 +280,23 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
     // course just commanded toward the mission path (step 1).
     if (r.laser.fresh) {
       last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+      ReplanRequest plan;
+      plan.mission = &mission_waypoints_;
+      plan.next_waypoint = manager_.finished() ? mission_waypoints_.size() : manager_.current().leg;
+      plan.flight = flight_;
       reactive_->decide(pose(), e.course_rad(), desired_course_for_avoidance(fc, p, e), manager_, altitude_cmd,
-                        r.laser.t_s);
+                        r.laser.t_s, &plan);
+      if (const std::vector<Vec3>* replanned = reactive_->take_new_mission();
+          replanned && replace_mission(*replanned, e.course_rad()) && !manager_.finished()) {
+        // The new mission from this step on: its first piece is the corner from the course.
+        path = manager_.current().path;
+        altitude_cmd = flight_.mode == planning::AltitudeMode::kConstantHeight && e.agl_valid
+                           ? altitude_cmd
+                           : manager_.altitude_cmd_m(p, &gradient);
+        status_.leg = manager_.current().leg;
+        status_.corner_piece = manager_.current().corner_piece;
+        fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+      }
     }
     status_.avoiding = reactive_->avoiding() && !manager_.finished();
     if (status_.avoiding) {

@@ -181,6 +181,21 @@ double PathManager::distance_ahead_m(const Vec2& point, const Vec2& position, do
   return nearest;
 }
 
+bool PathManager::point_ahead(const Vec2& position, double distance_m, Vec2* out) const {
+  if (finished()) return false;
+  double remaining = distance_m + progress_m(position);
+  for (std::size_t i = index_; i < pieces_.size(); ++i) {
+    const ManagedPiece& piece = pieces_[i];
+    if (remaining <= piece.length_m) {
+      const double f = piece.length_m > 1e-9 ? remaining / piece.length_m : 1.0;
+      *out = piece.is_arc ? piece.arc.at(f) : Vec2(piece.segment.a + f * (piece.segment.b - piece.segment.a));
+      return true;
+    }
+    remaining -= piece.length_m;
+  }
+  return false;
+}
+
 int PathManager::update(const Vec2& p, double lead_m) {
   int switches = 0;
   while (index_ < pieces_.size()) {

@@ -37,6 +37,7 @@ std::string validate(const ReactiveParams& p) {
   }
   if (!std::isfinite(p.map_clearance_m) || p.map_clearance_m > 100.0)
     return fmt::format("reactive.map_clearance_m = {} is out of range (negative for the mission's, up to 100]", p.map_clearance_m);
+  if (std::string m = validate(p.replan); !m.empty()) return m;
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
   if (!std::isfinite(p.resume_margin_m) || p.resume_margin_m > 1000.0)
@@ -62,6 +63,16 @@ const char* to_string(ReactiveDecision::Kind kind) {
     case ReactiveDecision::Kind::kResume: return "resume";
     case ReactiveDecision::Kind::kUntrackable: return "untrackable";
     case ReactiveDecision::Kind::kBlocked: return "blocked";
+    case ReactiveDecision::Kind::kReplan: return "replan";
+  }
+  return "?";
+}
+
+const char* to_string(ReactiveDecision::ReplanCause cause) {
+  switch (cause) {
+    case ReactiveDecision::ReplanCause::kNone: return "none";
+    case ReactiveDecision::ReplanCause::kStreet: return "street";
+    case ReactiveDecision::ReplanCause::kNoSide: return "no_side";
   }
   return "?";
 }
@@ -85,9 +96,20 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
   avoidance_path_.reserve(3);
   avoidance_waypoints_.reserve(3);
   points_.reserve(params.point_capacity);
+  path_ahead_.resize(static_cast<std::size_t>(std::max(scheduler_.params().look_ahead_steps, 1)));
+  if (map_ && p_.replan.enabled) {
+    ReplanParams replan = p_.replan;
+    if (replan.obstacle_half_width_m < 0.0)
+      replan.obstacle_half_width_m = std::max(0.5 * p_.avoidance.triangle_width_m + 1.0 - p_.map_clearance_m, 2.0);
+    if (replan.obstacle_depth_m < 0.0) replan.obstacle_depth_m = std::max(p_.resume_margin_m, 1.0);
+    p_.replan = replan;
+    replanner_.emplace(replan, *map_, geometry::derive_seed(seed, 7));
+  }
 }
 
-reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, const FollowPath* path) {
+reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, const PathManager* mission) {
+  const bool on_mission = mission && !mission->pieces().empty() && !mission->finished();
+  const FollowPath* path = on_mission ? &mission->current().path : nullptr;
   int preferred_side = 0;
   if (path) {
     // The side of the nearest stored obstacle point's line of sight that the planned path lies on.
@@ -103,6 +125,15 @@ reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, cons
         preferred_side = c > 0.0 ? 1 : (c < 0.0 ? -1 : 0);
       }
     }
+  }
+  const PathManager* followed = avoiding_ ? &avoidance_path_ : (on_mission ? mission : nullptr);
+  if (followed && !followed->finished()) {
+    const Vec2 here = pose.position_ned_m.head<2>();
+    for (std::size_t k = 0; k < path_ahead_.size(); ++k) {
+      if (!followed->point_ahead(here, scheduler_.look_ahead_m(static_cast<int>(k)), &path_ahead_[k]))
+        path_ahead_[k] = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return scheduler_.next(pose, memory_, preferred_side, path_ahead_.data());
   }
   return scheduler_.next(pose, memory_, preferred_side);
 }
@@ -127,6 +158,8 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   // Known and low returns are stored as free beams up to the return: nothing new in the way there.
   point.hit = kind == ReturnKind::kObstacle;
   memory_.add(point);
+  fresh_hit_ = point.hit;
+  if (point.hit) last_hit_ = point.position_ned_m.head<2>();
   return kind;
 }
 
@@ -197,6 +230,58 @@ bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2
          !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, margin, false);
 }
 
+bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const {
+  if (!map_) return false;
+  const Vec2 sight = q - position;
+  if (sight.norm() < 1e-6) return false;
+  const Vec2 u = sight.normalized();
+  const Vec2 n = geometry::right_normal(u);
+  const double half_width = 0.5 * p_.avoidance.triangle_width_m;
+  const Vec2 apex = q - p_.avoidance.triangle_length_m * u;
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  for (const double sign : {-1.0, 1.0}) {
+    // The side's apex, its base corner, and on past it as map_clear() asks of a side.
+    const Vec2 end = q + sign * half_width * n;
+    const Vec2 past = end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
+    if (!map_->segment_obstruction(geometry::Segment2{apex, end}, level, p_.map_clearance_m, false) &&
+        !map_->segment_obstruction(geometry::Segment2{end, past}, level, p_.map_clearance_m, false))
+      return false;
+  }
+  return true;
+}
+
+bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+                                  const ReplanRequest& plan, ReactiveDecision::ReplanCause cause) {
+  if (!replanner_ || t_s < next_replan_t_s_) return false;
+  ReplanRequest request = plan;
+  request.position_ned_m = pose.position_ned_m;
+  request.position_ned_m.z() = -altitude_m;
+  request.course_rad = course_rad;
+  // The new mission's first leg runs straight on along the course for the time it takes to
+  // roll out of the present bank and more (Replanner).
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
+  replan_ = replanner_->replan(request, memory_);
+  ++replans_run_;
+  replan_tried_ = true;
+  replan_cause_ = cause;
+  if (!replan_.found()) {
+    next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
+    return false;
+  }
+  new_mission_ = true;
+  avoiding_ = false;
+  blocked_said_ = false;
+  return true;
+}
+
+const std::vector<Vec3>* ReactiveGuidance::take_new_mission() {
+  if (!new_mission_) return nullptr;
+  new_mission_ = false;
+  return &replan_.waypoints;
+}
+
 const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& position, double altitude_m) const {
   // Ranked: clear of the map's buildings, then trackable in time (step 5), then with its
   // continuation clear of the triangles, then the cheapest (step 6).
@@ -214,7 +299,10 @@ const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& po
 }
 
 bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
-                              const PathManager& mission, double altitude_m, double t_s) {
+                              const PathManager& mission, double altitude_m, double t_s, const ReplanRequest* plan) {
+  const bool fresh_hit = fresh_hit_;
+  fresh_hit_ = false;
+  replan_tried_ = false;
   if (!p_.avoid) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
@@ -229,8 +317,21 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
       decision_.has_side = true;
       decision_.side = *side;
     }
+    if (replan_tried_) {
+      decision_.replan_tried = true;
+      decision_.replan_cause = replan_cause_;
+      decision_.replan_status = replan_.status;
+      decision_.replan_iterations = replan_.iterations;
+    }
     ++decisions_;
     return true;
+  };
+  // A side both clear of the map and trackable in time: the triangles can pass; else a replan.
+  auto good = [&](const reactive::AvoidanceSide* side) {
+    return side && side->trackable && map_clear(*side, position, altitude_m);
+  };
+  auto replan = [&](ReactiveDecision::ReplanCause cause) {
+    return plan && try_replan(pose, course_rad, altitude_m, t_s, *plan, cause);
   };
 
   if (mission.finished()) {
@@ -240,6 +341,15 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
   }
   if (!avoiding_) {
+    // A street: replanned at first sight, up to the laser's range away, while there is room to
+    // turn; the triangles would only see it from 1.25 triangle_length.
+    if (fresh_hit && plan &&
+        mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser_range_m) <=
+            0.5 * p_.avoidance.triangle_width_m &&
+        street_blocked(position, last_hit_, altitude_m) && replan(ReactiveDecision::ReplanCause::kStreet)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
     // Ahead along the mission path, not the course: rejoining it, the course swings toward the
     // path and the points just passed would be "ahead" of it again.
     if (!threat_ahead(position, mission.tangent_at(position), mission, 0.0)) {
@@ -252,6 +362,8 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
     planner_psi_d_rad_ = psi_d_rad;
     const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
+    if (!good(side) && replan(ReactiveDecision::ReplanCause::kNoSide))
+      return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;
@@ -283,6 +395,14 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   // same sign: the other sign is taken only when every side of this one is crossed.
   const reactive::AvoidanceSide* side = choose(flown_.side, position, altitude_m);
   if (!side) side = choose(0, position, altitude_m);
+  // Beside the obstacle a new side's tracking point lies beyond its end (step 5 says no), and on
+  // open ground the paper's switch is right; a side into the map, none, or a late side with
+  // mapped buildings within triangle_width (a street) asks for a replan.
+  const bool street = map_ && map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m),
+                                                p_.avoidance.triangle_width_m) < p_.avoidance.triangle_width_m;
+  if ((!side || !map_clear(*side, position, altitude_m) || (!side->trackable && street)) &&
+      replan(ReactiveDecision::ReplanCause::kNoSide))
+    return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
   if (!side) {
     // Every side crossed (the paper's triangles always leave the outermost two; kept honest):
     // stay on the side flown, and say so once.

@@ -42,7 +42,24 @@ struct World::Index {
 
 World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> buildings,
              std::optional<GeoOrigin> origin)
-    : bounds_(bounds), terrain_(std::move(terrain)), buildings_(std::move(buildings)), origin_(origin) {
+    : bounds_(bounds), terrain_(std::make_shared<const Terrain>(std::move(terrain))), buildings_(std::move(buildings)), origin_(origin) {
+  build_index();
+}
+
+World World::with_buildings(const std::vector<Building>& extra) const {
+  World w;
+  w.bounds_ = bounds_;
+  w.terrain_ = terrain_;
+  w.origin_ = origin_;
+  w.buildings_.reserve(buildings_.size() + extra.size());
+  w.buildings_ = buildings_;
+  w.buildings_.insert(w.buildings_.end(), extra.begin(), extra.end());
+  w.build_index();
+  return w;
+}
+
+void World::build_index() {
+  building_boxes_.clear();
   building_boxes_.reserve(buildings_.size());
   auto index = std::make_shared<Index>();
   for (const Building& b : buildings_) {
@@ -159,8 +176,8 @@ thread_local std::vector<std::uint32_t> g_candidates;
 std::optional<Obstruction> World::segment_obstruction(const Segment2& s, const AltitudeSpan& alt,
                                                       double margin_m, bool include_terrain) const {
   // Terrain first on flat ground (cheap), buildings next.
-  if (include_terrain && terrain_.is_flat()) {
-    if (alt.low() - margin_m < terrain_.flat_height_m()) return Obstruction{Obstruction::Kind::kTerrain};
+  if (include_terrain && terrain_->is_flat()) {
+    if (alt.low() - margin_m < terrain_->flat_height_m()) return Obstruction{Obstruction::Kind::kTerrain};
   }
   std::vector<std::uint32_t>& cand = g_candidates;
   candidates_along(s, margin_m, alt.low() - margin_m, alt.high() + margin_m, cand);
@@ -174,12 +191,12 @@ std::optional<Obstruction> World::segment_obstruction(const Segment2& s, const A
     const double gap = geometry::distance(b.footprint, part);
     if (gap < margin_m || gap == 0.0) return Obstruction{Obstruction::Kind::kBuilding, k};
   }
-  if (include_terrain && !terrain_.is_flat()) {
+  if (include_terrain && !terrain_->is_flat()) {
     if (alt.linear) {
-      if (!terrain_.segment_clear(Vec3(s.a.x(), s.a.y(), -alt.start_alt_m),
+      if (!terrain_->segment_clear(Vec3(s.a.x(), s.a.y(), -alt.start_alt_m),
                                   Vec3(s.b.x(), s.b.y(), -alt.end_alt_m), margin_m))
         return Obstruction{Obstruction::Kind::kTerrain};
-    } else if (terrain_.height_range_along(s.a, s.b).second + margin_m > alt.low()) {
+    } else if (terrain_->height_range_along(s.a, s.b).second + margin_m > alt.low()) {
       return Obstruction{Obstruction::Kind::kTerrain};
     }
   }
@@ -194,7 +211,7 @@ std::optional<Obstruction> World::segment_obstruction(const Vec3& a, const Vec3&
 
 std::optional<Obstruction> World::arc_obstruction(const Arc2& arc, const AltitudeSpan& alt,
                                                   double margin_m, bool include_terrain) const {
-  if (include_terrain && terrain_.is_flat() && alt.low() - margin_m < terrain_.flat_height_m())
+  if (include_terrain && terrain_->is_flat() && alt.low() - margin_m < terrain_->flat_height_m())
     return Obstruction{Obstruction::Kind::kTerrain};
   const Box2 box = arc.bounds();
   std::vector<std::uint32_t>& cand = g_candidates;
@@ -206,7 +223,7 @@ std::optional<Obstruction> World::arc_obstruction(const Arc2& arc, const Altitud
     const double gap = geometry::distance(arc, b.footprint);
     if (gap < margin_m || gap == 0.0) return Obstruction{Obstruction::Kind::kBuilding, k};
   }
-  if (include_terrain && !terrain_.is_flat() && terrain_.max_height_in(box) + margin_m > alt.low())
+  if (include_terrain && !terrain_->is_flat() && terrain_->max_height_in(box) + margin_m > alt.low())
     return Obstruction{Obstruction::Kind::kTerrain};
   return std::nullopt;
 }
@@ -220,7 +237,7 @@ double World::clearance_m(const Vec3& p, double max_search_m) const {
   const Vec2 ne = geometry::horizontal(p);
   const double alt = geometry::altitude_of(p);
   // Terrain counts by its height straight below: the clearance an altitude hold keeps.
-  double best = std::min(max_search_m, std::max(0.0, alt - terrain_.height_at(ne)));
+  double best = std::min(max_search_m, std::max(0.0, alt - terrain_->height_at(ne)));
   std::vector<std::uint32_t>& cand = g_candidates;
   candidates_in(Box2{ne, ne}.inflated(best), cand);
   for (std::uint32_t k : cand) {
@@ -321,7 +338,7 @@ std::optional<double> World::raycast(const Vec3& origin, const Vec3& direction, 
       !origin.allFinite())
     return std::nullopt;
   const Vec3 d = direction / norm;
-  const std::optional<double> ground = terrain_.raycast(origin, d, max_range_m);
+  const std::optional<double> ground = terrain_->raycast(origin, d, max_range_m);
   double best = ground ? *ground : max_range_m;
   bool building_hit = false;
   if (!index_ || index_->cols == 0) return ground;

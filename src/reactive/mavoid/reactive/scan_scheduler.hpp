@@ -27,6 +27,11 @@ struct ScanParams {
   double behind_margin_m = 10.0;        // points this far behind the aircraft are forgotten
   double revisit_radius_m = 5.0;        // a point this close to a missed beam counts as scanned
   double path_side_bias = 0.75;         // chance of the planned path's side when no neighbour decides
+  // Beyond the paper: where the caller gives the path it follows, the trajectory scan looks at
+  // the points on it at the look-ahead distances, so that before a corner it looks along the
+  // next leg, where the aircraft will fly, not along eq. 7's continuation of the current turn
+  // (or straight on into the building at the street's end). false: eq. 7 only, as printed.
+  bool follow_path = true;
   double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
   double elevation_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
   double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
@@ -58,7 +63,11 @@ class ScanScheduler {
   // The next shot. Forgets points behind the aircraft (the only change it makes to memory).
   // preferred_side: the planned path's side of the nearest obstacle point's line of sight
   // (+1 right, -1 left, 0 unknown).
-  ScanAim next(const AircraftPose& pose, PointMemory& memory, int preferred_side);
+  // path_ahead: when given, look_ahead_steps points on the path followed, at look_ahead_m(k)
+  // beyond the aircraft's place on it (non-finite where the path has ended).
+  ScanAim next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead = nullptr);
+  // The trajectory scan's k-th look-ahead distance (k in [0, look_ahead_steps)).
+  [[nodiscard]] double look_ahead_m(int k) const;
   // Stores what a shot found: the point hit, or the end of the beam that returned nothing.
   static void record(const AircraftPose& pose, const GimbalAngles& fired, bool hit, double range_m, double t_s,
                      std::uint32_t shot, double laser_range_m, PointMemory& memory);

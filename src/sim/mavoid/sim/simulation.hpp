@@ -129,6 +129,10 @@ struct DecisionRecord {
   vehicle::ReactiveDecision decision;
   std::vector<Vec2> points;
   std::vector<reactive::AvoidanceSide> sides;
+  // A replan in flight (kReplan, or a decision that tried one): the mission before and after
+  // (after is empty when none was found) and the prisms planned round.
+  std::vector<Vec3> mission_before, mission_after;
+  std::vector<world::Building> replan_obstacles;
 };
 
 struct Collision {
@@ -153,6 +157,8 @@ struct FlightSummary {
   std::size_t untrackable = 0;      // avoidances begun on a side step 5 said cannot be tracked in time
   std::size_t untrackable_switches = 0;  // switches, while avoiding, onto such a side
   std::size_t blocked = 0;          // decisions that found no side to fly
+  std::size_t replans = 0;          // new missions planned in flight round the obstacles found
+  std::size_t replans_failed = 0;   // replans run that found none
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
   double time_avoiding_s = 0.0;
   std::size_t laser_shots = 0;
@@ -266,6 +272,8 @@ class Simulation {
   double cross_track_sq_sum_ = 0.0;
   std::uint64_t cross_track_count_ = 0;
   std::size_t last_piece_ = 0;
+  std::uint32_t mission_version_ = 0;
+  std::vector<Vec3> flown_waypoints_;  // the mission the autopilot flies now (replans change it)
   Vec3 last_position_{Vec3::Zero()};
   vehicle::ActuatorCommands last_commands_;
 };

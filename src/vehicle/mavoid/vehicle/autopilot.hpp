@@ -145,6 +145,9 @@ struct AutopilotStatus {
   double altitude_cmd_m = 0.0;
   std::uint32_t switches = 0;      // count of path-manager transitions so far
   bool avoiding = false;           // flying round a pop-up obstacle (the reactive planner's path)
+  // Counts the missions loaded: load_mission's and those the aircraft replanned in flight
+  // (ReactiveGuidance, kReplan), whose waypoints mission_waypoints() then holds.
+  std::uint32_t mission_version = 0;
 };
 
 class Autopilot {
@@ -159,6 +162,8 @@ class Autopilot {
   [[nodiscard]] const AutopilotStatus& status() const { return status_; }
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
   [[nodiscard]] const PathManager& manager() const { return manager_; }
+  // The mission flown now: as loaded, or as replanned in flight.
+  [[nodiscard]] const std::vector<Vec3>& mission_waypoints() const { return mission_waypoints_; }
 
   // The reactive planner of paper §IV in the loop (ReactiveGuidance): after enable_reactive,
   // laser_aim() says where to point the beam for the next shot, update() stores each fresh
@@ -180,6 +185,7 @@ class Autopilot {
   PathManager manager_;
   PathFollower follower_;
   planning::FlightConstraints flight_;
+  std::vector<Vec3> mission_waypoints_;
   AutopilotStatus status_;
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
@@ -187,6 +193,9 @@ class Autopilot {
   std::optional<ReactiveGuidance> reactive_;
   ReturnKind last_return_ = ReturnKind::kMiss;
   [[nodiscard]] reactive::AircraftPose pose() const;
+  // Flies a mission replanned in flight from where the aircraft is, on its course; the loops'
+  // states are kept. False (and the mission unchanged) when it cannot be loaded.
+  bool replace_mission(const std::vector<Vec3>& waypoints, double course_rad);
   [[nodiscard]] double desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
                                                     const NavigationEstimate& e) const;
 };

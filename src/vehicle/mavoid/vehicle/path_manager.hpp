@@ -56,6 +56,9 @@ class PathManager {
   // horizon_m of their length beyond the aircraft's position is covered (infinity when
   // finished): is an obstacle on the path ahead?
   [[nodiscard]] double distance_ahead_m(const Vec2& point_ne_m, const Vec2& position_ne_m, double horizon_m) const;
+  // The point distance_m further along the pieces than the position's place on the current
+  // piece (what the trajectory scan looks at); false past the last piece.
+  bool point_ahead(const Vec2& position_ne_m, double distance_m, Vec2* out) const;
   // How far along the current piece the position is (projected, within the piece), metres.
   [[nodiscard]] double progress_m(const Vec2& position_ne_m) const;
   // The current piece's direction of travel at the position (unit; the arc's tangent there).

@@ -27,17 +27,25 @@
 //    triangles; then the cheapest (step 6).
 //  - When no side can be tracked in time (step 5 drops them all), the cheapest uncrossed side is
 //    flown anyway and the decision says so: steering away late beats flying on into the obstacle.
+//  - Replanning in flight (beyond the paper; Replanner): with the mission's waypoints given to
+//    decide(), the aircraft replans from where it is round the obstacles found, and flies the new
+//    mission instead of the triangles, (a) at once when a fresh obstacle return within the laser's
+//    range lies on the mission's path where neither triangle side round it is clear of the map
+//    (a street narrower than the triangles), and (b) when the six steps leave no side that is
+//    both clear of the map and trackable in time. Only when no replan is found is the side flown.
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "mavoid/reactive/avoidance.hpp"
 #include "mavoid/reactive/point_memory.hpp"
 #include "mavoid/reactive/scan_scheduler.hpp"
 #include "mavoid/vehicle/path_manager.hpp"
+#include "mavoid/vehicle/replanner.hpp"
 #include "mavoid/vehicle/sensors.hpp"
 #include "mavoid/world/world.hpp"
 
@@ -56,6 +64,10 @@ struct ReactiveParams {
   // A side is clear of the map when it keeps this far from its buildings (negative: the
   // mission's clearance in a simulation, else 5 m, the planner's default).
   double map_clearance_m = -1.0;
+  // Replanning in flight; its prisms default to half_width triangle_width/2 + 1 m less the
+  // mission's clearance (at least 2 m) and depth resume_margin_m, so a path planned round a
+  // point keeps it beyond the threat band of triangle_width/2.
+  ReplanParams replan;
 };
 
 std::string validate(const ReactiveParams& p);
@@ -74,7 +86,14 @@ struct ReactiveDecision {
                     // could, or the ones that could run into mapped buildings
     kBlocked,       // no side could be flown: every side crossed (cannot happen with the paper's
                     // triangles; kept honest) or none loads as a path
+    kReplan,        // a new mission planned round the obstacles found (Replanner), flown instead
   } kind = Kind::kAvoid;
+  // Why a replan was run: a street no triangle side can pass (street), or no side both clear
+  // of the map and trackable (no_side); what it found (when tried).
+  enum class ReplanCause { kNone, kStreet, kNoSide } replan_cause = ReplanCause::kNone;
+  bool replan_tried = false;
+  ReplanResult::Status replan_status = ReplanResult::Status::kNoPath;
+  std::size_t replan_iterations = 0;
   double t_s = 0.0;
   Vec2 position_ne_m{Vec2::Zero()};
   double course_rad = 0.0;
@@ -84,22 +103,31 @@ struct ReactiveDecision {
   reactive::AvoidanceSide side;       // the side now flown (when has_side)
 };
 const char* to_string(ReactiveDecision::Kind kind);
+const char* to_string(ReactiveDecision::ReplanCause cause);
 
 class ReactiveGuidance {
  public:
   // map: the a priori world the mission was planned in (may be null: every return is new).
   ReactiveGuidance(const ReactiveParams& params, std::uint64_t seed, const world::World* map);
 
-  // Where to point the beam next (§IV.A). path: the mission's current piece, whose side of an
-  // obstacle the dimension scan favours (may be null).
-  reactive::ScanAim aim(const reactive::AircraftPose& pose, const FollowPath* path);
+  // Where to point the beam next (§IV.A). mission: the mission flown (may be null, or finished),
+  // whose current piece's side of an obstacle the dimension scan favours, and along which (or
+  // along the avoidance path, while avoiding) the trajectory scan looks ahead.
+  reactive::ScanAim aim(const reactive::AircraftPose& pose, const PathManager* mission);
   // Stores a fresh return and says what it was.
   ReturnKind record(const reactive::AircraftPose& pose, const LaserReturn& laser, double altitude_cmd_m);
   // One decision after a fresh return. psi_d_rad: the course the follower commands toward the
   // mission's current piece. Returns true when it made a ReactiveDecision (last_decision()).
   // altitude_m: the commanded altitude, at which sides are checked against the map.
+  // plan: the mission's waypoints, the one flown towards and its constraints, for replanning in
+  // flight (null: the triangles only). Its position and course are the pose's.
   bool decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad, const PathManager& mission,
-              double altitude_m, double t_s);
+              double altitude_m, double t_s, const ReplanRequest* plan = nullptr);
+  // After a kReplan decision: the new mission, once (the caller loads it); null otherwise.
+  const std::vector<Vec3>* take_new_mission();
+  // The last replan run, found or not (its prisms and waypoints).
+  [[nodiscard]] const ReplanResult& last_replan() const { return replan_; }
+  [[nodiscard]] std::uint32_t replans_run() const { return replans_run_; }
   // Advances the avoidance path's pieces (half-plane switching), while avoiding.
   void advance(const Vec2& position_ne_m, double lead_m);
 
@@ -125,6 +153,11 @@ class ReactiveGuidance {
   [[nodiscard]] bool map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const;
   [[nodiscard]] bool continuation_clear(const reactive::AvoidanceSide& side) const;
   [[nodiscard]] Vec2 point_of(const reactive::AvoidanceSide& side) const;
+  // Neither triangle side round the obstacle point q, laid along the line of sight from the
+  // aircraft, is clear of the map's buildings: a street narrower than the triangles.
+  [[nodiscard]] bool street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const;
+  bool try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+                  const ReplanRequest& plan, ReactiveDecision::ReplanCause cause);
   ReactiveParams p_;
   const world::World* map_;
   reactive::ScanScheduler scheduler_;
@@ -134,6 +167,7 @@ class ReactiveGuidance {
   PathManager spare_path_;           // a side is loaded here, then swapped in
   std::vector<Vec3> avoidance_waypoints_;
   std::vector<Vec2> points_;
+  std::vector<Vec2> path_ahead_;     // the trajectory scan's points on the path followed
   bool avoiding_ = false;
   double held_psi_d_rad_ = 0.0;
   double planner_psi_d_rad_ = 0.0;   // the last planner run's
@@ -141,6 +175,15 @@ class ReactiveGuidance {
   Vec2 flown_point_{Vec2::Zero()};   // the obstacle point whose triangle the flown side belongs to
   Vec2 beyond_{Vec2::Zero()};        // where the avoidance path ends, on along psi_d
   bool blocked_said_ = false;
+  std::optional<Replanner> replanner_;
+  ReplanResult replan_;
+  ReactiveDecision::ReplanCause replan_cause_ = ReactiveDecision::ReplanCause::kNone;
+  bool replan_tried_ = false;        // in this decide(): a replan was run
+  bool new_mission_ = false;
+  double next_replan_t_s_ = -std::numeric_limits<double>::infinity();
+  std::uint32_t replans_run_ = 0;
+  bool fresh_hit_ = false;           // the last return was an obstacle point
+  Vec2 last_hit_{Vec2::Zero()};
   ReactiveDecision decision_;
   std::uint32_t decisions_ = 0;
 };

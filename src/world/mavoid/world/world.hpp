@@ -52,9 +52,13 @@ class World {
   World() = default;
   World(WorldBounds bounds, Terrain terrain, std::vector<Building> buildings,
         std::optional<GeoOrigin> origin = std::nullopt);
+  // This world with more buildings: the terrain is shared, not copied (a DEM's posts can be
+  // tens of megabytes), so the aircraft's in-flight replanner and the simulator's pop-ups can
+  // build one cheaply.
+  [[nodiscard]] World with_buildings(const std::vector<Building>& extra) const;
 
   [[nodiscard]] const WorldBounds& bounds() const { return bounds_; }
-  [[nodiscard]] const Terrain& terrain() const { return terrain_; }
+  [[nodiscard]] const Terrain& terrain() const { return *terrain_; }
   [[nodiscard]] const std::vector<Building>& buildings() const { return buildings_; }
   [[nodiscard]] const std::optional<GeoOrigin>& origin() const { return origin_; }
 
@@ -100,6 +104,7 @@ class World {
 
  private:
   struct Index;
+  void build_index();
   // Buildings whose grown bounds might meet the region swept by s widened by margin_m, each
   // once, sorted; cells holding nothing between alt_low_m and alt_high_m are skipped.
   void candidates_along(const geometry::Segment2& s, double margin_m, double alt_low_m,
@@ -109,7 +114,7 @@ class World {
   static constexpr double kHuge = 1e300;
 
   WorldBounds bounds_;
-  Terrain terrain_ = Terrain::flat();
+  std::shared_ptr<const Terrain> terrain_ = std::make_shared<const Terrain>(Terrain::flat());
   std::vector<Building> buildings_;
   std::vector<Box2> building_boxes_;
   std::optional<GeoOrigin> origin_;
