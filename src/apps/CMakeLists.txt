@@ -1,5 +1,6 @@
 # The command-line edge: option parsing and file output over the layers below.
-add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp)
+add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp
+  popup_campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mavoid_apps PUBLIC mavoid_io CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
@@ -36,6 +37,9 @@ if(MAVOID_TESTS)
   add_test(NAME cli.city_campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
            -DOUT=${CMAKE_BINARY_DIR}/cli-city-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_city_campaign_test.cmake)
   set_tests_properties(cli.city_campaign PROPERTIES LABELS cli TIMEOUT 120)
+  add_test(NAME cli.popup_campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
+           -DOUT=${CMAKE_BINARY_DIR}/cli-popup-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_popup_campaign_test.cmake)
+  set_tests_properties(cli.popup_campaign PROPERTIES LABELS cli TIMEOUT 180)
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 180)

@@ -20,6 +20,11 @@ std::unique_ptr<Cli> make_cli() {
       "city-campaign",
       "flights through random paper cities in wind and gusts, per aircraft and autopilot: collisions and tracking errors (§VII.A)");
   add_city_campaign_options(*cli->city_campaign_cmd, cli->city_campaign);
+  cli->popup_campaign_cmd = app.add_subcommand(
+      "popup-campaign",
+      "pop-up towers on planned paths through random cities: the paper's triangles, the path scan and the replan in flight "
+      "beside an oracle that knew the tower");
+  add_popup_campaign_options(*cli->popup_campaign_cmd, cli->popup_campaign);
   harden_numeric_options(app);
   return cli;
 }

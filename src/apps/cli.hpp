@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "campaign_command.hpp"
+#include "popup_campaign_command.hpp"
 #include "fly_command.hpp"
 #include "plan_command.hpp"
 
@@ -18,10 +19,12 @@ struct Cli {
   FlyOptions fly;
   CampaignOptions campaign;
   CityCampaignOptions city_campaign;
+  PopupCampaignOptions popup_campaign;
   CLI::App* plan_cmd = nullptr;
   CLI::App* fly_cmd = nullptr;
   CLI::App* campaign_cmd = nullptr;
   CLI::App* city_campaign_cmd = nullptr;
+  CLI::App* popup_campaign_cmd = nullptr;
 };
 
 // Built on the heap: the options' storage must not move once CLI11 holds pointers to it.

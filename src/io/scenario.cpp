@@ -846,7 +846,7 @@ void read_reactive(const Section& top, Scenario& sc) {
   vehicle::ReactiveParams& p = sc.sim.reactive;
   const Section s(*node, "reactive",
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
-                   "map_tolerance_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
+                   "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
                    "replan_iterations", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
                    "replan_retry_s", "scan_follows_path"});
   s.boolean("scan_follows_path", &p.scan.follow_path);
@@ -862,6 +862,7 @@ void read_reactive(const Section& top, Scenario& sc) {
   s.number("turn_radius_m", &p.avoidance.turn_radius_m, open_closed(0.0, 1000.0));
   s.whole("point_capacity", &p.point_capacity, 1, 100000);
   s.number("map_tolerance_m", &p.map_tolerance_m, open_closed(0.0, 50.0));
+  s.number("map_tolerance_per_m", &p.map_tolerance_per_m, closed(0.0, 0.2));
   s.number("map_clearance_m", &p.map_clearance_m, closed(0.0, 100.0));
   s.number("below_margin_m", &p.below_margin_m, open_closed(0.0, 1000.0));
   s.number("resume_margin_m", &p.resume_margin_m, closed(0.0, 1000.0));

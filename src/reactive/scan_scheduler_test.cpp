@@ -1,6 +1,8 @@
 // The scan scheduler of §IV.A as paper-notes §5 reads it.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 
 #include "mavoid/reactive/scan_scheduler.hpp"
@@ -45,6 +47,35 @@ TEST(ScanScheduler, WithNothingSeenItSweepsThePredictedTrajectory) {
   ScanScheduler t({}, 1);
   t.next(banked, memory, 0);
   EXPECT_GT(t.next(banked, memory, 0).target_ned_m.y(), 0.0);
+}
+
+TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoints) {
+  // A path turning east 100 m ahead: the points given are on it, and the scan aims at each in
+  // turn; where the path has ended (NaN) it falls back on eq. 7; with follow_path off, eq. 7 only.
+  ScanScheduler s({}, 1);
+  PointMemory memory(64);
+  std::vector<Vec2> path;
+  for (int k = 0; k < s.params().look_ahead_steps; ++k) {
+    const double d = s.look_ahead_m(k);
+    path.push_back(d <= 100.0 ? Vec2(d, 0.0) : Vec2(100.0, d - 100.0));
+  }
+  path.back() = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NEAR(s.look_ahead_m(0), 60.0, 1e-9);
+  EXPECT_NEAR(s.look_ahead_m(s.params().look_ahead_steps - 1), 400.0, 1e-9);
+  for (int k = 0; k + 1 < s.params().look_ahead_steps; ++k) {
+    const ScanAim aim = s.next(level_north(), memory, 0, path.data());
+    EXPECT_EQ(aim.purpose, ScanAim::Purpose::kTrajectory);
+    EXPECT_NEAR(aim.target_ned_m.x(), path[k].x(), 1e-9) << k;
+    EXPECT_NEAR(aim.target_ned_m.y(), path[k].y(), 1e-9) << k;
+  }
+  const ScanAim last = s.next(level_north(), memory, 0, path.data());
+  EXPECT_NEAR(last.target_ned_m.x(), 400.0, 1e-6);  // eq. 7 straight on
+  EXPECT_NEAR(last.target_ned_m.y(), 0.0, 1e-6);
+  ScanParams printed;
+  printed.follow_path = false;
+  ScanScheduler t(printed, 1);
+  t.next(level_north(), memory, 0, path.data());
+  EXPECT_NEAR(t.next(level_north(), memory, 0, path.data()).target_ned_m.y(), 0.0, 1e-9);
 }
 
 TEST(ScanScheduler, AlternatesWithTheDimensionScanOnceSomethingIsSeen) {

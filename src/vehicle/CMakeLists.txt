@@ -16,3 +16,4 @@ mavoid_test(autopilot_test autopilot_test.cpp autopilot_6dof_test.cpp)
 mavoid_test(ultrastick_flight_test ultrastick_flight_test.cpp)
 # Its own binary: it replaces the global operator new to count allocations.
 mavoid_test(reactive_guidance_test reactive_guidance_test.cpp)
+mavoid_test(replanner_test replanner_test.cpp)

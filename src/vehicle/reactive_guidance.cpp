@@ -37,6 +37,8 @@ std::string validate(const ReactiveParams& p) {
   }
   if (!std::isfinite(p.map_clearance_m) || p.map_clearance_m > 100.0)
     return fmt::format("reactive.map_clearance_m = {} is out of range (negative for the mission's, up to 100]", p.map_clearance_m);
+  if (!(std::isfinite(p.map_tolerance_per_m) && p.map_tolerance_per_m >= 0.0 && p.map_tolerance_per_m <= 0.2))
+    return fmt::format("reactive.map_tolerance_per_m = {} is out of range [0, 0.2]", p.map_tolerance_per_m);
   if (std::string m = validate(p.replan); !m.empty()) return m;
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
@@ -150,7 +152,8 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   ReturnKind kind = ReturnKind::kMiss;
   if (laser.hit) {
     kind = ReturnKind::kObstacle;
-    if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * p_.map_tolerance_m) <= p_.map_tolerance_m)
+    const double tolerance = p_.map_tolerance_m + p_.map_tolerance_per_m * range;
+    if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * tolerance) <= tolerance)
       kind = ReturnKind::kKnown;
     else if (geometry::altitude_of(point.position_ned_m) < altitude_cmd_m - p_.below_margin_m)
       kind = ReturnKind::kBelow;

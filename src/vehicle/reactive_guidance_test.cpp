@@ -198,6 +198,23 @@ TEST(ReactiveGuidance, AnObstacleJustAfterACornerIsOnThePathAhead) {
   EXPECT_TRUE(g.avoiding());
 }
 
+TEST(PathManager, PointAheadWalksThePiecesFromTheAircraftsPlace) {
+  // A leg north, a 90-degree corner (fillet, r 30 m), a leg east: points at a distance along the
+  // pieces from where the aircraft is on the current one; none past the end.
+  PathManager m;
+  ASSERT_EQ(m.load({Vec3{0, 0, -40}, Vec3{500, 0, -40}, Vec3{500, 500, -40}}, 30.0, 1.0), "");
+  Vec2 q;
+  ASSERT_TRUE(m.point_ahead({100, 3}, 200.0, &q));
+  EXPECT_NEAR(q.x(), 300.0, 1e-9);
+  EXPECT_NEAR(q.y(), 0.0, 1e-9);
+  // Round the corner: the leg ends 30 m before the waypoint, the arc is a quarter circle.
+  const double arc = 0.5 * geometry::kPi * 30.0;
+  ASSERT_TRUE(m.point_ahead({100, 0}, 370.0 + arc + 50.0, &q));
+  EXPECT_NEAR(q.x(), 500.0, 1e-6);
+  EXPECT_NEAR(q.y(), 80.0, 1e-6);
+  EXPECT_FALSE(m.point_ahead({100, 0}, 2000.0, &q));
+}
+
 TEST(PathManager, DistanceAheadCountsTheHorizonFromTheAircraft) {
   PathManager m;
   ASSERT_EQ(m.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}, Vec3{1000, 800, -40}}, 30.0, 1.0), "");
@@ -216,6 +233,13 @@ TEST(ReactiveGuidance, DecisionsAllocateNothing) {
   ReactiveGuidance g(params, 1, &map);
   const PathManager mission = north_mission();
   geometry::Rng rng(3);
+  // With the mission's waypoints for replanning: on open ground the triangles pass, nothing is
+  // replanned, and the loop still allocates nothing.
+  const std::vector<Vec3> waypoints{Vec3{0, 0, -40}, Vec3{1000, 0, -40}};
+  ReplanRequest plan;
+  plan.mission = &waypoints;
+  plan.flight.turn_radius_m = 30.0;
+  plan.flight.altitude_m = 40.0;
   long during = 0;
   int decisions = 0;
   // A pass at an unmapped wall 20 m wide across the path at north 500, hit at random points,
@@ -231,7 +255,7 @@ TEST(ReactiveGuidance, DecisionsAllocateNothing) {
       if (target.x() < north) r.hit = false;  // behind: a miss
       const long before = g_allocations.load();
       g.record(pose, r, 40.0);
-      decisions += g.decide(pose, 0.0, 0.0, mission, 40.0, north / 20.0) ? 1 : 0;
+      decisions += g.decide(pose, 0.0, 0.0, mission, 40.0, north / 20.0, &plan) ? 1 : 0;
       g.advance(pose.position_ned_m.head<2>(), 6.0);
       if (pass == 1) during += g_allocations.load() - before;
       if (g.avoiding()) east = g.avoidance_path().current().path.origin_ne_m.y();
@@ -239,6 +263,7 @@ TEST(ReactiveGuidance, DecisionsAllocateNothing) {
   }
   EXPECT_GE(decisions, 4);  // avoid and resume, twice
   EXPECT_EQ(during, 0);
+  EXPECT_EQ(g.replans_run(), 0u);
 }
 
 }  // namespace

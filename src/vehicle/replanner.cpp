@@ -118,12 +118,20 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
     ++tried;
     // From a point straight ahead on the course; moved on when the first corner's fillet
     // would begin before the aircraft.
+    // First far enough for the sharpest first corner the rules allow; where the way ahead is
+    // shorter than that, from the lead asked, moved on to the first corner's extent.
     const Vec2 along = geometry::unit_from_heading(rq.course_rad);
-    double lead_m = std::max(rq.lead_m, 1.0);
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    const double short_lead_m = std::max(rq.lead_m, 1.0);
+    const double full_lead_m = std::max(short_lead_m, rules.extent_m(flight.max_turn_rad) + 1.0);
+    double lead_m = full_lead_m;
+    for (int attempt = 0; attempt < 4; ++attempt) {
       Vec3 start = here;
       start.head<2>() += lead_m * along;
       start = rules.on_surface(start);
+      if (lead_m > short_lead_m && attempt == 0 && rules.waypoint_ok(here) && !rules.leg_ok(here, start)) {
+        lead_m = short_lead_m;
+        continue;
+      }
       if (!rules.waypoint_ok(here) || !rules.leg_ok(here, start)) {
         out.status = ReplanResult::Status::kStartBlocked;
         out.message = fmt::format("the aircraft, or its course within {:.0f} m, is within the clearance of the map "
@@ -150,6 +158,8 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
       const double extent = rules.extent_m(turn);
       if (extent > lead_m) {
         lead_m = extent + 1.0;
+        out.status = ReplanResult::Status::kNoPath;
+        out.message = fmt::format("the first corner towards waypoint {} needs {:.0f} m of straight flight first", k, extent);
         continue;
       }
       std::vector<Vec3> joined{here};

@@ -59,6 +59,10 @@ struct ReactiveParams {
   std::size_t point_capacity = 256;      // laser points remembered
   bool avoid = true;                     // false: scan and remember, but never leave the mission
   double map_tolerance_m = 3.0;          // a return this close to the a priori map is a known obstacle
+  // ... plus this much per metre of range: an attitude estimate off by a degree puts a return
+  // 400 m away 7 m from the wall it came from. Without it, far returns from mapped walls beside
+  // a street were taken for new obstacles, and even a flight that knew every building replanned.
+  double map_tolerance_per_m = 0.02;
   double below_margin_m = 10.0;          // a return this far below the commanded altitude is flown over
   double resume_margin_m = -1.0;         // negative: triangle_width / 2
   // A side is clear of the map when it keeps this far from its buildings (negative: the

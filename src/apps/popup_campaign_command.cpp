@@ -1,0 +1,267 @@
+#include "popup_campaign_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "mavoid/io/campaign_report.hpp"
+#include "mavoid/io/flight_report.hpp"
+#include "mavoid/sim/popup_campaign.hpp"
+#include "parallel_runs.hpp"
+
+namespace mavoid::apps {
+
+namespace {
+
+using sim::PopupCondition;
+
+std::vector<double> parse_numbers(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+      throw BadInput{fmt::format("{} '{}': '{}' is not a number", option, text, item)};
+    out.push_back(v);
+  }
+  if (out.empty()) throw BadInput{fmt::format("{} '{}': give at least one number", option, text)};
+  return out;
+}
+
+std::vector<PopupCondition> parse_popup_conditions(const std::string& text) {
+  std::vector<PopupCondition> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    bool found = false;
+    for (const PopupCondition c : {PopupCondition::kPaper, PopupCondition::kScan, PopupCondition::kReplan, PopupCondition::kOracle})
+      if (item == sim::to_string(c)) {
+        out.push_back(c);
+        found = true;
+      }
+    if (!found) throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: paper, scan, replan, oracle", text, item)};
+  }
+  if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of paper, scan, replan, oracle", text)};
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string remake_command(const PopupCampaignOptions& o, const sim::PopupOutcome& f) {
+  return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g} --conditions {} --out out/popup-case", o.seed, f.city,
+                     f.fraction, f.width_m, sim::to_string(f.condition));
+}
+
+// --case CITY:FRACTION:WIDTH: one tower flown under each condition asked, every file of a flight.
+int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& p, const std::vector<PopupCondition>& conditions) {
+  const std::vector<double> parts = [&] {
+    std::string text = o.one_case;
+    std::replace(text.begin(), text.end(), ':', ',');
+    return parse_numbers("--case", text);
+  }();
+  if (parts.size() != 3 || parts[0] < 0.0 || parts[0] != std::floor(parts[0]) || parts[0] > 1e6)
+    throw BadInput{fmt::format("--case '{}': give CITY:FRACTION:WIDTH, a city index from 0 and the tower's fraction and width", o.one_case)};
+  sim::PopupCampaignParams one = p;
+  one.fractions = {parts[1]};
+  one.widths_m = {parts[2]};
+  if (std::string why = sim::validate(one); !why.empty()) throw BadInput{"--case: " + why};
+  const sim::PopupCityPlan plan = sim::plan_popup_city(one, static_cast<std::size_t>(parts[0]));
+  if (!plan.planned) throw BadInput{fmt::format("--case '{}': city {} has no mission: {}", o.one_case, plan.city.index, plan.message)};
+  OutputFolder out(o.out_dir, {}, o.force);
+  const sim::PopupBox tower = sim::popup_tower(plan, parts[1], parts[2], p.tower_height_m);
+  for (const PopupCondition c : conditions) {
+    sim::FlightResult r;
+    const sim::PopupOutcome f = sim::run_popup_case(one, plan, parts[1], parts[2], c, &r);
+    const std::string name = sim::to_string(c);
+    if (!f.flown) {
+      if (!o.quiet) std::cout << fmt::format("{}: not flown: {}\n", name, f.message);
+      continue;
+    }
+    io::GroundTrackOptions track;
+    track.title = fmt::format("pop-up campaign, seed {}, city {}, tower {:g} m at {:g} of the path: {}", o.seed, f.city, f.width_m,
+                              f.fraction, name);
+    track.flight_altitude_m = p.altitude_m;
+    track.clearance_m = plan.mission.flight.clearance_m;
+    // The oracle's tower is on its map; the others' is the pop-up they did not know.
+    if (c != PopupCondition::kOracle) track.popups = {tower};
+    const world::World drawn = c == PopupCondition::kOracle ? sim::with_popups(plan.map, {tower}) : plan.map;
+    io::FlightInfo info;
+    out.write(name + "-events.jsonl", io::events_jsonl(r));
+    out.write(name + "-telemetry.csv", io::telemetry_csv(r));
+    out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
+    out.write(name + "-ground_track.svg", io::render_ground_track_svg(drawn, r, r.decisions.empty() || c == PopupCondition::kOracle
+                                                                                   ? std::vector<geometry::Vec3>{}
+                                                                                   : plan.mission.waypoints,
+                                                                      track));
+    if (!o.quiet)
+      std::cout << fmt::format("{}: {}{}, first detection {:.0f} m, {} avoidances, {} replans ({} found none), least clearance {:.1f} m\n",
+                               name, f.completed ? "finished" : "did not finish",
+                               f.collided ? fmt::format(", COLLISION with {}", f.obstacle) : std::string(), f.first_detection_m,
+                               f.avoidances, f.replans, f.replans_failed, f.min_clearance_m);
+  }
+  out.commit();
+  if (!o.quiet) std::cout << "wrote " << out.target().string() << "/CONDITION-{events.jsonl,telemetry.csv,summary.json,ground_track.svg}\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o) {
+  app.add_option("--cities", o.cities, "random cities, the paper's streets in even ones, narrower in odd ones (default 20)");
+  app.add_option("--fractions", o.fractions, "where the tower stands, as fractions of the planned path (default 0.1,...,0.9)");
+  app.add_option("--widths", o.widths, "the square towers' widths, m (default 20,40)");
+  app.add_option("--conditions", o.conditions, "paper, scan, replan and/or oracle (default all four)");
+  app.add_option("--case", o.one_case, "fly one tower, CITY:FRACTION:WIDTH, and write each condition's flight files");
+  app.add_option("--threads", o.threads, "worker threads (default: every core)");
+  app.add_option("--seed", o.seed, "the campaign's seed: cities, winds, plans and every flight's noise follow from it");
+  app.add_option("--out", o.out_dir, "output folder (default out/popup-campaign): new, empty, or an earlier output of mavoid's");
+  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
+  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+}
+
+int run_popup_campaign(const PopupCampaignOptions& o) {
+  return run_command("popup-campaign", [&]() -> int {
+    sim::PopupCampaignParams p;
+    p.cities = o.cities;
+    p.fractions = parse_numbers("--fractions", o.fractions);
+    p.widths_m = parse_numbers("--widths", o.widths);
+    p.seed = o.seed;
+    if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
+    const std::vector<PopupCondition> conditions = parse_popup_conditions(o.conditions);
+    if (!o.one_case.empty()) return run_one_case(o, p, conditions);
+    const unsigned threads = worker_threads(o.threads);
+    OutputFolder out(o.out_dir, {}, o.force);
+
+    // One task per city: its plan and tracking trial are shared by all its towers.
+    const std::size_t per_city = p.fractions.size() * p.widths_m.size() * conditions.size();
+    std::vector<sim::PopupOutcome> outcomes(p.cities * per_city);
+    std::vector<std::string> unplanned(p.cities);
+    const double wall_s = run_on_every_core(
+        p.cities, threads, o.progress && !o.quiet,
+        [&](std::size_t city) {
+          const sim::PopupCityPlan plan = sim::plan_popup_city(p, city);
+          if (!plan.planned) unplanned[city] = plan.message;
+          std::size_t k = city * per_city;
+          for (const double fraction : p.fractions)
+            for (const double width : p.widths_m)
+              for (const PopupCondition c : conditions) outcomes[k++] = sim::run_popup_case(p, plan, fraction, width, c);
+        },
+        [&](std::size_t city, const char* what) { unplanned[city] = what; });
+
+    std::string runs =
+        "city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,obstacle,completed,"
+        "first_detection_m,min_clearance_m,avoidances,replans,replans_failed,flight_time_s\n";
+    for (const sim::PopupOutcome& f : outcomes)
+      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.2f},{},{},{},{:.1f}\n", f.city,
+                          f.street_width_m, f.fraction, f.width_m, f.tower_ne_m.x(), f.tower_ne_m.y(), sim::to_string(f.condition),
+                          f.flown ? 1 : 0, f.collided ? 1 : 0, f.hit_tower ? 1 : 0, f.obstacle, f.completed ? 1 : 0,
+                          f.first_detection_m, f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.flight_time_s);
+
+    // A tower "has a way round" when the oracle, knowing it, found a path: the issue's target
+    // set. Per condition: collisions over all towers flown, and over those with a way round.
+    auto oracle_found = [&](std::size_t i) {
+      const std::size_t base = i - i % conditions.size();
+      for (std::size_t j = 0; j < conditions.size(); ++j)
+        if (conditions[j] == PopupCondition::kOracle) return outcomes[base + j].flown;
+      return true;  // no oracle asked: every tower counts
+    };
+    nlohmann::ordered_json groups = nlohmann::ordered_json::array();
+    std::string table =
+        "| condition | towers flown | collisions | with the tower | with a building | collisions where a way round exists "
+        "(95 % Wilson) | first detection, m: median | replans: found / none |\n|---|---|---|---|---|---|---|---|\n";
+    std::string remakes;
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      std::size_t flown = 0, collisions = 0, tower = 0, round = 0, round_collisions = 0, replans = 0, failed = 0;
+      std::vector<double> detection;
+      for (std::size_t i = c; i < outcomes.size(); i += conditions.size()) {
+        const sim::PopupOutcome& f = outcomes[i];
+        if (!f.flown) continue;
+        ++flown;
+        collisions += f.collided ? 1 : 0;
+        tower += f.hit_tower ? 1 : 0;
+        replans += f.replans;
+        failed += f.replans_failed;
+        if (f.first_detection_m >= 0.0) detection.push_back(f.first_detection_m);
+        if (oracle_found(i)) {
+          ++round;
+          round_collisions += f.collided ? 1 : 0;
+          if (f.collided && conditions[c] != PopupCondition::kPaper && conditions[c] != PopupCondition::kScan)
+            remakes += fmt::format("- {} (city {}, street {:.0f} m, tower {:g} m at {:g}): hit {}\n  `{}`\n",
+                                   sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction, f.obstacle,
+                                   remake_command(o, f));
+        }
+      }
+      double low = 0.0, high = 0.0;
+      io::wilson_interval(round_collisions, round, &low, &high);
+      const double rate = round > 0 ? 100.0 * static_cast<double>(round_collisions) / static_cast<double>(round) : 0.0;
+      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {:.0f} | {} / {} |\n",
+                           sim::to_string(conditions[c]), flown, collisions, tower, collisions - tower, round_collisions, round, rate,
+                           100.0 * low, 100.0 * high, median(detection), replans, failed);
+      groups.push_back({{"condition", sim::to_string(conditions[c])},
+                        {"flown", flown},
+                        {"collisions", collisions},
+                        {"collisions_with_tower", tower},
+                        {"towers_with_a_way_round", round},
+                        {"collisions_where_a_way_round_exists", round_collisions},
+                        {"rate_where_a_way_round_exists", {{"value", round > 0 ? rate / 100.0 : 0.0}, {"wilson95", {low, high}}}},
+                        {"first_detection_median_m", std::isfinite(median(detection)) ? median(detection) : -1.0},
+                        {"replans", replans},
+                        {"replans_failed", failed}});
+    }
+    std::size_t no_city = 0;
+    for (const std::string& m : unplanned) no_city += m.empty() ? 0 : 1;
+    nlohmann::ordered_json doc;
+    doc["campaign"] = "pop-up towers on planned paths through random cities, 6-DOF Aerosonde in wind (issue: avoiding in city streets)";
+    doc["parameters"] = {{"cities", p.cities},
+                         {"fractions", p.fractions},
+                         {"widths_m", p.widths_m},
+                         {"tower_height_m", p.tower_height_m},
+                         {"narrow_street_m", p.narrow_street_m},
+                         {"turn_radius_asked_m", p.turn_radius_m},
+                         {"wind_speed_mps", p.wind_speed_mps},
+                         {"gusts", p.gusts},
+                         {"altitude_m", p.altitude_m},
+                         {"clearance_asked_m", p.clearance_m},
+                         {"triangle_length_m", p.triangle_length_m},
+                         {"triangle_width_m", p.triangle_width_m},
+                         {"seed", p.seed}};
+    doc["cities_without_a_mission"] = no_city;
+    doc["flights"] = outcomes.size();
+    doc["threads"] = threads;
+    doc["wall_time_s"] = wall_s;
+    doc["groups"] = groups;
+    out.write("runs.csv", runs);
+    out.write("summary.json", doc.dump(2) + "\n");
+    out.write("table.md", table);
+    out.write("collisions.md", remakes.empty() ? std::string("No collision of replan or oracle where a way round exists.\n")
+                                               : "Collisions where a way round exists, each with the command that remakes it:\n\n" + remakes);
+    out.commit();
+    if (!o.quiet) {
+      std::cout << fmt::format("{} flights in {:.1f} s on {} threads ({} of {} cities without a mission):\n", outcomes.size(), wall_s,
+                               threads, no_city, p.cities)
+                << table;
+      std::cout << "wrote " << out.target().string() << "/{runs.csv,summary.json,table.md,collisions.md,manifest.json}\n";
+    }
+    return 0;
+  });
+}
+
+}  // namespace mavoid::apps

@@ -1,0 +1,189 @@
+#include "mavoid/sim/popup_campaign.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mavoid/geometry/random.hpp"
+#include "mavoid/planning/rrt.hpp"
+#include "mavoid/sim/tracking_trial.hpp"
+
+namespace mavoid::sim {
+
+namespace {
+// Streams drawn from the campaign seed (geometry::derive_seed): cities and winds, plans, flights.
+constexpr std::uint64_t kCityStream = 0x706f707570637031ULL;
+constexpr std::uint64_t kPlannerStream = 0x706f707570637032ULL;
+constexpr std::uint64_t kFlightStream = 0x706f707570637033ULL;
+}  // namespace
+
+std::string validate(const PopupCampaignParams& p) {
+  if (p.cities < 1 || p.cities > 100000) return fmt::format("cities = {} is out of range [1, 100000]", p.cities);
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
+  if (p.fractions.empty()) return "fractions: give at least one";
+  for (const double f : p.fractions)
+    if (!(std::isfinite(f) && f > 0.0 && f < 1.0)) return fmt::format("fractions: {} is out of range (0, 1)", f);
+  if (p.widths_m.empty()) return "widths: give at least one";
+  for (const double w : p.widths_m)
+    if (!in(w, 0.0, 500.0)) return fmt::format("widths: {} m is out of range (0, 500]", w);
+  if (!in(p.tower_height_m, 0.0, 2000.0)) return fmt::format("tower_height_m = {} is out of range (0, 2000]", p.tower_height_m);
+  if (!in(p.narrow_street_m, 0.0, p.city.street_width_m))
+    return fmt::format("narrow_street_m = {} is out of range (0, {}] (the city's street width)", p.narrow_street_m,
+                       p.city.street_width_m);
+  if (!in(p.turn_radius_m, 0.0, 1000.0)) return fmt::format("turn_radius_m = {} is out of range (0, 1000]", p.turn_radius_m);
+  if (!(std::isfinite(p.wind_speed_mps) && p.wind_speed_mps >= 0.0 && p.wind_speed_mps <= 30.0))
+    return fmt::format("wind_speed_mps = {} is out of range [0, 30]", p.wind_speed_mps);
+  bool ok = false;
+  (void)vehicle::dryden_preset(p.gusts, p.altitude_m, &ok);
+  if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", p.gusts);
+  if (!in(p.altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", p.altitude_m);
+  if (!(std::isfinite(p.clearance_m) && p.clearance_m >= 0.0 && p.clearance_m <= 100.0))
+    return fmt::format("clearance_m = {} is out of range [0, 100]", p.clearance_m);
+  if (p.max_iterations < 1 || p.max_iterations > 100000000)
+    return fmt::format("max_iterations = {} is out of range [1, 1e8]", p.max_iterations);
+  if (!in(p.triangle_length_m, 0.0, 2000.0))
+    return fmt::format("triangle_length_m = {} is out of range (0, 2000]", p.triangle_length_m);
+  if (!in(p.triangle_width_m, 0.0, 1000.0))
+    return fmt::format("triangle_width_m = {} is out of range (0, 1000]", p.triangle_width_m);
+  return world::validate(p.city);
+}
+
+const char* to_string(PopupCondition c) {
+  switch (c) {
+    case PopupCondition::kPaper: return "paper";
+    case PopupCondition::kScan: return "scan";
+    case PopupCondition::kReplan: return "replan";
+    case PopupCondition::kOracle: return "oracle";
+  }
+  return "?";
+}
+
+PopupCity popup_city(const PopupCampaignParams& p, std::size_t index) {
+  PopupCity c;
+  c.index = index;
+  geometry::Rng rng(geometry::derive_seed(geometry::derive_seed(p.seed, kCityStream), index));
+  c.city_seed = rng();
+  const Vec2 w = p.wind_speed_mps * geometry::unit_from_heading(geometry::uniform(rng, -geometry::kPi, geometry::kPi));
+  c.wind_ned_mps = {w.x(), w.y(), 0.0};
+  const double narrow = geometry::uniform(rng, p.narrow_street_m, p.city.street_width_m);
+  c.street_width_m = index % 2 == 0 ? p.city.street_width_m : narrow;
+  c.planner_seed = geometry::derive_seed(geometry::derive_seed(p.seed, kPlannerStream), index);
+  c.flight_seed = geometry::derive_seed(geometry::derive_seed(p.seed, kFlightStream), index);
+  return c;
+}
+
+PopupCityPlan plan_popup_city(const PopupCampaignParams& p, std::size_t index) {
+  PopupCityPlan out;
+  out.city = popup_city(p, index);
+  world::CityParams city = p.city;
+  city.seed = out.city.city_seed;
+  city.street_width_m = out.city.street_width_m;
+  out.map = world::generate_city(city);
+
+  SimParams& s = out.sim;
+  s.model = vehicle::ModelKind::kSixDof;
+  s.seed = out.city.flight_seed;
+  s.telemetry_period_s = 1.0;
+  s.wind.steady_ned_mps = out.city.wind_ned_mps;
+  s.wind.gusts = vehicle::dryden_preset(p.gusts, p.altitude_m);
+  s.laser_enabled = true;
+  s.reactive.avoidance.triangle_length_m = p.triangle_length_m;
+  s.reactive.avoidance.triangle_width_m = p.triangle_width_m;
+
+  planning::PlannerParams& planner = out.planner;
+  planner.flight.altitude_m = p.altitude_m;
+  planner.flight.clearance_m = p.clearance_m;
+  planner.flight.turn_radius_m = p.turn_radius_m;
+  planner.max_iterations = p.max_iterations;
+  const double far = static_cast<double>(city.blocks_per_side) * world::city_pitch_m(city);
+  // As mavoid fly plans: for the radius the aircraft holds and the clearance its trial needs.
+  const AircraftPlanning fit = plan_for_aircraft(s, planner.flight, std::sqrt(2.0) * far, p.altitude_m, p.altitude_m, false);
+  if (fit.status != SimStatus::kOk) {
+    out.message = fit.message;
+    return out;
+  }
+  planner.flight = fit.flight;
+  geometry::Rng rng(out.city.planner_seed);
+  const planning::PlanResult plan = planning::plan_path(out.map, geometry::ned_from(0, 0, p.altitude_m),
+                                                        geometry::ned_from(far, far, p.altitude_m), planner, rng);
+  if (!plan.found()) {
+    out.message = plan.message;
+    return out;
+  }
+  out.planned = true;
+  out.mission = Mission{plan.waypoints, plan.flight};
+  return out;
+}
+
+PopupBox popup_tower(const PopupCityPlan& plan, double fraction, double width_m, double height_m) {
+  PopupBox b;
+  b.center_ne_m = point_along(plan.mission.waypoints, fraction);
+  b.width_n_m = b.width_e_m = width_m;
+  b.height_m = height_m;
+  b.id = "popup tower";
+  return b;
+}
+
+PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& plan, double fraction, double width_m,
+                            PopupCondition condition, FlightResult* result) {
+  PopupOutcome out;
+  out.city = plan.city.index;
+  out.street_width_m = plan.city.street_width_m;
+  out.fraction = fraction;
+  out.width_m = width_m;
+  out.condition = condition;
+  if (!plan.planned) {
+    out.message = plan.message;
+    return out;
+  }
+  const PopupBox tower = popup_tower(plan, fraction, width_m, p.tower_height_m);
+  out.tower_ne_m = tower.center_ne_m;
+  const world::World truth = with_popups(plan.map, {tower});
+  SimParams s = plan.sim;
+  Mission mission = plan.mission;
+  const world::World* carried = &plan.map;
+  switch (condition) {
+    case PopupCondition::kPaper:
+      s.reactive.replan.enabled = false;
+      s.reactive.scan.follow_path = false;
+      break;
+    case PopupCondition::kScan: s.reactive.replan.enabled = false; break;
+    case PopupCondition::kReplan: break;
+    case PopupCondition::kOracle: {
+      // The tower on the map from the start: planned round a priori, with the same seed.
+      geometry::Rng rng(plan.city.planner_seed);
+      const planning::PlanResult round = planning::plan_path(truth, plan.mission.waypoints.front(),
+                                                             plan.mission.waypoints.back(), plan.planner, rng);
+      if (!round.found()) {
+        out.message = "no path round the tower within the planner's budget: " + round.message;
+        return out;
+      }
+      mission = Mission{round.waypoints, round.flight};
+      carried = &truth;
+      break;
+    }
+  }
+  FlightResult r = fly(truth, mission, s, carried);
+  out.flown = r.status == SimStatus::kOk;
+  out.message = r.message;
+  out.collided = r.summary.collided;
+  if (r.summary.collision) {
+    out.obstacle = r.summary.collision->obstacle;
+    out.hit_tower = out.obstacle.find(tower.id) != std::string::npos;
+  }
+  out.completed = r.summary.completed;
+  for (const LaserRecord& l : r.laser)
+    if (l.seen_as == vehicle::ReturnKind::kObstacle) {
+      out.first_detection_m = (l.end_ned_m - l.origin_ned_m).norm();
+      break;
+    }
+  out.min_clearance_m = r.summary.min_clearance_m;
+  out.avoidances = r.summary.avoidances;
+  out.replans = r.summary.replans;
+  out.replans_failed = r.summary.replans_failed;
+  out.flight_time_s = r.summary.flight_time_s;
+  if (result) *result = std::move(r);
+  return out;
+}
+
+}  // namespace mavoid::sim

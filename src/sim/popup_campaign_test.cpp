@@ -1,0 +1,63 @@
+// The pop-up campaign's cases (sim::PopupCampaignParams): drawn from the seed and the index
+// alone, and the comparison it exists for: in a street the triangles cannot pass, the replan in
+// flight takes the aircraft round the tower, as an oracle that knew it does.
+#include <gtest/gtest.h>
+
+#include "mavoid/sim/popup_campaign.hpp"
+
+namespace mavoid::sim {
+namespace {
+
+TEST(PopupCampaign, CitiesAreDrawnFromTheSeedAndTheIndexAlone) {
+  PopupCampaignParams p;
+  PopupCampaignParams more = p;
+  more.cities = 500;
+  for (std::size_t i = 0; i < 12; ++i) {
+    const PopupCity a = popup_city(p, i), b = popup_city(more, i);
+    EXPECT_EQ(a.city_seed, b.city_seed);
+    EXPECT_EQ(a.flight_seed, b.flight_seed);
+    EXPECT_NEAR(a.wind_ned_mps.head<2>().norm(), p.wind_speed_mps, 1e-9);
+    if (i % 2 == 0) {
+      EXPECT_EQ(a.street_width_m, p.city.street_width_m);
+    } else {
+      EXPECT_GE(a.street_width_m, p.narrow_street_m);
+      EXPECT_LT(a.street_width_m, p.city.street_width_m);
+    }
+  }
+  EXPECT_NE(popup_city(p, 0).city_seed, popup_city(p, 1).city_seed);
+  PopupCampaignParams bad = p;
+  bad.fractions = {0.5, 1.0};
+  EXPECT_NE(validate(bad).find("fractions: 1 is out of range"), std::string::npos);
+  bad = p;
+  bad.narrow_street_m = 40.0;
+  EXPECT_NE(validate(bad).find("narrow_street_m"), std::string::npos);
+}
+
+TEST(PopupCampaign, TheReplanTakesTheAircraftRoundTowersInStreetsTheTrianglesCannotPass) {
+  // City 0 of seed 1 (30 m streets, 6 m/s of wind): towers on the planned path where the
+  // paper's triangles hit a wall beside the street.
+  PopupCampaignParams p;
+  const PopupCityPlan plan = plan_popup_city(p, 0);
+  ASSERT_TRUE(plan.planned) << plan.message;
+  std::size_t paper = 0, replan = 0, oracle = 0, replans = 0;
+  for (const double fraction : {0.2, 0.3, 0.5, 0.6}) {
+    const PopupOutcome a = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kPaper);
+    const PopupOutcome b = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kReplan);
+    const PopupOutcome c = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kOracle);
+    ASSERT_TRUE(a.flown && b.flown && c.flown) << fraction;
+    EXPECT_EQ(a.replans, 0u);
+    EXPECT_GT(b.first_detection_m, 0.0);
+    paper += a.collided ? 1 : 0;
+    replan += b.collided ? 1 : 0;
+    oracle += c.collided ? 1 : 0;
+    replans += b.replans;
+    EXPECT_EQ(popup_tower(plan, fraction, 20.0, 100.0).center_ne_m, a.tower_ne_m);
+  }
+  EXPECT_GE(paper, 3u);
+  EXPECT_LE(replan, 1u);
+  EXPECT_EQ(oracle, 0u);
+  EXPECT_GE(replans, 3u);
+}
+
+}  // namespace
+}  // namespace mavoid::sim

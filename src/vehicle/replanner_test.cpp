@@ -1,0 +1,241 @@
+// Replanning in flight (vehicle::Replanner, and ReactiveGuidance's use of it): a tower in a street
+// whose walls leave no triangle side is planned round through the next street, the new mission
+// keeps every laser point it used out of the reactive planner's threat band, and the budget holds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mavoid/planning/kappa.hpp"
+#include "mavoid/vehicle/reactive_guidance.hpp"
+#include "mavoid/vehicle/replanner.hpp"
+
+namespace mavoid::vehicle {
+namespace {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+world::Building box(double n0, double n1, double e0, double e1, double top_m, const char* id) {
+  world::Building b;
+  b.footprint = geometry::make_rectangle({n0, e0}, {n1, e1});
+  b.top_alt_m = top_m;
+  b.id = id;
+  return b;
+}
+
+// A street 30 m wide running north between two 80 m blocks from north 200 to 800, open ground
+// round them: the way round a tower in the street is outside a block.
+world::World street() {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  return world::World(bounds, world::Terrain::flat(),
+                      {box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, 80, "east block")});
+}
+
+planning::FlightConstraints flight() {
+  planning::FlightConstraints f;
+  f.mode = planning::AltitudeMode::kConstantAltitude;
+  f.altitude_m = 40.0;
+  f.turn_radius_m = 30.0;
+  f.clearance_m = 5.0;
+  return f;
+}
+
+const std::vector<Vec3>& north_waypoints() {
+  static const std::vector<Vec3> w{Vec3{-200, 0, -40}, Vec3{1100, 0, -40}};
+  return w;
+}
+
+ReplanParams params() {
+  ReplanParams p;
+  p.obstacle_half_width_m = 0.5 * 35.0 + 1.0 - 5.0;  // ReactiveGuidance's default with 35 m triangles
+  p.obstacle_depth_m = 17.5;
+  return p;
+}
+
+// Hits on the face of a tower across the street at north 500, seen from the street's mouth.
+reactive::PointMemory tower_hits(const Vec3& from) {
+  reactive::PointMemory m(16);
+  for (const double east : {-6.0, 0.0, 6.0}) {
+    reactive::ScanPoint p;
+    p.origin_ned_m = from;
+    p.position_ned_m = {500.0, east, -40.0};
+    p.hit = true;
+    m.add(p);
+  }
+  return m;
+}
+
+ReplanRequest request_at(const Vec3& position) {
+  ReplanRequest r;
+  r.position_ned_m = position;
+  r.course_rad = 0.0;
+  r.lead_m = 20.0;
+  r.mission = &north_waypoints();
+  r.next_waypoint = 1;
+  r.flight = flight();
+  return r;
+}
+
+double distance_to_path(const Vec2& q, const std::vector<Vec3>& w) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < w.size(); ++i)
+    d = std::min(d, geometry::distance(geometry::Segment2{geometry::horizontal(w[i - 1]), geometry::horizontal(w[i])}, q));
+  return d;
+}
+
+TEST(Replanner, APrismCoversTheHitAndTheUnseenDepthBehindIt) {
+  const world::World map = street();
+  const world::Building b = obstacle_prism({500, 0, -40}, {100, 0, -40}, 12.5, 17.5, map);
+  EXPECT_TRUE(geometry::contains(b.footprint, {500, 0}));
+  EXPECT_TRUE(geometry::contains(b.footprint, {517, 12}));   // behind, along the beam
+  EXPECT_TRUE(geometry::contains(b.footprint, {488, -12}));  // in front
+  EXPECT_FALSE(geometry::contains(b.footprint, {519, 0}));
+  EXPECT_FALSE(geometry::contains(b.footprint, {500, 13}));
+  EXPECT_LT(b.base_alt_m, 0.0);
+  EXPECT_GT(b.top_alt_m, map.bounds().max_alt_m);
+}
+
+TEST(Replanner, PlansRoundATowerInAStreetOverManySeeds) {
+  // Property over seeds: found; starts at the aircraft on its course; clear of the map and the
+  // prisms by the mission's rules; every laser point it used beyond triangle_width/2 of it.
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  const reactive::PointMemory hits = tower_hits(aircraft);
+  std::vector<world::Building> tower{box(500, 520, -10, 10, 100, "tower")};
+  const world::World truth = map.with_buildings(tower);
+  for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+    Replanner replanner(params(), map, seed);
+    const ReplanResult r = replanner.replan(request_at(aircraft), hits);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << to_string(r.status) << " " << r.message;
+    EXPECT_EQ(r.rejoin_waypoint, 1u);
+    EXPECT_LE(r.iterations, params().max_iterations);
+    EXPECT_EQ(r.obstacles.size(), 3u);
+    EXPECT_TRUE(r.waypoints.front().isApprox(aircraft));
+    // The first leg runs on along the course, far enough for the corner after it.
+    EXPECT_NEAR(geometry::horizontal(r.waypoints[1] - r.waypoints[0]).normalized().x(), 1.0, 1e-9);
+    planning::FlightConstraints f = flight();
+    f.start_heading_rad = 0.0;
+    const world::World planned_in = map.with_buildings(r.obstacles);
+    const auto broken = planning::PathRules(planned_in, f).check(r.waypoints);
+    EXPECT_FALSE(broken.has_value()) << "seed " << seed << ": " << (broken ? broken->message : "");
+    EXPECT_FALSE(planning::PathRules(truth, f).check(r.waypoints).has_value()) << "seed " << seed;
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      EXPECT_GT(distance_to_path(geometry::horizontal(hits[i].position_ned_m), r.waypoints), 17.5) << "seed " << seed;
+    EXPECT_TRUE(r.waypoints.back().isApprox(north_waypoints().back()));
+  }
+}
+
+TEST(Replanner, SaysWhenThereIsNoWayOut) {
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  // The goal itself among the points: nothing left to rejoin.
+  reactive::PointMemory at_goal(4);
+  reactive::ScanPoint p;
+  p.origin_ned_m = aircraft;
+  p.position_ned_m = {1100, 0, -40};
+  p.hit = true;
+  at_goal.add(p);
+  Replanner replanner(params(), map, 1);
+  EXPECT_EQ(replanner.replan(request_at(aircraft), at_goal).status, ReplanResult::Status::kNoRejoin);
+  // The aircraft 8 m from a point: inside its prism, even with half the clearance.
+  const ReplanResult close = replanner.replan(request_at({492, 0, -40}), tower_hits({480, 0, -40}));
+  EXPECT_EQ(close.status, ReplanResult::Status::kStartBlocked);
+  EXPECT_DOUBLE_EQ(close.clearance_m, 2.5);
+  // A budget too small to find the way round: no path, within the budget.
+  ReplanParams tiny = params();
+  tiny.max_iterations = 5;
+  Replanner hurried(tiny, map, 1);
+  const ReplanResult r = hurried.replan(request_at(aircraft), tower_hits(aircraft));
+  EXPECT_EQ(r.status, ReplanResult::Status::kNoPath);
+  EXPECT_LE(r.iterations, 5u);
+}
+
+TEST(Replanner, IsReproducibleFromItsSeed) {
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  Replanner a(params(), map, 7), b(params(), map, 7);
+  const ReplanResult ra = a.replan(request_at(aircraft), tower_hits(aircraft));
+  const ReplanResult rb = b.replan(request_at(aircraft), tower_hits(aircraft));
+  ASSERT_TRUE(ra.found());
+  ASSERT_EQ(ra.waypoints.size(), rb.waypoints.size());
+  for (std::size_t i = 0; i < ra.waypoints.size(); ++i) EXPECT_TRUE(ra.waypoints[i].isApprox(rb.waypoints[i]));
+}
+
+TEST(Replanner, ParametersOutOfRangeAreNamed) {
+  ReplanParams p;
+  EXPECT_EQ(validate(p), "");
+  p.max_iterations = 0;
+  EXPECT_NE(validate(p).find("replan_iterations"), std::string::npos);
+  p = {};
+  p.obstacle_depth_m = 0.0;
+  EXPECT_NE(validate(p).find("replan_obstacle_depth_m"), std::string::npos);
+  p = {};
+  p.retry_interval_s = -1.0;
+  EXPECT_NE(validate(p).find("replan_retry_s"), std::string::npos);
+}
+
+reactive::AircraftPose pose_at(double north_m, double east_m) {
+  reactive::AircraftPose p;
+  p.position_ned_m = {north_m, east_m, -40.0};
+  p.airspeed_mps = 20.0;
+  p.course_rad = 0.0;
+  p.groundspeed_mps = 20.0;
+  return p;
+}
+
+LaserReturn return_at(const reactive::AircraftPose& pose, const Vec3& target, double t_s, std::uint32_t shot) {
+  LaserReturn r;
+  r.fresh = true;
+  r.t_s = t_s;
+  r.fired = reactive::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+  r.hit = true;
+  r.range_m = (target - pose.position_ned_m).norm();
+  r.shot = shot;
+  return r;
+}
+
+TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
+  // Seen 400 m away, far beyond the triangles' reach: neither side round it clears the walls,
+  // so the aircraft replans at once, and the new mission is handed over once.
+  const world::World map = street();
+  ReactiveParams p;
+  p.avoidance = {90.0, 35.0, 30.0};
+  p.map_clearance_m = 5.0;
+  ReactiveGuidance g(p, 1, &map);
+  PathManager mission;
+  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
+  ReplanRequest plan;
+  plan.mission = &north_waypoints();
+  plan.next_waypoint = 1;
+  plan.flight = flight();
+  const auto pose = pose_at(100, 0);
+  EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0), ReturnKind::kObstacle);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+  const ReactiveDecision& d = g.last_decision();
+  EXPECT_EQ(d.kind, ReactiveDecision::Kind::kReplan);
+  EXPECT_EQ(d.replan_cause, ReactiveDecision::ReplanCause::kStreet);
+  EXPECT_EQ(d.replan_status, ReplanResult::Status::kFound);
+  EXPECT_FALSE(g.avoiding());
+  const std::vector<Vec3>* replanned = g.take_new_mission();
+  ASSERT_NE(replanned, nullptr);
+  EXPECT_GE(replanned->size(), 3u);
+  EXPECT_EQ(g.take_new_mission(), nullptr);
+  EXPECT_EQ(g.replans_run(), 1u);
+
+  // The same tower on open ground: the triangles pass it, no replan.
+  const world::World open(map.bounds(), world::Terrain::flat(), {});
+  ReactiveGuidance h(p, 1, &open);
+  h.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_FALSE(h.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+  EXPECT_EQ(h.replans_run(), 0u);
+  // And without the mission's waypoints the aircraft keeps the paper's triangles only.
+  ReactiveGuidance k(p, 1, &map);
+  k.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_FALSE(k.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  EXPECT_EQ(k.replans_run(), 0u);
+}
+
+}  // namespace
+}  // namespace mavoid::vehicle
