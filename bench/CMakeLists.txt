@@ -22,3 +22,8 @@ target_compile_options(mavoid_bench_micro PRIVATE ${MAVOID_WARNINGS})
 add_executable(mavoid_bench_sim sim_bench.cpp)
 target_link_libraries(mavoid_bench_sim PRIVATE mavoid_sim benchmark::benchmark)
 target_compile_options(mavoid_bench_sim PRIVATE ${MAVOID_WARNINGS})
+
+# Its own binary: it replaces the global operator new to measure the replan's heap.
+add_executable(mavoid_bench_replan replan_bench.cpp)
+target_link_libraries(mavoid_bench_replan PRIVATE mavoid_sim benchmark::benchmark)
+target_compile_options(mavoid_bench_replan PRIVATE ${MAVOID_WARNINGS})

@@ -59,8 +59,9 @@ void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe 
 }
 // The same flight with the laser scanning at 3 Hz and the reactive planner in the loop, two
 // pop-up towers on the path (scenarios/paper-city-popups.yaml): the cost of §IV beside fly_6dof.
-void fly_6dof_popups(benchmark::State& state) {
+void fly_popups(benchmark::State& state, const std::vector<double>& fractions, bool replan) {
   sim::SimParams p;
+  p.reactive.replan.enabled = replan;
   p.model = vehicle::ModelKind::kSixDof;
   p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};
   p.wind.gusts.enabled = true;
@@ -68,20 +69,29 @@ void fly_6dof_popups(benchmark::State& state) {
   const sim::Mission& m = paper_mission();
   // Towers at 8 % and 90 % of the path's length, as the scenario places them.
   std::vector<sim::PopupBox> popups;
-  for (const double fraction : {0.08, 0.9}) popups.push_back({sim::point_along(m.waypoints, fraction), 20.0, 20.0, 100.0, ""});
+  for (const double fraction : fractions) popups.push_back({sim::point_along(m.waypoints, fraction), 20.0, 20.0, 100.0, ""});
   const world::World truth = sim::with_popups(paper_city(), popups);
   double simulated_s = 0.0;
-  std::size_t avoidances = 0;
+  std::size_t avoidances = 0, replans = 0;
   for (auto _ : state) {
     const sim::FlightResult r = sim::fly(truth, m, p, &paper_city());
     simulated_s += r.summary.flight_time_s;
     avoidances += r.summary.avoidances;
+    replans += r.summary.replans + r.summary.replans_failed;
     benchmark::DoNotOptimize(r.summary.min_clearance_m);
   }
   state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.counters["avoidances_per_run"] = static_cast<double>(avoidances) / static_cast<double>(state.iterations());
+  state.counters["replans_run_per_run"] = static_cast<double>(replans) / static_cast<double>(state.iterations());
 }
+void fly_6dof_popups(benchmark::State& s) { fly_popups(s, {0.08, 0.9}, true); }
+void fly_6dof_popups_no_replan(benchmark::State& s) { fly_popups(s, {0.08, 0.9}, false); }
+// Towers at five places along the streets, where the aircraft replans (and where a replan
+// finds nothing, it has spent its whole budget).
+void fly_6dof_street_popups(benchmark::State& s) { fly_popups(s, {0.25, 0.4, 0.55, 0.7, 0.85}, true); }
 BENCHMARK(fly_6dof_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fly_6dof_popups_no_replan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fly_6dof_street_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One decision of the reactive planner in the loop (vehicle::ReactiveGuidance::decide) while
 // avoiding, with N obstacle points stored on a wall across the path: the resume test, the six

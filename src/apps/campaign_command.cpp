@@ -35,7 +35,9 @@ std::vector<TheoremCondition> parse_conditions(const std::string& text) {
   while (std::getline(ss, item, ',')) {
     if (item == "exact") out.push_back(TheoremCondition::kExact);
     else if (item == "wind-noise") out.push_back(TheoremCondition::kWindAndNoise);
-    else throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: exact, wind-noise", text, item)};
+    else if (item == "exact-paper") out.push_back(TheoremCondition::kExactPaper);
+    else if (item == "exact-oracle") out.push_back(TheoremCondition::kExactOracle);
+    else throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: exact, wind-noise, exact-paper, exact-oracle", text, item)};
   }
   if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of exact, wind-noise", text)};
   return out;
@@ -45,15 +47,16 @@ std::string runs_csv(const std::vector<TheoremOutcome>& outcomes, double turn_ra
   std::string out =
       "condition,ratio,placement,leg_heading_deg,approach_deg,distance_m,lateral_m,width_m,wind_n_mps,wind_e_mps,"
       "collided,completed,avoidances,untrackable_avoidances,first_decision_distance_m,avoidance_began_beyond_length,"
-      "min_clearance_m,flight_time_s,flight_seed\n";
+      "min_clearance_m,flight_time_s,flight_seed,planned,replans\n";
   for (const TheoremOutcome& o : outcomes) {
     const sim::TheoremCase& c = o.c;
     const bool beyond = o.first_decision_distance_m >= c.ratio * turn_radius_m;
-    out += fmt::format("{},{:.3f},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{},{:.3f},{:.3f},{}\n",
+    out += fmt::format("{},{:.3f},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{},{:.3f},{:.3f},{},{},{}\n",
                        sim::to_string(c.condition), c.ratio, c.index, geometry::rad_to_deg(c.leg_heading_rad),
                        geometry::rad_to_deg(c.approach_rad), c.distance_m, c.lateral_m, c.width_m, c.wind_ned_mps.x(),
                        c.wind_ned_mps.y(), o.collided ? 1 : 0, o.completed ? 1 : 0, o.avoidances, o.untrackable,
-                       o.first_decision_distance_m, beyond ? 1 : 0, o.min_clearance_m, o.flight_time_s, c.flight_seed);
+                       o.first_decision_distance_m, beyond ? 1 : 0, o.min_clearance_m, o.flight_time_s, c.flight_seed,
+                       o.planned ? 1 : 0, o.replans);
   }
   return out;
 }
@@ -137,7 +140,7 @@ int run_campaign(const CampaignOptions& o) {
       for (const double ratio : p.ratios) {
         io::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
         for (const TheoremOutcome& flight : outcomes) {
-          if (flight.c.condition != condition || flight.c.ratio != ratio) continue;
+          if (flight.c.condition != condition || flight.c.ratio != ratio || !flight.planned) continue;
           ++a.runs;
           a.events += flight.collided ? 1 : 0;
           if (flight.first_decision_distance_m >= ratio * p.turn_radius_m) {

@@ -847,12 +847,13 @@ void read_reactive(const Section& top, Scenario& sc) {
   const Section s(*node, "reactive",
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
-                   "replan_iterations", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
+                   "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
                    "replan_retry_s", "scan_follows_path"});
   s.boolean("scan_follows_path", &p.scan.follow_path);
   s.boolean("enabled", &p.avoid);
   s.boolean("replan", &p.replan.enabled);
   s.whole("replan_iterations", &p.replan.max_iterations, 1, 1000000);
+  s.whole("replan_iterations_per_plan", &p.replan.max_iterations_per_plan, 1, 1000000);
   s.whole("replan_rejoins", &p.replan.max_rejoins_tried, 1, 100);
   s.number("replan_obstacle_half_width_m", &p.replan.obstacle_half_width_m, open_closed(0.0, 200.0));
   s.number("replan_obstacle_depth_m", &p.replan.obstacle_depth_m, open_closed(0.0, 500.0));

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "mavoid/geometry/random.hpp"
+#include "mavoid/planning/rrt.hpp"
 
 namespace mavoid::sim {
 
@@ -51,6 +52,8 @@ const char* to_string(TheoremCondition c) {
   switch (c) {
     case TheoremCondition::kExact: return "exact";
     case TheoremCondition::kWindAndNoise: return "wind-noise";
+    case TheoremCondition::kExactPaper: return "exact-paper";
+    case TheoremCondition::kExactOracle: return "exact-oracle";
   }
   return "?";
 }
@@ -108,7 +111,7 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   s.telemetry_period_s = 1.0;
   s.laser_enabled = true;
   s.reactive.avoidance = {c.ratio * p.turn_radius_m, p.triangle_width_m, p.turn_radius_m};
-  if (c.condition == TheoremCondition::kExact) {
+  if (c.condition != TheoremCondition::kWindAndNoise) {
     s.laser.range_sigma_m = 0.0;
     s.laser.dropout_probability = 0.0;
     vehicle::SensorParams& sp = s.sensors;
@@ -118,13 +121,34 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
     s.wind.steady_ned_mps = c.wind_ned_mps;
     s.wind.gusts = vehicle::dryden_preset("light", p.altitude_m);
   }
-  const FlightResult r = fly(truth, m, s, &map);
+  const world::World* carried = &map;
+  if (c.condition == TheoremCondition::kExactPaper) {
+    s.reactive.replan.enabled = false;
+    s.reactive.scan.follow_path = false;
+  } else if (c.condition == TheoremCondition::kExactOracle) {
+    // The tower on the map from the start: the mission planned round it (the modified RRT,
+    // seeded from the flight's seed), and nothing for the laser to find.
+    planning::PlannerParams planner;
+    planner.flight = m.flight;
+    planner.max_iterations = 20000;
+    geometry::Rng rng(geometry::derive_seed(c.flight_seed, 1));
+    const planning::PlanResult round = planning::plan_path(truth, m.waypoints.front(), m.waypoints.back(), planner, rng);
+    if (!round.found()) {
+      out.planned = false;
+      out.message = "no path round the tower: " + round.message;
+      return out;
+    }
+    m = Mission{round.waypoints, round.flight};
+    carried = &truth;
+  }
+  const FlightResult r = fly(truth, m, s, carried);
   out.status = r.status;
   out.message = r.message;
   out.collided = r.summary.collided;
   out.completed = r.summary.completed;
   out.avoidances = r.summary.avoidances;
   out.untrackable = r.summary.untrackable;
+  out.replans = r.summary.replans;
   out.min_clearance_m = r.summary.min_clearance_m;
   out.flight_time_s = r.summary.flight_time_s;
   for (const DecisionRecord& d : r.decisions) {

@@ -11,6 +11,9 @@ namespace mavoid::vehicle {
 std::string validate(const ReplanParams& p) {
   if (p.max_iterations < 1 || p.max_iterations > 1'000'000)
     return fmt::format("reactive.replan_iterations = {} is out of range [1, 1000000]", p.max_iterations);
+  if (p.max_iterations_per_plan < 1 || p.max_iterations_per_plan > p.max_iterations)
+    return fmt::format("reactive.replan_iterations_per_plan = {} is out of range [1, replan_iterations = {}]",
+                       p.max_iterations_per_plan, p.max_iterations);
   if (p.max_rejoins_tried < 1 || p.max_rejoins_tried > 100)
     return fmt::format("reactive.replan_rejoins = {} is out of range [1, 100]", p.max_rejoins_tried);
   if (!std::isfinite(p.obstacle_half_width_m) || p.obstacle_half_width_m > 200.0 || p.obstacle_half_width_m == 0.0)
@@ -23,6 +26,8 @@ std::string validate(const ReplanParams& p) {
                        p.obstacle_depth_m);
   if (!std::isfinite(p.retry_interval_s) || p.retry_interval_s < 0.0 || p.retry_interval_s > 60.0)
     return fmt::format("reactive.replan_retry_s = {} is out of range [0, 60]", p.retry_interval_s);
+  if (!std::isfinite(p.step_turn_radii) || p.step_turn_radii < 0.05 || p.step_turn_radii > 10.0)
+    return fmt::format("reactive.replan_step_turn_radii = {} is out of range [0.05, 10]", p.step_turn_radii);
   if (!std::isfinite(p.lead_s) || p.lead_s < 0.0 || p.lead_s > 10.0)
     return fmt::format("reactive.replan_lead_s = {} is out of range [0, 10]", p.lead_s);
   if (!std::isfinite(p.roll_rate_radps) || p.roll_rate_radps < 0.1 || p.roll_rate_radps > 20.0)
@@ -101,6 +106,7 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
   planning::PlannerParams planner;
   planner.flight = flight;
   planner.max_iterations = p_.max_iterations;
+  planner.step_m = p_.step_turn_radii * flight.turn_radius_m;
   planner.anytime = false;
   planner.smooth = true;
   std::size_t tried = 0;
@@ -140,7 +146,7 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
         break;
       }
       if (out.iterations >= p_.max_iterations) break;
-      planner.max_iterations = p_.max_iterations - out.iterations;
+      planner.max_iterations = std::min(p_.max_iterations - out.iterations, p_.max_iterations_per_plan);
       const planning::PlanResult plan = planning::plan_path(world, start, mission[k], planner, rng_);
       out.iterations += plan.iterations;
       if (plan.status == planning::PlanStatus::kStartInvalid) {

@@ -42,8 +42,11 @@ struct TheoremCampaignParams {
 
 std::string validate(const TheoremCampaignParams& p);
 
-enum class TheoremCondition { kExact, kWindAndNoise };
-const char* to_string(TheoremCondition c);  // "exact", "wind-noise"
+// kExact and kWindAndNoise fly mavoid's aircraft (the path scan and the replan in flight beside
+// the triangles); kExactPaper the paper's reactive planner alone (eq. 7's scan, no replan);
+// kExactOracle an aircraft that knew the tower: the mission planned round it a priori.
+enum class TheoremCondition { kExact, kWindAndNoise, kExactPaper, kExactOracle };
+const char* to_string(TheoremCondition c);  // "exact", "wind-noise", "exact-paper", "exact-oracle"
 
 struct TheoremCase {
   std::size_t index = 0;          // the placement
@@ -63,12 +66,14 @@ TheoremCase theorem_case(const TheoremCampaignParams& p, std::size_t index, doub
 
 struct TheoremOutcome {
   TheoremCase c;
+  bool planned = true;                  // false: the oracle found no path round the tower (not flown)
   SimStatus status = SimStatus::kOk;
   std::string message;
   bool collided = false;
   bool completed = false;
   std::size_t avoidances = 0;
   std::size_t untrackable = 0;          // decisions that found no side trackable in time
+  std::size_t replans = 0;              // missions replanned in flight
   double min_clearance_m = 0.0;
   // Along the leg, from the aircraft to the tower's near face when the first side was flown (-1: none).
   double first_decision_distance_m = -1.0;

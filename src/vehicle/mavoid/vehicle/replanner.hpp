@@ -35,8 +35,16 @@ using geometry::Vec3;
 
 struct ReplanParams {
   bool enabled = true;
-  std::size_t max_iterations = 60000;  // RRT iterations in all, over every rejoin tried
+  std::size_t max_iterations = 12000;  // RRT iterations in all, over every rejoin tried
+  // ... and at most this many in one tree: the modified RRT's nearest-node search is linear
+  // (its turn and corner limits rule out a k-d tree), so a tree's cost grows with its square.
+  std::size_t max_iterations_per_plan = 4000;
   std::size_t max_rejoins_tried = 6;
+  // The RRT's extension step as a multiple of the turn radius: the a priori planner's two radii
+  // (planning::step_used_m). Shorter steps found more ways out but worse ones: in the pop-up
+  // campaign (20 cities, seed 1) 1 radius gave 49 collisions in 360 flights, half a radius 59,
+  // two radii 41.
+  double step_turn_radii = 2.0;
   // The prism round each laser hit; negative: from the triangles (see ReactiveGuidance).
   double obstacle_half_width_m = -1.0;
   double obstacle_depth_m = -1.0;
