@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "mavoid/planning/rrt.hpp"
+#include "mavoid/sim/popup_campaign.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/vehicle/rigid_body.hpp"
 #include "mavoid/world/city.hpp"
@@ -83,15 +84,39 @@ void fly_popups(benchmark::State& state, const std::vector<double>& fractions, b
   state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.counters["avoidances_per_run"] = static_cast<double>(avoidances) / static_cast<double>(state.iterations());
   state.counters["replans_run_per_run"] = static_cast<double>(replans) / static_cast<double>(state.iterations());
+  state.counters["sim_s_per_run"] = simulated_s / static_cast<double>(state.iterations());
 }
 void fly_6dof_popups(benchmark::State& s) { fly_popups(s, {0.08, 0.9}, true); }
 void fly_6dof_popups_no_replan(benchmark::State& s) { fly_popups(s, {0.08, 0.9}, false); }
-// Towers at five places along the streets, where the aircraft replans (and where a replan
-// finds nothing, it has spent its whole budget).
-void fly_6dof_street_popups(benchmark::State& s) { fly_popups(s, {0.25, 0.4, 0.55, 0.7, 0.85}, true); }
+// The pop-up campaign's city 0 (seed 1), towers at 0.2, 0.3, 0.5 and 0.6 of its path, in turn:
+// the paper's triangles hit a wall beside the street at each, the replanning aircraft flies a
+// new mission round each (sim_test checks both). Whole flights, 6-DOF, wind and gusts.
+void fly_city_towers(benchmark::State& state, sim::PopupCondition condition) {
+  static const sim::PopupCampaignParams p;
+  static const sim::PopupCityPlan plan = sim::plan_popup_city(p, 0);
+  const double fractions[] = {0.2, 0.3, 0.5, 0.6};
+  double simulated_s = 0.0;
+  std::size_t replans = 0, collisions = 0, k = 0;
+  for (auto _ : state) {
+    sim::FlightResult r;
+    const sim::PopupOutcome o = sim::run_popup_case(p, plan, fractions[k++ % 4], 20.0, condition, &r);
+    simulated_s += o.flight_time_s;
+    replans += o.replans + o.replans_failed;
+    collisions += o.collided ? 1 : 0;
+    benchmark::DoNotOptimize(r.summary.min_clearance_m);
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["replans_run_per_run"] = static_cast<double>(replans) / n;
+  state.counters["collisions_per_run"] = static_cast<double>(collisions) / n;
+  state.counters["sim_s_per_run"] = simulated_s / n;
+}
+void fly_6dof_city_towers_replan(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kReplan); }
+void fly_6dof_city_towers_paper(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kPaper); }
 BENCHMARK(fly_6dof_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_popups_no_replan)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(fly_6dof_street_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fly_6dof_city_towers_replan)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK(fly_6dof_city_towers_paper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
 // One decision of the reactive planner in the loop (vehicle::ReactiveGuidance::decide) while
 // avoiding, with N obstacle points stored on a wall across the path: the resume test, the six

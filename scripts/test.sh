@@ -40,4 +40,7 @@ fi
 if [ -x build/bin/mavoid_bench_sim ]; then
   build/bin/mavoid_bench_sim --benchmark_filter='fly_' --benchmark_min_time=0.2
 fi
+if [ -x build/bin/mavoid_bench_replan ]; then
+  build/bin/mavoid_bench_replan --benchmark_filter=replan_paper_city
+fi
 echo "all tests passed"

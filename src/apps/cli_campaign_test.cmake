@@ -65,3 +65,23 @@ string(JSON flights GET "${doc}" flights)
 if(NOT rc EQUAL 0 OR NOT airframe STREQUAL "ultrastick25e" OR NOT flights EQUAL 2)
   message(FATAL_ERROR "campaign --airframe ultrastick25e: exit ${rc} '${err}', airframe ${airframe}, ${flights} flights")
 endif()
+# The paper's planner alone and the oracle beside mavoid's aircraft, on the same placements:
+# the oracle plans round the tower it knows and never replans; the paper's never replans either.
+execute_process(COMMAND ${MAVOID} campaign --placements 6 --ratios 3 --conditions exact,exact-paper,exact-oracle
+                --no-progress --out ${OUT}/oracle --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "campaign --conditions exact,exact-paper,exact-oracle: exit ${rc} '${err}'")
+endif()
+file(STRINGS ${OUT}/oracle/rates.csv rates)
+foreach(c exact exact-paper exact-oracle)
+  if(NOT rates MATCHES ";${c},3.000,")
+    message(FATAL_ERROR "rates.csv has no row for ${c} at ratio 3: ${rates}")
+  endif()
+endforeach()
+file(STRINGS ${OUT}/oracle/runs.csv oracle_rows REGEX "^exact-(oracle|paper),")
+foreach(row ${oracle_rows})
+  # planned, replans: the last two columns
+  if(NOT row MATCHES ",[01],0$")
+    message(FATAL_ERROR "an oracle or paper flight replanned: ${row}")
+  endif()
+endforeach()
