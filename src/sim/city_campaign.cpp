@@ -17,20 +17,29 @@ constexpr std::uint64_t kPlannerStream = 0x63697479636d7032ULL;
 constexpr std::uint64_t kFlightStream = 0x63697479636d7033ULL;
 }  // namespace
 
+std::string validate_city_flight(double turn_radius_m, double wind_speed_mps, const std::string& gusts, double altitude_m,
+                                 double clearance_m, std::size_t max_iterations) {
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
+  if (!in(turn_radius_m, 0.0, 1000.0)) return fmt::format("turn_radius_m = {} is out of range (0, 1000]", turn_radius_m);
+  if (!(std::isfinite(wind_speed_mps) && wind_speed_mps >= 0.0 && wind_speed_mps <= 30.0))
+    return fmt::format("wind_speed_mps = {} is out of range [0, 30]", wind_speed_mps);
+  bool ok = false;
+  (void)vehicle::dryden_preset(gusts, altitude_m, &ok);
+  if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", gusts);
+  if (!in(altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", altitude_m);
+  if (!(std::isfinite(clearance_m) && clearance_m >= 0.0 && clearance_m <= 100.0))
+    return fmt::format("clearance_m = {} is out of range [0, 100]", clearance_m);
+  if (max_iterations < 1 || max_iterations > 100000000)
+    return fmt::format("max_iterations = {} is out of range [1, 1e8]", max_iterations);
+  return {};
+}
+
 std::string validate(const CityCampaignParams& p) {
   if (p.cities < 1 || p.cities > 1000000) return fmt::format("cities = {} is out of range [1, 1000000]", p.cities);
-  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
-  if (!in(p.turn_radius_m, 0.0, 1000.0)) return fmt::format("turn_radius_m = {} is out of range (0, 1000]", p.turn_radius_m);
-  if (!(std::isfinite(p.wind_speed_mps) && p.wind_speed_mps >= 0.0 && p.wind_speed_mps <= 30.0))
-    return fmt::format("wind_speed_mps = {} is out of range [0, 30]", p.wind_speed_mps);
-  bool ok = false;
-  (void)vehicle::dryden_preset(p.gusts, p.altitude_m, &ok);
-  if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", p.gusts);
-  if (!in(p.altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", p.altitude_m);
-  if (!(std::isfinite(p.clearance_m) && p.clearance_m >= 0.0 && p.clearance_m <= 100.0))
-    return fmt::format("clearance_m = {} is out of range [0, 100]", p.clearance_m);
-  if (p.max_iterations < 1 || p.max_iterations > 100000000)
-    return fmt::format("max_iterations = {} is out of range [1, 1e8]", p.max_iterations);
+  if (std::string why = validate_city_flight(p.turn_radius_m, p.wind_speed_mps, p.gusts, p.altitude_m, p.clearance_m,
+                                             p.max_iterations);
+      !why.empty())
+    return why;
   return world::validate(p.city);
 }
 

@@ -6,6 +6,7 @@
 
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/rrt.hpp"
+#include "mavoid/sim/city_campaign.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
 
 namespace mavoid::sim {
@@ -30,17 +31,10 @@ std::string validate(const PopupCampaignParams& p) {
   if (!in(p.narrow_street_m, 0.0, p.city.street_width_m))
     return fmt::format("narrow_street_m = {} is out of range (0, {}] (the city's street width)", p.narrow_street_m,
                        p.city.street_width_m);
-  if (!in(p.turn_radius_m, 0.0, 1000.0)) return fmt::format("turn_radius_m = {} is out of range (0, 1000]", p.turn_radius_m);
-  if (!(std::isfinite(p.wind_speed_mps) && p.wind_speed_mps >= 0.0 && p.wind_speed_mps <= 30.0))
-    return fmt::format("wind_speed_mps = {} is out of range [0, 30]", p.wind_speed_mps);
-  bool ok = false;
-  (void)vehicle::dryden_preset(p.gusts, p.altitude_m, &ok);
-  if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", p.gusts);
-  if (!in(p.altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", p.altitude_m);
-  if (!(std::isfinite(p.clearance_m) && p.clearance_m >= 0.0 && p.clearance_m <= 100.0))
-    return fmt::format("clearance_m = {} is out of range [0, 100]", p.clearance_m);
-  if (p.max_iterations < 1 || p.max_iterations > 100000000)
-    return fmt::format("max_iterations = {} is out of range [1, 1e8]", p.max_iterations);
+  if (std::string why = validate_city_flight(p.turn_radius_m, p.wind_speed_mps, p.gusts, p.altitude_m, p.clearance_m,
+                                             p.max_iterations);
+      !why.empty())
+    return why;
   if (!in(p.triangle_length_m, 0.0, 2000.0))
     return fmt::format("triangle_length_m = {} is out of range (0, 2000]", p.triangle_length_m);
   if (!in(p.triangle_width_m, 0.0, 1000.0))

@@ -31,6 +31,10 @@ struct CityCampaignParams {
 };
 
 std::string validate(const CityCampaignParams& p);
+// The ranges both city campaigns hold their flight setup to (turn radius asked, wind, gusts
+// preset, altitude, clearance asked, the planner's iterations): the field named, or empty.
+std::string validate_city_flight(double turn_radius_m, double wind_speed_mps, const std::string& gusts, double altitude_m,
+                                 double clearance_m, std::size_t max_iterations);
 
 enum class CityAutopilot { kHolding, kBook };
 const char* to_string(CityAutopilot a);  // "holding", "book"
