@@ -282,7 +282,10 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
       last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
       ReplanRequest plan;
       plan.mission = &mission_waypoints_;
-      plan.next_waypoint = manager_.finished() ? mission_waypoints_.size() : manager_.current().leg;
+      // On a corner's arc, `leg` is the waypoint turned round, already reached: the next one is
+      // the first the aircraft could rejoin.
+      plan.next_waypoint = manager_.finished() ? mission_waypoints_.size()
+                                               : manager_.current().leg + (manager_.current().corner_piece >= 0 ? 1 : 0);
       plan.flight = flight_;
       reactive_->decide(pose(), e.course_rad(), desired_course_for_avoidance(fc, p, e), manager_, altitude_cmd,
                         r.laser.t_s, &plan);

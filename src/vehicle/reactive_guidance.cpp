@@ -260,6 +260,9 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   request.position_ned_m = pose.position_ned_m;
   request.position_ned_m.z() = -altitude_m;
   request.course_rad = course_rad;
+  // A constant-altitude mission left at 0 ("the start's altitude") is flown at its command.
+  if (request.flight.mode == planning::AltitudeMode::kConstantAltitude && request.flight.altitude_m == 0.0)
+    request.flight.altitude_m = altitude_m;
   // The new mission's first leg runs straight on along the course for the time it takes to
   // roll out of the present bank and more (Replanner).
   const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
@@ -269,10 +272,16 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   ++replans_run_;
   replan_tried_ = true;
   replan_cause_ = cause;
-  if (!replan_.found()) {
-    next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
-    return false;
+  // Not again before the retry interval, found or not: a path planned with half the clearance
+  // may pass the points it was planned round inside the threat band, and must not replan at once.
+  next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
+  // The path manager must take it (it allocates here, at the replan, not in the loop).
+  if (replan_.found() &&
+      !spare_mission_.load(replan_.waypoints, request.flight.turn_radius_m, request.flight.kappa, course_rad).empty()) {
+    replan_.status = ReplanResult::Status::kNoPath;
+    replan_.message = "the path manager cannot fly the replanned mission";
   }
+  if (!replan_.found()) return false;
   new_mission_ = true;
   avoiding_ = false;
   blocked_said_ = false;

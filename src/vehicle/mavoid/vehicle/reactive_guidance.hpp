@@ -180,6 +180,7 @@ class ReactiveGuidance {
   Vec2 beyond_{Vec2::Zero()};        // where the avoidance path ends, on along psi_d
   bool blocked_said_ = false;
   std::optional<Replanner> replanner_;
+  PathManager spare_mission_;        // a replanned mission is loaded here first, to be sure it flies
   ReplanResult replan_;
   ReactiveDecision::ReplanCause replan_cause_ = ReactiveDecision::ReplanCause::kNone;
   bool replan_tried_ = false;        // in this decide(): a replan was run
