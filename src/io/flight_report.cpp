@@ -157,6 +157,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
       chosen["track_point_ne_m"] = ne(d.decision.side.track_point);
       chosen["cost_m"] = number(d.decision.side.cost_m);
       chosen["trackable"] = d.decision.side.trackable;
+      chosen["map_clear"] = d.decision.side_map_clear;
       o["chosen"] = std::move(chosen);
     } else {
       o["chosen"] = nullptr;

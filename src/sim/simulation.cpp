@@ -404,6 +404,8 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
                          "mission at its waypoint {}",
                          d.replan_cause == vehicle::ReactiveDecision::ReplanCause::kStreet
                              ? "no triangle side clear of the map in this street"
+                         : d.replan_cause == vehicle::ReactiveDecision::ReplanCause::kRejoin
+                             ? "the way back to the mission crosses a mapped building"
                              : "no side both clear of the map and trackable",
                          r.obstacles.size(), r.iterations, r.waypoints.size(), r.rejoin_waypoint);
   } else {
@@ -413,6 +415,7 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
       detail += fmt::format("; flying the {} side from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), tracked from {:.0f} m ({})",
                             d.side.side < 0 ? "left" : "right", d.side.apex.x(), d.side.apex.y(), d.side.end.x(),
                             d.side.end.y(), d.side.cost_m, d.side.case_one ? "case 1" : "case 2");
+    if (d.has_side && !d.side_map_clear) detail += "; no side kept clear of the map's buildings";
     if (d.replan_tried)
       detail += fmt::format("; a replan was tried first and found none ({})", vehicle::to_string(d.replan_status));
   }

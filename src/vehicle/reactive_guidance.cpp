@@ -75,6 +75,7 @@ const char* to_string(ReactiveDecision::ReplanCause cause) {
     case ReactiveDecision::ReplanCause::kNone: return "none";
     case ReactiveDecision::ReplanCause::kStreet: return "street";
     case ReactiveDecision::ReplanCause::kNoSide: return "no_side";
+    case ReactiveDecision::ReplanCause::kRejoin: return "rejoin";
   }
   return "?";
 }
@@ -253,10 +254,24 @@ bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, doubl
   return true;
 }
 
+bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const {
+  if (!map_ || mission.finished()) return true;
+  // The follower meets a line it is d off within about d plus two turn radii of flight
+  // (it turns in at up to chi_inf and out again): that point, or the path's end if sooner.
+  Vec2 on_path, rejoin;
+  if (!mission.point_ahead(position, 0.0, &on_path)) return true;
+  const double reach_m = (on_path - position).norm() + 2.0 * p_.avoidance.turn_radius_m;
+  if (!mission.point_ahead(position, reach_m, &rejoin)) rejoin = on_path;  // near its end: straight to it
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  return !map_->segment_obstruction(geometry::Segment2{position, rejoin}, level, p_.map_clearance_m, false);
+}
+
 bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
-                                  const ReplanRequest& plan, ReactiveDecision::ReplanCause cause) {
+                                  const ReplanRequest& plan, const PathManager& mission,
+                                  ReactiveDecision::ReplanCause cause) {
   if (!replanner_ || t_s < next_replan_t_s_) return false;
   ReplanRequest request = plan;
+  request.followed = avoiding_ ? &avoidance_path_ : &mission;
   request.position_ned_m = pose.position_ned_m;
   request.position_ned_m.z() = -altitude_m;
   request.course_rad = course_rad;
@@ -272,8 +287,8 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   ++replans_run_;
   replan_tried_ = true;
   replan_cause_ = cause;
-  // Not again before the retry interval, found or not: a path planned with half the clearance
-  // may pass the points it was planned round inside the threat band, and must not replan at once.
+  // Not again before the retry interval (ReplanParams: after a found one, and sooner after one
+  // that found nothing).
   next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
   // The path manager must take it (it allocates here, at the replan, not in the loop).
   if (replan_.found() &&
@@ -281,7 +296,10 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
     replan_.status = ReplanResult::Status::kNoPath;
     replan_.message = "the path manager cannot fly the replanned mission";
   }
-  if (!replan_.found()) return false;
+  if (!replan_.found()) {
+    next_replan_t_s_ = t_s + p_.replan.retry_failed_s;
+    return false;
+  }
   new_mission_ = true;
   avoiding_ = false;
   blocked_said_ = false;
@@ -328,6 +346,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     if (side) {
       decision_.has_side = true;
       decision_.side = *side;
+      decision_.side_map_clear = map_clear(*side, position, altitude_m);
     }
     if (replan_tried_) {
       decision_.replan_tried = true;
@@ -343,7 +362,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     return side && side->trackable && map_clear(*side, position, altitude_m);
   };
   auto replan = [&](ReactiveDecision::ReplanCause cause) {
-    return plan && try_replan(pose, course_rad, altitude_m, t_s, *plan, cause);
+    return plan && try_replan(pose, course_rad, altitude_m, t_s, *plan, mission, cause);
   };
 
   if (mission.finished()) {
@@ -390,6 +409,12 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   // Avoiding: resume once the obstacles on the mission path are behind.
   const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
   if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
+    // Beside a street's obstacle the mission path can lie behind a block: back to it by a
+    // replan then (from the side flown), else straight back as the paper does.
+    if (!rejoin_clear(position, mission, altitude_m) && replan(ReactiveDecision::ReplanCause::kRejoin)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
     avoiding_ = false;
     blocked_said_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);

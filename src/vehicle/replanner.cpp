@@ -26,6 +26,8 @@ std::string validate(const ReplanParams& p) {
                        p.obstacle_depth_m);
   if (!std::isfinite(p.retry_interval_s) || p.retry_interval_s < 0.0 || p.retry_interval_s > 60.0)
     return fmt::format("reactive.replan_retry_s = {} is out of range [0, 60]", p.retry_interval_s);
+  if (!std::isfinite(p.retry_failed_s) || p.retry_failed_s < 0.0 || p.retry_failed_s > 60.0)
+    return fmt::format("reactive.replan_retry_failed_s = {} is out of range [0, 60]", p.retry_failed_s);
   if (!std::isfinite(p.step_turn_radii) || p.step_turn_radii < 0.05 || p.step_turn_radii > 10.0)
     return fmt::format("reactive.replan_step_turn_radii = {} is out of range [0.05, 10]", p.step_turn_radii);
   if (!std::isfinite(p.lead_s) || p.lead_s < 0.0 || p.lead_s > 10.0)
@@ -102,6 +104,31 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
   const planning::PathRules map_tail_rules(map_, tail_flight);
   const std::vector<Vec3>& mission = *rq.mission;
   const Vec3 here = rules.on_surface(rq.position_ned_m);
+  // Where the new mission's planned part begins, lead_m on: on the path followed while the
+  // aircraft is on it (within kOnPathM, the chord within kMaxChordTurnRad of its course), else
+  // straight ahead. The first leg, from here to there, is flown on the chord's heading.
+  constexpr double kOnPathM = 5.0;
+  constexpr double kMaxChordTurnRad = 0.5;
+  auto start_at = [&](double lead_m, double* heading_rad) {
+    const Vec2 position = geometry::horizontal(here);
+    Vec2 ahead = position + lead_m * geometry::unit_from_heading(rq.course_rad);
+    *heading_rad = rq.course_rad;
+    Vec2 on_path;
+    if (rq.followed && !rq.followed->finished() && rq.followed->point_ahead(position, lead_m, &on_path)) {
+      const Vec2 chord = on_path - position;
+      const double chord_heading = geometry::heading_of(chord);
+      Vec2 projected;
+      const bool on = rq.followed->point_ahead(position, 0.0, &projected) && (projected - position).norm() <= kOnPathM;
+      if (on && chord.norm() > 0.5 * lead_m &&
+          std::abs(geometry::wrap_pi(chord_heading - rq.course_rad)) <= kMaxChordTurnRad) {
+        ahead = on_path;
+        *heading_rad = chord_heading;
+      }
+    }
+    Vec3 start = here;
+    start.head<2>() = ahead;
+    return rules.on_surface(start);
+  };
 
   planning::PlannerParams planner;
   planner.flight = flight;
@@ -122,29 +149,26 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
     if (tail.size() >= 2 && tail_rules.check(tail) && !map_tail_rules.check(tail)) continue;
     any_rejoin = true;
     ++tried;
-    // From a point straight ahead on the course; moved on when the first corner's fillet
-    // would begin before the aircraft.
     // First far enough for the sharpest first corner the rules allow; where the way ahead is
     // shorter than that, from the lead asked, moved on to the first corner's extent.
-    const Vec2 along = geometry::unit_from_heading(rq.course_rad);
     const double short_lead_m = std::max(rq.lead_m, 1.0);
     const double full_lead_m = std::max(short_lead_m, rules.extent_m(flight.max_turn_rad) + 1.0);
     double lead_m = full_lead_m;
     for (int attempt = 0; attempt < 4; ++attempt) {
-      Vec3 start = here;
-      start.head<2>() += lead_m * along;
-      start = rules.on_surface(start);
+      double start_heading_rad = rq.course_rad;
+      const Vec3 start = start_at(lead_m, &start_heading_rad);
       if (lead_m > short_lead_m && attempt == 0 && rules.waypoint_ok(here) && !rules.leg_ok(here, start)) {
         lead_m = short_lead_m;
         continue;
       }
       if (!rules.waypoint_ok(here) || !rules.leg_ok(here, start)) {
         out.status = ReplanResult::Status::kStartBlocked;
-        out.message = fmt::format("the aircraft, or its course within {:.0f} m, is within the clearance of the map "
+        out.message = fmt::format("the aircraft, or its way within {:.0f} m, is within the clearance of the map "
                                   "or of the obstacles found",
                                   lead_m);
         break;
       }
+      planner.flight.start_heading_rad = start_heading_rad;
       if (out.iterations >= p_.max_iterations) break;
       planner.max_iterations = std::min(p_.max_iterations - out.iterations, p_.max_iterations_per_plan);
       const planning::PlanResult plan = planning::plan_path(world, start, mission[k], planner, rng_);
@@ -160,7 +184,7 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
         break;
       }
       const Vec2 first_leg = geometry::horizontal(plan.waypoints[1] - plan.waypoints[0]);
-      const double turn = std::abs(geometry::wrap_pi(geometry::heading_of(first_leg) - rq.course_rad));
+      const double turn = std::abs(geometry::wrap_pi(geometry::heading_of(first_leg) - start_heading_rad));
       const double extent = rules.extent_m(turn);
       if (extent > lead_m) {
         lead_m = extent + 1.0;

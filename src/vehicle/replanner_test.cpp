@@ -152,6 +152,50 @@ TEST(Replanner, SaysWhenThereIsNoWayOut) {
   EXPECT_LE(r.iterations, 5u);
 }
 
+TEST(Replanner, MidCornerItPlansFromWhereTheCornerTakesTheAircraftNotStraightAhead) {
+  // The mission comes in heading east and turns north into the street at (100, 0); a block
+  // stands on the corner's outside. Halfway round the arc, straight ahead on the course runs
+  // within the clearance of the block; the arc itself keeps 8 m from it.
+  std::vector<world::Building> buildings = street().buildings();
+  buildings.push_back(box(125, 190, 8, 200, 80, "corner block"));
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  const world::World map(bounds, world::Terrain::flat(), buildings);
+  const std::vector<Vec3> mission{Vec3{100, -400, -40}, Vec3{100, 0, -40}, Vec3{1100, 0, -40}};
+  const planning::FlightConstraints f = flight();
+  PathManager corner;
+  ASSERT_EQ(corner.load(mission, f.turn_radius_m, f.kappa), "");
+  // The fillet's centre is (130, -30); halfway round it the course is north-east.
+  const double half = geometry::kPi / 4.0;
+  const Vec3 aircraft{130.0 - f.turn_radius_m * std::cos(half), -30.0 + f.turn_radius_m * std::sin(half), -40.0};
+  corner.update(geometry::horizontal(aircraft), 0.0);
+  ASSERT_GE(corner.current().corner_piece, 0);
+  ReplanRequest rq = request_at(aircraft);
+  rq.course_rad = half;
+  rq.mission = &mission;
+  rq.next_waypoint = 2;
+  const reactive::PointMemory nothing(1);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    rq.followed = &corner;
+    Replanner along(params(), map, seed);
+    const ReplanResult r = along.replan(rq, nothing);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << r.message;
+    EXPECT_DOUBLE_EQ(r.clearance_m, f.clearance_m);
+    // Its second waypoint is on the arc ahead, reached by the chord (turned left of the course).
+    const Vec2 start = geometry::horizontal(r.waypoints[1]);
+    EXPECT_NEAR((start - Vec2{130, -30}).norm(), f.turn_radius_m, 1e-6) << "seed " << seed;
+    const double chord = geometry::heading_of(start - geometry::horizontal(aircraft));
+    EXPECT_LT(chord, half);
+    EXPECT_GT(chord, half - 0.5);
+    // Straight ahead there is no way at the mission's clearance.
+    rq.followed = nullptr;
+    Replanner straight(params(), map, seed);
+    const ReplanResult s = straight.replan(rq, nothing);
+    EXPECT_FALSE(s.found() && s.clearance_m == f.clearance_m) << "seed " << seed;
+  }
+}
+
 TEST(Replanner, IsReproducibleFromItsSeed) {
   const world::World map = street();
   const Vec3 aircraft{100, 0, -40};
@@ -174,6 +218,9 @@ TEST(Replanner, ParametersOutOfRangeAreNamed) {
   p = {};
   p.retry_interval_s = -1.0;
   EXPECT_NE(validate(p).find("replan_retry_s"), std::string::npos);
+  p = {};
+  p.retry_failed_s = std::nan("");
+  EXPECT_NE(validate(p).find("replan_retry_failed_s"), std::string::npos);
 }
 
 reactive::AircraftPose pose_at(double north_m, double east_m) {
@@ -235,6 +282,53 @@ TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
   k.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
   EXPECT_FALSE(k.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
   EXPECT_EQ(k.replans_run(), 0u);
+}
+
+TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
+  // Open ground but for a wall west of the mission, north of a point on it: the triangles pass
+  // the point; beside it and past it, turning straight back to the mission would cross the
+  // wall, so the aircraft replans its way back; without the wall it resumes as the paper does.
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  ReactiveParams p;
+  p.avoidance = {90.0, 35.0, 30.0};
+  p.map_clearance_m = 5.0;
+  PathManager mission;
+  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
+  ReplanRequest plan;
+  plan.mission = &north_waypoints();
+  plan.next_waypoint = 1;
+  plan.flight = flight();
+  for (const bool wall : {true, false}) {
+    std::vector<world::Building> buildings;
+    if (wall) buildings.push_back(box(570, 700, -25, -10, 80, "wall"));
+    const world::World map(bounds, world::Terrain::flat(), buildings);
+    ReactiveGuidance g(p, 1, &map);
+    const auto seen_from = pose_at(420, 0);
+    g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(seen_from, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kAvoid) << "wall " << wall;
+    // Past the point on the west, 40 m off the mission path.
+    const auto past = pose_at(560, -40);
+    LaserReturn miss;
+    miss.fresh = true;
+    miss.t_s = 3.0;
+    miss.shot = 2;
+    g.record(past, miss, 40.0);
+    ASSERT_TRUE(g.decide(past, 0.0, 0.0, mission, 40.0, 3.0, &plan));
+    const ReactiveDecision& d = g.last_decision();
+    if (wall) {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kReplan);
+      EXPECT_EQ(d.replan_cause, ReactiveDecision::ReplanCause::kRejoin);
+      const std::vector<Vec3>* back = g.take_new_mission();
+      ASSERT_NE(back, nullptr);
+      EXPECT_FALSE(planning::PathRules(map, flight()).check(*back).has_value());
+    } else {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kResume);
+      EXPECT_EQ(g.replans_run(), 0u);
+    }
+  }
 }
 
 }  // namespace

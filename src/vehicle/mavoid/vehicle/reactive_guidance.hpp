@@ -31,8 +31,10 @@
 //    decide(), the aircraft replans from where it is round the obstacles found, and flies the new
 //    mission instead of the triangles, (a) at once when a fresh obstacle return within the laser's
 //    range lies on the mission's path where neither triangle side round it is clear of the map
-//    (a street narrower than the triangles), and (b) when the six steps leave no side that is
-//    both clear of the map and trackable in time. Only when no replan is found is the side flown.
+//    (a street narrower than the triangles), (b) when the six steps leave no side that is
+//    both clear of the map and trackable in time, and (c) when the obstacles are passed but the
+//    way back to the mission path (the follower turns straight for it) crosses a mapped
+//    building. Only when no replan is found is the side flown (or the mission resumed).
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
 #include <cstddef>
@@ -92,9 +94,10 @@ struct ReactiveDecision {
                     // triangles; kept honest) or none loads as a path
     kReplan,        // a new mission planned round the obstacles found (Replanner), flown instead
   } kind = Kind::kAvoid;
-  // Why a replan was run: a street no triangle side can pass (street), or no side both clear
-  // of the map and trackable (no_side); what it found (when tried).
-  enum class ReplanCause { kNone, kStreet, kNoSide } replan_cause = ReplanCause::kNone;
+  // Why a replan was run: a street no triangle side can pass (street), no side both clear of
+  // the map and trackable (no_side), or, the obstacles passed, a way back to the mission that
+  // crosses the map's buildings (rejoin); what it found (when tried).
+  enum class ReplanCause { kNone, kStreet, kNoSide, kRejoin } replan_cause = ReplanCause::kNone;
   bool replan_tried = false;
   ReplanResult::Status replan_status = ReplanResult::Status::kNoPath;
   std::size_t replan_iterations = 0;
@@ -105,6 +108,9 @@ struct ReactiveDecision {
   std::size_t points_considered = 0;  // after step 2
   bool has_side = false;
   reactive::AvoidanceSide side;       // the side now flown (when has_side)
+  // The side flown keeps map_clearance_m from the map's buildings (map_clear()); false when
+  // none did and no replan was found (or none could be run yet): the least bad side.
+  bool side_map_clear = true;
 };
 const char* to_string(ReactiveDecision::Kind kind);
 const char* to_string(ReactiveDecision::ReplanCause cause);
@@ -160,8 +166,11 @@ class ReactiveGuidance {
   // Neither triangle side round the obstacle point q, laid along the line of sight from the
   // aircraft, is clear of the map's buildings: a street narrower than the triangles.
   [[nodiscard]] bool street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const;
+  // The way back from the position to the mission path: to its point rejoin_reach_m on from
+  // the position's place on it, clear of the map's buildings by map_clearance_m.
+  [[nodiscard]] bool rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const;
   bool try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
-                  const ReplanRequest& plan, ReactiveDecision::ReplanCause cause);
+                  const ReplanRequest& plan, const PathManager& mission, ReactiveDecision::ReplanCause cause);
   ReactiveParams p_;
   const world::World* map_;
   reactive::ScanScheduler scheduler_;

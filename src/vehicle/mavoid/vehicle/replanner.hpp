@@ -10,10 +10,11 @@
 //    beyond triangle_width/2, a path planned round it keeps every used point outside the band
 //    in which the reactive planner would see it as a threat to the mission again.
 //  - Rejoin: the first remaining mission waypoint whose own position and every leg and corner
-//    after it are clear of those prisms; planned to with the modified RRT from a point straight
-//    ahead on the aircraft's course, far enough that the first corner's fillet begins after the
-//    aircraft (a fillet that began behind it was flown 20-30 m wide), the joined mission checked
-//    by planning::PathRules. Failing that, the next waypoint, up to the goal.
+//    after it are clear of those prisms; planned to with the modified RRT from a point ahead
+//    of the aircraft (on the path it follows when it is on it, else straight ahead on its
+//    course), far enough that the first corner's fillet begins after the aircraft (a fillet
+//    that began behind it was flown 20-30 m wide), the joined mission checked by
+//    planning::PathRules. Failing that, the next waypoint, up to the goal.
 //  - Bounded: at most max_iterations RRT iterations in all, over at most max_rejoins_tried
 //    rejoins, so a replan's time and memory have a ceiling (docs/benchmarks.md). It allocates
 //    only while it replans (the world with the prisms, the RRT's tree and the result), never
@@ -26,6 +27,7 @@
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/reactive/point_memory.hpp"
+#include "mavoid/vehicle/path_manager.hpp"
 #include "mavoid/world/world.hpp"
 
 namespace mavoid::vehicle {
@@ -48,9 +50,15 @@ struct ReplanParams {
   // The prism round each laser hit; negative: from the triangles (see ReactiveGuidance).
   double obstacle_half_width_m = -1.0;
   double obstacle_depth_m = -1.0;
-  // After a replan that found nothing, the next is tried no sooner than this: the aircraft
-  // has moved and the laser has seen more by then.
+  // After a replan that was found (and flown), the next is tried no sooner than this: one
+  // planned with half the clearance may pass the points it was planned round inside the
+  // threat band, and must not be replanned at once.
   double retry_interval_s = 1.0;
+  // After one that found nothing, no sooner than this: about a laser shot later, when the
+  // aircraft has moved on and seen more, and the RRT draws anew. In the pop-up campaign
+  // (40 cities, seed 1) waiting 1 s gave 105 collisions in 720 flights, 0.3 s 97; each
+  // failed try costs at most max_iterations (docs/benchmarks.md).
+  double retry_failed_s = 0.3;
   // The new mission runs straight on for at least lead_s + |roll| / roll_rate_radps of flight
   // (ReactiveGuidance): the time to roll out of a turn.
   double lead_s = 1.0;
@@ -66,6 +74,11 @@ struct ReplanRequest {
   // corner (rolling out of a bank takes time), and as far as that corner's extent needs.
   double lead_m = 20.0;
   const std::vector<Vec3>* mission = nullptr;  // the mission flown now
+  // The path the aircraft follows now (may be null). When the aircraft is on it, the new
+  // mission begins where that path takes it in lead_m, by the chord to there, rather than
+  // straight ahead: in a corner's arc the aircraft goes on turning while the replan is loaded,
+  // and straight ahead of it, mid-corner in a street, lies the block on the corner's outside.
+  const PathManager* followed = nullptr;
   std::size_t next_waypoint = 1;          // the waypoint flown towards
   planning::FlightConstraints flight;     // the mission's (turn radius, clearance, altitude mode)
 };
