@@ -168,12 +168,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
 
     std::string runs =
         "city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,obstacle,completed,"
-        "first_detection_m,min_clearance_m,avoidances,replans,replans_failed,flight_time_s\n";
+        "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,flight_time_s\n";
     for (const sim::PopupOutcome& f : outcomes)
-      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.2f},{},{},{},{:.1f}\n", f.city,
+      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.1f},{},{:.2f},{},{},{},{:.1f}\n", f.city,
                           f.street_width_m, f.fraction, f.width_m, f.tower_ne_m.x(), f.tower_ne_m.y(), sim::to_string(f.condition),
                           f.flown ? 1 : 0, f.collided ? 1 : 0, f.hit_tower ? 1 : 0, f.obstacle, f.completed ? 1 : 0,
-                          f.first_detection_m, f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.flight_time_s);
+                          f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.flight_time_s);
 
     // A tower "has a way round" when the oracle, knowing it, found a path: the target
     // set. Per condition: collisions over all towers flown, and over those with a way round.
@@ -186,10 +186,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     nlohmann::ordered_json groups = nlohmann::ordered_json::array();
     std::string table =
         "| condition | towers flown | collisions | with the tower | with a building | collisions where a way round exists "
-        "(95 % Wilson) | first detection, m: median | replans: found / none |\n|---|---|---|---|---|---|---|---|\n";
+        "(95 % Wilson) | ... and from where the tower was first seen | first detection, m: median | replans: found / none "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
     std::string remakes;
     for (std::size_t c = 0; c < conditions.size(); ++c) {
       std::size_t flown = 0, collisions = 0, tower = 0, round = 0, round_collisions = 0, replans = 0, failed = 0;
+      std::size_t sight_collisions = 0;  // ... of round_collisions, with a way round from first sight
       std::vector<double> detection;
       for (std::size_t i = c; i < outcomes.size(); i += conditions.size()) {
         const sim::PopupOutcome& f = outcomes[i];
@@ -203,18 +205,22 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
         if (oracle_found(i)) {
           ++round;
           round_collisions += f.collided ? 1 : 0;
+          const bool from_sight = f.way_from_sight == sim::PopupOutcome::SightWay::kExists;
+          sight_collisions += f.collided && from_sight ? 1 : 0;
           if (f.collided && conditions[c] != PopupCondition::kPaper && conditions[c] != PopupCondition::kScan)
-            remakes += fmt::format("- {} (city {}, street {:.0f} m, tower {:g} m at {:g}): hit {}\n  `{}`\n",
-                                   sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction, f.obstacle,
-                                   remake_command(o, f));
+            remakes += fmt::format("- {} (city {}, street {:.0f} m, tower {:g} m at {:g}, first seen {}): hit {}; a way round "
+                                   "from there: {}\n  `{}`\n",
+                                   sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction,
+                                   f.first_sight_m >= 0.0 ? fmt::format("{:.0f} m off", f.first_sight_m) : std::string("never"),
+                                   f.obstacle, from_sight ? "exists" : "none found", remake_command(o, f));
         }
       }
       double low = 0.0, high = 0.0;
       io::wilson_interval(round_collisions, round, &low, &high);
       const double rate = round > 0 ? 100.0 * static_cast<double>(round_collisions) / static_cast<double>(round) : 0.0;
-      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {:.0f} | {} / {} |\n",
+      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} |\n",
                            sim::to_string(conditions[c]), flown, collisions, tower, collisions - tower, round_collisions, round, rate,
-                           100.0 * low, 100.0 * high, median(detection), replans, failed);
+                           100.0 * low, 100.0 * high, sight_collisions, median(detection), replans, failed);
       groups.push_back({{"condition", sim::to_string(conditions[c])},
                         {"flown", flown},
                         {"collisions", collisions},
@@ -222,6 +228,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                         {"towers_with_a_way_round", round},
                         {"collisions_where_a_way_round_exists", round_collisions},
                         {"rate_where_a_way_round_exists", {{"value", round > 0 ? rate / 100.0 : 0.0}, {"wilson95", {low, high}}}},
+                        {"collisions_with_a_way_round_from_first_sight", sight_collisions},
                         {"first_detection_median_m", std::isfinite(median(detection)) ? median(detection) : -1.0},
                         {"replans", replans},
                         {"replans_failed", failed}});

@@ -8,6 +8,7 @@
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/city_campaign.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
+#include "mavoid/vehicle/replanner.hpp"
 
 namespace mavoid::sim {
 
@@ -109,6 +110,76 @@ PopupCityPlan plan_popup_city(const PopupCampaignParams& p, std::size_t index) {
   return out;
 }
 
+const char* to_string(PopupOutcome::SightWay w) {
+  switch (w) {
+    case PopupOutcome::SightWay::kNotJudged: return "";
+    case PopupOutcome::SightWay::kNeverSeen: return "never-seen";
+    case PopupOutcome::SightWay::kExists: return "exists";
+    case PopupOutcome::SightWay::kNone: return "none";
+  }
+  return "?";
+}
+
+PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const world::World& truth, const PopupBox& tower,
+                                            const FlightResult& flight, double* sight_t_s, double* sight_m) {
+  // The first return that ended on the tower's walls or roof.
+  constexpr double kOnTowerM = 1.0;
+  std::size_t shot = flight.laser.size();
+  for (std::size_t i = 0; i < flight.laser.size() && shot == flight.laser.size(); ++i) {
+    const LaserRecord& l = flight.laser[i];
+    if (!l.hit) continue;
+    const Vec2 d = (geometry::horizontal(l.end_ned_m) - tower.center_ne_m).cwiseAbs();
+    if (d.x() <= 0.5 * tower.width_n_m + kOnTowerM && d.y() <= 0.5 * tower.width_e_m + kOnTowerM) shot = i;
+  }
+  if (shot == flight.laser.size()) return PopupOutcome::SightWay::kNeverSeen;
+  const LaserRecord& seen = flight.laser[shot];
+  *sight_t_s = seen.t_s;
+  *sight_m = (seen.end_ned_m - seen.origin_ned_m).norm();
+  // The aircraft's state then: its place from the shot, its course from the shots either side
+  // (a third of a second apart), its roll and speed from the telemetry row nearest.
+  const std::size_t before = shot > 0 ? shot - 1 : shot, after = shot + 1 < flight.laser.size() ? shot + 1 : shot;
+  const Vec2 moved = geometry::horizontal(flight.laser[after].origin_ned_m - flight.laser[before].origin_ned_m);
+  const TelemetrySample* row = nullptr;
+  for (const TelemetrySample& t : flight.telemetry)
+    if (!row || std::abs(t.t_s - seen.t_s) < std::abs(row->t_s - seen.t_s)) row = &t;
+  if (!row) return PopupOutcome::SightWay::kNeverSeen;
+  const double course_rad = moved.norm() > 1.0 ? geometry::heading_of(moved) : row->course_rad;
+  // The mission flown then (replanned, perhaps) and the waypoint flown towards.
+  const std::vector<Vec3>* mission = &plan.mission.waypoints;
+  for (const DecisionRecord& d : flight.decisions)
+    if (d.decision.t_s <= seen.t_s && d.decision.kind == vehicle::ReactiveDecision::Kind::kReplan) mission = &d.mission_after;
+  std::size_t next_waypoint = 1;
+  for (const Event& e : flight.events)
+    if (e.kind == EventKind::kLaserShot && e.record == shot) next_waypoint = std::max<std::size_t>(e.waypoint, 1);
+  vehicle::PathManager followed;
+  if (!followed.load(*mission, plan.mission.flight.turn_radius_m, plan.mission.flight.kappa).empty()) return PopupOutcome::SightWay::kNone;
+  followed.update(geometry::horizontal(seen.origin_ned_m), 0.0);
+
+  vehicle::ReplanRequest rq;
+  rq.position_ned_m = seen.origin_ned_m;
+  rq.position_ned_m.z() = -row->altitude_cmd_m;
+  rq.course_rad = course_rad;
+  const vehicle::ReplanParams flown_with = plan.sim.reactive.replan;
+  rq.lead_m = std::max(row->groundspeed_mps, 1.0) * (flown_with.lead_s + std::abs(row->roll_rad) / flown_with.roll_rate_radps);
+  rq.mission = mission;
+  rq.next_waypoint = std::min(next_waypoint, mission->size() - 1);
+  rq.flight = plan.mission.flight;
+  vehicle::ReplanParams generous = flown_with;
+  generous.max_iterations = 40000;
+  generous.max_iterations_per_plan = 10000;
+  generous.max_rejoins_tried = 10;
+  const reactive::PointMemory nothing_seen(1);
+  const vehicle::PathManager* const starts[] = {nullptr, &followed};
+  for (const vehicle::PathManager* along : starts) {
+    rq.followed = along;
+    for (const std::uint64_t seed : {1ULL, 2ULL}) {
+      vehicle::Replanner replanner(generous, truth, seed);
+      if (replanner.replan(rq, nothing_seen).found()) return PopupOutcome::SightWay::kExists;
+    }
+  }
+  return PopupOutcome::SightWay::kNone;
+}
+
 PopupBox popup_tower(const PopupCityPlan& plan, double fraction, double width_m, double height_m) {
   PopupBox b;
   b.center_ne_m = point_along(plan.mission.waypoints, fraction);
@@ -176,6 +247,8 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   out.replans = r.summary.replans;
   out.replans_failed = r.summary.replans_failed;
   out.flight_time_s = r.summary.flight_time_s;
+  if (out.collided && condition != PopupCondition::kOracle)
+    out.way_from_sight = way_round_from_sight(plan, truth, tower, r, &out.first_sight_t_s, &out.first_sight_m);
   if (result) *result = std::move(r);
   return out;
 }

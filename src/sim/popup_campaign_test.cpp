@@ -59,5 +59,44 @@ TEST(PopupCampaign, TheReplanTakesTheAircraftRoundTowersInStreetsTheTrianglesCan
   EXPECT_GE(replans, 3u);
 }
 
+TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTowerWasFirstSeen) {
+  PopupCampaignParams p;
+  const PopupCityPlan plan = plan_popup_city(p, 0);
+  ASSERT_TRUE(plan.planned) << plan.message;
+  // The paper's triangles hit walls in this city's streets where the replan passes: each such
+  // collision is judged, from a first sight within the laser's range, before the collision.
+  std::size_t judged = 0, exists = 0;
+  for (const double fraction : {0.2, 0.3, 0.5, 0.6}) {
+    FlightResult flight;
+    const PopupOutcome a = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kPaper, &flight);
+    const PopupOutcome b = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kReplan);
+    if (!a.collided) {
+      EXPECT_EQ(a.way_from_sight, PopupOutcome::SightWay::kNotJudged);
+      continue;
+    }
+    ++judged;
+    ASSERT_NE(a.way_from_sight, PopupOutcome::SightWay::kNotJudged);
+    ASSERT_NE(a.way_from_sight, PopupOutcome::SightWay::kNeverSeen) << fraction;
+    EXPECT_GT(a.first_sight_m, 0.0);
+    EXPECT_LE(a.first_sight_m, plan.sim.laser.range_max_m);
+    EXPECT_LE(a.first_sight_t_s, a.flight_time_s);
+    exists += a.way_from_sight == PopupOutcome::SightWay::kExists && !b.collided ? 1 : 0;
+  }
+  EXPECT_GE(judged, 3u);
+  EXPECT_GE(exists, 2u);
+
+  // A tower over the goal: no way round from anywhere, whatever was seen.
+  const PopupBox over_goal = popup_tower(plan, 0.95, 400.0, p.tower_height_m);
+  const world::World truth = with_popups(plan.map, {over_goal});
+  FlightResult flight;
+  const PopupOutcome c = run_popup_case(p, plan, 0.95, 400.0, PopupCondition::kReplan, &flight);
+  ASSERT_TRUE(c.collided);
+  double t_s = -1.0, range_m = -1.0;
+  EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNone);
+  // A flight whose laser never hit it: never seen.
+  flight.laser.clear();
+  EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNeverSeen);
+}
+
 }  // namespace
 }  // namespace mavoid::sim

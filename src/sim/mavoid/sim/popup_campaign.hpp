@@ -79,10 +79,27 @@ struct PopupOutcome {
   std::string obstacle;
   bool completed = false;
   double first_detection_m = -1.0;  // range of the first return taken for a new obstacle (-1: none)
+  // The first laser return from the tower itself: its time and range (-1: never seen).
+  double first_sight_t_s = -1.0, first_sight_m = -1.0;
+  // For a collision: whether a way round the tower existed from where the aircraft first saw
+  // it (way_round_from_sight()); kNotJudged for flights that did not collide.
+  enum class SightWay { kNotJudged, kNeverSeen, kExists, kNone } way_from_sight = SightWay::kNotJudged;
   double min_clearance_m = 0.0;
   std::size_t avoidances = 0, replans = 0, replans_failed = 0;
   double flight_time_s = 0.0;
 };
+
+const char* to_string(PopupOutcome::SightWay w);  // "", "never-seen", "exists", "none"
+
+// Whether a way round the tower existed from the aircraft's state when its laser first hit
+// the tower (the flight's record): the mission left from there (as replanned by then) planned
+// to again by the aircraft's Replanner with the tower on the map and a budget far beyond the
+// one in flight, from straight ahead and from along the path followed, with two seeds. A
+// collision where none exists was decided by when the tower could be seen (a tower just past
+// a corner onto a street, at a turn radius no cross street can take), not by what the aircraft
+// did after; one where a way exists is the avoidance's to answer for.
+PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const world::World& truth, const PopupBox& tower,
+                                            const FlightResult& flight, double* sight_t_s, double* sight_m);
 
 // The tower of this fraction and width on the city's mission, as a pop-up.
 PopupBox popup_tower(const PopupCityPlan& plan, double fraction, double width_m, double height_m);
