@@ -83,6 +83,13 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   out.clearance_m = rq.flight.clearance_m;
   out.status = ReplanResult::Status::kNoPath;
   plan_round(world, rq, out);
+  if (!out.found() && rq.followed) {
+    // Along the path the way out was not found: straight ahead, with the budget left.
+    ReplanRequest straight = rq;
+    straight.followed = nullptr;
+    out.status = ReplanResult::Status::kNoPath;
+    plan_round(world, straight, out);
+  }
   if (out.status == ReplanResult::Status::kStartBlocked && rq.flight.clearance_m > 1.0) {
     // Already inside the clearance (a gust, a late side): half of it, rather than no way out.
     out.clearance_m = 0.5 * rq.flight.clearance_m;

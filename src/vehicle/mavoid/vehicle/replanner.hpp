@@ -14,7 +14,9 @@
 //    of the aircraft (on the path it follows when it is on it, else straight ahead on its
 //    course), far enough that the first corner's fillet begins after the aircraft (a fillet
 //    that began behind it was flown 20-30 m wide), the joined mission checked by
-//    planning::PathRules. Failing that, the next waypoint, up to the goal.
+//    planning::PathRules. Failing that, the next waypoint, up to the goal; and when no start
+//    along the path found one, straight ahead with the budget left (in the pop-up campaign,
+//    40 cities, seed 1: 97 collisions in 720 flights without, 87 with; seed 2: 84 and 85).
 //  - Bounded: at most max_iterations RRT iterations in all, over at most max_rejoins_tried
 //    rejoins, so a replan's time and memory have a ceiling (docs/benchmarks.md). It allocates
 //    only while it replans (the world with the prisms, the RRT's tree and the result), never
