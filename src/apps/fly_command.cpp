@@ -207,6 +207,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
   reactive_option("--reactive-turn-radius", o.reactive_turn_radius_m, &r.avoidance.turn_radius_m, 1000.0);
   if (o.no_reactive) r.avoid = false;
   if (o.no_replan) r.replan.enabled = false;
+  if (o.no_escape) r.escape = false;
   // Pop-ups and the reactive options fly with the laser: the paper's aircraft carries it.
   if (!sc.popups.empty() || !sc.popups_on_path.empty() || o.triangle_length_m || o.triangle_width_m || o.reactive_turn_radius_m) s.laser_enabled = true;
   if (s.model == vehicle::ModelKind::kSixDof &&
@@ -391,8 +392,10 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
                "when planning, keep --turn-radius and --clearance even when the aircraft cannot hold them in this wind "
                "(default: plan with the radius it holds and the clearance its tracking trial needs, and say so)");
   app.add_flag("--no-reactive", o.no_reactive, "fly the same run blind: the laser scans and records, the aircraft never turns away");
-  app.add_flag("--no-replan", o.no_replan,
-               "the paper's reactive planner alone: never replan in flight round the obstacles the laser found");
+  app.add_flag("--no-replan", o.no_replan, "never replan in flight round the obstacles the laser found");
+  app.add_flag("--no-escape", o.no_escape,
+               "no last resort: with no side clear of the map and no replan, fly the least bad side (with --no-replan: "
+               "the paper's reactive planner alone)");
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
 
@@ -660,7 +663,9 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                  s.avoidances, s.resumes,
                                  s.untrackable ? fmt::format(", {} begun on a side not trackable in time", s.untrackable) : "",
                                  s.replans, sc.sim.reactive.replan.enabled ? fmt::format(" ({} found none)", s.replans_failed)
-                                                                           : std::string(" (off: --no-replan)"));
+                                                                           : std::string(" (off: --no-replan)"))
+                << (s.escapes ? fmt::format("last resort taken {} time(s): no side clear of the map and no replan\n", s.escapes)
+                              : std::string());
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
                 << (mission.flight.mode == planning::AltitudeMode::kConstantHeight ? "path.plan,path-amsl.plan," : "path.plan,")

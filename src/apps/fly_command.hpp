@@ -33,7 +33,8 @@ struct FlyOptions {
   std::optional<double> triangle_width_m;   // --triangle-width
   std::optional<double> reactive_turn_radius_m;  // --reactive-turn-radius (r_t)
   bool no_reactive = false;             // --no-reactive: scan, but never leave the path
-  bool no_replan = false;               // --no-replan: the triangles only, no replanning in flight
+  bool no_replan = false;               // --no-replan: no replanning in flight
+  bool no_escape = false;               // --no-escape: no last resort (ReactiveParams::escape)
   bool as_asked = false;                // --as-asked: plan with the turn radius and clearance asked even when the aircraft cannot hold them
 };
 

@@ -168,12 +168,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
 
     std::string runs =
         "city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,obstacle,completed,"
-        "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,flight_time_s\n";
+        "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,escapes,flight_time_s\n";
     for (const sim::PopupOutcome& f : outcomes)
-      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.1f},{},{:.2f},{},{},{},{:.1f}\n", f.city,
+      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.1f},{},{:.2f},{},{},{},{},{:.1f}\n", f.city,
                           f.street_width_m, f.fraction, f.width_m, f.tower_ne_m.x(), f.tower_ne_m.y(), sim::to_string(f.condition),
                           f.flown ? 1 : 0, f.collided ? 1 : 0, f.hit_tower ? 1 : 0, f.obstacle, f.completed ? 1 : 0,
-                          f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.flight_time_s);
+                          f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.escapes, f.flight_time_s);
 
     // A tower "has a way round" when the oracle, knowing it, found a path: the target
     // set. Per condition: collisions over all towers flown, and over those with a way round.
@@ -187,11 +187,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     std::string table =
         "| condition | towers flown | collisions | with the tower | with a building | collisions where a way round exists "
         "(95 % Wilson) | ... and from where the tower was first seen | first detection, m: median | replans: found / none "
-        "|\n|---|---|---|---|---|---|---|---|---|\n";
+        "| last resort taken |\n|---|---|---|---|---|---|---|---|---|---|\n";
     std::string remakes;
     for (std::size_t c = 0; c < conditions.size(); ++c) {
       std::size_t flown = 0, collisions = 0, tower = 0, round = 0, round_collisions = 0, replans = 0, failed = 0;
       std::size_t sight_collisions = 0;  // ... of round_collisions, with a way round from first sight
+      std::size_t escapes = 0;
       std::vector<double> detection;
       for (std::size_t i = c; i < outcomes.size(); i += conditions.size()) {
         const sim::PopupOutcome& f = outcomes[i];
@@ -201,6 +202,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
         tower += f.hit_tower ? 1 : 0;
         replans += f.replans;
         failed += f.replans_failed;
+        escapes += f.escapes;
         if (f.first_detection_m >= 0.0) detection.push_back(f.first_detection_m);
         if (oracle_found(i)) {
           ++round;
@@ -218,9 +220,9 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
       double low = 0.0, high = 0.0;
       io::wilson_interval(round_collisions, round, &low, &high);
       const double rate = round > 0 ? 100.0 * static_cast<double>(round_collisions) / static_cast<double>(round) : 0.0;
-      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} |\n",
+      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} |\n",
                            sim::to_string(conditions[c]), flown, collisions, tower, collisions - tower, round_collisions, round, rate,
-                           100.0 * low, 100.0 * high, sight_collisions, median(detection), replans, failed);
+                           100.0 * low, 100.0 * high, sight_collisions, median(detection), replans, failed, escapes);
       groups.push_back({{"condition", sim::to_string(conditions[c])},
                         {"flown", flown},
                         {"collisions", collisions},
@@ -231,7 +233,8 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                         {"collisions_with_a_way_round_from_first_sight", sight_collisions},
                         {"first_detection_median_m", std::isfinite(median(detection)) ? median(detection) : -1.0},
                         {"replans", replans},
-                        {"replans_failed", failed}});
+                        {"replans_failed", failed},
+                        {"escapes", escapes}});
     }
     std::size_t no_city = 0;
     for (const std::string& m : unplanned) no_city += m.empty() ? 0 : 1;

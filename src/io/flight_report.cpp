@@ -162,6 +162,13 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     } else {
       o["chosen"] = nullptr;
     }
+    if (d.decision.kind == vehicle::ReactiveDecision::Kind::kEscape) {
+      ojson way;
+      way["turn_deg"] = number(d.decision.escape_turn_rad * 180.0 / geometry::kPi);
+      way["free_m"] = d.decision.escape_orbit ? ojson(nullptr) : number(d.decision.escape_free_m);
+      way["orbit"] = d.decision.escape_orbit;
+      o["escape"] = std::move(way);
+    }
     if (d.decision.replan_tried) {
       // The replan in flight: the prisms round the laser points, the mission before and the
       // one found (null when none was).
@@ -273,6 +280,7 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["blocked_decisions"] = s.blocked;
   o["replans"] = s.replans;
   o["replans_failed"] = s.replans_failed;
+  o["escapes"] = s.escapes;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
   o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();

@@ -190,6 +190,7 @@ const char* decision_class(vehicle::ReactiveDecision::Kind k) {
     case vehicle::ReactiveDecision::Kind::kUntrackable: return "untrackable";
     case vehicle::ReactiveDecision::Kind::kBlocked: return "blocked";
     case vehicle::ReactiveDecision::Kind::kReplan: return "replan";
+    case vehicle::ReactiveDecision::Kind::kEscape: return "escape";
   }
   return "other";
 }

@@ -848,7 +848,8 @@ void read_reactive(const Section& top, Scenario& sc) {
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
                    "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
-                   "replan_retry_s", "replan_retry_failed_s", "scan_follows_path"});
+                   "replan_retry_s", "replan_retry_failed_s", "scan_follows_path", "escape"});
+  s.boolean("escape", &p.escape);
   s.boolean("scan_follows_path", &p.scan.follow_path);
   s.boolean("enabled", &p.avoid);
   s.boolean("replan", &p.replan.enabled);

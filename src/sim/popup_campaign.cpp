@@ -210,9 +210,13 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   switch (condition) {
     case PopupCondition::kPaper:
       s.reactive.replan.enabled = false;
+      s.reactive.escape = false;
       s.reactive.scan.follow_path = false;
       break;
-    case PopupCondition::kScan: s.reactive.replan.enabled = false; break;
+    case PopupCondition::kScan:
+      s.reactive.replan.enabled = false;
+      s.reactive.escape = false;
+      break;
     case PopupCondition::kReplan: break;
     case PopupCondition::kOracle: {
       // The tower on the map from the start: planned round a priori, with the same seed.
@@ -246,6 +250,7 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   out.avoidances = r.summary.avoidances;
   out.replans = r.summary.replans;
   out.replans_failed = r.summary.replans_failed;
+  out.escapes = r.summary.escapes;
   out.flight_time_s = r.summary.flight_time_s;
   if (out.collided && condition != PopupCondition::kOracle)
     out.way_from_sight = way_round_from_sight(plan, truth, tower, r, &out.first_sight_t_s, &out.first_sight_m);

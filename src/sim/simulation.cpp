@@ -389,6 +389,7 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
       ++summary.replans;
       --summary.replans_failed;
       break;
+    case vehicle::ReactiveDecision::Kind::kEscape: ++summary.escapes; break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {
@@ -398,6 +399,18 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
   std::string detail;
   if (d.kind == vehicle::ReactiveDecision::Kind::kResume) {
     detail = "obstacles behind: back to the mission path";
+  } else if (d.kind == vehicle::ReactiveDecision::Kind::kEscape) {
+    const double turn_deg = std::abs(d.escape_turn_rad) * 180.0 / geometry::kPi;
+    detail = d.escape_orbit
+                 ? fmt::format("no side clear of the map and no replan found: orbiting {} over clear ground",
+                               d.escape_turn_rad > 0.0 ? "right" : "left")
+                 : fmt::format("no side clear of the map and no replan found: {} onto the longest free way, clear for "
+                               "{:.0f} m",
+                               turn_deg < 1.0 ? std::string("straight on")
+                                              : fmt::format("turning {} {:.0f} deg", d.escape_turn_rad > 0.0 ? "right" : "left",
+                                                            turn_deg),
+                               d.escape_free_m);
+    if (d.replan_tried) detail += fmt::format(" (the replan: {})", vehicle::to_string(d.replan_status));
   } else if (d.kind == vehicle::ReactiveDecision::Kind::kReplan) {
     const vehicle::ReplanResult& r = reactive->last_replan();
     detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "

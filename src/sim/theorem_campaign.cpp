@@ -124,6 +124,7 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   const world::World* carried = &map;
   if (c.condition == TheoremCondition::kExactPaper) {
     s.reactive.replan.enabled = false;
+    s.reactive.escape = false;
     s.reactive.scan.follow_path = false;
   } else if (c.condition == TheoremCondition::kExactOracle) {
     // The tower on the map from the start: the mission planned round it (the modified RRT,

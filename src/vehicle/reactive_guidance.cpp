@@ -11,6 +11,32 @@ namespace {
 
 constexpr double kNoSide = std::numeric_limits<double>::infinity();
 
+// The last resort's free ways (ReactiveParams::escape): arcs turning by up to 150 deg in steps
+// of 15 deg, flown as polygons of 30 deg corners whose fillets trace the arc, and two full
+// circles for an orbit; sampled every 5 m.
+constexpr double kDeg = geometry::kPi / 180.0;
+constexpr double kEscapeMaxTurnRad = 150.0 * kDeg;
+constexpr double kEscapeFanStepRad = 15.0 * kDeg;
+constexpr double kEscapeCornerRad = 30.0 * kDeg;
+constexpr int kOrbitLoops = 2;
+constexpr double kFreeSampleM = 5.0;
+// The arc's circle is this much wider than the turn radius the fillets are flown at, so that
+// every leg of its polygon is longer than the two fillets on it.
+constexpr double kEscapeCircleScale = 1.02;
+constexpr std::size_t kEscapeWaypoints = 2 + kOrbitLoops * 12 + 2;
+
+// The point s along a turn by turn_rad (positive right) at radius r from p on course, then
+// straight on.
+Vec2 along_turn(const Vec2& p, double course_rad, double r, double turn_rad, double s) {
+  const double sign = turn_rad >= 0.0 ? 1.0 : -1.0;
+  const double arc = r * std::abs(turn_rad);
+  const Vec2 centre = p + sign * r * geometry::right_normal(geometry::unit_from_heading(course_rad));
+  const double along = std::min(s, arc);
+  const double heading = course_rad + sign * along / r;
+  const Vec2 q = centre - sign * r * geometry::right_normal(geometry::unit_from_heading(heading));
+  return s <= arc ? q : Vec2(q + (s - arc) * geometry::unit_from_heading(course_rad + turn_rad));
+}
+
 // The point of the path being followed nearest to q: the planned path's side of an obstacle.
 Vec2 nearest_on(const FollowPath& path, const Vec2& q) {
   if (path.kind == PathKind::kOrbit) {
@@ -66,6 +92,7 @@ const char* to_string(ReactiveDecision::Kind kind) {
     case ReactiveDecision::Kind::kUntrackable: return "untrackable";
     case ReactiveDecision::Kind::kBlocked: return "blocked";
     case ReactiveDecision::Kind::kReplan: return "replan";
+    case ReactiveDecision::Kind::kEscape: return "escape";
   }
   return "?";
 }
@@ -95,9 +122,9 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
       planner_(params.avoidance, params.point_capacity) {
   if (p_.resume_margin_m < 0.0) p_.resume_margin_m = 0.5 * p_.avoidance.triangle_width_m;
   if (p_.map_clearance_m < 0.0) p_.map_clearance_m = 5.0;
-  spare_path_.reserve(3);
-  avoidance_path_.reserve(3);
-  avoidance_waypoints_.reserve(3);
+  spare_path_.reserve(kEscapeWaypoints);
+  avoidance_path_.reserve(kEscapeWaypoints);
+  avoidance_waypoints_.reserve(kEscapeWaypoints);
   points_.reserve(params.point_capacity);
   path_ahead_.resize(static_cast<std::size_t>(std::max(scheduler_.params().look_ahead_steps, 1)));
   if (map_ && p_.replan.enabled) {
@@ -205,6 +232,7 @@ bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
     if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) return false;
   }
   std::swap(avoidance_path_, spare_path_);
+  escaping_ = false;
   flown_ = side;
   flown_point_ = point_of(side);
   beyond_ = geometry::horizontal(avoidance_waypoints_.back());
@@ -266,6 +294,103 @@ bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mis
   return !map_->segment_obstruction(geometry::Segment2{position, rejoin}, level, p_.map_clearance_m, false);
 }
 
+bool ReactiveGuidance::free_at(const Vec2& q, double altitude_m) const {
+  if (map_ && map_->clearance_m(Vec3(q.x(), q.y(), -altitude_m), escape_map_margin_m_) < escape_map_margin_m_) return false;
+  const double r2 = escape_point_margin_m_ * escape_point_margin_m_;
+  for (std::size_t i = 0; i < memory_.size(); ++i)
+    if (memory_[i].hit && (memory_[i].position_ned_m.head<2>() - q).squaredNorm() < r2) return false;
+  return true;
+}
+
+ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& position, double course_rad,
+                                                             double altitude_m) {
+  // Already inside a margin (beside a wall in a street, beside the obstacle): the way out need
+  // not keep more than the aircraft has now.
+  escape_map_margin_m_ = p_.map_clearance_m;
+  if (map_) {
+    const double here = map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m), p_.map_clearance_m);
+    escape_map_margin_m_ = std::clamp(here - 1.0, 0.0, p_.map_clearance_m);
+  }
+  escape_point_margin_m_ = 0.5 * p_.avoidance.triangle_width_m;
+  for (std::size_t i = 0; i < memory_.size(); ++i)
+    if (memory_[i].hit)
+      escape_point_margin_m_ =
+          std::min(escape_point_margin_m_, std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, 0.0));
+  const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
+  const double horizon_m = scheduler_.params().laser_range_m;
+  auto run = [&](double turn_rad, double length_m) {
+    double s = kFreeSampleM;
+    for (; s <= length_m; s += kFreeSampleM)
+      if (!free_at(along_turn(position, course_rad, r, turn_rad, s), altitude_m)) return s - kFreeSampleM;
+    return length_m;
+  };
+  FreeWay best;
+  // An orbit over clear ground first: the aircraft can hold it until a replan is found.
+  const double circle_m = 2.0 * geometry::kPi * r;
+  for (const double sign : {1.0, -1.0}) {
+    if (run(sign * 2.0 * geometry::kPi, circle_m) >= circle_m) {
+      best.turn_rad = sign * 2.0 * geometry::kPi;
+      best.free_m = std::numeric_limits<double>::infinity();
+      best.orbit = true;
+      return best;
+    }
+  }
+  best.free_m = -1.0;
+  // Else the turn that runs furthest clear, within the laser's range; the smallest turn of equals.
+  for (double magnitude = 0.0; magnitude <= kEscapeMaxTurnRad + 1e-9; magnitude += kEscapeFanStepRad) {
+    for (const double sign : {1.0, -1.0}) {
+      if (magnitude == 0.0 && sign < 0.0) continue;
+      const double free_m = run(sign * magnitude, horizon_m);
+      if (free_m > best.free_m + 1e-9) {
+        best.turn_rad = sign * magnitude;
+        best.free_m = free_m;
+      }
+    }
+  }
+  return best;
+}
+
+bool ReactiveGuidance::fly_free_way(const Vec2& position, double course_rad, const FreeWay& way) {
+  const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
+  const double horizon_m = scheduler_.params().laser_range_m;
+  avoidance_waypoints_.clear();
+  avoidance_waypoints_.push_back({position.x(), position.y(), 0.0});
+  double heading = course_rad;
+  if (std::abs(way.turn_rad) < 1e-9) {
+    const Vec2 on = position + horizon_m * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({on.x(), on.y(), 0.0});
+  } else {
+    // The polygon round the arc's circle: its 30 deg corners, flown as fillets at the turn
+    // radius, trace the arc.
+    const double turn = way.orbit ? (way.turn_rad > 0.0 ? 1.0 : -1.0) * kOrbitLoops * 2.0 * geometry::kPi : way.turn_rad;
+    const int corners = static_cast<int>(std::ceil(std::abs(turn) / kEscapeCornerRad - 1e-9));
+    const double step = turn / corners;
+    const double half_leg = r * std::tan(0.5 * std::abs(step));
+    Vec2 vertex = position + (half_leg + 1.0) * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({vertex.x(), vertex.y(), 0.0});
+    for (int i = 1; i < corners; ++i) {
+      heading += step;
+      vertex += 2.0 * half_leg * geometry::unit_from_heading(heading);
+      avoidance_waypoints_.push_back({vertex.x(), vertex.y(), 0.0});
+    }
+    heading += step;
+    const Vec2 out = vertex + horizon_m * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({out.x(), out.y(), 0.0});
+  }
+  if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 1.0).empty()) return false;
+  std::swap(avoidance_path_, spare_path_);
+  avoiding_ = true;
+  escaping_ = true;
+  return true;
+}
+
+double ReactiveGuidance::free_ahead_m(const Vec2& position, double altitude_m, double horizon_m) const {
+  Vec2 q;
+  for (double s = kFreeSampleM; s <= horizon_m; s += kFreeSampleM)
+    if (!avoidance_path_.point_ahead(position, s, &q) || !free_at(q, altitude_m)) return s - kFreeSampleM;
+  return horizon_m;
+}
+
 bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
                                   const ReplanRequest& plan, const PathManager& mission,
                                   ReactiveDecision::ReplanCause cause) {
@@ -302,6 +427,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   }
   new_mission_ = true;
   avoiding_ = false;
+  escaping_ = false;
   blocked_said_ = false;
   return true;
 }
@@ -326,6 +452,32 @@ const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& po
     }
   }
   return best;
+}
+
+bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+                              std::size_t considered) {
+  if (!p_.escape || !map_) return false;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  const FreeWay way = longest_free_way(position, course_rad, altitude_m);
+  if (way.free_m < p_.avoidance.turn_radius_m || !fly_free_way(position, course_rad, way)) return false;
+  decision_ = {};
+  decision_.kind = ReactiveDecision::Kind::kEscape;
+  decision_.t_s = t_s;
+  decision_.position_ne_m = position;
+  decision_.course_rad = course_rad;
+  decision_.psi_d_rad = held_psi_d_rad_;
+  decision_.points_considered = considered;
+  decision_.escape_turn_rad = way.turn_rad;
+  decision_.escape_free_m = way.free_m;
+  decision_.escape_orbit = way.orbit;
+  if (replan_tried_) {
+    decision_.replan_tried = true;
+    decision_.replan_cause = replan_cause_;
+    decision_.replan_status = replan_.status;
+    decision_.replan_iterations = replan_.iterations;
+  }
+  ++decisions_;
+  return true;
 }
 
 bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
@@ -369,6 +521,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // Past the last waypoint the mission's final orbit is flown, obstacles or not.
     if (!avoiding_) return false;
     avoiding_ = false;
+    escaping_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
   }
   if (!avoiding_) {
@@ -395,6 +548,9 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
     if (!good(side) && replan(ReactiveDecision::ReplanCause::kNoSide))
       return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
+    // A side into the map's buildings is not flown while a free way is left.
+    if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+      return true;
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;
@@ -416,8 +572,21 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
       return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
     }
     avoiding_ = false;
+    escaping_ = false;
     blocked_said_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
+  if (escaping_) {
+    // On the last resort's free way: out by the first replan found, or onto a new free way
+    // when this one has less than two turn radii clear ahead.
+    if (replan(ReactiveDecision::ReplanCause::kNoSide)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
+    const double needed_m = 2.0 * p_.avoidance.turn_radius_m;
+    if (free_ahead_m(position, altitude_m, needed_m) >= needed_m) return false;
+    gather();
+    return escape(pose, course_rad, altitude_m, t_s, points_.size());
   }
   gather();
   const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, held_psi_d_rad_, points_.data(), points_.size());
@@ -440,6 +609,8 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if ((!side || !map_clear(*side, position, altitude_m) || (!side->trackable && street)) &&
       replan(ReactiveDecision::ReplanCause::kNoSide))
     return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
+  if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+    return true;
   if (!side) {
     // Every side crossed (the paper's triangles always leave the outermost two; kept honest):
     // stay on the side flown, and say so once.

@@ -331,5 +331,57 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   }
 }
 
+TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGroundInsteadOfHittingAWall) {
+  // The aircraft 50 m short of the street's mouth, a point in the street 100 m ahead: both
+  // triangle sides run into the blocks, and no replan is to be had (off here). The paper's
+  // planner flies the least bad side into a wall; the last resort orbits over the open ground
+  // it is still on, and holds the orbit while nothing changes.
+  const world::World map = street();
+  PathManager mission;
+  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
+  ReplanRequest plan;
+  plan.mission = &north_waypoints();
+  plan.next_waypoint = 1;
+  plan.flight = flight();
+  for (const bool escape : {true, false}) {
+    ReactiveParams p;
+    p.avoidance = {90.0, 35.0, 30.0};
+    p.map_clearance_m = 5.0;
+    p.replan.enabled = false;
+    p.escape = escape;
+    ReactiveGuidance g(p, 1, &map);
+    const auto pose = pose_at(150, 0);
+    g.record(pose, return_at(pose, {250, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    const ReactiveDecision& d = g.last_decision();
+    if (!escape) {
+      EXPECT_TRUE(d.has_side);
+      EXPECT_FALSE(d.side_map_clear);
+      continue;
+    }
+    ASSERT_EQ(d.kind, ReactiveDecision::Kind::kEscape);
+    EXPECT_TRUE(d.escape_orbit);
+    EXPECT_TRUE(g.avoiding());
+    EXPECT_TRUE(g.escaping());
+    // Round the whole orbit the path keeps the clearance from the blocks and triangle_width/2
+    // from the point.
+    const PathManager& way = g.avoidance_path();
+    const Vec2 start = geometry::horizontal(pose.position_ned_m);
+    Vec2 q;
+    for (double s = 0.0; s <= 2.0 * geometry::kPi * 30.0; s += 2.0) {
+      ASSERT_TRUE(way.point_ahead(start, s, &q));
+      EXPECT_GE(map.clearance_m({q.x(), q.y(), -40.0}, 10.0), 5.0) << "s " << s;
+      EXPECT_GE((q - Vec2{250, 0}).norm(), 17.5) << "s " << s;
+    }
+    LaserReturn miss;
+    miss.fresh = true;
+    miss.t_s = 0.4;
+    miss.shot = 2;
+    g.record(pose, miss, 40.0);
+    EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.4, &plan));
+    EXPECT_TRUE(g.escaping());
+  }
+}
+
 }  // namespace
 }  // namespace mavoid::vehicle

@@ -5,7 +5,7 @@
 // several sizes. Each case is flown under every condition asked for, so the comparison is paired:
 //  - kPaper: the paper's reactive planner alone (the triangles; eq. 7's trajectory scan);
 //  - kScan: the triangles with the trajectory scan along the path followed;
-//  - kReplan: mavoid's aircraft: the path scan and the replan in flight;
+//  - kReplan: mavoid's aircraft: the path scan, the replan in flight and the last resort;
 //  - kOracle: the same mission planned a priori with the tower on the map (a path round it found
 //    within the planner's budget tells that one exists), flown with the tower known.
 // The collision rate of kReplan less kOracle's is the cost of not knowing the tower.
@@ -85,7 +85,7 @@ struct PopupOutcome {
   // it (way_round_from_sight()); kNotJudged for flights that did not collide.
   enum class SightWay { kNotJudged, kNeverSeen, kExists, kNone } way_from_sight = SightWay::kNotJudged;
   double min_clearance_m = 0.0;
-  std::size_t avoidances = 0, replans = 0, replans_failed = 0;
+  std::size_t avoidances = 0, replans = 0, replans_failed = 0, escapes = 0;
   double flight_time_s = 0.0;
 };
 

@@ -159,6 +159,7 @@ struct FlightSummary {
   std::size_t blocked = 0;          // decisions that found no side to fly
   std::size_t replans = 0;          // new missions planned in flight round the obstacles found
   std::size_t replans_failed = 0;   // replans run that found none
+  std::size_t escapes = 0;          // the last resort taken: no side clear of the map, no replan
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
   double time_avoiding_s = 0.0;
   std::size_t laser_shots = 0;

@@ -35,6 +35,17 @@
 //    both clear of the map and trackable in time, and (c) when the obstacles are passed but the
 //    way back to the mission path (the follower turns straight for it) crosses a mapped
 //    building. Only when no replan is found is the side flown (or the mission resumed).
+//  - The last resort (beyond the paper): when the side left to fly runs into the map's
+//    buildings and no replan was found, the aircraft does not fly it into the wall. It turns
+//    onto the longest free way instead: of arcs at the turn radius through -150 ... 150 deg
+//    then straight on, and full circles either side, the one that runs furthest clear of the
+//    map (by map_clearance_m) and of every stored point (by triangle_width/2), an orbit first
+//    when one fits over clear ground. It keeps replanning (retry_failed_s) on the way, takes
+//    the first replan found, resumes once nothing lies on the mission ahead, and turns onto a
+//    new free way when the one flown has less than two turn radii clear ahead. The decision
+//    (kEscape) records the turn, the free run and whether it is an orbit. Climbing over the
+//    obstacle is not tried: the laser is never aimed above the flight path, so the top of a
+//    new obstacle is unknown (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
 #include <cstddef>
@@ -70,6 +81,8 @@ struct ReactiveParams {
   // A side is clear of the map when it keeps this far from its buildings (negative: the
   // mission's clearance in a simulation, else 5 m, the planner's default).
   double map_clearance_m = -1.0;
+  // The last resort (see above); false: the least bad side is flown, as the paper would.
+  bool escape = true;
   // Replanning in flight; its prisms default to half_width triangle_width/2 + 1 m less the
   // mission's clearance (at least 2 m) and depth resume_margin_m, so a path planned round a
   // point keeps it beyond the threat band of triangle_width/2.
@@ -93,6 +106,7 @@ struct ReactiveDecision {
     kBlocked,       // no side could be flown: every side crossed (cannot happen with the paper's
                     // triangles; kept honest) or none loads as a path
     kReplan,        // a new mission planned round the obstacles found (Replanner), flown instead
+    kEscape,        // the last resort: no side clear of the map and no replan; the longest free way
   } kind = Kind::kAvoid;
   // Why a replan was run: a street no triangle side can pass (street), no side both clear of
   // the map and trackable (no_side), or, the obstacles passed, a way back to the mission that
@@ -111,6 +125,11 @@ struct ReactiveDecision {
   // The side flown keeps map_clearance_m from the map's buildings (map_clear()); false when
   // none did and no replan was found (or none could be run yet): the least bad side.
   bool side_map_clear = true;
+  // kEscape: the turn onto the free way (signed, positive right), how far it runs clear
+  // (infinite for an orbit), and whether it is one.
+  double escape_turn_rad = 0.0;
+  double escape_free_m = 0.0;
+  bool escape_orbit = false;
 };
 const char* to_string(ReactiveDecision::Kind kind);
 const char* to_string(ReactiveDecision::ReplanCause cause);
@@ -142,6 +161,7 @@ class ReactiveGuidance {
   void advance(const Vec2& position_ne_m, double lead_m);
 
   [[nodiscard]] bool avoiding() const { return avoiding_; }
+  [[nodiscard]] bool escaping() const { return escaping_; }
   [[nodiscard]] const PathManager& avoidance_path() const { return avoidance_path_; }
   [[nodiscard]] const ReactiveDecision& last_decision() const { return decision_; }
   [[nodiscard]] std::uint32_t decision_count() const { return decisions_; }
@@ -169,6 +189,25 @@ class ReactiveGuidance {
   // The way back from the position to the mission path: to its point rejoin_reach_m on from
   // the position's place on it, clear of the map's buildings by map_clearance_m.
   [[nodiscard]] bool rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const;
+  // Clear of the map's buildings by map_clearance_m and of the stored points by
+  // triangle_width/2, at the commanded altitude.
+  [[nodiscard]] bool free_at(const Vec2& q, double altitude_m) const;
+  // The longest free way from the pose (see above): its turn, free run, orbit or not; false
+  // when none runs clear even a turn radius.
+  struct FreeWay {
+    double turn_rad = 0.0;
+    double free_m = 0.0;
+    bool orbit = false;
+  };
+  // (It sets the margins free_at() keeps.)
+  [[nodiscard]] FreeWay longest_free_way(const Vec2& position, double course_rad, double altitude_m);
+  // The last resort taken, when a free way runs at least a turn radius; the decision then.
+  bool escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+              std::size_t considered);
+  // Loads that way as the avoidance path (escaping_); false when it cannot be loaded.
+  bool fly_free_way(const Vec2& position, double course_rad, const FreeWay& way);
+  // How far the avoidance path runs clear ahead of the position, up to horizon_m.
+  [[nodiscard]] double free_ahead_m(const Vec2& position, double altitude_m, double horizon_m) const;
   bool try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
                   const ReplanRequest& plan, const PathManager& mission, ReactiveDecision::ReplanCause cause);
   ReactiveParams p_;
@@ -182,6 +221,8 @@ class ReactiveGuidance {
   std::vector<Vec2> points_;
   std::vector<Vec2> path_ahead_;     // the trajectory scan's points on the path followed
   bool avoiding_ = false;
+  bool escaping_ = false;            // avoiding on a free way (the last resort), not a side
+  double escape_map_margin_m_ = 0.0, escape_point_margin_m_ = 0.0;  // what free_at() keeps
   double held_psi_d_rad_ = 0.0;
   double planner_psi_d_rad_ = 0.0;   // the last planner run's
   reactive::AvoidanceSide flown_;
