@@ -91,16 +91,28 @@ void fly_6dof_popups_no_replan(benchmark::State& s) { fly_popups(s, {0.08, 0.9},
 // The pop-up campaign's city 0 (seed 1), towers at 0.2, 0.3, 0.5 and 0.6 of its path, in turn:
 // the paper's triangles hit a wall beside the street at each, the replanning aircraft flies a
 // new mission round each (sim_test checks both). Whole flights, 6-DOF, wind and gusts.
-void fly_city_towers(benchmark::State& state, sim::PopupCondition condition) {
-  static const sim::PopupCampaignParams p;
+// With towers at 0.4 and 0.8 (20 and 40 m wide) instead, the replanning aircraft finds no
+// replan for long and takes the last resort 6-14 times a flight, replanning (and failing) about
+// every laser shot meanwhile: the loop's worst case.
+void fly_city_towers(benchmark::State& state, sim::PopupCondition condition, bool last_resort = false) {
+  static const sim::PopupCampaignParams p = [] {
+    sim::PopupCampaignParams q;
+    q.judge_collisions = false;  // the flights alone are timed
+    return q;
+  }();
   static const sim::PopupCityPlan plan = sim::plan_popup_city(p, 0);
   const double fractions[] = {0.2, 0.3, 0.5, 0.6};
+  const double hard_fractions[] = {0.4, 0.4, 0.8, 0.8};
+  const double hard_widths[] = {20.0, 40.0, 20.0, 40.0};
   double simulated_s = 0.0;
-  std::size_t replans = 0, collisions = 0, k = 0;
+  std::size_t replans = 0, collisions = 0, escapes = 0, k = 0;
   for (auto _ : state) {
     sim::FlightResult r;
-    const sim::PopupOutcome o = sim::run_popup_case(p, plan, fractions[k++ % 4], 20.0, condition, &r);
+    const std::size_t i = k++ % 4;
+    const sim::PopupOutcome o = last_resort ? sim::run_popup_case(p, plan, hard_fractions[i], hard_widths[i], condition, &r)
+                                            : sim::run_popup_case(p, plan, fractions[i], 20.0, condition, &r);
     simulated_s += o.flight_time_s;
+    escapes += o.escapes;
     replans += o.replans + o.replans_failed;
     collisions += o.collided ? 1 : 0;
     benchmark::DoNotOptimize(r.summary.min_clearance_m);
@@ -109,14 +121,17 @@ void fly_city_towers(benchmark::State& state, sim::PopupCondition condition) {
   state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.counters["replans_run_per_run"] = static_cast<double>(replans) / n;
   state.counters["collisions_per_run"] = static_cast<double>(collisions) / n;
+  state.counters["escapes_per_run"] = static_cast<double>(escapes) / n;
   state.counters["sim_s_per_run"] = simulated_s / n;
 }
 void fly_6dof_city_towers_replan(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kReplan); }
 void fly_6dof_city_towers_paper(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kPaper); }
+void fly_6dof_city_towers_last_resort(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kReplan, true); }
 BENCHMARK(fly_6dof_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_popups_no_replan)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_city_towers_replan)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 BENCHMARK(fly_6dof_city_towers_paper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK(fly_6dof_city_towers_last_resort)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
 // One decision of the reactive planner in the loop (vehicle::ReactiveGuidance::decide) while
 // avoiding, with N obstacle points stored on a wall across the path: the resume test, the six

@@ -35,6 +35,9 @@ struct PopupCampaignParams {
   std::size_t max_iterations = 20000;
   double triangle_length_m = 120.0;  // the default job's (paper-city-popups.yaml)
   double triangle_width_m = 35.0;
+  // Judge each collision by way_round_from_sight (it replans with a large budget, four times:
+  // off where only the flights are timed).
+  bool judge_collisions = true;
   world::CityParams city;
   std::uint64_t seed = 1;
 };
