@@ -99,14 +99,25 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
   const double v = over_ground ? pose.groundspeed_mps : std::max(pose.airspeed_mps, 1.0);
   const double track_rad = over_ground ? pose.course_rad : pose.yaw_rad;
   const int steps = std::max(params_.look_ahead_steps, 1);
-  Vec3 target = pose.position_ned_m;
+  auto predicted = [&](int step) {
+    const Vec2 p = predict_position(here, track_rad, v, pose.roll_rad, look_ahead_m(step) / v);
+    return Vec3{p.x(), p.y(), pose.position_ned_m.z()};
+  };
+  Vec3 target = predicted(trajectory_step_);
   for (int k = 0; k < steps; ++k) {
     const int step = trajectory_step_;
     trajectory_step_ = (trajectory_step_ + 1) % steps;
-    const double distance = look_ahead_m(step);
-    const bool on_path = params_.follow_path && path_ahead != nullptr && path_ahead[step].allFinite();
-    const Vec2 p = on_path ? path_ahead[step] : predict_position(here, track_rad, v, pose.roll_rad, distance / v);
-    target = Vec3{p.x(), p.y(), pose.position_ned_m.z()};
+    if (params_.follow_path && path_ahead != nullptr && path_ahead[step].allFinite()) {
+      // A point of the path beyond the gimbal's reach (past a sharp corner, an S-bend) would
+      // be shot at the azimuth stop, beside the path, sweep after sweep (a tower straight
+      // ahead was never seen): skipped, the points within reach are looked at instead.
+      const Vec3 on{path_ahead[step].x(), path_ahead[step].y(), pose.position_ned_m.z()};
+      const GimbalAngles g = gimbal_angles_to(on, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+      if (std::abs(g.azimuth_rad) > params_.azimuth_limit_rad) continue;
+      target = on;
+    } else {
+      target = predicted(step);
+    }
     if (!scanned(target, memory)) break;
   }
   return aim_at(target, pose, ScanAim::Purpose::kTrajectory, 0);

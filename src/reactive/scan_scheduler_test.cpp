@@ -51,7 +51,8 @@ TEST(ScanScheduler, WithNothingSeenItSweepsThePredictedTrajectory) {
 
 TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoints) {
   // A path turning east 100 m ahead: the points given are on it, and the scan aims at each in
-  // turn; where the path has ended (NaN) it falls back on eq. 7; with follow_path off, eq. 7 only.
+  // turn; one beyond the gimbal's 60 deg is skipped; where the path has ended (NaN) it falls
+  // back on eq. 7; with follow_path off, eq. 7 only.
   ScanScheduler s({}, 1);
   PointMemory memory(64);
   std::vector<Vec2> path;
@@ -62,9 +63,12 @@ TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoint
   path.back() = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   EXPECT_NEAR(s.look_ahead_m(0), 60.0, 1e-9);
   EXPECT_NEAR(s.look_ahead_m(s.params().look_ahead_steps - 1), 400.0, 1e-9);
-  for (int k = 0; k + 1 < s.params().look_ahead_steps; ++k) {
+  const int beyond = s.params().look_ahead_steps - 2;  // (100, 232): 67 deg to the right
+  ASSERT_GT(std::atan2(path[beyond].y(), path[beyond].x()), s.params().azimuth_limit_rad);
+  for (int k = 0; k < beyond; ++k) {
     const ScanAim aim = s.next(level_north(), memory, 0, path.data());
     EXPECT_EQ(aim.purpose, ScanAim::Purpose::kTrajectory);
+    EXPECT_FALSE(aim.clamped) << k;
     EXPECT_NEAR(aim.target_ned_m.x(), path[k].x(), 1e-9) << k;
     EXPECT_NEAR(aim.target_ned_m.y(), path[k].y(), 1e-9) << k;
   }
@@ -76,6 +80,14 @@ TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoint
   ScanScheduler t(printed, 1);
   t.next(level_north(), memory, 0, path.data());
   EXPECT_NEAR(t.next(level_north(), memory, 0, path.data()).target_ned_m.y(), 0.0, 1e-9);
+  // Past an S-bend every point of the path lies beyond the gimbal: eq. 7, never the stop.
+  std::vector<Vec2> bend(s.params().look_ahead_steps, Vec2(-50.0, -200.0));
+  ScanScheduler u({}, 1);
+  for (int k = 0; k < 8; ++k) {
+    const ScanAim aim = u.next(level_north(), memory, 0, bend.data());
+    EXPECT_FALSE(aim.clamped) << k;
+    EXPECT_NEAR(aim.target_ned_m.y(), 0.0, 1e-9) << k;
+  }
 }
 
 TEST(ScanScheduler, AlternatesWithTheDimensionScanOnceSomethingIsSeen) {
