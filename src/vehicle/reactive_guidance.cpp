@@ -460,16 +460,22 @@ bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_
   const Vec2 position = pose.position_ned_m.head<2>();
   const FreeWay way = longest_free_way(position, course_rad, altitude_m);
   if (way.free_m < p_.avoidance.turn_radius_m || !fly_free_way(position, course_rad, way)) return false;
+  open_decision(ReactiveDecision::Kind::kEscape, position, course_rad, t_s, considered);
+  decision_.escape_turn_rad = way.turn_rad;
+  decision_.escape_free_m = way.free_m;
+  decision_.escape_orbit = way.orbit;
+  return true;
+}
+
+void ReactiveGuidance::open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
+                                     std::size_t considered) {
   decision_ = {};
-  decision_.kind = ReactiveDecision::Kind::kEscape;
+  decision_.kind = kind;
   decision_.t_s = t_s;
   decision_.position_ne_m = position;
   decision_.course_rad = course_rad;
   decision_.psi_d_rad = held_psi_d_rad_;
   decision_.points_considered = considered;
-  decision_.escape_turn_rad = way.turn_rad;
-  decision_.escape_free_m = way.free_m;
-  decision_.escape_orbit = way.orbit;
   if (replan_tried_) {
     decision_.replan_tried = true;
     decision_.replan_cause = replan_cause_;
@@ -477,7 +483,6 @@ bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_
     decision_.replan_iterations = replan_.iterations;
   }
   ++decisions_;
-  return true;
 }
 
 bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
@@ -488,25 +493,12 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if (!p_.avoid) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
-    decision_ = {};
-    decision_.kind = kind;
-    decision_.t_s = t_s;
-    decision_.position_ne_m = position;
-    decision_.course_rad = course_rad;
-    decision_.psi_d_rad = held_psi_d_rad_;
-    decision_.points_considered = considered;
+    open_decision(kind, position, course_rad, t_s, considered);
     if (side) {
       decision_.has_side = true;
       decision_.side = *side;
       decision_.side_map_clear = map_clear(*side, position, altitude_m);
     }
-    if (replan_tried_) {
-      decision_.replan_tried = true;
-      decision_.replan_cause = replan_cause_;
-      decision_.replan_status = replan_.status;
-      decision_.replan_iterations = replan_.iterations;
-    }
-    ++decisions_;
     return true;
   };
   // A side both clear of the map and trackable in time: the triangles can pass; else a replan.

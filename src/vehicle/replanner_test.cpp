@@ -243,20 +243,44 @@ LaserReturn return_at(const reactive::AircraftPose& pose, const Vec3& target, do
   return r;
 }
 
-TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
-  // Seen 400 m away, far beyond the triangles' reach: neither side round it clears the walls,
-  // so the aircraft replans at once, and the new mission is handed over once.
-  const world::World map = street();
-  ReactiveParams p;
-  p.avoidance = {90.0, 35.0, 30.0};
-  p.map_clearance_m = 5.0;
-  ReactiveGuidance g(p, 1, &map);
-  PathManager mission;
-  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
+LaserReturn miss_at(double t_s, std::uint32_t shot) {
+  LaserReturn r;
+  r.fresh = true;
+  r.t_s = t_s;
+  r.shot = shot;
+  return r;
+}
+
+// The north mission as the aircraft flies it, and as the replanner is asked to rejoin it.
+PathManager north_mission() {
+  PathManager m;
+  EXPECT_EQ(m.load(north_waypoints(), 30.0, 1.0), "");
+  return m;
+}
+
+ReplanRequest north_plan() {
   ReplanRequest plan;
   plan.mission = &north_waypoints();
   plan.next_waypoint = 1;
   plan.flight = flight();
+  return plan;
+}
+
+ReactiveParams guidance_params() {
+  ReactiveParams p;
+  p.avoidance = {90.0, 35.0, 30.0};
+  p.map_clearance_m = 5.0;
+  return p;
+}
+
+TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
+  // Seen 400 m away, far beyond the triangles' reach: neither side round it clears the walls,
+  // so the aircraft replans at once, and the new mission is handed over once.
+  const world::World map = street();
+  ReactiveParams p = guidance_params();
+  ReactiveGuidance g(p, 1, &map);
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
   const auto pose = pose_at(100, 0);
   EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0), ReturnKind::kObstacle);
   ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
@@ -291,15 +315,9 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   world::WorldBounds bounds;
   bounds.horizontal.extend(Vec2{-300, -500});
   bounds.horizontal.extend(Vec2{1300, 500});
-  ReactiveParams p;
-  p.avoidance = {90.0, 35.0, 30.0};
-  p.map_clearance_m = 5.0;
-  PathManager mission;
-  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
-  ReplanRequest plan;
-  plan.mission = &north_waypoints();
-  plan.next_waypoint = 1;
-  plan.flight = flight();
+  ReactiveParams p = guidance_params();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
   for (const bool wall : {true, false}) {
     std::vector<world::Building> buildings;
     if (wall) buildings.push_back(box(570, 700, -25, -10, 80, "wall"));
@@ -311,11 +329,7 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
     ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kAvoid) << "wall " << wall;
     // Past the point on the west, 40 m off the mission path.
     const auto past = pose_at(560, -40);
-    LaserReturn miss;
-    miss.fresh = true;
-    miss.t_s = 3.0;
-    miss.shot = 2;
-    g.record(past, miss, 40.0);
+    g.record(past, miss_at(3.0, 2), 40.0);
     ASSERT_TRUE(g.decide(past, 0.0, 0.0, mission, 40.0, 3.0, &plan));
     const ReactiveDecision& d = g.last_decision();
     if (wall) {
@@ -337,16 +351,10 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGround
   // planner flies the least bad side into a wall; the last resort orbits over the open ground
   // it is still on, and holds the orbit while nothing changes.
   const world::World map = street();
-  PathManager mission;
-  ASSERT_EQ(mission.load(north_waypoints(), 30.0, 1.0), "");
-  ReplanRequest plan;
-  plan.mission = &north_waypoints();
-  plan.next_waypoint = 1;
-  plan.flight = flight();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
   for (const bool escape : {true, false}) {
-    ReactiveParams p;
-    p.avoidance = {90.0, 35.0, 30.0};
-    p.map_clearance_m = 5.0;
+    ReactiveParams p = guidance_params();
     p.replan.enabled = false;
     p.escape = escape;
     ReactiveGuidance g(p, 1, &map);
@@ -373,11 +381,7 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGround
       EXPECT_GE(map.clearance_m({q.x(), q.y(), -40.0}, 10.0), 5.0) << "s " << s;
       EXPECT_GE((q - Vec2{250, 0}).norm(), 17.5) << "s " << s;
     }
-    LaserReturn miss;
-    miss.fresh = true;
-    miss.t_s = 0.4;
-    miss.shot = 2;
-    g.record(pose, miss, 40.0);
+    g.record(pose, miss_at(0.4, 2), 40.0);
     EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.4, &plan));
     EXPECT_TRUE(g.escaping());
   }

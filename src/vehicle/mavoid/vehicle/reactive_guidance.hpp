@@ -204,6 +204,9 @@ class ReactiveGuidance {
   // The last resort taken, when a free way runs at least a turn radius; the decision then.
   bool escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
               std::size_t considered);
+  // Starts decision_ (its kind, the pose, the replan tried in this decide()) and counts it.
+  void open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
+                     std::size_t considered);
   // Loads that way as the avoidance path (escaping_); false when it cannot be loaded.
   bool fly_free_way(const Vec2& position, double course_rad, const FreeWay& way);
   // How far the avoidance path runs clear ahead of the position, up to horizon_m.
