@@ -214,7 +214,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                                    "from there: {}\n  `{}`\n",
                                    sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction,
                                    f.first_sight_m >= 0.0 ? fmt::format("{:.0f} m off", f.first_sight_m) : std::string("never"),
-                                   f.obstacle, from_sight ? "exists" : "none found", remake_command(o, f));
+                                   f.obstacle,
+                                   from_sight ? "exists"
+                                   : f.way_from_sight == sim::PopupOutcome::SightWay::kNone ? "none found"
+                                   : f.way_from_sight == sim::PopupOutcome::SightWay::kNeverSeen ? "never seen"
+                                                                                                 : "not judged",
+                                   remake_command(o, f));
         }
       }
       double low = 0.0, high = 0.0;

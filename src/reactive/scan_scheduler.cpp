@@ -103,7 +103,9 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
     const Vec2 p = predict_position(here, track_rad, v, pose.roll_rad, look_ahead_m(step) / v);
     return Vec3{p.x(), p.y(), pose.position_ned_m.z()};
   };
-  Vec3 target = predicted(trajectory_step_);
+  const int first_step = trajectory_step_;
+  Vec3 target = predicted(first_step);
+  bool aimed = false;
   for (int k = 0; k < steps; ++k) {
     const int step = trajectory_step_;
     trajectory_step_ = (trajectory_step_ + 1) % steps;
@@ -118,8 +120,11 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
     } else {
       target = predicted(step);
     }
+    aimed = true;
     if (!scanned(target, memory)) break;
   }
+  // Every point of the path beyond reach: eq. 7's sweep, one distance after another.
+  if (!aimed) trajectory_step_ = (first_step + 1) % steps;
   return aim_at(target, pose, ScanAim::Purpose::kTrajectory, 0);
 }
 

@@ -83,10 +83,12 @@ TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoint
   // Past an S-bend every point of the path lies beyond the gimbal: eq. 7, never the stop.
   std::vector<Vec2> bend(s.params().look_ahead_steps, Vec2(-50.0, -200.0));
   ScanScheduler u({}, 1);
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < 2 * u.params().look_ahead_steps; ++k) {
     const ScanAim aim = u.next(level_north(), memory, 0, bend.data());
     EXPECT_FALSE(aim.clamped) << k;
     EXPECT_NEAR(aim.target_ned_m.y(), 0.0, 1e-9) << k;
+    // ... sweeping eq. 7's look-ahead distances in turn.
+    EXPECT_NEAR(aim.target_ned_m.x(), u.look_ahead_m(k % u.params().look_ahead_steps), 1e-6) << k;
   }
 }
 

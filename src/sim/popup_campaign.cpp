@@ -142,18 +142,20 @@ PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const wor
   const TelemetrySample* row = nullptr;
   for (const TelemetrySample& t : flight.telemetry)
     if (!row || std::abs(t.t_s - seen.t_s) < std::abs(row->t_s - seen.t_s)) row = &t;
-  if (!row) return PopupOutcome::SightWay::kNeverSeen;
+  if (!row) return PopupOutcome::SightWay::kNotJudged;
   const double course_rad = moved.norm() > 1.0 ? geometry::heading_of(moved) : row->course_rad;
-  // The mission flown then (replanned, perhaps) and the waypoint flown towards.
+  // The mission flown then (replanned before, perhaps: not by the decision this very return
+  // made) and the waypoint flown towards, by the autopilot's rule (on a corner's arc, the one
+  // after the corner).
   const std::vector<Vec3>* mission = &plan.mission.waypoints;
   for (const DecisionRecord& d : flight.decisions)
-    if (d.decision.t_s <= seen.t_s && d.decision.kind == vehicle::ReactiveDecision::Kind::kReplan) mission = &d.mission_after;
-  std::size_t next_waypoint = 1;
-  for (const Event& e : flight.events)
-    if (e.kind == EventKind::kLaserShot && e.record == shot) next_waypoint = std::max<std::size_t>(e.waypoint, 1);
+    if (d.decision.t_s < seen.t_s && d.decision.kind == vehicle::ReactiveDecision::Kind::kReplan) mission = &d.mission_after;
   vehicle::PathManager followed;
-  if (!followed.load(*mission, plan.mission.flight.turn_radius_m, plan.mission.flight.kappa).empty()) return PopupOutcome::SightWay::kNone;
+  if (!followed.load(*mission, plan.mission.flight.turn_radius_m, plan.mission.flight.kappa).empty())
+    return PopupOutcome::SightWay::kNotJudged;
   followed.update(geometry::horizontal(seen.origin_ned_m), 0.0);
+  if (followed.finished()) return PopupOutcome::SightWay::kNotJudged;
+  const std::size_t next_waypoint = followed.current().leg + (followed.current().corner_piece >= 0 ? 1 : 0);
 
   vehicle::ReplanRequest rq;
   rq.position_ned_m = seen.origin_ned_m;
@@ -162,7 +164,7 @@ PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const wor
   const vehicle::ReplanParams flown_with = plan.sim.reactive.replan;
   rq.lead_m = std::max(row->groundspeed_mps, 1.0) * (flown_with.lead_s + std::abs(row->roll_rad) / flown_with.roll_rate_radps);
   rq.mission = mission;
-  rq.next_waypoint = std::min(next_waypoint, mission->size() - 1);
+  rq.next_waypoint = std::clamp<std::size_t>(next_waypoint, 1, mission->size() - 1);
   rq.flight = plan.mission.flight;
   vehicle::ReplanParams generous = flown_with;
   generous.max_iterations = 40000;

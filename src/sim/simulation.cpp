@@ -372,7 +372,9 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
   DecisionRecord rec{d, {}, {}, {}, {}, {}};
   if (d.kind != vehicle::ReactiveDecision::Kind::kResume) {
     rec.points = reactive->points();
-    if (d.kind != vehicle::ReactiveDecision::Kind::kReplan) rec.sides = reactive->sides();
+    // A replan or a new free way ran no six steps: the planner's sides are an earlier decision's.
+    if (d.kind != vehicle::ReactiveDecision::Kind::kReplan && d.kind != vehicle::ReactiveDecision::Kind::kEscape)
+      rec.sides = reactive->sides();
   }
   if (d.replan_tried) {
     rec.mission_before = flown_waypoints_;

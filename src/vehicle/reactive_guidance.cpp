@@ -20,6 +20,9 @@ constexpr double kEscapeFanStepRad = 15.0 * kDeg;
 constexpr double kEscapeCornerRad = 30.0 * kDeg;
 constexpr int kOrbitLoops = 2;
 constexpr double kFreeSampleM = 5.0;
+// Whatever the aircraft has now, a free way keeps at least this from buildings and points
+// (with no margin at all, a way through a building would count as free).
+constexpr double kFreeFloorM = 0.5;
 // The arc's circle is this much wider than the turn radius the fillets are flown at, so that
 // every leg of its polygon is longer than the two fillets on it.
 constexpr double kEscapeCircleScale = 1.02;
@@ -309,13 +312,14 @@ ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& positio
   escape_map_margin_m_ = p_.map_clearance_m;
   if (map_) {
     const double here = map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m), p_.map_clearance_m);
-    escape_map_margin_m_ = std::clamp(here - 1.0, 0.0, p_.map_clearance_m);
+    escape_map_margin_m_ = std::clamp(here - 1.0, kFreeFloorM, std::max(p_.map_clearance_m, kFreeFloorM));
   }
   escape_point_margin_m_ = 0.5 * p_.avoidance.triangle_width_m;
   for (std::size_t i = 0; i < memory_.size(); ++i)
     if (memory_[i].hit)
       escape_point_margin_m_ =
-          std::min(escape_point_margin_m_, std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, 0.0));
+          std::min(escape_point_margin_m_,
+                   std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, kFreeFloorM));
   const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
   const double horizon_m = scheduler_.params().laser_range_m;
   auto run = [&](double turn_rad, double length_m) {
@@ -403,8 +407,8 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   // A constant-altitude mission left at 0 ("the start's altitude") is flown at its command.
   if (request.flight.mode == planning::AltitudeMode::kConstantAltitude && request.flight.altitude_m == 0.0)
     request.flight.altitude_m = altitude_m;
-  // The new mission's first leg runs straight on along the course for the time it takes to
-  // roll out of the present bank and more (Replanner).
+  // The new mission's first leg runs on (along the path followed, or the course) for the time
+  // it takes to roll out of the present bank and more (Replanner).
   const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
                                                                                      : std::max(pose.airspeed_mps, 1.0);
   request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);

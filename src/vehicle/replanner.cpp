@@ -82,21 +82,33 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   const world::World world = map_.with_buildings(out.obstacles);
   out.clearance_m = rq.flight.clearance_m;
   out.status = ReplanResult::Status::kNoPath;
-  plan_round(world, rq, out);
-  if (!out.found() && rq.followed) {
-    // Along the path the way out was not found: straight ahead, with the budget left.
+  // Along the path followed; where no way out starts there, straight ahead with the budget
+  // left (where the aircraft was off the path both start straight ahead, and the second is the
+  // same search drawn anew: a restart).
+  auto plan_from_both = [&] {
+    plan_round(world, rq, out);
+    if (out.found() || !rq.followed) return;
     ReplanRequest straight = rq;
     straight.followed = nullptr;
+    const std::string along = out.message;
+    const ReplanResult::Status along_status = out.status;
     out.status = ReplanResult::Status::kNoPath;
     plan_round(world, straight, out);
-  }
+    if (!out.found() && out.message.empty()) {
+      out.status = along_status;
+      out.message = along;
+    }
+  };
+  plan_from_both();
   if (out.status == ReplanResult::Status::kStartBlocked && rq.flight.clearance_m > 1.0) {
     // Already inside the clearance (a gust, a late side): half of it, rather than no way out.
     out.clearance_m = 0.5 * rq.flight.clearance_m;
     out.status = ReplanResult::Status::kNoPath;
     out.message.clear();
-    plan_round(world, rq, out);
+    plan_from_both();
   }
+  if (!out.found() && out.message.empty())
+    out.message = fmt::format("no way out within the {} iterations", p_.max_iterations);
   return out;
 }
 

@@ -85,7 +85,8 @@ struct PopupOutcome {
   // The first laser return from the tower itself: its time and range (-1: never seen).
   double first_sight_t_s = -1.0, first_sight_m = -1.0;
   // For a collision: whether a way round the tower existed from where the aircraft first saw
-  // it (way_round_from_sight()); kNotJudged for flights that did not collide.
+  // it (way_round_from_sight()); kNotJudged for flights that did not collide (and where the
+  // flight's record does not allow it).
   enum class SightWay { kNotJudged, kNeverSeen, kExists, kNone } way_from_sight = SightWay::kNotJudged;
   double min_clearance_m = 0.0;
   std::size_t avoidances = 0, replans = 0, replans_failed = 0, escapes = 0;

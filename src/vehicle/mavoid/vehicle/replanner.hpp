@@ -61,7 +61,7 @@ struct ReplanParams {
   // (40 cities, seed 1) waiting 1 s gave 105 collisions in 720 flights, 0.3 s 97; each
   // failed try costs at most max_iterations (docs/benchmarks.md).
   double retry_failed_s = 0.3;
-  // The new mission runs straight on for at least lead_s + |roll| / roll_rate_radps of flight
+  // The new mission runs on for at least lead_s + |roll| / roll_rate_radps of flight
   // (ReactiveGuidance): the time to roll out of a turn.
   double lead_s = 1.0;
   double roll_rate_radps = 1.5;
@@ -72,8 +72,9 @@ std::string validate(const ReplanParams& p);
 struct ReplanRequest {
   Vec3 position_ned_m{Vec3::Zero()};      // the aircraft's estimate, at the commanded altitude
   double course_rad = 0.0;
-  // The new mission flies straight on along the course at least this far before its first
-  // corner (rolling out of a bank takes time), and as far as that corner's extent needs.
+  // The new mission flies on (along the path followed, or the course) at least this far
+  // before its first corner (rolling out of a bank takes time), and as far as that corner's
+  // extent needs.
   double lead_m = 20.0;
   const std::vector<Vec3>* mission = nullptr;  // the mission flown now
   // The path the aircraft follows now (may be null). When the aircraft is on it, the new
