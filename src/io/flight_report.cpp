@@ -164,7 +164,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     }
     if (d.decision.kind == vehicle::ReactiveDecision::Kind::kEscape) {
       ojson way;
-      way["turn_deg"] = number(d.decision.escape_turn_rad * 180.0 / geometry::kPi);
+      way["turn_deg"] = number(geometry::rad_to_deg(d.decision.escape_turn_rad));
       way["free_m"] = d.decision.escape_orbit ? ojson(nullptr) : number(d.decision.escape_free_m);
       way["orbit"] = d.decision.escape_orbit;
       o["escape"] = std::move(way);

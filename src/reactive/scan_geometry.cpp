@@ -5,11 +5,10 @@
 namespace mavoid::reactive {
 
 namespace {
-constexpr double kGravity = 9.81;
 }
 
 Vec2 predict_position(const Vec2& p, double psi, double v, double phi, double sigma) {
-  const double w = kGravity * std::tan(phi) / v;  // eq. 4
+  const double w = geometry::kGravityMps2 * std::tan(phi) / v;  // eq. 4
   const double turned = w * sigma;
   if (std::abs(turned) < 1e-6) {
     // Second-order series of eq. 7 in w s: the straight line bent by the small turn.

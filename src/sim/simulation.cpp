@@ -402,7 +402,7 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
   if (d.kind == vehicle::ReactiveDecision::Kind::kResume) {
     detail = "obstacles behind: back to the mission path";
   } else if (d.kind == vehicle::ReactiveDecision::Kind::kEscape) {
-    const double turn_deg = std::abs(d.escape_turn_rad) * 180.0 / geometry::kPi;
+    const double turn_deg = geometry::rad_to_deg(std::abs(d.escape_turn_rad));
     detail = d.escape_orbit
                  ? fmt::format("no side clear of the map and no replan found: orbiting {} over clear ground",
                                d.escape_turn_rad > 0.0 ? "right" : "left")

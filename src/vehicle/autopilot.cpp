@@ -13,7 +13,6 @@
 namespace mavoid::vehicle {
 
 namespace {
-constexpr double kGravity = 9.81;
 double sign(double v) { return v >= 0.0 ? 1.0 : -1.0; }
 }  // namespace
 
@@ -62,7 +61,7 @@ std::string validate(const AutopilotParams& p) {
 
 double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad) {
   const double groundspeed = airspeed_mps + std::abs(wind_speed_mps);
-  return groundspeed * groundspeed / (kGravity * std::tan(bank_rad));
+  return groundspeed * groundspeed / (geometry::kGravityMps2 * std::tan(bank_rad));
 }
 
 double holdable_bank_rad(const AutopilotParams& p, const Airframe* airframe) {
@@ -113,7 +112,7 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.trim = trim;
   g.trim_pitch_rad = trim_pitch_rad;
   const double lift_coefficient =
-      2.0 * a.mass_kg * kGravity / (a.air_density_kgm3 * p.airspeed_mps * p.airspeed_mps * a.wing_area_m2);
+      2.0 * a.mass_kg * geometry::kGravityMps2 / (a.air_density_kgm3 * p.airspeed_mps * p.airspeed_mps * a.wing_area_m2);
   g.alpha_per_load_rad = lift_coefficient / a.c_l_alpha;
   g.aileron_limit_rad = a.aileron_limit_rad;
   g.elevator_limit_rad = a.elevator_limit_rad;
@@ -142,8 +141,8 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
   g.ki_roll = 0.0;
   // Course hold (eqs. 6.12-6.13), designed at groundspeed = airspeed.
   const double wn_course = std::min(wn_roll / p.course_bandwidth_separation, p.course_max_natural_freq_radps);
-  g.kp_course = 2.0 * p.course_damping * wn_course * va / kGravity;
-  g.ki_course = wn_course * wn_course * va / kGravity;
+  g.kp_course = 2.0 * p.course_damping * wn_course * va / geometry::kGravityMps2;
+  g.ki_course = wn_course * wn_course * va / geometry::kGravityMps2;
   // Pitch attitude hold (eqs. 6.21-6.24).
   g.kp_pitch = a.elevator_limit_rad / p.pitch_error_max_rad * sign(tf.a_theta3);
   const double wn_pitch = std::sqrt(tf.a_theta2 + a.elevator_limit_rad / p.pitch_error_max_rad * std::abs(tf.a_theta3));
@@ -169,8 +168,8 @@ AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& gp) 
   AutopilotGains g;
   const double wn_course =
       std::min(gp.alpha_roll_per_s / p.course_bandwidth_separation, p.course_max_natural_freq_radps);
-  g.kp_course = 2.0 * p.course_damping * wn_course * p.airspeed_mps / kGravity;
-  g.ki_course = wn_course * wn_course * p.airspeed_mps / kGravity;
+  g.kp_course = 2.0 * p.course_damping * wn_course * p.airspeed_mps / geometry::kGravityMps2;
+  g.ki_course = wn_course * wn_course * p.airspeed_mps / geometry::kGravityMps2;
   g.trim.throttle = 0.5;
   return g;
 }

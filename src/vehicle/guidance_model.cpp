@@ -8,7 +8,6 @@
 namespace mavoid::vehicle {
 
 namespace {
-constexpr double kGravity = 9.81;
 }  // namespace
 
 const char* to_string(ModelKind kind) {
@@ -75,7 +74,7 @@ void GuidanceModel::step(const ActuatorCommands& c, const Vec3& wind_ned_mps, do
   const double v_new = airspeed_cmd + (airspeed_mps_ - airspeed_cmd) * decay_v;
   const double roll_mid = 0.5 * (roll_rad_ + roll_new);
   const double v_mid = 0.5 * (airspeed_mps_ + v_new);
-  const double heading_rate = kGravity / v_mid * std::tan(roll_mid);  // eq. 4
+  const double heading_rate = geometry::kGravityMps2 / v_mid * std::tan(roll_mid);  // eq. 4
   const double heading_mid = heading_rad_ + 0.5 * heading_rate * dt_s;
 
   // Altitude: h'' = b_hdot (hdot_c - hdot) + b_h (h_c - h), semi-implicit Euler, with the
@@ -112,7 +111,7 @@ void GuidanceModel::update_outputs(const Vec3& wind_ned_mps) {
   s.roll_rad = roll_rad_;
   s.pitch_rad = std::asin(std::clamp(climb_rate_mps_ / airspeed_mps_, -1.0, 1.0));
   s.yaw_rad = heading_rad_;
-  const double heading_rate = kGravity / airspeed_mps_ * std::tan(roll_rad_);
+  const double heading_rate = geometry::kGravityMps2 / airspeed_mps_ * std::tan(roll_rad_);
   // Body rates of a coordinated turn at this bank (Beard and McLain eq. 3.2 with pitch small).
   s.body_rates_radps = {roll_rate_radps_, heading_rate * std::sin(roll_rad_), heading_rate * std::cos(roll_rad_)};
   s.airspeed_mps = airspeed_mps_;

@@ -6,7 +6,6 @@
 namespace mavoid::vehicle {
 
 namespace {
-constexpr double kGravity = 9.81;
 }
 
 const char* to_string(PathKind kind) { return kind == PathKind::kLine ? "line" : "orbit"; }
@@ -38,7 +37,7 @@ FollowCommand PathFollower::follow(const FollowPath& path, const Vec2& p, double
   // Coordinated-turn bank for the circle at the present groundspeed, faded in near the
   // circle so that it does not fight the field's capture from far away.
   const double nearness = std::clamp(1.0 - std::abs(dist - rho) / (0.5 * rho), 0.0, 1.0);
-  out.roll_ff_rad = nearness * lambda * std::atan(groundspeed_mps * groundspeed_mps / (kGravity * rho));
+  out.roll_ff_rad = nearness * lambda * std::atan(groundspeed_mps * groundspeed_mps / (geometry::kGravityMps2 * rho));
   return out;
 }
 

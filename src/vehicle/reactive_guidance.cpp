@@ -14,10 +14,9 @@ constexpr double kNoSide = std::numeric_limits<double>::infinity();
 // The last resort's free ways (ReactiveParams::escape): arcs turning by up to 150 deg in steps
 // of 15 deg, flown as polygons of 30 deg corners whose fillets trace the arc, and two full
 // circles for an orbit; sampled every 5 m.
-constexpr double kDeg = geometry::kPi / 180.0;
-constexpr double kEscapeMaxTurnRad = 150.0 * kDeg;
-constexpr double kEscapeFanStepRad = 15.0 * kDeg;
-constexpr double kEscapeCornerRad = 30.0 * kDeg;
+constexpr double kEscapeMaxTurnRad = geometry::deg_to_rad(150.0);
+constexpr double kEscapeFanStepRad = geometry::deg_to_rad(15.0);
+constexpr double kEscapeCornerRad = geometry::deg_to_rad(30.0);
 constexpr int kOrbitLoops = 2;
 constexpr double kFreeSampleM = 5.0;
 // Whatever the aircraft has now, a free way keeps at least this from buildings and points

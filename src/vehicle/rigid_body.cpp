@@ -18,7 +18,6 @@
 namespace mavoid::vehicle {
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kPi = std::numbers::pi;
 constexpr double kMinAirspeed = 0.1;  // below this the aerodynamic terms are taken as zero
 
@@ -212,8 +211,8 @@ ForcesMoments forces_impl(const Airframe& a, const RigidBodyState& x, const Cont
   ForcesMoments out;
   const double m = a.mass_kg;
   const double e0 = x[kE0], e1 = x[kE1], e2 = x[kE2], e3 = x[kE3];
-  Vec3 f{m * kGravity * 2.0 * (e1 * e3 - e2 * e0), m * kGravity * 2.0 * (e2 * e3 + e1 * e0),
-         m * kGravity * (e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2)};
+  Vec3 f{m * geometry::kGravityMps2 * 2.0 * (e1 * e3 - e2 * e0), m * geometry::kGravityMps2 * 2.0 * (e2 * e3 + e1 * e0),
+         m * geometry::kGravityMps2 * (e3 * e3 + e0 * e0 - e1 * e1 - e2 * e2)};
   Vec3 mom = Vec3::Zero();
 
   const AirData ad = air_data(x, wind_ned);
@@ -378,8 +377,6 @@ double norm_or_inf(const Vec6& f) {
   return std::isfinite(n) ? n : std::numeric_limits<double>::infinity();
 }
 
-double deg(double rad) { return rad * 180.0 / kPi; }
-
 }  // namespace
 
 ForcesMoments forces_moments(const Airframe& a, const RigidBodyState& x, const ControlSurfaces& u,
@@ -407,9 +404,9 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
   const double radius = request.turn_radius_m;
   const bool straight = radius == 0.0 || std::isinf(radius);
   const std::string what =
-      straight ? fmt::format("trim at Va = {:.2f} m/s, gamma = {:.2f} deg, straight", va, deg(gamma))
+      straight ? fmt::format("trim at Va = {:.2f} m/s, gamma = {:.2f} deg, straight", va, geometry::rad_to_deg(gamma))
                : fmt::format("trim at Va = {:.2f} m/s, gamma = {:.2f} deg, R = {:.1f} m", va,
-                             deg(gamma), radius);
+                             geometry::rad_to_deg(gamma), radius);
   if (std::string bad = validate(a); !bad.empty()) {
     result.message = what + ": " + bad;
     return result;
@@ -432,9 +429,9 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
   // Initial guess: bank for a coordinated turn, alpha and delta_e from the linear lift and
   // pitch-moment balance at the load factor of that bank, delta_t^2 from thrust = drag + weight
   // component.
-  const double phi0 = straight ? 0.0 : std::atan(va * va * std::cos(gamma) / (kGravity * radius));
+  const double phi0 = straight ? 0.0 : std::atan(va * va * std::cos(gamma) / (geometry::kGravityMps2 * radius));
   const double qbar_s = 0.5 * a.air_density_kgm3 * va * va * a.wing_area_m2;
-  const double cl_req = a.mass_kg * kGravity * std::cos(gamma) / (std::cos(phi0) * qbar_s);
+  const double cl_req = a.mass_kg * geometry::kGravityMps2 * std::cos(gamma) / (std::cos(phi0) * qbar_s);
   Eigen::Matrix2d lin;
   lin << a.c_l_alpha, a.c_l_delta_e, a.c_m_alpha, a.c_m_delta_e;
   Eigen::Vector2d ae{0.0, 0.0};
@@ -446,7 +443,7 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
   ae[0] = std::clamp(ae[0], -0.3, 0.3);
   ae[1] = std::clamp(ae[1], -a.elevator_limit_rad, a.elevator_limit_rad);
   const double drag0 = qbar_s * (drag_coefficient(a, ae[0]) + a.c_d_delta_e * ae[1]) +
-                       a.mass_kg * kGravity * std::sin(gamma);
+                       a.mass_kg * geometry::kGravityMps2 * std::sin(gamma);
   double t0 = 0.0;
   if (a.propulsion == Propulsion::kBeardMcLain) {
     const double prop = 0.5 * a.air_density_kgm3 * a.prop_area_m2 * a.c_prop;
@@ -514,11 +511,11 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
     // Typically no equilibrium exists: the lift needed is beyond the C_L(alpha) maximum.
     add(fmt::format("Newton's method did not converge (residual {:.3g}, last iterate alpha = "
                     "{:.1f} deg, elevator {:.1f} deg, stall alpha0 = {:.1f} deg)",
-                    fn, deg(pt.alpha), deg(pt.u.elevator_rad), deg(a.alpha0_rad)));
+                    fn, geometry::rad_to_deg(pt.alpha), geometry::rad_to_deg(pt.u.elevator_rad), geometry::rad_to_deg(a.alpha0_rad)));
   } else {
     if (!(std::abs(pt.alpha) < a.alpha0_rad)) {
       add(fmt::format("angle of attack {:.1f} deg is beyond stall (alpha0 = {:.1f} deg)",
-                      deg(pt.alpha), deg(a.alpha0_rad)));
+                      geometry::rad_to_deg(pt.alpha), geometry::rad_to_deg(a.alpha0_rad)));
     }
     if (idle) {
       add(fmt::format("needs less thrust than the idling propeller gives (throttle {:.3f})", pt.throttle_var));
@@ -529,15 +526,15 @@ TrimResult compute_trim(const Airframe& a, const TrimRequest& request) {
     }
     if (std::abs(pt.u.elevator_rad) > a.elevator_limit_rad) {
       add(fmt::format("elevator {:.1f} deg is beyond the +-{:.1f} deg limit",
-                      deg(pt.u.elevator_rad), deg(a.elevator_limit_rad)));
+                      geometry::rad_to_deg(pt.u.elevator_rad), geometry::rad_to_deg(a.elevator_limit_rad)));
     }
     if (std::abs(pt.u.aileron_rad) > a.aileron_limit_rad) {
-      add(fmt::format("aileron {:.1f} deg is beyond the +-{:.1f} deg limit", deg(pt.u.aileron_rad),
-                      deg(a.aileron_limit_rad)));
+      add(fmt::format("aileron {:.1f} deg is beyond the +-{:.1f} deg limit", geometry::rad_to_deg(pt.u.aileron_rad),
+                      geometry::rad_to_deg(a.aileron_limit_rad)));
     }
     if (a.has_rudder && std::abs(pt.u.rudder_rad) > a.rudder_limit_rad) {
-      add(fmt::format("rudder {:.1f} deg is beyond the +-{:.1f} deg limit", deg(pt.u.rudder_rad),
-                      deg(a.rudder_limit_rad)));
+      add(fmt::format("rudder {:.1f} deg is beyond the +-{:.1f} deg limit", geometry::rad_to_deg(pt.u.rudder_rad),
+                      geometry::rad_to_deg(a.rudder_limit_rad)));
     }
   }
   if (why.empty()) {
@@ -574,9 +571,8 @@ ClimbEnvelope climb_envelope(const Airframe& a, double airspeed_mps, double max_
 }
 
 double sustained_bank_rad(const Airframe& a, double airspeed_mps, double alpha_max_rad, double max_bank_rad) {
-  constexpr double kGravityMps2 = 9.81;
   const auto holds = [&](double bank_rad) {
-    const double radius = bank_rad > 0.0 ? airspeed_mps * airspeed_mps / (kGravityMps2 * std::tan(bank_rad)) : 0.0;
+    const double radius = bank_rad > 0.0 ? airspeed_mps * airspeed_mps / (geometry::kGravityMps2 * std::tan(bank_rad)) : 0.0;
     const TrimResult t = compute_trim(a, {airspeed_mps, 0.0, radius});
     return t.ok && t.alpha_rad <= alpha_max_rad;
   };
@@ -623,7 +619,7 @@ TransferFunctions transfer_functions(const Airframe& a, const TrimResult& trim) 
                 (a.c_d0 + a.c_d_alpha * trim.alpha_rad + a.c_d_delta_e * de) -
             thrust_va_slope / a.mass_kg;
   tf.a_v2 = thrust_throttle_slope / a.mass_kg;
-  tf.a_v3 = kGravity * std::cos(trim.pitch_rad - trim.alpha_rad);
+  tf.a_v3 = geometry::kGravityMps2 * std::cos(trim.pitch_rad - trim.alpha_rad);
   return tf;
 }
 
@@ -656,14 +652,14 @@ std::string RigidBodyModel::reset(const InitialCondition& ic, const Vec3& wind_n
   if (!(std::abs(w_perp) < vh)) {
     return fmt::format("crosswind {:.2f} m/s is at least the horizontal airspeed {:.2f} m/s: course "
                        "{:.1f} deg cannot be held",
-                       std::abs(w_perp), vh, deg(chi));
+                       std::abs(w_perp), vh, geometry::rad_to_deg(chi));
   }
   const double crab = std::asin(-w_perp / vh);
   const double ground_speed = vh * std::cos(crab) + w_par;
   if (!(ground_speed > 0.1)) {
     return fmt::format("wind of {:.2f} m/s against course {:.1f} deg leaves a ground speed of "
                        "{:.2f} m/s: the course cannot be flown",
-                       -w_par, deg(chi), ground_speed);
+                       -w_par, geometry::rad_to_deg(chi), ground_speed);
   }
   const double psi = geometry::wrap_pi(chi + crab - delta);
 

@@ -119,7 +119,7 @@ SensorReadings SensorSuite::sample(const AircraftState& truth, double terrain_he
 
   // Barometer: a static-pressure error dp reads as an altitude error dp / (rho g).
   const double baro_noise_pa = p.baro_sigma_pa * standard_normal(rng_);
-  r.baro_altitude_m = truth.altitude_m() + baro_noise_pa / (p.air_density_kgm3 * kGravityMps2);
+  r.baro_altitude_m = truth.altitude_m() + baro_noise_pa / (p.air_density_kgm3 * geometry::kGravityMps2);
 
   const double agl =
       truth.altitude_m() - terrain_height_m + p.rangefinder_sigma_m * standard_normal(rng_);

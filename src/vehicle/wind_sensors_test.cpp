@@ -502,7 +502,7 @@ TEST(Sensors, PitotIsUnbiasedAndBaroHasItsSigma) {
   const double airspeed_sigma = p.pitot_sigma_pa / (p.air_density_kgm3 * 15.0);
   EXPECT_NEAR(airspeed.mean(), 15.0, 0.005);
   EXPECT_NEAR(airspeed.stddev(), airspeed_sigma, 0.05 * airspeed_sigma);
-  const double baro_sigma = p.baro_sigma_pa / (p.air_density_kgm3 * kGravityMps2);
+  const double baro_sigma = p.baro_sigma_pa / (p.air_density_kgm3 * geometry::kGravityMps2);
   EXPECT_NEAR(baro.mean(), 100.0, 0.03);
   EXPECT_NEAR(baro.stddev(), baro_sigma, 0.05 * baro_sigma);
   // At rest the noisy pressure is often negative: clamped, never NaN, never negative.

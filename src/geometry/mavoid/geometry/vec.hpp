@@ -13,8 +13,13 @@ using Vec3 = Eigen::Vector3d;
 
 inline constexpr double kPi = std::numbers::pi;
 
-inline double deg_to_rad(double deg) { return deg * kPi / 180.0; }
-inline double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+inline constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
+inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+
+// Standard gravity as every model here takes it (Beard and McLain's 9.81 m/s^2): the rigid
+// body, the guidance model, the sensors, the autopilot's and the path follower's bank for a
+// turn, and eq. 7's predicted turn.
+inline constexpr double kGravityMps2 = 9.81;
 
 // Wraps an angle to (-pi, pi].
 inline double wrap_pi(double angle_rad) {

@@ -16,6 +16,7 @@
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/reactive/point_memory.hpp"
 #include "mavoid/reactive/scan_geometry.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::reactive {
 
@@ -32,9 +33,9 @@ struct ScanParams {
   // next leg, where the aircraft will fly, not along eq. 7's continuation of the current turn
   // (or straight on into the building at the street's end). false: eq. 7 only, as printed.
   bool follow_path = true;
-  double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
-  double elevation_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
-  double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double azimuth_limit_rad = geometry::deg_to_rad(60.0);
+  double elevation_min_rad = geometry::deg_to_rad(-45.0);
+  double elevation_max_rad = geometry::deg_to_rad(20.0);
 };
 
 // The aircraft as its own navigation estimates it.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "mavoid/sim/simulation.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::sim {
 
@@ -35,7 +36,7 @@ struct TheoremCampaignParams {
   vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // flown when model is 6-DOF
   double min_width_m = 10.0, max_width_m = 25.0;  // the tower's side
   double max_extra_distance_m = 100.0;  // the near face: triangle_length + U(0, this) from the start
-  double max_approach_rad = 90.0 * 3.14159265358979323846 / 180.0;
+  double max_approach_rad = geometry::deg_to_rad(90.0);
   double wind_fraction = 0.3;           // windy condition: steady wind this fraction of the airspeed (§VII.A)
   std::uint64_t seed = 1;
 };

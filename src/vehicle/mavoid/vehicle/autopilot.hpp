@@ -18,22 +18,23 @@
 #include "mavoid/vehicle/path_manager.hpp"
 #include "mavoid/vehicle/reactive_guidance.hpp"
 #include "mavoid/vehicle/state.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::vehicle {
 
 // What a user tunes. Loop gains are designed from these and the airframe (design_gains).
 struct AutopilotParams {
   double airspeed_mps = 20.0;
-  double roll_limit_rad = 55.0 * 3.14159265358979323846 / 180.0;
-  double pitch_limit_rad = 20.0 * 3.14159265358979323846 / 180.0;
-  double roll_error_max_rad = 30.0 * 3.14159265358979323846 / 180.0;   // e_phi^max (§6.3.1)
+  double roll_limit_rad = geometry::deg_to_rad(55.0);
+  double pitch_limit_rad = geometry::deg_to_rad(20.0);
+  double roll_error_max_rad = geometry::deg_to_rad(30.0);   // e_phi^max (§6.3.1)
   double roll_damping = 0.9;                                           // zeta_phi
   double course_bandwidth_separation = 8.0;                            // W_chi (§6.3.2)
   double course_damping = 1.0;
   // e_theta^max (§6.4.1). The book's example takes 10 deg; 8 (a stiffer pitch loop) kept the
   // Aerosonde's altitude in the windy city campaign (p95 of the largest error per flight 3.2 m
   // to 2.4 m over 200 cities); with 5 or 6 one flight in 200 fell 25-32 m and hit a building.
-  double pitch_error_max_rad = 8.0 * 3.14159265358979323846 / 180.0;
+  double pitch_error_max_rad = geometry::deg_to_rad(8.0);
   double pitch_damping = 0.7;
   double altitude_bandwidth_separation = 10.0;                         // W_h (§6.4.2)
   double altitude_damping = 1.0;
@@ -65,7 +66,7 @@ struct AutopilotParams {
   // blending point alpha0 less this margin (the pitch-moment balance C_m0 + C_m_alpha alpha
   // + C_m_delta_e delta_e = 0). Without it the Ultra Stick 25e, whose full up-elevator trims at
   // 19 deg, past its 17 deg, was held stalled by the pitch loop in a steep turn's pull-out.
-  double stall_margin_rad = 3.0 * 3.14159265358979323846 / 180.0;
+  double stall_margin_rad = geometry::deg_to_rad(3.0);
   double yaw_damper_washout_s = 1.0;
   double airspeed_damping = 1.0;
   // Pieces switch this many seconds of groundspeed before their end half-plane, so the bank
@@ -76,7 +77,7 @@ struct AutopilotParams {
   // some. Measured over 40 windy, gusty paper cities on the Aerosonde: plans for 5 deg below the
   // limit (58 m) saturated the roll in downwind turns and lost up to 5.5 m of altitude; for
   // 10 deg (69 m), 3.1 m (docs/flight-simulation.md, "Wind and the turn radius").
-  double turn_bank_reserve_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double turn_bank_reserve_rad = geometry::deg_to_rad(10.0);
   PathFollowerParams follower;
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mavoid/vehicle/model.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::vehicle {
 
@@ -16,7 +17,7 @@ struct GuidanceParams {
   double alpha_roll_per_s = 3.0;      // eq. 6
   double altitude_b_h = 0.64;         // altitude loop: h'' = b_hdot (hdot_c - hdot) + b_h (h_c - h)
   double altitude_b_hdot = 1.6;
-  double roll_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;  // above the autopilot's 55 deg command limit
+  double roll_limit_rad = geometry::deg_to_rad(60.0);  // above the autopilot's 55 deg command limit
   double max_climb_rate_mps = 3.0;
   double max_descent_rate_mps = 3.0;
   double min_airspeed_mps = 9.0;

@@ -13,6 +13,7 @@
 #include "mavoid/reactive/scan_geometry.hpp"
 #include "mavoid/vehicle/state.hpp"
 #include "mavoid/world/world.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::vehicle {
 
@@ -24,9 +25,9 @@ struct LaserParams {
   // it sits the cruise angle of attack below the nose (the Aerosonde trims at about -10 deg of
   // this at 20 m/s). The paper gives no mounting angle; 0 is along the nose.
   double fixed_elevation_rad = 0.0;
-  double azimuth_limit_rad = 60.0 * 3.14159265358979323846 / 180.0;
-  double elevation_min_rad = -45.0 * 3.14159265358979323846 / 180.0;
-  double elevation_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double azimuth_limit_rad = geometry::deg_to_rad(60.0);
+  double elevation_min_rad = geometry::deg_to_rad(-45.0);
+  double elevation_max_rad = geometry::deg_to_rad(20.0);
   double range_sigma_m = 0.3;          // white range noise (not stated in the paper: chosen)
   double dropout_probability = 0.02;   // a shot that returns nothing although something is there
 };

@@ -4,6 +4,7 @@
 // aircraft onto a straight line or an orbit from any initial error, and the altitude and
 // roll feed-forward that go with it.
 #include "mavoid/vehicle/state.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::vehicle {
 
@@ -23,7 +24,7 @@ struct FollowPath {
 };
 
 struct PathFollowerParams {
-  double course_inf_rad = 60.0 * 3.14159265358979323846 / 180.0;  // chi_inf, < pi/2
+  double course_inf_rad = geometry::deg_to_rad(60.0);  // chi_inf, < pi/2
   double k_line_per_m = 0.025;   // how sharply the line's field turns in (1/m)
   double k_orbit = 2.0;          // the orbit's field gain (dimensionless)
 };

@@ -13,6 +13,7 @@
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/reactive/scan_geometry.hpp"
 #include "mavoid/vehicle/state.hpp"
+#include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::vehicle {
 
@@ -56,8 +57,8 @@ struct SensorParams {
   double gps_sigma_d_m = 0.40;
   double gps_time_constant_s = 1100.0;
   double gps_velocity_sigma_mps = 0.05;
-  double gyro_sigma_radps = 0.13 * 3.14159265358979323846 / 180.0;
-  double attitude_sigma_rad = 0.2 * 3.14159265358979323846 / 180.0;
+  double gyro_sigma_radps = geometry::deg_to_rad(0.13);
+  double attitude_sigma_rad = geometry::deg_to_rad(0.2);
   double pitot_sigma_pa = 2.0;
   double baro_sigma_pa = 10.0;
   double air_density_kgm3 = 1.2682;
@@ -73,7 +74,6 @@ struct SensorParams {
 std::string validate(const SensorParams& p);
 
 // Standard gravity used to turn a barometric pressure error into an altitude error.
-inline constexpr double kGravityMps2 = 9.81;
 
 // The models, all noises independent and Gaussian:
 //  - GPS: a fix at t = 0, Ts, 2 Ts, ... (Ts = 1 / gps_rate_hz; the first sample at or after each
