@@ -16,7 +16,7 @@ target_link_libraries(mavoid_bench_planner PRIVATE mavoid_planning ${MAVOID_OMPL
 target_compile_options(mavoid_bench_planner PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid_bench_micro micro_bench.cpp)
-target_link_libraries(mavoid_bench_micro PRIVATE mavoid_reactive benchmark::benchmark)
+target_link_libraries(mavoid_bench_micro PRIVATE mavoid_reactive mavoid_planning benchmark::benchmark)
 target_compile_options(mavoid_bench_micro PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid_bench_sim sim_bench.cpp)

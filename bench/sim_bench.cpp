@@ -154,7 +154,7 @@ void reactive_decide_avoiding(benchmark::State& state) {
     vehicle::LaserReturn r;
     r.fresh = true;
     r.hit = true;
-    r.fired = reactive::gimbal_angles_to(target, pose.position_ned_m, 0.0, 0.0, 0.0);
+    r.fired = geometry::gimbal_angles_to(target, pose.position_ned_m, 0.0, 0.0, 0.0);
     r.range_m = (target - pose.position_ned_m).norm();
     g.record(pose, r, 40.0);
   }

@@ -33,7 +33,7 @@ ScanAim ScanScheduler::aim_at(const Vec3& target, const AircraftPose& pose, Scan
   aim.purpose = purpose;
   aim.target_ned_m = target;
   aim.side = side;
-  const GimbalAngles g = gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+  const GimbalAngles g = geometry::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
   aim.gimbal.azimuth_rad = std::clamp(g.azimuth_rad, -params_.azimuth_limit_rad, params_.azimuth_limit_rad);
   aim.gimbal.elevation_rad = std::clamp(g.elevation_rad, params_.elevation_min_rad, params_.elevation_max_rad);
   aim.clamped = aim.gimbal.azimuth_rad != g.azimuth_rad || aim.gimbal.elevation_rad != g.elevation_rad;
@@ -114,7 +114,7 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
       // be shot at the azimuth stop, beside the path, sweep after sweep (a tower straight
       // ahead was never seen): skipped, the points within reach are looked at instead.
       const Vec3 on{path_ahead[step].x(), path_ahead[step].y(), pose.position_ned_m.z()};
-      const GimbalAngles g = gimbal_angles_to(on, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+      const GimbalAngles g = geometry::gimbal_angles_to(on, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
       if (std::abs(g.azimuth_rad) > params_.azimuth_limit_rad) continue;
       target = on;
     } else {

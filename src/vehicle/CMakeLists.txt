@@ -6,7 +6,7 @@ add_library(mavoid_vehicle
   navigation.cpp autopilot.cpp path_manager.cpp path_follower.cpp  # flight code
   reactive_guidance.cpp replanner.cpp)               # the reactive planner in the loop
 target_include_directories(mavoid_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_vehicle PUBLIC mavoid_reactive PRIVATE fmt::fmt)
+target_link_libraries(mavoid_vehicle PUBLIC mavoid_reactive mavoid_planning PRIVATE fmt::fmt)
 target_compile_options(mavoid_vehicle PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_vehicle fmt::fmt)

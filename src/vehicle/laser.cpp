@@ -31,10 +31,6 @@ std::string validate(const LaserParams& p) {
   return {};
 }
 
-Vec3 laser_direction_ned(const GimbalCommand& g, double roll_rad, double pitch_rad, double yaw_rad) {
-  return reactive::beam_direction_ned(g, roll_rad, pitch_rad, yaw_rad);
-}
-
 LaserRanger::LaserRanger(const LaserParams& params, std::uint64_t seed) : params_(params), rng_(seed) {}
 
 LaserShot LaserRanger::fire(const AircraftState& truth, const GimbalCommand& command, const world::World& world) {
@@ -47,7 +43,7 @@ LaserShot LaserRanger::fire(const AircraftState& truth, const GimbalCommand& com
     shot.gimbal.elevation_rad = std::clamp(command.elevation_rad, params_.elevation_min_rad, params_.elevation_max_rad);
   }
   shot.origin_ned_m = truth.position_ned_m;
-  shot.direction_ned = laser_direction_ned(shot.gimbal, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
+  shot.direction_ned = geometry::beam_direction_ned(shot.gimbal, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
   // The same two draws every shot, hit or not, so that one shot's outcome does not shift the
   // random numbers of the next.
   const double noise = params_.range_sigma_m * geometry::standard_normal(rng_);

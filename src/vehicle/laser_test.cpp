@@ -37,21 +37,8 @@ LaserParams exact() {
   return p;
 }
 
-TEST(Laser, BeamDirectionFollowsGimbalAndAttitude) {
-  auto dir = [](double az_deg, double el_deg, double roll_deg, double pitch_deg, double yaw_deg) {
-    return laser_direction_ned({deg_to_rad(az_deg), deg_to_rad(el_deg)}, deg_to_rad(roll_deg), deg_to_rad(pitch_deg),
-                               deg_to_rad(yaw_deg));
-  };
-  EXPECT_LT((dir(0, 0, 0, 0, 0) - Vec3(1, 0, 0)).norm(), 1e-12);             // ahead: north
-  EXPECT_GT(dir(30, 0, 0, 0, 0).y(), 0.0);                                   // right of the nose: east
-  EXPECT_GT(dir(0, -10, 0, 0, 0).z(), 0.0);                                  // below: down
-  EXPECT_LT((dir(0, 0, 0, 0, 90) - Vec3(0, 1, 0)).norm(), 1e-12);            // heading east
-  EXPECT_LT((dir(90, 0, 90, 0, 0) - Vec3(0, 0, 1)).norm(), 1e-12);           // rolled right: right wing down
-  EXPECT_LT((dir(0, 0, 0, 30, 0) - Vec3(std::cos(deg_to_rad(30)), 0, -0.5)).norm(), 1e-12);  // nose up
-}
-
-// The aircraft's side (reactive::gimbal_angles_to, eqs. 8-10) and the sensor's side agree: the
-// angles computed for a point send the beam through it, over random attitudes.
+// The aircraft's aim (geometry::gimbal_angles_to, eqs. 8-10) sends the laser's beam through the
+// point aimed at, over random attitudes: the shot's own direction, after the gimbal's limits.
 TEST(Laser, GimbalAnglesForAPointSendTheBeamThroughIt) {
   geometry::Rng rng(11);
   for (int i = 0; i < 500; ++i) {
@@ -60,8 +47,8 @@ TEST(Laser, GimbalAnglesForAPointSendTheBeamThroughIt) {
     const Vec3 from = ned_from(geometry::uniform(rng, -100, 100), geometry::uniform(rng, -100, 100), 60);
     const Vec3 target = ned_from(geometry::uniform(rng, -300, 300), geometry::uniform(rng, -300, 300),
                                  geometry::uniform(rng, 0, 100));
-    const GimbalCommand g = reactive::gimbal_angles_to(target, from, roll, pitch, yaw);
-    const Vec3 d = laser_direction_ned(g, roll, pitch, yaw);
+    const GimbalCommand g = geometry::gimbal_angles_to(target, from, roll, pitch, yaw);
+    const Vec3 d = geometry::beam_direction_ned(g, roll, pitch, yaw);
     EXPECT_LT((from + (target - from).norm() * d - target).norm(), 1e-6) << i;
   }
 }

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "mavoid/geometry/gimbal.hpp"
+
 namespace mavoid::vehicle {
 
 namespace {
@@ -176,7 +178,7 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   reactive::ScanPoint point;
   point.origin_ned_m = pose.position_ned_m;
   point.position_ned_m =
-      reactive::beam_point_ned(pose.position_ned_m, laser.fired, pose.roll_rad, pose.pitch_rad, pose.yaw_rad, range);
+      geometry::beam_point_ned(pose.position_ned_m, laser.fired, pose.roll_rad, pose.pitch_rad, pose.yaw_rad, range);
   point.t_s = laser.t_s;
   point.shot = laser.shot;
   ReturnKind kind = ReturnKind::kMiss;

@@ -62,7 +62,7 @@ LaserReturn return_at(const reactive::AircraftPose& pose, const Vec3& target, do
   LaserReturn r;
   r.fresh = true;
   r.t_s = t_s;
-  r.fired = reactive::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+  r.fired = geometry::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
   r.hit = true;
   r.range_m = (target - pose.position_ned_m).norm();
   r.shot = shot;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "mavoid/geometry/random.hpp"
-#include "mavoid/reactive/scan_geometry.hpp"
+#include "mavoid/geometry/gimbal.hpp"
 #include "mavoid/vehicle/state.hpp"
 #include "mavoid/world/world.hpp"
 #include "mavoid/geometry/vec.hpp"
@@ -36,9 +36,9 @@ struct LaserParams {
 std::string validate(const LaserParams& p);
 
 // Gimbal angles relative to the body axes: azimuth positive to the right of the nose,
-// elevation positive up; the aircraft computes them with reactive::gimbal_angles_to (the
+// elevation positive up; the aircraft computes them with geometry::gimbal_angles_to (the
 // corrected eqs. 8-10).
-using GimbalCommand = reactive::GimbalAngles;
+using GimbalCommand = geometry::GimbalAngles;
 
 struct LaserShot {
   double t_s = 0.0;
@@ -50,9 +50,6 @@ struct LaserShot {
   Vec3 origin_ned_m{Vec3::Zero()};  // where it was fired from (true position)
   Vec3 direction_ned{Vec3::Zero()}; // unit beam direction in NED (true attitude)
 };
-
-// Beam direction in NED for gimbal angles on an aircraft at this attitude.
-Vec3 laser_direction_ned(const GimbalCommand& g, double roll_rad, double pitch_rad, double yaw_rad);
 
 class LaserRanger {
  public:

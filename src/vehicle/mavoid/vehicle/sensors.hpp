@@ -11,7 +11,7 @@
 #include <string>
 
 #include "mavoid/geometry/random.hpp"
-#include "mavoid/reactive/scan_geometry.hpp"
+#include "mavoid/geometry/gimbal.hpp"
 #include "mavoid/vehicle/state.hpp"
 #include "mavoid/geometry/vec.hpp"
 
@@ -29,7 +29,7 @@ struct GpsFix {
 struct LaserReturn {
   bool fresh = false;
   double t_s = 0.0;
-  reactive::GimbalAngles fired;
+  geometry::GimbalAngles fired;
   bool hit = false;
   double range_m = 0.0;
   std::uint32_t shot = 0;
