@@ -1,11 +1,11 @@
-# The Aerosonde UAV, for the 6-DOF model (vehicle::Airframe; loaded by io::load_airframe).
+# The Aerosonde UAV, for the 6-DOF model (aircraft::Airframe; loaded by io::load_airframe).
 # The default 6-DOF airframe: unlike the Zagi it has a rudder and a strong weathercock
 # stability (c_n_beta = 0.25), so it holds a banked turn.
 #
 # Source: R. W. Beard and T. W. McLain, "Small Unmanned Aircraft: Theory and Practice",
 # Princeton University Press, 2012, appendix E: the Aerosonde's physical parameters (mass,
 # inertia, geometry, propulsion) and aerodynamic coefficients (the airframe of the book's own
-# simulation project). These are the same numbers as the built-in vehicle::aerosonde_airframe()
+# simulation project). These are the same numbers as the built-in aircraft::aerosonde_airframe()
 # (aircraft.airframe: aerosonde); flight_io_test checks that the two agree field by field.
 #
 # Units: SI; alpha0_rad in radians as published; the actuator limits in degrees (*_deg).

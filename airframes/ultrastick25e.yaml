@@ -1,4 +1,4 @@
-# The Ultra Stick 25e, for the 6-DOF model (vehicle::Airframe; loaded by io::load_airframe).
+# The Ultra Stick 25e, for the 6-DOF model (aircraft::Airframe; loaded by io::load_airframe).
 # A 1.26 m (49.75 in) span, 1.79 kg electric sport trainer with a conventional tail and rudder:
 # the smallest airframe we found with a complete published parameter set that holds a banked
 # turn (the paper's aircraft are under 48 in; the Zagi of Beard and McLain is 56 in and cannot
@@ -16,7 +16,7 @@
 #  - the APC 12x6E propeller and E-flite Power 25 motor: C_T(J) and C_P(J) polynomials and the
 #    motor's shaft power P(delta_t), from the laboratory's wind-tunnel tests of January 2011;
 #    the speed limit of 1256 rad/s (12 000 rpm); the +-25 deg surface limits.
-# These are the same numbers as the built-in vehicle::ultrastick25e_airframe()
+# These are the same numbers as the built-in aircraft::ultrastick25e_airframe()
 # (aircraft.airframe: ultrastick25e); flight_io_test checks that the two agree field by field.
 #
 # Derived here, from the source's numbers:

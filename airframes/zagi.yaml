@@ -1,9 +1,9 @@
-# The Zagi flying wing, for the 6-DOF model (vehicle::Airframe; loaded by io::load_airframe).
+# The Zagi flying wing, for the 6-DOF model (aircraft::Airframe; loaded by io::load_airframe).
 #
 # Source: R. W. Beard and T. W. McLain, "Small Unmanned Aircraft: Theory and Practice",
 # Princeton University Press, 2012, appendix E: table E.1 (physical parameters: mass,
 # inertia, geometry, propulsion) and table E.2 (aerodynamic coefficients) for the Zagi.
-# These are the same numbers as the built-in vehicle::zagi_airframe() (aircraft.airframe: zagi);
+# These are the same numbers as the built-in aircraft::zagi_airframe() (aircraft.airframe: zagi);
 # flight_io_test checks that the two agree field by field.
 #
 # Units: SI; alpha0_rad in radians as published; the actuator limits in degrees (*_deg).

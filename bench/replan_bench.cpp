@@ -1,4 +1,4 @@
-// Replanning in flight (vehicle::Replanner; docs/benchmarks.md, "Replanning in flight"): the
+// Replanning in flight (flight::Replanner; docs/benchmarks.md, "Replanning in flight"): the
 // time of one replan at the paper city, as the aircraft would run it between two laser shots,
 // with its median, p99 and worst over many towers, and the heap it takes while it runs (its
 // own binary: a global operator new that tracks the live bytes). A 3 Hz scan leaves 333 ms
@@ -14,7 +14,7 @@
 
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/simulation.hpp"
-#include "mavoid/vehicle/replanner.hpp"
+#include "mavoid/flight/replanner.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace {
@@ -72,7 +72,7 @@ const sim::Mission& paper_mission() {
 // Towers on the path at 30 fractions of its length; for each, the aircraft 300 m back along the
 // path and five hits on the tower's face (what the laser has when a street replan runs).
 struct Case {
-  vehicle::ReplanRequest request;
+  flight::ReplanRequest request;
   reactive::PointMemory hits{8};
   std::vector<Vec3> mission;
 };
@@ -125,10 +125,10 @@ double quantile(std::vector<double> v, double q) {
 // One replan per iteration, round the 30 towers in turn. Counters: the per-call median, p99
 // and worst wall time (ms), the share found, and the heap it held at its peak (MB).
 void replan_paper_city(benchmark::State& state) {
-  vehicle::ReplanParams params;
+  flight::ReplanParams params;
   params.obstacle_half_width_m = 0.5 * 35.0 + 1.0 - 7.0;
   params.obstacle_depth_m = 17.5;
-  vehicle::Replanner replanner(params, paper_city(), 1);
+  flight::Replanner replanner(params, paper_city(), 1);
   std::vector<Case>& all = cases();
   std::vector<double> ms;
   std::size_t found = 0, k = 0;
@@ -138,7 +138,7 @@ void replan_paper_city(benchmark::State& state) {
     const long long before = g_live.load();
     g_peak = before;
     const auto t0 = std::chrono::steady_clock::now();
-    const vehicle::ReplanResult r = replanner.replan(c.request, c.hits);
+    const flight::ReplanResult r = replanner.replan(c.request, c.hits);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     peak_bytes = std::max(peak_bytes, g_peak.load() - before);
     found += r.found() ? 1 : 0;

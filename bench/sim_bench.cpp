@@ -8,7 +8,7 @@
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/popup_campaign.hpp"
 #include "mavoid/sim/simulation.hpp"
-#include "mavoid/vehicle/rigid_body.hpp"
+#include "mavoid/aircraft/rigid_body.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace {
@@ -35,7 +35,7 @@ const sim::Mission& paper_mission() {
 }
 
 // The whole loop. Counter realtime_x: simulated seconds per wall second (median over reps).
-void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe = false, bool book_loops = false) {
+void fly(benchmark::State& state, aircraft::ModelKind model, bool small_airframe = false, bool book_loops = false) {
   sim::SimParams p;
   p.model = model;
   if (book_loops) {  // the baseline of the altitude-holding work: the book's PI altitude loop
@@ -43,7 +43,7 @@ void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe 
     p.autopilot.pitch_error_max_rad = geometry::deg_to_rad(10.0);
   }
   if (small_airframe) {  // scenarios/paper-city-small.yaml's aircraft, without its pop-ups
-    p.airframe = vehicle::ultrastick25e_airframe();
+    p.airframe = aircraft::ultrastick25e_airframe();
     p.autopilot.airspeed_mps = 17.0;
   }
   p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};  // §VII.A: 30 % of airspeed
@@ -63,7 +63,7 @@ void fly(benchmark::State& state, vehicle::ModelKind model, bool small_airframe 
 void fly_popups(benchmark::State& state, const std::vector<double>& fractions, bool replan) {
   sim::SimParams p;
   p.reactive.replan.enabled = replan;
-  p.model = vehicle::ModelKind::kSixDof;
+  p.model = aircraft::ModelKind::kSixDof;
   p.wind.steady_ned_mps = {0.0, 0.3 * p.autopilot.airspeed_mps, 0.0};
   p.wind.gusts.enabled = true;
   p.laser_enabled = true;
@@ -133,16 +133,16 @@ BENCHMARK(fly_6dof_city_towers_replan)->Unit(benchmark::kMillisecond)->UseRealTi
 BENCHMARK(fly_6dof_city_towers_paper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 BENCHMARK(fly_6dof_city_towers_last_resort)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
-// One decision of the reactive planner in the loop (vehicle::ReactiveGuidance::decide) while
+// One decision of the reactive planner in the loop (flight::ReactiveGuidance::decide) while
 // avoiding, with N obstacle points stored on a wall across the path: the resume test, the six
 // steps and the check that the side flown is still open, as after every laser return.
 void reactive_decide_avoiding(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  vehicle::ReactiveParams params;
+  flight::ReactiveParams params;
   params.avoidance = {90.0, 35.0, 30.0};
   params.point_capacity = n;
-  vehicle::ReactiveGuidance g(params, 1, nullptr);
-  vehicle::PathManager mission;
+  flight::ReactiveGuidance g(params, 1, nullptr);
+  flight::PathManager mission;
   if (!mission.load({Vec3{0, 0, -40}, Vec3{1000, 0, -40}}, 30.0, 1.0).empty()) state.SkipWithError("mission");
   reactive::AircraftPose pose;
   pose.position_ned_m = {420.0, 0.0, -40.0};
@@ -163,20 +163,20 @@ void reactive_decide_avoiding(benchmark::State& state) {
 }
 BENCHMARK(reactive_decide_avoiding)->Arg(10)->Arg(100)->Arg(1000);
 
-void fly_6dof(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof); }
-void fly_6dof_book_loops(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof, false, true); }
-void fly_guidance(benchmark::State& s) { fly(s, vehicle::ModelKind::kGuidance); }
+void fly_6dof(benchmark::State& s) { fly(s, aircraft::ModelKind::kSixDof); }
+void fly_6dof_book_loops(benchmark::State& s) { fly(s, aircraft::ModelKind::kSixDof, false, true); }
+void fly_guidance(benchmark::State& s) { fly(s, aircraft::ModelKind::kGuidance); }
 // The Ultra Stick 25e: its propeller's speed is solved at every force evaluation (four per
 // RK4 step), and it has the yaw damper.
-void fly_6dof_ultrastick(benchmark::State& s) { fly(s, vehicle::ModelKind::kSixDof, true); }
+void fly_6dof_ultrastick(benchmark::State& s) { fly(s, aircraft::ModelKind::kSixDof, true); }
 BENCHMARK(fly_6dof)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_book_loops)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_ultrastick)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_guidance)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Parts alone, per 10 ms step.
-void rigid_body_step(benchmark::State& state, const vehicle::Airframe& a, double airspeed_mps) {
-  vehicle::RigidBodyModel m(a);
+void rigid_body_step(benchmark::State& state, const aircraft::Airframe& a, double airspeed_mps) {
+  aircraft::RigidBodyModel m(a);
   m.reset({ned_from(0, 0, 100), 0.0, airspeed_mps, 0.0}, Vec3::Zero());
   vehicle::ActuatorCommands c;
   c.surfaces = m.trim_surfaces();
@@ -185,13 +185,13 @@ void rigid_body_step(benchmark::State& state, const vehicle::Airframe& a, double
     benchmark::DoNotOptimize(m.state());
   }
 }
-void rigid_body_step_aerosonde(benchmark::State& s) { rigid_body_step(s, vehicle::aerosonde_airframe(), 20.0); }
-void rigid_body_step_ultrastick(benchmark::State& s) { rigid_body_step(s, vehicle::ultrastick25e_airframe(), 17.0); }
+void rigid_body_step_aerosonde(benchmark::State& s) { rigid_body_step(s, aircraft::aerosonde_airframe(), 20.0); }
+void rigid_body_step_ultrastick(benchmark::State& s) { rigid_body_step(s, aircraft::ultrastick25e_airframe(), 17.0); }
 BENCHMARK(rigid_body_step_aerosonde);
 BENCHMARK(rigid_body_step_ultrastick);
 
 void guidance_step(benchmark::State& state) {
-  vehicle::GuidanceModel m({});
+  aircraft::GuidanceModel m({});
   m.reset({ned_from(0, 0, 100), 0.0, 13.0, 0.0}, Vec3::Zero());
   vehicle::ActuatorCommands c;
   c.airspeed_cmd_mps = 13.0;

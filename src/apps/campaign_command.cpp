@@ -94,8 +94,8 @@ int run_campaign(const CampaignOptions& o) {
     p.triangle_width_m = o.triangle_width_m;
     p.airspeed_mps = o.airspeed_mps;
     p.wind_fraction = o.wind_fraction;
-    p.model = o.model == "6dof" ? vehicle::ModelKind::kSixDof : vehicle::ModelKind::kGuidance;
-    if (p.model == vehicle::ModelKind::kGuidance && !o.airframe.empty())
+    p.model = o.model == "6dof" ? aircraft::ModelKind::kSixDof : aircraft::ModelKind::kGuidance;
+    if (p.model == aircraft::ModelKind::kGuidance && !o.airframe.empty())
       throw BadInput{fmt::format("--airframe {} is flown only by --model 6dof; the guidance model has no airframe",
                                  o.airframe)};
     const std::string airframe = o.airframe.empty() ? "aerosonde" : o.airframe;
@@ -107,7 +107,7 @@ int run_campaign(const CampaignOptions& o) {
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
     const unsigned threads = worker_threads(o.threads);
     std::vector<std::string> inputs;
-    if (!vehicle::builtin_airframe(airframe)) inputs.push_back(airframe);
+    if (!aircraft::builtin_airframe(airframe)) inputs.push_back(airframe);
     OutputFolder out(o.out_dir, inputs, o.force);  // refused before any flight, not after them
 
     // Every (condition, ratio, placement) is one task; results land in their own slot, so the
@@ -180,7 +180,7 @@ int run_campaign(const CampaignOptions& o) {
                          {"airspeed_mps", p.airspeed_mps},
                          {"altitude_m", p.altitude_m},
                          {"model", o.model},
-                         {"airframe", p.model == vehicle::ModelKind::kSixDof ? p.airframe.name : "none (guidance model)"},
+                         {"airframe", p.model == aircraft::ModelKind::kSixDof ? p.airframe.name : "none (guidance model)"},
                          {"tower_width_m", {p.min_width_m, p.max_width_m}},
                          {"max_extra_distance_m", p.max_extra_distance_m},
                          {"max_approach_deg", geometry::rad_to_deg(p.max_approach_rad)},
@@ -299,7 +299,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
     const unsigned threads = worker_threads(o.threads);
     std::vector<std::string> inputs;
     for (const sim::CityAircraft& a : aircraft)
-      if (!vehicle::builtin_airframe(a.airframe.name) && std::filesystem::exists(a.airframe.name)) inputs.push_back(a.airframe.name);
+      if (!aircraft::builtin_airframe(a.airframe.name) && std::filesystem::exists(a.airframe.name)) inputs.push_back(a.airframe.name);
     OutputFolder out(o.out_dir, inputs, o.force);
 
     struct Task {

@@ -1,5 +1,5 @@
 #include "fly_command.hpp"
-#include "mavoid/vehicle/rigid_body.hpp"
+#include "mavoid/aircraft/rigid_body.hpp"
 
 #include <unistd.h>
 
@@ -22,7 +22,8 @@
 #include "mavoid/io/world_json.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
-#include "mavoid/vehicle/wind.hpp"
+#include "mavoid/aircraft/wind.hpp"
+#include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::apps {
 
@@ -124,7 +125,7 @@ std::vector<Vec3> parse_waypoints(const std::string& text) {
 
 void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& cmd) {
   sim::SimParams& s = sc.sim;
-  if (given(cmd, "--model")) s.model = o.model == "guidance" ? vehicle::ModelKind::kGuidance : vehicle::ModelKind::kSixDof;
+  if (given(cmd, "--model")) s.model = o.model == "guidance" ? aircraft::ModelKind::kGuidance : aircraft::ModelKind::kSixDof;
   if (given(cmd, "--wind")) {
     const auto v = parse_numbers(o.wind, 3, 3);
     if (!v) throw BadInput{fmt::format("--wind '{}': expected N,E,D in m/s, three finite numbers", o.wind)};
@@ -136,7 +137,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     } else {
       bool ok = false;
       const double alt = sc.flight.altitude_m > 0.0 ? sc.flight.altitude_m : 50.0;
-      s.wind.gusts = vehicle::dryden_preset(o.gusts, alt, &ok);
+      s.wind.gusts = aircraft::dryden_preset(o.gusts, alt, &ok);
       if (!ok) throw BadInput{fmt::format("--gusts '{}': expected light, moderate or off", o.gusts)};
     }
     sc.gusts = o.gusts;
@@ -172,7 +173,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     if (o.laser_fixed_forward) s.laser.rate_hz = 10.0;
     if (o.laser_hz) s.laser.rate_hz = *o.laser_hz;
     if (o.laser_range_m) s.laser.range_max_m = *o.laser_range_m;
-    if (std::string why = vehicle::validate(s.laser); !why.empty()) {
+    if (std::string why = validate(s.laser); !why.empty()) {
       const bool rate = why.find("rate_hz") != std::string::npos;
       throw BadInput{fmt::format("{}: {}", rate ? "--laser-hz" : "--laser-range", why)};
     }
@@ -196,7 +197,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
       throw BadInput{fmt::format("--popup-on-path '{}': {}", text, why.substr(why.find('.') + 1))};
     sc.popups_on_path.push_back(b);
   }
-  vehicle::ReactiveParams& r = s.reactive;
+  flight::ReactiveParams& r = s.reactive;
   const auto reactive_option = [&](const char* name, const std::optional<double>& value, double* field, double hi) {
     if (!value) return;
     if (!(*value > 0.0 && *value <= hi)) throw BadInput{fmt::format("{} {} is out of range (0, {}] m", name, *value, hi)};
@@ -210,7 +211,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
   if (o.no_escape) r.escape = false;
   // Pop-ups and the reactive options fly with the laser: the paper's aircraft carries it.
   if (!sc.popups.empty() || !sc.popups_on_path.empty() || o.triangle_length_m || o.triangle_width_m || o.reactive_turn_radius_m) s.laser_enabled = true;
-  if (s.model == vehicle::ModelKind::kSixDof &&
+  if (s.model == aircraft::ModelKind::kSixDof &&
       !(s.autopilot.airspeed_mps >= s.airframe.min_airspeed_mps && s.autopilot.airspeed_mps <= s.airframe.max_airspeed_mps))
     throw BadInput{fmt::format("airspeed {} m/s is outside the envelope [{}, {}] m/s of airframe '{}'",
                                s.autopilot.airspeed_mps, s.airframe.min_airspeed_mps, s.airframe.max_airspeed_mps,
@@ -266,10 +267,10 @@ std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim:
   const double airspeed = sc.sim.autopilot.airspeed_mps;
   const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
   // Downwind, with the autopilot's bank reserve unused (for the entry's overshoot and gusts).
-  const vehicle::Airframe* airframe = sc.sim.model == vehicle::ModelKind::kSixDof ? &sc.sim.airframe : nullptr;
-  const double needed = vehicle::holdable_turn_radius_m(sc.sim.autopilot, wind, airframe);
+  const aircraft::Airframe* airframe = sc.sim.model == aircraft::ModelKind::kSixDof ? &sc.sim.airframe : nullptr;
+  const double needed = tuning::holdable_turn_radius_m(sc.sim.autopilot, wind, airframe);
   const double bank_deg =
-      geometry::rad_to_deg(vehicle::holdable_bank_rad(sc.sim.autopilot, airframe) - sc.sim.autopilot.turn_bank_reserve_rad);
+      geometry::rad_to_deg(tuning::holdable_bank_rad(sc.sim.autopilot, airframe) - sc.sim.autopilot.turn_bank_reserve_rad);
   if (!std::isfinite(needed))
     out.push_back(fmt::format("the aircraft holds no banked turn at {:.0f} m/s: {:.1f} deg of bank, less its {:.0f} deg "
                               "reserve, short of its stall stop", airspeed, bank_deg + geometry::rad_to_deg(sc.sim.autopilot.turn_bank_reserve_rad),
@@ -280,8 +281,8 @@ std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim:
                               m.flight.turn_radius_m, needed, airspeed, wind, bank_deg, std::ceil(needed)));
   double climb_rad = 0.0, descent_rad = 0.0;
   std::string aircraft;
-  if (sc.sim.model == vehicle::ModelKind::kSixDof) {
-    const vehicle::ClimbEnvelope e = vehicle::climb_envelope(sc.sim.airframe, airspeed, sc.sim.autopilot.pitch_limit_rad);
+  if (sc.sim.model == aircraft::ModelKind::kSixDof) {
+    const aircraft::ClimbEnvelope e = aircraft::climb_envelope(sc.sim.airframe, airspeed, sc.sim.autopilot.pitch_limit_rad);
     if (!e.why.empty()) {
       out.push_back(fmt::format("the {} cannot fly level at {:.0f} m/s: {}", sc.sim.airframe.name, airspeed, e.why));
       return out;
@@ -425,7 +426,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                                                         : world_options.buildings_file)};
     apply_plan_overrides(sc, o.plan, cmd);
     apply_sim_overrides(sc, o, cmd);
-    if (sc.sim.model == vehicle::ModelKind::kGuidance && given(cmd, "--airframe") && given(cmd, "--model"))
+    if (sc.sim.model == aircraft::ModelKind::kGuidance && given(cmd, "--airframe") && given(cmd, "--model"))
       throw BadInput{"--airframe is not used by --model guidance (aircraft.guidance sets its responses); "
                      "give one or the other"};
     if (!o.waypoints.empty()) {
@@ -455,15 +456,15 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     const world::World& w = *lw.world;
     if (!o.plan.quiet)
       for (const std::string& n : lw.notes) std::cerr << "mavoid fly: note: " << n << "\n";
-    if (sc.sim.model == vehicle::ModelKind::kGuidance && given(cmd, "--airframe") && !o.plan.quiet)
+    if (sc.sim.model == aircraft::ModelKind::kGuidance && given(cmd, "--airframe") && !o.plan.quiet)
       std::cerr << "mavoid fly: note: --airframe is not used by the guidance model (aircraft.guidance sets its responses)\n";
-    if (sc.sim.model == vehicle::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
+    if (sc.sim.model == aircraft::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
       std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
                    " it cannot hold a banked turn; ultrastick25e is the small airframe that can (docs/flight-simulation.md)\n";
 
     std::vector<std::string> inputs = lw.inputs;
     for (const std::string& f : {o.scenario_file, o.path_file}) inputs.push_back(f);
-    if (!vehicle::builtin_airframe(sc.airframe)) inputs.push_back(sc.airframe);
+    if (!aircraft::builtin_airframe(sc.airframe)) inputs.push_back(sc.airframe);
     OutputFolder out(o.plan.out_dir, inputs, o.plan.force);
     out.write("world.json", io::world_to_json(w, lw.generator));
     const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
@@ -593,7 +594,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                                  {"max_altitude_error_m", trial->max_altitude_error_m},
                                  {"needed_clearance_m", trial->needed_clearance_m}};
     summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
-    summary["airframe"] = sc.sim.model == vehicle::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
+    summary["airframe"] = sc.sim.model == aircraft::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
     {
       nlohmann::json popups = nlohmann::json::array();
       for (std::size_t i = 0; i < sc.popups.size(); ++i) {
@@ -604,13 +605,13 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
                           {"height_m", b.height_m}});
       }
       summary["popups"] = popups;
-      const vehicle::LaserParams& l = sc.sim.laser;
+      const aircraft::LaserParams& l = sc.sim.laser;
       summary["laser"] = sc.sim.laser_enabled ? nlohmann::json{{"rate_hz", l.rate_hz}, {"range_m", l.range_max_m},
                                                                {"fixed_forward", l.fixed_forward},
                                                                {"range_sigma_m", l.range_sigma_m},
                                                                {"dropout_probability", l.dropout_probability}}
                                               : nlohmann::json(nullptr);
-      const vehicle::ReactiveParams& r = sc.sim.reactive;
+      const flight::ReactiveParams& r = sc.sim.reactive;
       summary["reactive"] =
           sc.sim.laser_enabled
               ? nlohmann::json{{"enabled", r.avoid},
@@ -648,7 +649,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     if (!o.plan.quiet) {
       const sim::FlightSummary& s = result.summary;
       std::cout << fmt::format("flew {} waypoints with the {} model: {}, {:.1f} s, {:.0f} m; min clearance {:.1f} m, max cross-track {:.1f} m{}\n",
-                               mission.waypoints.size(), vehicle::to_string(sc.sim.model), s.end_reason, s.flight_time_s,
+                               mission.waypoints.size(), to_string(sc.sim.model), s.end_reason, s.flight_time_s,
                                s.distance_flown_m, s.min_clearance_m, s.max_cross_track_m,
                                s.collision ? fmt::format("; COLLISION with {} at t = {:.1f} s", s.collision->obstacle, s.collision->t_s) : "");
       if (!s.tracking_held) {

@@ -206,7 +206,7 @@ TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectl
 
   sim::Mission mission{plan.waypoints, plan.flight};
   sim::SimParams sp;
-  sp.model = vehicle::ModelKind::kSixDof;
+  sp.model = aircraft::ModelKind::kSixDof;
   sp.telemetry_period_s = 0.5;
   const sim::FlightResult flight = sim::fly(w, mission, sp);
   ASSERT_EQ(flight.status, sim::SimStatus::kOk) << flight.message;
@@ -312,7 +312,7 @@ TEST(RealTerrainSpike, ANarrowSpikeBetweenPostsIsClearedOrReported) {
   m.flight.height_agl_m = 25.0;
   m.flight.turn_radius_m = 60.0;
   m.waypoints = {Vec3(spike.x(), spike.y() - 1000.0, -525.0), Vec3(spike.x(), spike.y() + 1000.0, -525.0)};
-  for (const vehicle::ModelKind model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+  for (const aircraft::ModelKind model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
     sim::SimParams sp;
     sp.model = model;
     sp.telemetry_period_s = 0.0;
@@ -321,7 +321,7 @@ TEST(RealTerrainSpike, ANarrowSpikeBetweenPostsIsClearedOrReported) {
     double min_agl = 1e9;
     for (const sim::TelemetrySample& s : f.telemetry)
       min_agl = std::min(min_agl, geometry::altitude_of(s.position_ned_m) - w.terrain().height_at(geometry::horizontal(s.position_ned_m)));
-    std::printf("%s: collided %d, least height over the ground %.1f m\n", model == vehicle::ModelKind::kSixDof ? "6-DOF" : "guidance",
+    std::printf("%s: collided %d, least height over the ground %.1f m\n", model == aircraft::ModelKind::kSixDof ? "6-DOF" : "guidance",
                 f.summary.collided ? 1 : 0, min_agl);
     // Whatever the aircraft did, the summary says what happened at the spike.
     EXPECT_EQ(f.summary.collided, min_agl <= 0.0) << "min height over the ground " << min_agl;

@@ -202,11 +202,11 @@ sim:
   EXPECT_EQ(s.planner_time_limit_s, 2.5);
   EXPECT_EQ(s.planner_seed, 7u);
 
-  EXPECT_EQ(s.sim.model, vehicle::ModelKind::kGuidance);
+  EXPECT_EQ(s.sim.model, aircraft::ModelKind::kGuidance);
   EXPECT_EQ(s.airframe, "zagi");
   EXPECT_EQ(s.sim.airframe.name, "zagi");
   EXPECT_EQ(s.sim.autopilot.airspeed_mps, 15.0);
-  const vehicle::GuidanceParams& g = s.sim.guidance;
+  const aircraft::GuidanceParams& g = s.sim.guidance;
   EXPECT_EQ(g.alpha_airspeed_per_s, 2.0);
   EXPECT_EQ(g.alpha_roll_per_s, 4.0);
   EXPECT_EQ(g.altitude_b_h, 0.5);
@@ -217,7 +217,7 @@ sim:
   EXPECT_EQ(g.min_airspeed_mps, 8.0);
   EXPECT_EQ(g.max_airspeed_mps, 22.0);
 
-  const vehicle::AutopilotParams& a = s.sim.autopilot;
+  const flight::AutopilotParams& a = s.sim.autopilot;
   EXPECT_DOUBLE_EQ(a.roll_limit_rad, deg_to_rad(35));
   EXPECT_DOUBLE_EQ(a.pitch_limit_rad, deg_to_rad(15));
   EXPECT_DOUBLE_EQ(a.roll_error_max_rad, deg_to_rad(25));
@@ -239,7 +239,7 @@ sim:
   EXPECT_EQ(a.follower.k_line_per_m, 0.03);
   EXPECT_EQ(a.follower.k_orbit, 2.5);
 
-  const vehicle::WindParams& w = s.sim.wind;
+  const aircraft::WindParams& w = s.sim.wind;
   EXPECT_EQ(w.steady_ned_mps, Vec3(1, 2, 0.5));
   EXPECT_TRUE(w.gusts.enabled);
   EXPECT_EQ(s.gusts, "custom");
@@ -250,7 +250,7 @@ sim:
   EXPECT_EQ(w.gusts.length_v_m, 240.0);
   EXPECT_EQ(w.gusts.length_w_m, 60.0);
 
-  const vehicle::SensorParams& n = s.sim.sensors;
+  const aircraft::SensorParams& n = s.sim.sensors;
   EXPECT_EQ(n.gps_rate_hz, 10.0);
   EXPECT_EQ(n.gps_sigma_ne_m, 0.3);
   EXPECT_EQ(n.gps_sigma_d_m, 0.5);
@@ -273,7 +273,7 @@ sim:
   EXPECT_TRUE(s.real_time);
 
   // The built-in airframes by name.
-  for (const vehicle::Airframe& built_in : {vehicle::aerosonde_airframe(), vehicle::zagi_airframe()}) {
+  for (const aircraft::Airframe& built_in : {aircraft::aerosonde_airframe(), aircraft::zagi_airframe()}) {
     SCOPED_TRACE(built_in.name);
     const io::ScenarioLoad b = parse(kMinimal + "aircraft: {airframe: " + built_in.name + ", airspeed_mps: 15}\n");
     ASSERT_TRUE(b.ok()) << b.error;
@@ -322,11 +322,11 @@ TEST(Scenario, DefaultsAreTheStructsDefaults) {
   EXPECT_EQ(s.sim.model, sp.model);
   EXPECT_EQ(s.airframe, "aerosonde");  // the default 6-DOF airframe
   EXPECT_EQ(s.sim.airframe.name, "aerosonde");
-  EXPECT_EQ(s.sim.airframe.mass_kg, vehicle::aerosonde_airframe().mass_kg);
-  EXPECT_EQ(s.sim.autopilot.airspeed_mps, vehicle::AutopilotParams{}.airspeed_mps);
-  EXPECT_EQ(s.sim.autopilot.roll_limit_rad, vehicle::AutopilotParams{}.roll_limit_rad);
-  EXPECT_EQ(s.sim.guidance.alpha_roll_per_s, vehicle::GuidanceParams{}.alpha_roll_per_s);
-  EXPECT_EQ(s.sim.sensors.gps_sigma_ne_m, vehicle::SensorParams{}.gps_sigma_ne_m);
+  EXPECT_EQ(s.sim.airframe.mass_kg, aircraft::aerosonde_airframe().mass_kg);
+  EXPECT_EQ(s.sim.autopilot.airspeed_mps, flight::AutopilotParams{}.airspeed_mps);
+  EXPECT_EQ(s.sim.autopilot.roll_limit_rad, flight::AutopilotParams{}.roll_limit_rad);
+  EXPECT_EQ(s.sim.guidance.alpha_roll_per_s, aircraft::GuidanceParams{}.alpha_roll_per_s);
+  EXPECT_EQ(s.sim.sensors.gps_sigma_ne_m, aircraft::SensorParams{}.gps_sigma_ne_m);
   EXPECT_EQ(s.sim.wind.steady_ned_mps, Vec3::Zero());
   EXPECT_FALSE(s.sim.wind.gusts.enabled);
   EXPECT_EQ(s.gusts, "off");
@@ -347,11 +347,11 @@ TEST(Scenario, SeedsAndPresets) {
   EXPECT_EQ(s.sim.wind.gusts.sigma_w_mps, 1.4);
   EXPECT_EQ(s.sim.wind.gusts.length_u_m, 200.0);
   EXPECT_EQ(s.sim.wind.gusts.length_w_m, 50.0);
-  const vehicle::SensorParams& n = s.sim.sensors;
+  const aircraft::SensorParams& n = s.sim.sensors;
   EXPECT_EQ(n.gps_sigma_ne_m + n.gps_sigma_d_m + n.gps_velocity_sigma_mps + n.gyro_sigma_radps + n.attitude_sigma_rad +
                 n.pitot_sigma_pa + n.baro_sigma_pa + n.rangefinder_sigma_m,
             0.0);
-  EXPECT_EQ(n.gps_rate_hz, vehicle::SensorParams{}.gps_rate_hz);  // rates untouched
+  EXPECT_EQ(n.gps_rate_hz, aircraft::SensorParams{}.gps_rate_hz);  // rates untouched
 
   const io::ScenarioLoad big = parse(kMinimal + "planner: {max_iterations: 1e5}\nseed: 12.0\n");
   ASSERT_TRUE(big.ok()) << big.error;
@@ -498,12 +498,12 @@ TEST(ScenarioErrors, OutOfRangeNamesFileFieldValueAndRange) {
             "test.yaml: wind.steady_ned_mps magnitude = 31.622776601683793 is out of range [0, 30]");
   EXPECT_TRUE(starts(error_of(kMinimal + "world2: 1\n"), "test.yaml: unknown key 'world2' (expected one of: "));
   // In range for the file, outside the model's envelope.
-  const vehicle::Airframe aerosonde = vehicle::aerosonde_airframe();  // the default
+  const aircraft::Airframe aerosonde = aircraft::aerosonde_airframe();  // the default
   EXPECT_EQ(error_of(kMinimal + "aircraft: {airspeed_mps: 10}\n"),
             fmt::format("test.yaml: aircraft.airspeed_mps = 10 is out of range [{}, {}] (the envelope of airframe 'aerosonde')",
                         aerosonde.min_airspeed_mps, aerosonde.max_airspeed_mps));
   EXPECT_TRUE(parse(kMinimal + "aircraft: {model: guidance, airspeed_mps: 10}\n").ok());
-  const vehicle::Airframe zagi = vehicle::zagi_airframe();
+  const aircraft::Airframe zagi = aircraft::zagi_airframe();
   EXPECT_EQ(error_of(kMinimal + "aircraft: {airframe: zagi, airspeed_mps: 25}\n"),
             fmt::format("test.yaml: aircraft.airspeed_mps = 25 is out of range [{}, {}] (the envelope of airframe 'zagi')",
                         zagi.min_airspeed_mps, zagi.max_airspeed_mps));
@@ -688,7 +688,7 @@ TEST(Scenario, ShippedScenariosParse) {
   const io::ScenarioLoad square = io::load_scenario((kSource / "scenarios/waypoints-square.yaml").string());
   ASSERT_TRUE(square.ok()) << square.error;
   EXPECT_EQ(square.scenario->waypoints.size(), 5u);
-  EXPECT_EQ(square.scenario->sim.model, vehicle::ModelKind::kGuidance);
+  EXPECT_EQ(square.scenario->sim.model, aircraft::ModelKind::kGuidance);
 }
 
 TEST(Scenario, MissingFileIsAnError) {
@@ -699,7 +699,7 @@ TEST(Scenario, MissingFileIsAnError) {
 
 // ------------------------------------------------------------------------------ airframes
 
-void expect_same_airframe(const vehicle::Airframe& a, const vehicle::Airframe& b) {
+void expect_same_airframe(const aircraft::Airframe& a, const aircraft::Airframe& b) {
 #define MAVOID_SAME(f) EXPECT_EQ(a.f, b.f) << #f
   MAVOID_SAME(name);
   MAVOID_SAME(source);
@@ -770,36 +770,36 @@ void expect_same_airframe(const vehicle::Airframe& a, const vehicle::Airframe& b
 TEST(Airframe, ZagiFileIsTheBuiltInZagi) {
   const io::AirframeLoad r = io::load_airframe((kSource / "airframes/zagi.yaml").string());
   ASSERT_TRUE(r.ok()) << r.error;
-  expect_same_airframe(*r.airframe, vehicle::zagi_airframe());
+  expect_same_airframe(*r.airframe, aircraft::zagi_airframe());
 }
 
 TEST(Airframe, AerosondeFileIsTheBuiltInAerosonde) {
   const io::AirframeLoad r = io::load_airframe((kSource / "airframes/aerosonde.yaml").string());
   ASSERT_TRUE(r.ok()) << r.error;
-  expect_same_airframe(*r.airframe, vehicle::aerosonde_airframe());
+  expect_same_airframe(*r.airframe, aircraft::aerosonde_airframe());
 }
 
 TEST(Airframe, UltraStickFileIsTheBuiltInUltraStick) {
   const io::AirframeLoad r = io::load_airframe((kSource / "airframes/ultrastick25e.yaml").string());
   ASSERT_TRUE(r.ok()) << r.error;
-  expect_same_airframe(*r.airframe, vehicle::ultrastick25e_airframe());
+  expect_same_airframe(*r.airframe, aircraft::ultrastick25e_airframe());
 }
 
 TEST(Airframe, EveryBuiltInNameIsABuiltIn) {
   for (const char* name : {"aerosonde", "zagi", "ultrastick25e"}) {
-    const std::optional<vehicle::Airframe> a = vehicle::builtin_airframe(name);
+    const std::optional<aircraft::Airframe> a = aircraft::builtin_airframe(name);
     ASSERT_TRUE(a.has_value()) << name;
     EXPECT_EQ(a->name, name);
-    EXPECT_TRUE(std::string(vehicle::builtin_airframe_names()).find(name) != std::string::npos) << name;
+    EXPECT_TRUE(std::string(aircraft::builtin_airframe_names()).find(name) != std::string::npos) << name;
   }
-  EXPECT_FALSE(vehicle::builtin_airframe("cessna").has_value());
+  EXPECT_FALSE(aircraft::builtin_airframe("cessna").has_value());
   // What --airframe takes: a built-in name, else a file.
   const io::AirframeLoad by_name = io::builtin_or_file_airframe("ultrastick25e");
   ASSERT_TRUE(by_name.ok()) << by_name.error;
   EXPECT_EQ(by_name.airframe->name, "ultrastick25e");
   const io::AirframeLoad by_file = io::builtin_or_file_airframe((kSource / "airframes/zagi.yaml").string());
   ASSERT_TRUE(by_file.ok()) << by_file.error;
-  expect_same_airframe(*by_file.airframe, vehicle::zagi_airframe());
+  expect_same_airframe(*by_file.airframe, aircraft::zagi_airframe());
   EXPECT_FALSE(io::builtin_or_file_airframe("cessna").ok());
 }
 
@@ -858,7 +858,7 @@ TEST(Airframe, ErrorsNameFileAndField) {
   EXPECT_TRUE(starts(io::parse_airframe(zagi + "c_m_qq: 1\n", "a.yaml").error, "a.yaml: unknown key 'c_m_qq' (expected one of: name, "));
   EXPECT_EQ(io::parse_airframe(without("mass_kg") + "mass_kg: heavy\n", "a.yaml").error,
             "a.yaml: mass_kg: expected a number, got 'heavy'");
-  // vehicle::validate(Airframe) applies.
+  // validate(Airframe) applies.
   EXPECT_EQ(io::parse_airframe(without("mass_kg") + "mass_kg: -1\n", "a.yaml").error,
             "a.yaml: airframe 'zagi': mass_kg = -1 is out of range (must be > 0)");
   EXPECT_EQ(io::parse_airframe(without("aileron_limit_deg") + "aileron_limit_deg: 100\n", "a.yaml").error,
@@ -902,7 +902,7 @@ sim::TelemetrySample sample(double t, double n, double e, double alt) {
   s.cross_track_m = -1.5;
   s.altitude_cmd_m = alt + 1.0;
   s.active_waypoint = 1;
-  s.path_kind = vehicle::PathKind::kLine;
+  s.path_kind = flight::PathKind::kLine;
   s.clearance_m = 20.0;
   s.terrain_height_m = 0.0;
   s.wind_ned_mps = Vec3(0.0, 3.9, 0.1);
@@ -932,7 +932,7 @@ sim::FlightResult hand_flight(bool collided) {
     }
     sim::TelemetrySample s = sample(t, p.x(), p.y(), 50.0 + 0.5 * std::sin(0.05 * i));
     s.active_waypoint = i <= 150 ? 1 : 2;
-    s.path_kind = (i > 150 && i < 250) ? vehicle::PathKind::kOrbit : vehicle::PathKind::kLine;
+    s.path_kind = (i > 150 && i < 250) ? flight::PathKind::kOrbit : flight::PathKind::kLine;
     r.telemetry.push_back(s);
   }
   auto event = [&](double t, sim::EventKind k, std::size_t wpi, const std::string& detail) {
@@ -1156,7 +1156,7 @@ TEST(Report, FlightInfoFromScenario) {
   EXPECT_EQ(i.scenario, "test");
   EXPECT_EQ(i.model, "6dof");
   EXPECT_EQ(i.seed, 3u);
-  EXPECT_EQ(i.airspeed_mps, vehicle::AutopilotParams{}.airspeed_mps);
+  EXPECT_EQ(i.airspeed_mps, flight::AutopilotParams{}.airspeed_mps);
   EXPECT_EQ(i.wind_steady_ned_mps, Vec3(0, 3.9, 0));
   EXPECT_TRUE(i.gusts);
   EXPECT_EQ(i.gusts_preset, "light");
@@ -1360,7 +1360,7 @@ std::string map_placement(const std::string& svg) {
   return at == std::string::npos ? std::string() : svg.substr(at, svg.find(" r=", at) - at);
 }
 
-sim::LaserRecord shot(double t, Vec2 from, Vec2 to, bool hit, vehicle::ReturnKind seen) {
+sim::LaserRecord shot(double t, Vec2 from, Vec2 to, bool hit, flight::ReturnKind seen) {
   sim::LaserRecord l;
   l.t_s = t;
   l.origin_ned_m = geometry::ned_from(from.x(), from.y(), 50.0);
@@ -1392,7 +1392,7 @@ sim::FlightResult reactive_hand_flight() {
     s.position_ned_m.y() += 35.0 * std::sin(geometry::kPi * (i - 60) / 40.0);
     s.avoiding = true;
   }
-  using vehicle::ReturnKind;
+  using flight::ReturnKind;
   const Vec2 a(120, 0);
   // Three returns from the pop-up's south face, two from mapped buildings, two from below
   // the flight, two misses (one of them a long beam far out of the world) and a dropout.
@@ -1410,7 +1410,7 @@ sim::FlightResult reactive_hand_flight() {
   r.laser.push_back(drop);
 
   sim::DecisionRecord avoid;
-  avoid.decision.kind = vehicle::ReactiveDecision::Kind::kAvoid;
+  avoid.decision.kind = flight::ReactiveDecision::Kind::kAvoid;
   avoid.decision.t_s = 6.0;
   avoid.decision.position_ne_m = Vec2(144, 0);
   avoid.decision.points_considered = 3;
@@ -1425,7 +1425,7 @@ sim::FlightResult reactive_hand_flight() {
   avoid.decision.side = avoid.sides.back();
   r.decisions.push_back(avoid);
   sim::DecisionRecord resume;
-  resume.decision.kind = vehicle::ReactiveDecision::Kind::kResume;
+  resume.decision.kind = flight::ReactiveDecision::Kind::kResume;
   resume.decision.t_s = 10.0;
   resume.decision.position_ne_m = Vec2(240, 0);
   r.decisions.push_back(resume);
@@ -1526,7 +1526,7 @@ TEST(Pictures, DecisionLabelsDoNotOverprintEachOther) {
   // Three decisions a metre apart and one far away: two labels.
   for (const double north : {100.0, 101.0, 102.0, 300.0}) {
     sim::DecisionRecord d;
-    d.decision.kind = vehicle::ReactiveDecision::Kind::kSwitch;
+    d.decision.kind = flight::ReactiveDecision::Kind::kSwitch;
     d.decision.t_s = north / 10.0;
     d.decision.position_ne_m = Vec2(north, 0);
     r.decisions.push_back(d);
@@ -1544,7 +1544,7 @@ TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
   // 25 decisions with three sides each: all 25 flown sides, the others for the first six only.
   for (int k = 0; k < 25; ++k) {
     sim::DecisionRecord d;
-    d.decision.kind = k == 0 ? vehicle::ReactiveDecision::Kind::kAvoid : vehicle::ReactiveDecision::Kind::kSwitch;
+    d.decision.kind = k == 0 ? flight::ReactiveDecision::Kind::kAvoid : flight::ReactiveDecision::Kind::kSwitch;
     d.decision.t_s = 1.0 + 0.5 * k;
     d.decision.position_ne_m = Vec2(60.0 * k, 0);  // far enough apart that their labels do not overlap
     const Vec2 apex(60.0 * k, 0);
@@ -1557,7 +1557,7 @@ TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
   // 1000 shots, every other one an obstacle return, the rest returns from the map.
   for (int i = 0; i < 1000; ++i)
     r.laser.push_back(shot(0.03 * i, Vec2(0.3 * i, 0), Vec2(0.3 * i + 100, 10.0 * std::sin(i)), true,
-                           i % 2 == 0 ? vehicle::ReturnKind::kObstacle : vehicle::ReturnKind::kKnown));
+                           i % 2 == 0 ? flight::ReturnKind::kObstacle : flight::ReturnKind::kKnown));
   io::GroundTrackOptions opt;
   opt.max_laser_beams = 100;
   const std::string svg = io::render_ground_track_svg(w, r, kSquare, opt);

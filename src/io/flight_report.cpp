@@ -51,10 +51,10 @@ const char* sim_status_name(sim::SimStatus status) {
   return "unknown";
 }
 
-const char* path_kind_name(vehicle::PathKind kind) {
+const char* path_kind_name(flight::PathKind kind) {
   switch (kind) {
-    case vehicle::PathKind::kLine: return "line";
-    case vehicle::PathKind::kOrbit: return "orbit";
+    case flight::PathKind::kLine: return "line";
+    case flight::PathKind::kOrbit: return "orbit";
   }
   return "unknown";
 }
@@ -122,10 +122,10 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     o["hit"] = l.hit;
     o["dropout"] = l.dropout;
     o["scan"] = l.dimension_scan ? "dimension" : "trajectory";
-    o["seen_as"] = vehicle::to_string(l.seen_as);
+    o["seen_as"] = to_string(l.seen_as);
   } else if (e.kind == sim::EventKind::kAvoidance && e.record < r.decisions.size()) {
     const sim::DecisionRecord& d = r.decisions[e.record];
-    o["decision"] = vehicle::to_string(d.decision.kind);
+    o["decision"] = to_string(d.decision.kind);
     o["course_deg"] = number(rad_to_deg(d.decision.course_rad));
     o["psi_d_deg"] = number(rad_to_deg(d.decision.psi_d_rad));
     o["points_considered"] = d.decision.points_considered;
@@ -162,7 +162,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     } else {
       o["chosen"] = nullptr;
     }
-    if (d.decision.kind == vehicle::ReactiveDecision::Kind::kEscape) {
+    if (d.decision.kind == flight::ReactiveDecision::Kind::kEscape) {
       ojson way;
       way["turn_deg"] = number(geometry::rad_to_deg(d.decision.escape_turn_rad));
       way["free_m"] = d.decision.escape_orbit ? ojson(nullptr) : number(d.decision.escape_free_m);
@@ -173,8 +173,8 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
       // The replan in flight: the prisms round the laser points, the mission before and the
       // one found (null when none was).
       ojson replan;
-      replan["cause"] = vehicle::to_string(d.decision.replan_cause);
-      replan["status"] = vehicle::to_string(d.decision.replan_status);
+      replan["cause"] = to_string(d.decision.replan_cause);
+      replan["status"] = to_string(d.decision.replan_status);
       replan["iterations"] = d.decision.replan_iterations;
       auto path = [](const std::vector<Vec3>& w) {
         ojson a = ojson::array();

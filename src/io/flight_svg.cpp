@@ -182,15 +182,15 @@ bool inside(const sim::PopupBox& p, const Vec2& q) {
   return std::abs(q.x() - p.center_ne_m.x()) <= 0.5 * p.width_n_m && std::abs(q.y() - p.center_ne_m.y()) <= 0.5 * p.width_e_m;
 }
 
-const char* decision_class(vehicle::ReactiveDecision::Kind k) {
+const char* decision_class(flight::ReactiveDecision::Kind k) {
   switch (k) {
-    case vehicle::ReactiveDecision::Kind::kAvoid: return "avoid";
-    case vehicle::ReactiveDecision::Kind::kSwitch: return "switch";
-    case vehicle::ReactiveDecision::Kind::kResume: return "resume";
-    case vehicle::ReactiveDecision::Kind::kUntrackable: return "untrackable";
-    case vehicle::ReactiveDecision::Kind::kBlocked: return "blocked";
-    case vehicle::ReactiveDecision::Kind::kReplan: return "replan";
-    case vehicle::ReactiveDecision::Kind::kEscape: return "escape";
+    case flight::ReactiveDecision::Kind::kAvoid: return "avoid";
+    case flight::ReactiveDecision::Kind::kSwitch: return "switch";
+    case flight::ReactiveDecision::Kind::kResume: return "resume";
+    case flight::ReactiveDecision::Kind::kUntrackable: return "untrackable";
+    case flight::ReactiveDecision::Kind::kBlocked: return "blocked";
+    case flight::ReactiveDecision::Kind::kReplan: return "replan";
+    case flight::ReactiveDecision::Kind::kEscape: return "escape";
   }
   return "other";
 }
@@ -378,25 +378,25 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
       const char* kind = nullptr;
       const char* colour = nullptr;
       switch (l.seen_as) {
-        case vehicle::ReturnKind::kObstacle:
+        case flight::ReturnKind::kObstacle:
           kind = "obstacle";
           colour = kHitObstacleColour;
           break;
-        case vehicle::ReturnKind::kKnown:
+        case flight::ReturnKind::kKnown:
           kind = "known";
           colour = kHitKnownColour;
           break;
-        case vehicle::ReturnKind::kBelow:
+        case flight::ReturnKind::kBelow:
           kind = "below";
           colour = kHitBelowColour;
           break;
-        case vehicle::ReturnKind::kMiss:
+        case flight::ReturnKind::kMiss:
           break;
       }
       if (kind == nullptr) continue;
-      const bool obstacle = l.seen_as == vehicle::ReturnKind::kObstacle;
+      const bool obstacle = l.seen_as == flight::ReturnKind::kObstacle;
       if (!obstacle && !sampled) continue;
-      (obstacle ? hits_obstacle : l.seen_as == vehicle::ReturnKind::kKnown ? hits_known : hits_below) += 1;
+      (obstacle ? hits_obstacle : l.seen_as == flight::ReturnKind::kKnown ? hits_known : hits_below) += 1;
       dots += fmt::format("<circle class=\"laser-hit {}\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{}\" fill=\"{}\"/>\n", kind,
                           px(v.x(b.y())), px(v.y(b.x())), obstacle ? 2.6 : 2.0, colour);
     }
@@ -497,7 +497,7 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
     std::string sides, chosen;
     for (std::size_t i = 0; i < r.decisions.size(); ++i) {
       const sim::DecisionRecord& d = r.decisions[i];
-      if (d.decision.kind == vehicle::ReactiveDecision::Kind::kResume) continue;
+      if (d.decision.kind == flight::ReactiveDecision::Kind::kResume) continue;
       const bool has_chosen = d.decision.has_side && finite(d.decision.side.apex) && finite(d.decision.side.end);
       if (detailed(i)) {
         for (const reactive::AvoidanceSide& side : d.sides) {
@@ -604,8 +604,8 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
     std::string marks, labels;
     std::vector<Vec2> placed;  // label anchors drawn so far: a label that would overprint one is left out
     for (std::size_t i = 0; i < r.decisions.size(); ++i) {
-      const vehicle::ReactiveDecision& d = r.decisions[i].decision;
-      const bool resume = d.kind == vehicle::ReactiveDecision::Kind::kResume;
+      const flight::ReactiveDecision& d = r.decisions[i].decision;
+      const bool resume = d.kind == flight::ReactiveDecision::Kind::kResume;
       if (!resume && d.has_side && finite(d.side.track_point)) {
         marks += fmt::format("<circle class=\"track-point\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.6\" fill=\"{}\" stroke=\"#ffffff\" "
                              "stroke-width=\"1.2\"><title>r of the side flown from t = {} s ({})</title></circle>\n",
@@ -636,7 +636,7 @@ std::string render_ground_track_svg(const world::World& w, const sim::FlightResu
       labels += fmt::format("<text class=\"marker-label decision-label\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"{}\" fill=\"{}\">{} {} s"
                             "</text>\n",
                             cx + 11.0 * dx, cy + 11.0 * dy + 4.0 + 4.0 * dy, anchor, resume ? kResumeColour : kAvoidColour,
-                            d.kind == vehicle::ReactiveDecision::Kind::kSwitch ? "switch" : kind, num(d.t_s, 1));
+                            d.kind == flight::ReactiveDecision::Kind::kSwitch ? "switch" : kind, num(d.t_s, 1));
     }
     if (!marks.empty() || !labels.empty()) out += "<g id=\"decisions\">\n" + marks + labels + "</g>\n";
   }

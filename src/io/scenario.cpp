@@ -17,7 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mavoid/io/world_json.hpp"
-#include "mavoid/vehicle/wind.hpp"
+#include "mavoid/aircraft/wind.hpp"
 
 namespace mavoid::io {
 
@@ -272,80 +272,80 @@ bool read_text_file(const std::string& path, std::string* text, std::string* err
 
 struct AirframeNumber {
   const char* key;
-  double vehicle::Airframe::*field;
+  double aircraft::Airframe::*field;
 };
 
-// Every number of vehicle::Airframe under its own name (the actuator limits apart).
+// Every number of aircraft::Airframe under its own name (the actuator limits apart).
 constexpr AirframeNumber kAirframeNumbers[] = {
-    {"mass_kg", &vehicle::Airframe::mass_kg},
-    {"jx_kgm2", &vehicle::Airframe::jx_kgm2},
-    {"jy_kgm2", &vehicle::Airframe::jy_kgm2},
-    {"jz_kgm2", &vehicle::Airframe::jz_kgm2},
-    {"jxz_kgm2", &vehicle::Airframe::jxz_kgm2},
-    {"wing_area_m2", &vehicle::Airframe::wing_area_m2},
-    {"wingspan_m", &vehicle::Airframe::wingspan_m},
-    {"chord_m", &vehicle::Airframe::chord_m},
-    {"air_density_kgm3", &vehicle::Airframe::air_density_kgm3},
-    {"oswald_efficiency", &vehicle::Airframe::oswald_efficiency},
-    {"c_l0", &vehicle::Airframe::c_l0},
-    {"c_l_alpha", &vehicle::Airframe::c_l_alpha},
-    {"c_l_q", &vehicle::Airframe::c_l_q},
-    {"c_l_delta_e", &vehicle::Airframe::c_l_delta_e},
-    {"c_d0", &vehicle::Airframe::c_d0},
-    {"c_d_alpha", &vehicle::Airframe::c_d_alpha},
-    {"c_d_q", &vehicle::Airframe::c_d_q},
-    {"c_d_delta_e", &vehicle::Airframe::c_d_delta_e},
-    {"c_d_p", &vehicle::Airframe::c_d_p},
-    {"c_m0", &vehicle::Airframe::c_m0},
-    {"c_m_alpha", &vehicle::Airframe::c_m_alpha},
-    {"c_m_q", &vehicle::Airframe::c_m_q},
-    {"c_m_delta_e", &vehicle::Airframe::c_m_delta_e},
-    {"m_blend", &vehicle::Airframe::m_blend},
-    {"alpha0_rad", &vehicle::Airframe::alpha0_rad},
-    {"epsilon", &vehicle::Airframe::epsilon},
-    {"c_y0", &vehicle::Airframe::c_y0},
-    {"c_y_beta", &vehicle::Airframe::c_y_beta},
-    {"c_y_p", &vehicle::Airframe::c_y_p},
-    {"c_y_r", &vehicle::Airframe::c_y_r},
-    {"c_y_delta_a", &vehicle::Airframe::c_y_delta_a},
-    {"c_y_delta_r", &vehicle::Airframe::c_y_delta_r},
-    {"c_ell0", &vehicle::Airframe::c_ell0},
-    {"c_ell_beta", &vehicle::Airframe::c_ell_beta},
-    {"c_ell_p", &vehicle::Airframe::c_ell_p},
-    {"c_ell_r", &vehicle::Airframe::c_ell_r},
-    {"c_ell_delta_a", &vehicle::Airframe::c_ell_delta_a},
-    {"c_ell_delta_r", &vehicle::Airframe::c_ell_delta_r},
-    {"c_n0", &vehicle::Airframe::c_n0},
-    {"c_n_beta", &vehicle::Airframe::c_n_beta},
-    {"c_n_p", &vehicle::Airframe::c_n_p},
-    {"c_n_r", &vehicle::Airframe::c_n_r},
-    {"c_n_delta_a", &vehicle::Airframe::c_n_delta_a},
-    {"c_n_delta_r", &vehicle::Airframe::c_n_delta_r},
-    {"min_airspeed_mps", &vehicle::Airframe::min_airspeed_mps},
-    {"max_airspeed_mps", &vehicle::Airframe::max_airspeed_mps},
+    {"mass_kg", &aircraft::Airframe::mass_kg},
+    {"jx_kgm2", &aircraft::Airframe::jx_kgm2},
+    {"jy_kgm2", &aircraft::Airframe::jy_kgm2},
+    {"jz_kgm2", &aircraft::Airframe::jz_kgm2},
+    {"jxz_kgm2", &aircraft::Airframe::jxz_kgm2},
+    {"wing_area_m2", &aircraft::Airframe::wing_area_m2},
+    {"wingspan_m", &aircraft::Airframe::wingspan_m},
+    {"chord_m", &aircraft::Airframe::chord_m},
+    {"air_density_kgm3", &aircraft::Airframe::air_density_kgm3},
+    {"oswald_efficiency", &aircraft::Airframe::oswald_efficiency},
+    {"c_l0", &aircraft::Airframe::c_l0},
+    {"c_l_alpha", &aircraft::Airframe::c_l_alpha},
+    {"c_l_q", &aircraft::Airframe::c_l_q},
+    {"c_l_delta_e", &aircraft::Airframe::c_l_delta_e},
+    {"c_d0", &aircraft::Airframe::c_d0},
+    {"c_d_alpha", &aircraft::Airframe::c_d_alpha},
+    {"c_d_q", &aircraft::Airframe::c_d_q},
+    {"c_d_delta_e", &aircraft::Airframe::c_d_delta_e},
+    {"c_d_p", &aircraft::Airframe::c_d_p},
+    {"c_m0", &aircraft::Airframe::c_m0},
+    {"c_m_alpha", &aircraft::Airframe::c_m_alpha},
+    {"c_m_q", &aircraft::Airframe::c_m_q},
+    {"c_m_delta_e", &aircraft::Airframe::c_m_delta_e},
+    {"m_blend", &aircraft::Airframe::m_blend},
+    {"alpha0_rad", &aircraft::Airframe::alpha0_rad},
+    {"epsilon", &aircraft::Airframe::epsilon},
+    {"c_y0", &aircraft::Airframe::c_y0},
+    {"c_y_beta", &aircraft::Airframe::c_y_beta},
+    {"c_y_p", &aircraft::Airframe::c_y_p},
+    {"c_y_r", &aircraft::Airframe::c_y_r},
+    {"c_y_delta_a", &aircraft::Airframe::c_y_delta_a},
+    {"c_y_delta_r", &aircraft::Airframe::c_y_delta_r},
+    {"c_ell0", &aircraft::Airframe::c_ell0},
+    {"c_ell_beta", &aircraft::Airframe::c_ell_beta},
+    {"c_ell_p", &aircraft::Airframe::c_ell_p},
+    {"c_ell_r", &aircraft::Airframe::c_ell_r},
+    {"c_ell_delta_a", &aircraft::Airframe::c_ell_delta_a},
+    {"c_ell_delta_r", &aircraft::Airframe::c_ell_delta_r},
+    {"c_n0", &aircraft::Airframe::c_n0},
+    {"c_n_beta", &aircraft::Airframe::c_n_beta},
+    {"c_n_p", &aircraft::Airframe::c_n_p},
+    {"c_n_r", &aircraft::Airframe::c_n_r},
+    {"c_n_delta_a", &aircraft::Airframe::c_n_delta_a},
+    {"c_n_delta_r", &aircraft::Airframe::c_n_delta_r},
+    {"min_airspeed_mps", &aircraft::Airframe::min_airspeed_mps},
+    {"max_airspeed_mps", &aircraft::Airframe::max_airspeed_mps},
 };
 // Eq. 4.18's propulsion (propulsion: beard_mclain, the default).
 constexpr AirframeNumber kBeardMcLainPropulsion[] = {
-    {"prop_area_m2", &vehicle::Airframe::prop_area_m2},
-    {"c_prop", &vehicle::Airframe::c_prop},
-    {"k_motor", &vehicle::Airframe::k_motor},
-    {"k_tp", &vehicle::Airframe::k_tp},
-    {"k_omega", &vehicle::Airframe::k_omega},
+    {"prop_area_m2", &aircraft::Airframe::prop_area_m2},
+    {"c_prop", &aircraft::Airframe::c_prop},
+    {"k_motor", &aircraft::Airframe::k_motor},
+    {"k_tp", &aircraft::Airframe::k_tp},
+    {"k_omega", &aircraft::Airframe::k_omega},
 };
 constexpr AirframeNumber kAirframeLimitsDeg[] = {
-    {"elevator_limit_deg", &vehicle::Airframe::elevator_limit_rad},
-    {"aileron_limit_deg", &vehicle::Airframe::aileron_limit_rad},
-    {"rudder_limit_deg", &vehicle::Airframe::rudder_limit_rad},
+    {"elevator_limit_deg", &aircraft::Airframe::elevator_limit_rad},
+    {"aileron_limit_deg", &aircraft::Airframe::aileron_limit_rad},
+    {"rudder_limit_deg", &aircraft::Airframe::rudder_limit_rad},
 };
 
 // propulsion: beard_mclain (eq. 4.18, the default; prop_area_m2, c_prop, k_motor, k_tp,
 // k_omega) or propeller_polynomial (a propeller: mapping of diameter_m, c_t, c_p,
 // motor_power_w in ascending powers, max_speed_rps). Each model's keys are refused with the
 // other's, so that a number that would be ignored is not given.
-void read_propulsion(const YAML::Node& root, vehicle::Airframe& a) {
+void read_propulsion(const YAML::Node& root, aircraft::Airframe& a) {
   const std::string kind = root["propulsion"] ? to_text(root["propulsion"], "propulsion") : "beard_mclain";
   if (kind == "beard_mclain") {
-    a.propulsion = vehicle::Propulsion::kBeardMcLain;
+    a.propulsion = aircraft::Propulsion::kBeardMcLain;
     if (root["propeller"]) fail("propeller: only with propulsion: propeller_polynomial (this airframe has beard_mclain)");
     for (const AirframeNumber& f : kBeardMcLainPropulsion) {
       if (!root[f.key]) fail(fmt::format("{}: missing (required with propulsion: beard_mclain)", f.key));
@@ -355,13 +355,13 @@ void read_propulsion(const YAML::Node& root, vehicle::Airframe& a) {
   }
   if (kind != "propeller_polynomial")
     fail(fmt::format("propulsion: expected beard_mclain or propeller_polynomial, got '{}'", kind));
-  a.propulsion = vehicle::Propulsion::kPropellerPolynomial;
+  a.propulsion = aircraft::Propulsion::kPropellerPolynomial;
   for (const AirframeNumber& f : kBeardMcLainPropulsion) {
     if (root[f.key]) fail(fmt::format("{}: only with propulsion: beard_mclain (this airframe has propeller_polynomial)", f.key));
   }
   if (!root["propeller"]) fail("propeller: missing (required with propulsion: propeller_polynomial)");
   const Section s(root["propeller"], "propeller", {"diameter_m", "c_t", "c_p", "motor_power_w", "max_speed_rps"});
-  vehicle::PropellerPolynomial& p = a.propeller;
+  aircraft::PropellerPolynomial& p = a.propeller;
   auto required = [&](const char* key) -> const YAML::Node& {
     const YAML::Node* n = s.find(key);
     if (n == nullptr) fail(fmt::format("{}: missing (required)", s.path(key)));
@@ -369,9 +369,9 @@ void read_propulsion(const YAML::Node& root, vehicle::Airframe& a) {
   };
   p.diameter_m = to_number(required("diameter_m"), s.path("diameter_m"), open_closed(0.0, 10.0));
   p.max_speed_rps = to_number(required("max_speed_rps"), s.path("max_speed_rps"), open_closed(0.0, 1e4));
-  const std::pair<const char*, vehicle::PropellerPolynomial::Coefficients*> lists[] = {
+  const std::pair<const char*, aircraft::PropellerPolynomial::Coefficients*> lists[] = {
       {"c_t", &p.c_t}, {"c_p", &p.c_p}, {"motor_power_w", &p.motor_power_w}};
-  constexpr std::size_t kMax = vehicle::PropellerPolynomial::kMaxCoefficients;
+  constexpr std::size_t kMax = aircraft::PropellerPolynomial::kMaxCoefficients;
   for (const auto& [key, out] : lists) {
     const std::vector<double> v = to_numbers(required(key), s.path(key), 1, kMax,
                                              "a list of 1 to 7 coefficients in ascending powers");
@@ -380,7 +380,7 @@ void read_propulsion(const YAML::Node& root, vehicle::Airframe& a) {
   }
 }
 
-vehicle::Airframe read_airframe(const YAML::Node& root, const std::string& default_name) {
+aircraft::Airframe read_airframe(const YAML::Node& root, const std::string& default_name) {
   if (root.IsNull()) fail("the file is empty (expected a mapping of airframe parameters)");
   // The allowed keys: name, source, has_rudder, and the tables above.
   static const std::vector<std::string> keys = [] {
@@ -409,14 +409,14 @@ vehicle::Airframe read_airframe(const YAML::Node& root, const std::string& defau
     if (!n.IsDefined()) fail(fmt::format("{}: missing (required)", key));
     return n;
   };
-  vehicle::Airframe a;
+  aircraft::Airframe a;
   a.name = root["name"] ? to_text(root["name"], "name") : default_name;
   a.source = root["source"] ? to_text(root["source"], "source") : std::string();
   for (const AirframeNumber& f : kAirframeNumbers) a.*f.field = to_number(required(f.key), f.key);
   read_propulsion(root, a);
   for (const AirframeNumber& f : kAirframeLimitsDeg) a.*f.field = deg_to_rad(to_number(required(f.key), f.key, closed(0.0, 90.0)));
   a.has_rudder = to_bool(required("has_rudder"), "has_rudder");
-  if (std::string why = vehicle::validate(a); !why.empty()) fail(why);
+  if (std::string why = validate(a); !why.empty()) fail(why);
   return a;
 }
 
@@ -568,7 +568,7 @@ void read_planner(const Section& top, Scenario& sc, bool* seed_given) {
   }
 }
 
-void read_guidance(const YAML::Node& node, vehicle::GuidanceParams& g) {
+void read_guidance(const YAML::Node& node, aircraft::GuidanceParams& g) {
   const Section s(node, "aircraft.guidance",
                   {"alpha_airspeed_per_s", "alpha_roll_per_s", "altitude_b_h", "altitude_b_hdot", "roll_limit_deg",
                    "max_climb_rate_mps", "max_descent_rate_mps", "min_airspeed_mps", "max_airspeed_mps"});
@@ -587,22 +587,22 @@ void read_guidance(const YAML::Node& node, vehicle::GuidanceParams& g) {
 }
 
 void read_aircraft(const Section& top, const std::string& base_dir, Scenario& sc) {
-  vehicle::AutopilotParams& ap = sc.sim.autopilot;
+  flight::AutopilotParams& ap = sc.sim.autopilot;
   if (const YAML::Node* node = top.find("aircraft")) {
     const Section s(*node, "aircraft", {"model", "airframe", "airspeed_mps", "guidance"});
     if (const YAML::Node* m = s.find("model")) {
       const std::string model = to_text(*m, "aircraft.model");
-      if (model == "6dof") sc.sim.model = vehicle::ModelKind::kSixDof;
-      else if (model == "guidance") sc.sim.model = vehicle::ModelKind::kGuidance;
+      if (model == "6dof") sc.sim.model = aircraft::ModelKind::kSixDof;
+      else if (model == "guidance") sc.sim.model = aircraft::ModelKind::kGuidance;
       else fail(fmt::format("aircraft.model = '{}' is not one of: 6dof, guidance", model));
     }
     if (const YAML::Node* a = s.find("airframe")) {
       const std::string name = to_text(*a, "aircraft.airframe");
       if (name.empty())
         fail(fmt::format("aircraft.airframe: expected one of {} or the path of an airframe file, got an empty string",
-                         vehicle::builtin_airframe_names()));
+                         aircraft::builtin_airframe_names()));
       // A file's path is taken from the scenario's folder; a built-in name as it is.
-      sc.airframe = vehicle::builtin_airframe(name) ? name : resolve(base_dir, name);
+      sc.airframe = aircraft::builtin_airframe(name) ? name : resolve(base_dir, name);
       AirframeLoad loaded = builtin_or_file_airframe(sc.airframe);
       if (!loaded.ok()) fail("aircraft.airframe: " + loaded.error);
       sc.sim.airframe = std::move(*loaded.airframe);
@@ -611,7 +611,7 @@ void read_aircraft(const Section& top, const std::string& base_dir, Scenario& sc
     if (const YAML::Node* g = s.find("guidance")) read_guidance(*g, sc.sim.guidance);
   }
   // The commanded airspeed must lie in the envelope of the model that flies it.
-  const bool six_dof = sc.sim.model == vehicle::ModelKind::kSixDof;
+  const bool six_dof = sc.sim.model == aircraft::ModelKind::kSixDof;
   const double lo = six_dof ? sc.sim.airframe.min_airspeed_mps : sc.sim.guidance.min_airspeed_mps;
   const double hi = six_dof ? sc.sim.airframe.max_airspeed_mps : sc.sim.guidance.max_airspeed_mps;
   if (!(ap.airspeed_mps >= lo && ap.airspeed_mps <= hi)) {
@@ -624,7 +624,7 @@ void read_aircraft(const Section& top, const std::string& base_dir, Scenario& sc
 void read_autopilot(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("autopilot");
   if (node == nullptr) return;
-  vehicle::AutopilotParams& a = sc.sim.autopilot;
+  flight::AutopilotParams& a = sc.sim.autopilot;
   const Section s(*node, "autopilot",
                   {"roll_limit_deg", "pitch_limit_deg", "roll_error_max_deg", "roll_damping", "course_bandwidth_separation",
                    "course_damping", "pitch_error_max_deg", "pitch_damping", "altitude_bandwidth_separation", "altitude_damping",
@@ -672,7 +672,7 @@ double nominal_height_m(const Scenario& sc) {
 void read_wind(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("wind");
   if (node == nullptr) return;
-  vehicle::WindParams& w = sc.sim.wind;
+  aircraft::WindParams& w = sc.sim.wind;
   const Section s(*node, "wind", {"steady_ned_mps", "gusts"});
   if (const YAML::Node* st = s.find("steady_ned_mps")) {
     const std::vector<double> v = to_numbers(*st, "wind.steady_ned_mps", 3, 3, "[N, E, D] (three numbers, m/s)");
@@ -684,11 +684,11 @@ void read_wind(const Section& top, Scenario& sc) {
     if (g->IsScalar()) {
       const std::string name = g->Scalar();
       if (name == "off" || name == "false" || name == "no") {
-        w.gusts = vehicle::GustParams{};
+        w.gusts = aircraft::GustParams{};
         sc.gusts = "off";
       } else if (name == "light" || name == "moderate") {
         bool ok = false;
-        w.gusts = vehicle::dryden_preset(name, nominal_height_m(sc), &ok);
+        w.gusts = aircraft::dryden_preset(name, nominal_height_m(sc), &ok);
         if (!ok) fail(fmt::format("wind.gusts = '{}': no Dryden preset for a flight at {} m", name, nominal_height_m(sc)));
         sc.gusts = name;
       } else {
@@ -698,8 +698,8 @@ void read_wind(const Section& top, Scenario& sc) {
       }
     } else {
       const Section gs(*g, "wind.gusts", {"sigma_u_mps", "sigma_v_mps", "sigma_w_mps", "length_u_m", "length_v_m", "length_w_m"});
-      vehicle::GustParams& p = w.gusts;
-      p = vehicle::GustParams{};
+      aircraft::GustParams& p = w.gusts;
+      p = aircraft::GustParams{};
       p.enabled = true;
       gs.number("sigma_u_mps", &p.sigma_u_mps, closed(0.0, 10.0));
       gs.number("sigma_v_mps", &p.sigma_v_mps, closed(0.0, 10.0));
@@ -715,7 +715,7 @@ void read_wind(const Section& top, Scenario& sc) {
 void read_sensors(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("sensors");
   if (node == nullptr) return;
-  vehicle::SensorParams& p = sc.sim.sensors;
+  aircraft::SensorParams& p = sc.sim.sensors;
   const Section s(*node, "sensors",
                   {"gps_rate_hz", "gps_sigma_ne_m", "gps_sigma_d_m", "gps_time_constant_s", "gps_velocity_sigma_mps",
                    "gyro_sigma_deg_s", "attitude_sigma_deg", "pitot_sigma_pa", "baro_sigma_pa", "air_density_kgm3",
@@ -822,7 +822,7 @@ void read_popups_on_path(const Section& top, Scenario& sc) {
 void read_laser(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("laser");
   if (node == nullptr) return;
-  vehicle::LaserParams& p = sc.sim.laser;
+  aircraft::LaserParams& p = sc.sim.laser;
   const Section s(*node, "laser",
                   {"enabled", "rate_hz", "range_m", "fixed_forward", "fixed_elevation_deg", "azimuth_limit_deg", "elevation_min_deg",
                    "elevation_max_deg", "range_sigma_m", "dropout_probability"});
@@ -843,7 +843,7 @@ void read_laser(const Section& top, Scenario& sc) {
 void read_reactive(const Section& top, Scenario& sc) {
   const YAML::Node* node = top.find("reactive");
   if (node == nullptr) return;
-  vehicle::ReactiveParams& p = sc.sim.reactive;
+  flight::ReactiveParams& p = sc.sim.reactive;
   const Section s(*node, "reactive",
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
@@ -878,7 +878,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
                     {"name", "description", "seed", "world", "mission", "planner", "aircraft", "autopilot", "wind", "sensors",
                      "sim", "popups", "popups_on_path", "laser", "reactive"});
   Scenario sc;
-  sc.sim.airframe = vehicle::aerosonde_airframe();  // the default of sc.airframe, whatever SimParams says
+  sc.sim.airframe = aircraft::aerosonde_airframe();  // the default of sc.airframe, whatever SimParams says
   sc.file = file_label;
   sc.name = fs::path(file_label).stem().string();
   top.text("name", &sc.name);
@@ -903,11 +903,11 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
   sc.sim.seed = sc.seed;
 
   // The structs' own validators, after the file's ranges (which speak in the file's units).
-  if (std::string why = vehicle::validate(sc.sim.airframe); !why.empty()) fail("aircraft.airframe: " + why);
-  if (std::string why = vehicle::validate(sc.sim.guidance); !why.empty()) fail(under("aircraft.guidance", why));
-  if (std::string why = vehicle::validate(sc.sim.autopilot); !why.empty()) fail(under("autopilot", why));
-  if (std::string why = vehicle::validate(sc.sim.wind); !why.empty()) fail(under("wind", why));
-  if (std::string why = vehicle::validate(sc.sim.sensors); !why.empty()) fail(under("sensors", why));
+  if (std::string why = validate(sc.sim.airframe); !why.empty()) fail("aircraft.airframe: " + why);
+  if (std::string why = validate(sc.sim.guidance); !why.empty()) fail(under("aircraft.guidance", why));
+  if (std::string why = validate(sc.sim.autopilot); !why.empty()) fail(under("autopilot", why));
+  if (std::string why = validate(sc.sim.wind); !why.empty()) fail(under("wind", why));
+  if (std::string why = validate(sc.sim.sensors); !why.empty()) fail(under("sensors", why));
   if (std::string why = sim::validate(sc.sim); !why.empty()) fail(why);  // names its fields in full
   if (std::string why = sim::validate(sc.popups); !why.empty()) fail(why);
   return sc;
@@ -915,10 +915,10 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
 
 }  // namespace
 
-const char* model_name(vehicle::ModelKind kind) {
+const char* model_name(aircraft::ModelKind kind) {
   switch (kind) {
-    case vehicle::ModelKind::kSixDof: return "6dof";
-    case vehicle::ModelKind::kGuidance: return "guidance";
+    case aircraft::ModelKind::kSixDof: return "6dof";
+    case aircraft::ModelKind::kGuidance: return "guidance";
   }
   return "unknown";
 }
@@ -972,7 +972,7 @@ AirframeLoad load_airframe(const std::string& path) {
 }
 
 AirframeLoad builtin_or_file_airframe(const std::string& name_or_path) {
-  if (std::optional<vehicle::Airframe> builtin = vehicle::builtin_airframe(name_or_path)) return {std::move(builtin), {}};
+  if (std::optional<aircraft::Airframe> builtin = aircraft::builtin_airframe(name_or_path)) return {std::move(builtin), {}};
   return load_airframe(name_or_path);
 }
 

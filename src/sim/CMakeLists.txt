@@ -1,7 +1,7 @@
 # Simulation layer: the fixed-step loop that wires world, wind, sensors, aircraft and autopilot.
 add_library(mavoid_sim simulation.cpp theorem_campaign.cpp city_campaign.cpp tracking_trial.cpp popup_campaign.cpp)
 target_include_directories(mavoid_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_sim PUBLIC mavoid_vehicle PRIVATE fmt::fmt)
+target_link_libraries(mavoid_sim PUBLIC mavoid_tuning PRIVATE fmt::fmt)
 target_compile_options(mavoid_sim PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_sim fmt::fmt)

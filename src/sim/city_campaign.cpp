@@ -24,7 +24,7 @@ std::string validate_city_flight(double turn_radius_m, double wind_speed_mps, co
   if (!(std::isfinite(wind_speed_mps) && wind_speed_mps >= 0.0 && wind_speed_mps <= 30.0))
     return fmt::format("wind_speed_mps = {} is out of range [0, 30]", wind_speed_mps);
   bool ok = false;
-  (void)vehicle::dryden_preset(gusts, altitude_m, &ok);
+  (void)aircraft::dryden_preset(gusts, altitude_m, &ok);
   if (!ok) return fmt::format("gusts = '{}' is not one of: light, moderate, off", gusts);
   if (!in(altitude_m, 0.0, 5000.0)) return fmt::format("altitude_m = {} is out of range (0, 5000]", altitude_m);
   if (!(std::isfinite(clearance_m) && clearance_m >= 0.0 && clearance_m <= 100.0))
@@ -72,13 +72,13 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   out.autopilot = autopilot;
 
   SimParams s;
-  s.model = vehicle::ModelKind::kSixDof;
+  s.model = aircraft::ModelKind::kSixDof;
   s.airframe = aircraft.airframe;
   s.seed = c.flight_seed;
   s.telemetry_period_s = 1.0;
   s.autopilot.airspeed_mps = aircraft.airspeed_mps;
   s.wind.steady_ned_mps = c.wind_ned_mps;
-  s.wind.gusts = vehicle::dryden_preset(p.gusts, p.altitude_m);
+  s.wind.gusts = aircraft::dryden_preset(p.gusts, p.altitude_m);
   if (autopilot == CityAutopilot::kBook) {
     s.autopilot.climb_rate_feedback = 0.0;
     s.autopilot.pitch_error_max_rad = geometry::deg_to_rad(10.0);  // the book's example, and mavoid's before

@@ -8,7 +8,7 @@
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/city_campaign.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
-#include "mavoid/vehicle/replanner.hpp"
+#include "mavoid/flight/replanner.hpp"
 
 namespace mavoid::sim {
 
@@ -76,11 +76,11 @@ PopupCityPlan plan_popup_city(const PopupCampaignParams& p, std::size_t index) {
   out.map = world::generate_city(city);
 
   SimParams& s = out.sim;
-  s.model = vehicle::ModelKind::kSixDof;
+  s.model = aircraft::ModelKind::kSixDof;
   s.seed = out.city.flight_seed;
   s.telemetry_period_s = 1.0;
   s.wind.steady_ned_mps = out.city.wind_ned_mps;
-  s.wind.gusts = vehicle::dryden_preset(p.gusts, p.altitude_m);
+  s.wind.gusts = aircraft::dryden_preset(p.gusts, p.altitude_m);
   s.laser_enabled = true;
   s.reactive.avoidance.triangle_length_m = p.triangle_length_m;
   s.reactive.avoidance.triangle_width_m = p.triangle_width_m;
@@ -149,33 +149,33 @@ PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const wor
   // after the corner).
   const std::vector<Vec3>* mission = &plan.mission.waypoints;
   for (const DecisionRecord& d : flight.decisions)
-    if (d.decision.t_s < seen.t_s && d.decision.kind == vehicle::ReactiveDecision::Kind::kReplan) mission = &d.mission_after;
-  vehicle::PathManager followed;
+    if (d.decision.t_s < seen.t_s && d.decision.kind == flight::ReactiveDecision::Kind::kReplan) mission = &d.mission_after;
+  flight::PathManager followed;
   if (!followed.load(*mission, plan.mission.flight.turn_radius_m, plan.mission.flight.kappa).empty())
     return PopupOutcome::SightWay::kNotJudged;
   followed.update(geometry::horizontal(seen.origin_ned_m), 0.0);
   if (followed.finished()) return PopupOutcome::SightWay::kNotJudged;
   const std::size_t next_waypoint = followed.current().leg + (followed.current().corner_piece >= 0 ? 1 : 0);
 
-  vehicle::ReplanRequest rq;
+  flight::ReplanRequest rq;
   rq.position_ned_m = seen.origin_ned_m;
   rq.position_ned_m.z() = -row->altitude_cmd_m;
   rq.course_rad = course_rad;
-  const vehicle::ReplanParams flown_with = plan.sim.reactive.replan;
+  const flight::ReplanParams flown_with = plan.sim.reactive.replan;
   rq.lead_m = std::max(row->groundspeed_mps, 1.0) * (flown_with.lead_s + std::abs(row->roll_rad) / flown_with.roll_rate_radps);
   rq.mission = mission;
   rq.next_waypoint = std::clamp<std::size_t>(next_waypoint, 1, mission->size() - 1);
   rq.flight = plan.mission.flight;
-  vehicle::ReplanParams generous = flown_with;
+  flight::ReplanParams generous = flown_with;
   generous.max_iterations = 40000;
   generous.max_iterations_per_plan = 10000;
   generous.max_rejoins_tried = 10;
   const reactive::PointMemory nothing_seen(1);
-  const vehicle::PathManager* const starts[] = {nullptr, &followed};
-  for (const vehicle::PathManager* along : starts) {
+  const flight::PathManager* const starts[] = {nullptr, &followed};
+  for (const flight::PathManager* along : starts) {
     rq.followed = along;
     for (const std::uint64_t seed : {1ULL, 2ULL}) {
-      vehicle::Replanner replanner(generous, truth, seed);
+      flight::Replanner replanner(generous, truth, seed);
       if (replanner.replan(rq, nothing_seen).found()) return PopupOutcome::SightWay::kExists;
     }
   }
@@ -244,7 +244,7 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   }
   out.completed = r.summary.completed;
   for (const LaserRecord& l : r.laser)
-    if (l.seen_as == vehicle::ReturnKind::kObstacle) {
+    if (l.seen_as == flight::ReturnKind::kObstacle) {
       out.first_detection_m = (l.end_ned_m - l.origin_ned_m).norm();
       break;
     }

@@ -30,7 +30,7 @@ world::World open_field(std::vector<world::Building> buildings = {}) {
 
 // Fig. 10: a straight waypoint path through one 20 m wide building; r_t 30 m, triangle_length
 // 90 m, triangle_width 35 m, laser at 3 Hz.
-SimParams fig10_params(vehicle::ModelKind model, std::uint64_t seed) {
+SimParams fig10_params(aircraft::ModelKind model, std::uint64_t seed) {
   SimParams p;
   p.model = model;
   p.seed = seed;
@@ -51,9 +51,9 @@ Mission straight_north(double altitude_m = 40.0) {
 TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
-  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+  for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
     const FlightResult r = fly(truth, straight_north(), fig10_params(model, 1), &map);
-    const std::string what = vehicle::to_string(model);
+    const std::string what = to_string(model);
     ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
     EXPECT_FALSE(r.summary.collided) << what << ": " << (r.summary.collision ? r.summary.collision->obstacle : "");
     EXPECT_TRUE(r.summary.completed) << what;
@@ -86,11 +86,11 @@ TEST(ReactiveFlight, Fig10ABuildingOnThePathIsAvoidedAndThePathResumed) {
 TEST(ReactiveFlight, TheRejoinAfterAnAvoidanceIsExcusedForALimitedTimeOnly) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
-  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 1);
+  SimParams p = fig10_params(aircraft::ModelKind::kGuidance, 1);
   p.tracking.cross_track_m = 1e-9;
   // Perfect sensors: before the avoidance the aircraft is on the line, so only the errors after
   // the rejoin's budget can make the largest counted error.
-  vehicle::SensorParams& n = p.sensors;
+  aircraft::SensorParams& n = p.sensors;
   n.gps_sigma_ne_m = n.gps_sigma_d_m = n.gps_velocity_sigma_mps = 0.0;
   n.gyro_sigma_radps = n.attitude_sigma_rad = n.pitot_sigma_pa = n.baro_sigma_pa = n.rangefinder_sigma_m = 0.0;
   const FlightResult r = fly(truth, straight_north(), p, &map);
@@ -130,7 +130,7 @@ TEST(ReactiveFlight, PopUpsOnThePathStandWhereTheFractionSays) {
 TEST(ReactiveFlight, WithoutTheReactivePlannerTheSameFlightHitsTheBuilding) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 60)});
-  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 1);
+  SimParams p = fig10_params(aircraft::ModelKind::kGuidance, 1);
   p.reactive.avoid = false;
   const FlightResult r = fly(truth, straight_north(), p, &map);
   ASSERT_TRUE(r.summary.collided);
@@ -143,7 +143,7 @@ TEST(ReactiveFlight, MappedBuildingsBesideThePathAreKnownAndNotAvoided) {
   // Two mapped buildings 25 m either side of the path: the laser hits them, the aircraft knows
   // them from its map and flies straight on.
   const world::World map = open_field({box({500, 45}, 40, 40, 60, "east"), box({500, -45}, 40, 40, 60, "west")});
-  SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 2);
+  SimParams p = fig10_params(aircraft::ModelKind::kGuidance, 2);
   // Eq. 7 as printed: its look-ahead wanders with the bank and meets them; along the path the
   // trajectory scan would not look their way at all.
   p.reactive.scan.follow_path = false;
@@ -153,14 +153,14 @@ TEST(ReactiveFlight, MappedBuildingsBesideThePathAreKnownAndNotAvoided) {
   EXPECT_EQ(r.summary.replans, 0u);
   EXPECT_EQ(r.summary.obstacle_returns, 0u);
   std::size_t known = 0;
-  for (const LaserRecord& l : r.laser) known += l.seen_as == vehicle::ReturnKind::kKnown ? 1 : 0;
+  for (const LaserRecord& l : r.laser) known += l.seen_as == flight::ReturnKind::kKnown ? 1 : 0;
   EXPECT_GT(known, 0u);
 }
 
 TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 0}, 20, 20, 20)});  // 20 m roof, flight at 40 m
-  const FlightResult r = fly(truth, straight_north(), fig10_params(vehicle::ModelKind::kGuidance, 3), &map);
+  const FlightResult r = fly(truth, straight_north(), fig10_params(aircraft::ModelKind::kGuidance, 3), &map);
   EXPECT_FALSE(r.summary.collided);
   EXPECT_EQ(r.summary.avoidances, 0u);
 }
@@ -170,7 +170,7 @@ TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
 TEST(ReactiveFlight, DecisionsAreRecordedAndReproducible) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {popup({500, 8}, 25, 30, 60), popup({640, -30}, 20, 20, 60)});
-  const SimParams p = fig10_params(vehicle::ModelKind::kGuidance, 5);
+  const SimParams p = fig10_params(aircraft::ModelKind::kGuidance, 5);
   const FlightResult a = fly(truth, straight_north(), p, &map);
   const FlightResult b = fly(truth, straight_north(), p, &map);
   ASSERT_EQ(a.decisions.size(), b.decisions.size());
@@ -178,7 +178,7 @@ TEST(ReactiveFlight, DecisionsAreRecordedAndReproducible) {
   ASSERT_EQ(a.telemetry.size(), b.telemetry.size());
   EXPECT_EQ(a.telemetry.back().position_ned_m, b.telemetry.back().position_ned_m);
   for (const DecisionRecord& d : a.decisions) {
-    if (d.decision.kind == vehicle::ReactiveDecision::Kind::kResume) continue;
+    if (d.decision.kind == flight::ReactiveDecision::Kind::kResume) continue;
     EXPECT_FALSE(d.sides.empty());
     ASSERT_TRUE(d.decision.has_side);
     EXPECT_FALSE(d.decision.side.crossed);

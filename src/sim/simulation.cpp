@@ -5,7 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "mavoid/vehicle/rigid_body.hpp"
+#include "mavoid/aircraft/rigid_body.hpp"
+#include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::sim {
 
@@ -59,18 +60,18 @@ std::string validate(const SimParams& p) {
     return fmt::format("sim.clearance_period_s = {} is out of range [0, 60]", p.clearance_period_s);
   if (!(std::isfinite(p.clearance_search_m) && p.clearance_search_m > 0.0))
     return fmt::format("sim.clearance_search_m = {} must be positive", p.clearance_search_m);
-  if (std::string m = vehicle::validate(p.wind); !m.empty()) return m;
-  if (std::string m = vehicle::validate(p.sensors); !m.empty()) return m;
-  if (std::string m = vehicle::validate(p.autopilot); !m.empty()) return m;
+  if (std::string m = validate(p.wind); !m.empty()) return m;
+  if (std::string m = validate(p.sensors); !m.empty()) return m;
+  if (std::string m = validate(p.autopilot); !m.empty()) return m;
   if (p.laser_enabled) {
-    if (std::string m = vehicle::validate(p.laser); !m.empty()) return m;
-    vehicle::ReactiveParams reactive = p.reactive;
+    if (std::string m = validate(p.laser); !m.empty()) return m;
+    flight::ReactiveParams reactive = p.reactive;
     if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = 1.0;  // the mission's, checked there
-    if (std::string m = vehicle::validate(reactive); !m.empty()) return m;
+    if (std::string m = validate(reactive); !m.empty()) return m;
   }
-  if (p.model == vehicle::ModelKind::kSixDof) {
-    if (std::string m = vehicle::validate(p.airframe); !m.empty()) return m;
-  } else if (std::string m = vehicle::validate(p.guidance); !m.empty()) {
+  if (p.model == aircraft::ModelKind::kSixDof) {
+    if (std::string m = validate(p.airframe); !m.empty()) return m;
+  } else if (std::string m = validate(p.guidance); !m.empty()) {
     return m;
   }
   return {};
@@ -82,7 +83,7 @@ Simulation::Simulation(const world::World& world, Mission mission, SimParams par
 Simulation::~Simulation() = default;
 
 double Simulation::time_s() const { return model_ ? model_->state().time_s : 0.0; }
-const vehicle::AircraftState& Simulation::truth() const { return model_->state(); }
+const aircraft::AircraftState& Simulation::truth() const { return model_->state(); }
 
 std::string Simulation::init() {
   auto fail = [&](SimStatus status, std::string message) {
@@ -107,13 +108,13 @@ std::string Simulation::init() {
 
   // The model, and the autopilot's gains designed for it.
   const double airspeed = params_.autopilot.airspeed_mps;
-  vehicle::AutopilotGains gains;
-  if (params_.model == vehicle::ModelKind::kSixDof) {
-    const vehicle::TrimResult trim = vehicle::compute_trim(params_.airframe, {airspeed, 0.0, 0.0});
+  flight::AutopilotGains gains;
+  if (params_.model == aircraft::ModelKind::kSixDof) {
+    const aircraft::TrimResult trim = aircraft::compute_trim(params_.airframe, {airspeed, 0.0, 0.0});
     if (!trim.ok)
       return fail(SimStatus::kTrimFailed,
                   fmt::format("no trim for airframe '{}' at {} m/s: {}", params_.airframe.name, airspeed, trim.message));
-    const vehicle::TransferFunctions tf = vehicle::transfer_functions(params_.airframe, trim);
+    const aircraft::TransferFunctions tf = aircraft::transfer_functions(params_.airframe, trim);
     // The gains divide by the control effectiveness of aileron, elevator and throttle.
     for (const auto& [name, value] : {std::pair{"a_phi2 (roll per aileron)", tf.a_phi2},
                                       std::pair{"a_theta3 (pitch per elevator)", tf.a_theta3},
@@ -123,13 +124,13 @@ std::string Simulation::init() {
                     fmt::format("airframe '{}': {} is {} at trim: the autopilot cannot be designed for it",
                                 params_.airframe.name, name, value));
     }
-    gains = vehicle::design_gains(params_.autopilot, tf, trim.surfaces, trim.pitch_rad, params_.airframe);
-    model_ = std::make_unique<vehicle::RigidBodyModel>(params_.airframe);
+    gains = tuning::design_gains(params_.autopilot, tf, trim.surfaces, trim.pitch_rad, params_.airframe);
+    model_ = std::make_unique<aircraft::RigidBodyModel>(params_.airframe);
   } else {
-    gains = vehicle::design_gains(params_.autopilot, params_.guidance);
-    model_ = std::make_unique<vehicle::GuidanceModel>(params_.guidance);
+    gains = tuning::design_gains(params_.autopilot, params_.guidance);
+    model_ = std::make_unique<aircraft::GuidanceModel>(params_.guidance);
   }
-  autopilot_ = std::make_unique<vehicle::Autopilot>(params_.autopilot, gains);
+  autopilot_ = std::make_unique<flight::Autopilot>(params_.autopilot, gains);
   if (std::string m = autopilot_->load_mission(mission_.waypoints, flight); !m.empty())
     return fail(SimStatus::kBadInput, m);
   const auto& pieces = autopilot_->manager().pieces();
@@ -148,18 +149,18 @@ std::string Simulation::init() {
 
   // Start on the first piece, on its course, at its altitude.
   const auto& first = pieces.front();
-  vehicle::InitialCondition ic;
+  aircraft::InitialCondition ic;
   ic.position_ned_m = {first.start_ne_m.x(), first.start_ne_m.y(), -first.start_alt_m};
   ic.course_rad = first.is_arc
                       ? geometry::heading_of((first.arc.sweep_rad >= 0 ? 1.0 : -1.0) *
                                              Vec2{-std::sin(first.arc.start_angle_rad), std::cos(first.arc.start_angle_rad)})
                       : geometry::heading_of(first.path.direction_ne);
   ic.airspeed_mps = airspeed;
-  wind_ = std::make_unique<vehicle::WindModel>(params_.wind, geometry::derive_seed(params_.seed, kWindStream));
-  sensors_ = std::make_unique<vehicle::SensorSuite>(params_.sensors, geometry::derive_seed(params_.seed, kSensorStream));
+  wind_ = std::make_unique<aircraft::WindModel>(params_.wind, geometry::derive_seed(params_.seed, kWindStream));
+  sensors_ = std::make_unique<aircraft::SensorSuite>(params_.sensors, geometry::derive_seed(params_.seed, kSensorStream));
   if (params_.laser_enabled) {
-    laser_ = std::make_unique<vehicle::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
-    vehicle::ReactiveParams reactive = params_.reactive;
+    laser_ = std::make_unique<aircraft::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
+    flight::ReactiveParams reactive = params_.reactive;
     reactive.scan.laser_range_m = params_.laser.range_max_m;
     reactive.scan.azimuth_limit_rad = params_.laser.azimuth_limit_rad;
     reactive.scan.elevation_min_rad = params_.laser.elevation_min_rad;
@@ -194,7 +195,7 @@ std::string Simulation::init() {
   }
   result_.summary.min_clearance_position_ned_m = last_position_;
   result_.events.push_back({0.0, EventKind::kStart, last_position_, first.leg,
-                            fmt::format("{} model, {:.1f} m/s, {} pieces", vehicle::to_string(model_->kind()),
+                            fmt::format("{} model, {:.1f} m/s, {} pieces", to_string(model_->kind()),
                                         airspeed, pieces.size())});
   record_telemetry(model_->state());
   next_telemetry_s_ = params_.telemetry_period_s;
@@ -207,14 +208,14 @@ std::string Simulation::init() {
 
 bool Simulation::step() {
   if (done_) return false;
-  const vehicle::AircraftState& truth = model_->state();
+  const aircraft::AircraftState& truth = model_->state();
   const double terrain = world_.terrain().height_at(geometry::horizontal(truth.position_ned_m));
   vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
   std::size_t laser_record = kNoRecord;
   if (laser_ && laser_->due(truth.time_s)) {
     // The aircraft says where to point; the simulated laser fires there from the true state.
     const reactive::ScanAim aim = autopilot_->laser_aim();
-    const vehicle::LaserShot shot = laser_->fire(truth, aim.gimbal, world_);
+    const aircraft::LaserShot shot = laser_->fire(truth, aim.gimbal, world_);
     readings.laser = {true, truth.time_s, shot.gimbal, shot.hit, shot.range_m, ++laser_shots_};
     LaserRecord rec;
     rec.t_s = truth.time_s;
@@ -237,14 +238,14 @@ bool Simulation::step() {
   const Vec3 wind = wind_->step(params_.dt_s, truth.airspeed_mps, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
   model_->step(last_commands_, wind, params_.dt_s);
   ++steps_;
-  const vehicle::AircraftState& s = model_->state();
+  const aircraft::AircraftState& s = model_->state();
   const double t = s.time_s;
   FlightSummary& summary = result_.summary;
   if (laser_) record_reactive(s, laser_record);
   summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
 
   // Path-manager transitions.
-  const vehicle::PathManager& manager = autopilot_->manager();
+  const flight::PathManager& manager = autopilot_->manager();
   if (autopilot_->status().mission_version != mission_version_) {
     // Replanned in flight: the new mission's pieces from its first.
     mission_version_ = autopilot_->status().mission_version;
@@ -356,42 +357,42 @@ bool Simulation::step() {
   return true;
 }
 
-void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t laser_record) {
+void Simulation::record_reactive(const aircraft::AircraftState& s, std::size_t laser_record) {
   FlightSummary& summary = result_.summary;
   if (laser_record != kNoRecord) {
     result_.laser[laser_record].seen_as = autopilot_->last_return();
     ++summary.laser_shots;
-    if (autopilot_->last_return() == vehicle::ReturnKind::kObstacle) ++summary.obstacle_returns;
+    if (autopilot_->last_return() == flight::ReturnKind::kObstacle) ++summary.obstacle_returns;
   }
-  const vehicle::ReactiveGuidance* reactive = autopilot_->reactive();
+  const flight::ReactiveGuidance* reactive = autopilot_->reactive();
   if (!reactive) return;
   summary.replans_failed = reactive->replans_run() - summary.replans;
   if (reactive->decision_count() == decisions_seen_) return;
   decisions_seen_ = reactive->decision_count();
-  const vehicle::ReactiveDecision& d = reactive->last_decision();
+  const flight::ReactiveDecision& d = reactive->last_decision();
   DecisionRecord rec{d, {}, {}, {}, {}, {}};
-  if (d.kind != vehicle::ReactiveDecision::Kind::kResume) {
+  if (d.kind != flight::ReactiveDecision::Kind::kResume) {
     rec.points = reactive->points();
     // A replan or a new free way ran no six steps: the planner's sides are an earlier decision's.
-    if (d.kind != vehicle::ReactiveDecision::Kind::kReplan && d.kind != vehicle::ReactiveDecision::Kind::kEscape)
+    if (d.kind != flight::ReactiveDecision::Kind::kReplan && d.kind != flight::ReactiveDecision::Kind::kEscape)
       rec.sides = reactive->sides();
   }
   if (d.replan_tried) {
     rec.mission_before = flown_waypoints_;
     rec.replan_obstacles = reactive->last_replan().obstacles;
-    if (d.kind == vehicle::ReactiveDecision::Kind::kReplan) rec.mission_after = autopilot_->mission_waypoints();
+    if (d.kind == flight::ReactiveDecision::Kind::kReplan) rec.mission_after = autopilot_->mission_waypoints();
   }
   switch (d.kind) {
-    case vehicle::ReactiveDecision::Kind::kAvoid: ++summary.avoidances; break;
-    case vehicle::ReactiveDecision::Kind::kUntrackable: ++summary.avoidances; ++summary.untrackable; break;
-    case vehicle::ReactiveDecision::Kind::kSwitch: summary.untrackable_switches += d.side.trackable ? 0 : 1; break;
-    case vehicle::ReactiveDecision::Kind::kResume: ++summary.resumes; break;
-    case vehicle::ReactiveDecision::Kind::kBlocked: ++summary.blocked; break;
-    case vehicle::ReactiveDecision::Kind::kReplan:
+    case flight::ReactiveDecision::Kind::kAvoid: ++summary.avoidances; break;
+    case flight::ReactiveDecision::Kind::kUntrackable: ++summary.avoidances; ++summary.untrackable; break;
+    case flight::ReactiveDecision::Kind::kSwitch: summary.untrackable_switches += d.side.trackable ? 0 : 1; break;
+    case flight::ReactiveDecision::Kind::kResume: ++summary.resumes; break;
+    case flight::ReactiveDecision::Kind::kBlocked: ++summary.blocked; break;
+    case flight::ReactiveDecision::Kind::kReplan:
       ++summary.replans;
       --summary.replans_failed;
       break;
-    case vehicle::ReactiveDecision::Kind::kEscape: ++summary.escapes; break;
+    case flight::ReactiveDecision::Kind::kEscape: ++summary.escapes; break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {
@@ -399,9 +400,9 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
     untrackable += !side.crossed && !side.trackable ? 1 : 0;
   }
   std::string detail;
-  if (d.kind == vehicle::ReactiveDecision::Kind::kResume) {
+  if (d.kind == flight::ReactiveDecision::Kind::kResume) {
     detail = "obstacles behind: back to the mission path";
-  } else if (d.kind == vehicle::ReactiveDecision::Kind::kEscape) {
+  } else if (d.kind == flight::ReactiveDecision::Kind::kEscape) {
     const double turn_deg = geometry::rad_to_deg(std::abs(d.escape_turn_rad));
     detail = d.escape_orbit
                  ? fmt::format("no side clear of the map and no replan found: orbiting {} over clear ground",
@@ -412,14 +413,14 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
                                               : fmt::format("turning {} {:.0f} deg", d.escape_turn_rad > 0.0 ? "right" : "left",
                                                             turn_deg),
                                d.escape_free_m);
-    if (d.replan_tried) detail += fmt::format(" (the replan: {})", vehicle::to_string(d.replan_status));
-  } else if (d.kind == vehicle::ReactiveDecision::Kind::kReplan) {
-    const vehicle::ReplanResult& r = reactive->last_replan();
+    if (d.replan_tried) detail += fmt::format(" (the replan: {})", to_string(d.replan_status));
+  } else if (d.kind == flight::ReactiveDecision::Kind::kReplan) {
+    const flight::ReplanResult& r = reactive->last_replan();
     detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "
                          "mission at its waypoint {}",
-                         d.replan_cause == vehicle::ReactiveDecision::ReplanCause::kStreet
+                         d.replan_cause == flight::ReactiveDecision::ReplanCause::kStreet
                              ? "no triangle side clear of the map in this street"
-                         : d.replan_cause == vehicle::ReactiveDecision::ReplanCause::kRejoin
+                         : d.replan_cause == flight::ReactiveDecision::ReplanCause::kRejoin
                              ? "the way back to the mission crosses a mapped building"
                              : "no side both clear of the map and trackable",
                          r.obstacles.size(), r.iterations, r.waypoints.size(), r.rejoin_waypoint);
@@ -432,14 +433,14 @@ void Simulation::record_reactive(const vehicle::AircraftState& s, std::size_t la
                             d.side.end.y(), d.side.cost_m, d.side.case_one ? "case 1" : "case 2");
     if (d.has_side && !d.side_map_clear) detail += "; no side kept clear of the map's buildings";
     if (d.replan_tried)
-      detail += fmt::format("; a replan was tried first and found none ({})", vehicle::to_string(d.replan_status));
+      detail += fmt::format("; a replan was tried first and found none ({})", to_string(d.replan_status));
   }
   result_.events.push_back({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg,
                             std::move(detail), result_.decisions.size()});
   result_.decisions.push_back(std::move(rec));
 }
 
-void Simulation::record_telemetry(const vehicle::AircraftState& s) {
+void Simulation::record_telemetry(const aircraft::AircraftState& s) {
   TelemetrySample row;
   row.t_s = s.time_s;
   row.position_ned_m = s.position_ned_m;
@@ -451,8 +452,8 @@ void Simulation::record_telemetry(const vehicle::AircraftState& s) {
   row.pitch_rad = s.pitch_rad;
   row.climb_rate_mps = s.climb_rate_mps();
   row.throttle = s.throttle;
-  const vehicle::AutopilotStatus& st = autopilot_->status();
-  const vehicle::PathManager& manager = autopilot_->manager();
+  const flight::AutopilotStatus& st = autopilot_->status();
+  const flight::PathManager& manager = autopilot_->manager();
   row.cross_track_m = manager.finished() ? 0.0 : manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
   // Before the autopilot's first step its command is the first piece's altitude.
   row.altitude_cmd_m = steps_ == 0 ? manager.pieces().front().start_alt_m : st.altitude_cmd_m;
@@ -480,7 +481,7 @@ constexpr double kEpisodeGapS = 0.5;
 }  // namespace
 
 void Simulation::track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind,
-                               double min_duration_s, const vehicle::AircraftState& s, bool closing, bool count_short) {
+                               double min_duration_s, const aircraft::AircraftState& s, bool closing, bool count_short) {
   const double t = s.time_s;
   const auto event = [&](std::string detail) {
     result_.events.push_back({t, kind, s.position_ned_m, autopilot_->status().leg, std::move(detail)});
@@ -520,10 +521,10 @@ void Simulation::track_episode(Episode& e, bool now, double value, const std::st
                     kind == EventKind::kAltitudeError ? "m" : "deg"));
 }
 
-void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude_error_m) {
+void Simulation::track_envelope(const aircraft::AircraftState& s, double altitude_error_m) {
   FlightSummary& summary = result_.summary;
-  if (model_->kind() == vehicle::ModelKind::kSixDof) {
-    const vehicle::Airframe& a = params_.airframe;
+  if (model_->kind() == aircraft::ModelKind::kSixDof) {
+    const aircraft::Airframe& a = params_.airframe;
     const double alpha = std::abs(s.alpha_rad);
     summary.max_alpha_rad = std::max(summary.max_alpha_rad, alpha);
     // The episodes' descriptions are written only when one begins (this runs every step).
@@ -560,7 +561,7 @@ void Simulation::track_envelope(const vehicle::AircraftState& s, double altitude
 
 void Simulation::finish(const std::string& reason, EventKind kind) {
   done_ = true;
-  const vehicle::AircraftState& s = model_->state();
+  const aircraft::AircraftState& s = model_->state();
   // Episodes still going at the end are closed: counted if they had lasted long enough, or if
   // the flight ended in a collision (a stall just before it is part of its story).
   for (auto [episode, k] : {std::pair{&stall_, EventKind::kStall}, std::pair{&saturation_, EventKind::kSaturation},
@@ -591,7 +592,7 @@ void Simulation::judge_tracking() {
   if (summary.max_airspeed_error_mps > summary.airspeed_bound_mps)
     out.push_back(fmt::format("airspeed error {:.1f} m/s > {:.1f} m/s at t = {:.1f} s", summary.max_airspeed_error_mps,
                               summary.airspeed_bound_mps, max_airspeed_error_t_s_));
-  if (model_->kind() == vehicle::ModelKind::kSixDof && summary.min_airspeed_mps < params_.airframe.min_airspeed_mps)
+  if (model_->kind() == aircraft::ModelKind::kSixDof && summary.min_airspeed_mps < params_.airframe.min_airspeed_mps)
     out.push_back(fmt::format("airspeed {:.1f} m/s below the airframe's minimum {:.1f} m/s at t = {:.1f} s",
                               summary.min_airspeed_mps, params_.airframe.min_airspeed_mps, min_airspeed_t_s_));
   summary.tracking_held = out.empty();

@@ -5,6 +5,7 @@
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/world/city.hpp"
+#include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::sim {
 namespace {
@@ -31,7 +32,7 @@ std::optional<Mission> plan_mission(const world::World& w, std::uint64_t seed, d
 
 SimParams guidance_params(std::uint64_t seed) {
   SimParams s;
-  s.model = vehicle::ModelKind::kGuidance;
+  s.model = aircraft::ModelKind::kGuidance;
   s.seed = seed;
   return s;
 }
@@ -39,7 +40,7 @@ SimParams guidance_params(std::uint64_t seed) {
 // Sensors without noise: the autopilot's estimate is the truth, so what remains of the
 // cross-track error is the autopilot's tracking alone.
 SimParams perfect_sensors(SimParams s) {
-  vehicle::SensorParams& p = s.sensors;
+  aircraft::SensorParams& p = s.sensors;
   p.gps_sigma_ne_m = p.gps_sigma_d_m = p.gps_velocity_sigma_mps = 0.0;
   p.gyro_sigma_radps = p.attitude_sigma_rad = p.pitot_sigma_pa = p.baro_sigma_pa = p.rangefinder_sigma_m = 0.0;
   return s;
@@ -90,8 +91,8 @@ TEST(Simulation, PlannedPathsThroughRandomCitiesAreFlownWithoutCollision) {
 // The turn radius a plan needs in 30 % wind: downwind the groundspeed is 1.3 airspeeds (20 m/s
 // and 6 m/s: 60 m at 50 deg of bank, against 50 m in still air).
 double windy_turn_radius_m() {
-  const vehicle::AutopilotParams ap;
-  return std::ceil(vehicle::turn_radius_needed_m(ap.airspeed_mps, 0.3 * ap.airspeed_mps,
+  const flight::AutopilotParams ap;
+  return std::ceil(flight::turn_radius_needed_m(ap.airspeed_mps, 0.3 * ap.airspeed_mps,
                                                  ap.roll_limit_rad - geometry::deg_to_rad(5.0)));
 }
 
@@ -141,11 +142,11 @@ TEST(Simulation, SixDofFliesPlannedPathsThroughCitiesCalmAndInWind) {
 // need 42 m at 50 deg of bank, inside the paper's 50 m.
 TEST(Simulation, UltraStickFliesPlannedPathsThroughCitiesCalmAndInWind) {
   SimParams p;
-  p.airframe = vehicle::ultrastick25e_airframe();
+  p.airframe = aircraft::ultrastick25e_airframe();
   p.autopilot.airspeed_mps = 17.0;
   const double wind = 0.3 * p.autopilot.airspeed_mps;
   const double radius = std::max(
-      50.0, std::ceil(vehicle::turn_radius_needed_m(17.0, wind, p.autopilot.roll_limit_rad - geometry::deg_to_rad(5.0))));
+      50.0, std::ceil(flight::turn_radius_needed_m(17.0, wind, p.autopilot.roll_limit_rad - geometry::deg_to_rad(5.0))));
   EXPECT_EQ(radius, 50.0);
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const world::World w = world::generate_city(paper_city(seed));
@@ -165,26 +166,26 @@ TEST(Simulation, UltraStickFliesPlannedPathsThroughCitiesCalmAndInWind) {
 
 TEST(Simulation, TurnRadiusNeededCoversTheDownwindGroundspeed) {
   // 20 m/s + 6 m/s downwind at 50 deg: 26^2 / (9.81 tan 50 deg) = 57.8 m.
-  EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, 6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
-  EXPECT_NEAR(vehicle::turn_radius_needed_m(20.0, -6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
+  EXPECT_NEAR(flight::turn_radius_needed_m(20.0, 6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
+  EXPECT_NEAR(flight::turn_radius_needed_m(20.0, -6.0, geometry::deg_to_rad(50.0)), 57.8, 0.05);
   EXPECT_EQ(windy_turn_radius_m(), 58.0);
   // What mavoid fly plans with: the roll limit (55 deg) less the 10 deg bank reserve.
-  const vehicle::AutopilotParams ap;
-  EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 6.0), 26.0 * 26.0 / 9.81, 0.05);
-  EXPECT_NEAR(vehicle::holdable_turn_radius_m(ap, 0.0), 20.0 * 20.0 / 9.81, 0.05);
+  const flight::AutopilotParams ap;
+  EXPECT_NEAR(tuning::holdable_turn_radius_m(ap, 6.0), 26.0 * 26.0 / 9.81, 0.05);
+  EXPECT_NEAR(tuning::holdable_turn_radius_m(ap, 0.0), 20.0 * 20.0 / 9.81, 0.05);
   // The 6-DOF Aerosonde holds 58.6 deg at 20 m/s, above the limit: the limit binds. At 15 m/s it
   // holds 21.4 deg, so 11.4 deg with the reserve; and an airframe that holds no turn, none.
-  const vehicle::Airframe aerosonde = vehicle::aerosonde_airframe();
-  EXPECT_EQ(vehicle::holdable_turn_radius_m(ap, 6.0, &aerosonde), vehicle::holdable_turn_radius_m(ap, 6.0));
-  vehicle::AutopilotParams slow = ap;
+  const aircraft::Airframe aerosonde = aircraft::aerosonde_airframe();
+  EXPECT_EQ(tuning::holdable_turn_radius_m(ap, 6.0, &aerosonde), tuning::holdable_turn_radius_m(ap, 6.0));
+  flight::AutopilotParams slow = ap;
   slow.airspeed_mps = 15.0;
-  const double bank = vehicle::holdable_bank_rad(slow, &aerosonde) - slow.turn_bank_reserve_rad;
+  const double bank = tuning::holdable_bank_rad(slow, &aerosonde) - slow.turn_bank_reserve_rad;
   EXPECT_NEAR(geometry::rad_to_deg(bank), 11.4, 0.2);
-  EXPECT_NEAR(vehicle::holdable_turn_radius_m(slow, 0.0, &aerosonde), 15.0 * 15.0 / (9.81 * std::tan(bank)), 1e-9);
-  vehicle::AutopilotParams reserved = slow;
+  EXPECT_NEAR(tuning::holdable_turn_radius_m(slow, 0.0, &aerosonde), 15.0 * 15.0 / (9.81 * std::tan(bank)), 1e-9);
+  flight::AutopilotParams reserved = slow;
   reserved.turn_bank_reserve_rad = geometry::deg_to_rad(21.0);
   reserved.roll_limit_rad = geometry::deg_to_rad(40.0);
-  EXPECT_TRUE(std::isinf(vehicle::holdable_turn_radius_m(reserved, 0.0, &aerosonde)));
+  EXPECT_TRUE(std::isinf(tuning::holdable_turn_radius_m(reserved, 0.0, &aerosonde)));
 }
 
 TEST(Simulation, TheSameSeedGivesTheSameFlightAndAnotherSeedAnother) {
@@ -225,7 +226,7 @@ TEST(Simulation, ACollisionIsReportedWithWhereAndWhen) {
   ASSERT_TRUE(r.summary.collision.has_value());
   EXPECT_NE(r.summary.collision->obstacle.find("the tower"), std::string::npos);
   EXPECT_NEAR(r.summary.collision->position_ned_m.x(), 380.0, 1.0);  // at the south face
-  EXPECT_NEAR(r.summary.collision->t_s, 380.0 / vehicle::AutopilotParams{}.airspeed_mps, 0.5);
+  EXPECT_NEAR(r.summary.collision->t_s, 380.0 / flight::AutopilotParams{}.airspeed_mps, 0.5);
   EXPECT_EQ(r.summary.end_reason, "collision");
   EXPECT_FALSE(r.summary.completed);
   bool event = false;
@@ -306,10 +307,10 @@ TEST(Simulation, TheTrackingVerdictSaysWhenThePlanWasNotHeld) {
   const world::World w = world::generate_city(paper_city(1));
   Mission m;
   m.waypoints = {ned_from(0, 0, 50), ned_from(0, 800, 50)};  // east, along the first street
-  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+  for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
     SimParams p = guidance_params(1);
     p.model = model;
-    const std::string what = vehicle::to_string(model);
+    const std::string what = to_string(model);
     const FlightResult calm = fly(w, m, p);
     ASSERT_EQ(calm.status, SimStatus::kOk) << calm.message;
     EXPECT_TRUE(calm.summary.tracking_held) << what << ": " << calm.summary.tracking_exceeded.size();
@@ -327,7 +328,7 @@ TEST(Simulation, TheTrackingVerdictSaysWhenThePlanWasNotHeld) {
   }
   // A 30 m/s updraft carries the 6-DOF aircraft far above its altitude without a collision.
   SimParams updraft = guidance_params(1);
-  updraft.model = vehicle::ModelKind::kSixDof;
+  updraft.model = aircraft::ModelKind::kSixDof;
   updraft.wind.steady_ned_mps = {0.0, 0.0, -30.0};
   const FlightResult r = fly(w, m, updraft);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
@@ -441,11 +442,11 @@ TEST(Simulation, ConstantHeightOverRollingTerrainIsHeld) {
   const auto goal = ned_from(1000, 1000, 40.0 + terrain.height_at({1000, 1000}));
   const planning::PlanResult plan = planning::plan_path(w, start, goal, p, rng);
   ASSERT_EQ(plan.status, planning::PlanStatus::kFound) << plan.message;
-  for (const auto model : {vehicle::ModelKind::kGuidance, vehicle::ModelKind::kSixDof}) {
+  for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
     SimParams sp;
     sp.model = model;
     const FlightResult r = fly(w, Mission{plan.waypoints, plan.flight}, sp);
-    expect_clean_flight(r, vehicle::to_string(model));
+    expect_clean_flight(r, to_string(model));
     double worst = 0.0;
     for (std::size_t i = 50; i < r.telemetry.size(); ++i) {  // after the first 5 s
       const TelemetrySample& t = r.telemetry[i];
@@ -453,7 +454,7 @@ TEST(Simulation, ConstantHeightOverRollingTerrainIsHeld) {
     }
     // The hold sees only the rangefinder, so it lags the ground: on this terrain (up to
     // 2.7 m/s of rise at 20 m/s) the worst was 4.4 m (guidance model, climb limit 3 m/s).
-    EXPECT_LT(worst, 5.0) << vehicle::to_string(model);
+    EXPECT_LT(worst, 5.0) << to_string(model);
   }
 }
 
@@ -468,7 +469,7 @@ TEST(Envelope, AClimbBeyondTheAircraftIsReportedAsEpisodes) {
   m.flight.turn_radius_m = 80.0;
   m.waypoints = {ned_from(0, 0, 100), ned_from(800, 0, 560), ned_from(2000, 0, 560)};  // 30 deg up
   SimParams p;
-  p.model = vehicle::ModelKind::kSixDof;
+  p.model = aircraft::ModelKind::kSixDof;
   const FlightResult r = fly(open, m, p);
   ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
   const FlightSummary& s = r.summary;

@@ -30,8 +30,8 @@ std::string validate(const TheoremCampaignParams& p) {
   if (!in(p.triangle_width_m, 0.0, 1000.0))
     return fmt::format("triangle_width_m = {} is out of range (0, 1000]", p.triangle_width_m);
   if (!in(p.airspeed_mps, 0.0, 60.0)) return fmt::format("airspeed_mps = {} is out of range (0, 60]", p.airspeed_mps);
-  if (p.model == vehicle::ModelKind::kSixDof) {
-    if (std::string why = vehicle::validate(p.airframe); !why.empty()) return "airframe: " + why;
+  if (p.model == aircraft::ModelKind::kSixDof) {
+    if (std::string why = validate(p.airframe); !why.empty()) return "airframe: " + why;
     if (!(p.airspeed_mps >= p.airframe.min_airspeed_mps && p.airspeed_mps <= p.airframe.max_airspeed_mps))
       return fmt::format("airspeed_mps = {} is outside the envelope [{}, {}] of airframe '{}'", p.airspeed_mps,
                          p.airframe.min_airspeed_mps, p.airframe.max_airspeed_mps, p.airframe.name);
@@ -114,12 +114,12 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   if (c.condition != TheoremCondition::kWindAndNoise) {
     s.laser.range_sigma_m = 0.0;
     s.laser.dropout_probability = 0.0;
-    vehicle::SensorParams& sp = s.sensors;
+    aircraft::SensorParams& sp = s.sensors;
     sp.gps_sigma_ne_m = sp.gps_sigma_d_m = sp.gps_velocity_sigma_mps = 0.0;
     sp.gyro_sigma_radps = sp.attitude_sigma_rad = sp.pitot_sigma_pa = sp.baro_sigma_pa = sp.rangefinder_sigma_m = 0.0;
   } else {
     s.wind.steady_ned_mps = c.wind_ned_mps;
-    s.wind.gusts = vehicle::dryden_preset("light", p.altitude_m);
+    s.wind.gusts = aircraft::dryden_preset("light", p.altitude_m);
   }
   const world::World* carried = &map;
   if (c.condition == TheoremCondition::kExactPaper) {

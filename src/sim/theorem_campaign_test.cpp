@@ -79,8 +79,8 @@ TEST(TheoremCampaign, WithTheTheoremsAssumptionsNothingCollidesFromThreeTurnRadi
 // the corner. Placement 212 at 4 r_t (approach -75 deg) was one of them.
 TEST(TheoremCampaign, AvoidanceDecidedOnTheStartCornerClearsTheTowerOnSteepApproaches) {
   TheoremCampaignParams p;
-  p.model = vehicle::ModelKind::kSixDof;
-  p.airframe = vehicle::ultrastick25e_airframe();
+  p.model = aircraft::ModelKind::kSixDof;
+  p.airframe = aircraft::ultrastick25e_airframe();
   p.airspeed_mps = 17.0;
   p.turn_radius_m = 35.0;
   const TheoremOutcome o212 = run_theorem_case(p, theorem_case(p, 212, 4.0, TheoremCondition::kExact));
@@ -117,13 +117,13 @@ TEST(TheoremCampaign, BadParametersAreNamed) {
   EXPECT_NE(validate(p).find("tower widths"), std::string::npos);
   // The 6-DOF model flies the campaign's airframe, within its envelope.
   p = {};
-  p.model = vehicle::ModelKind::kSixDof;
-  p.airframe = vehicle::ultrastick25e_airframe();
+  p.model = aircraft::ModelKind::kSixDof;
+  p.airframe = aircraft::ultrastick25e_airframe();
   p.airspeed_mps = 30.0;
   EXPECT_NE(validate(p).find("outside the envelope [12, 22] of airframe 'ultrastick25e'"), std::string::npos) << validate(p);
   p.airspeed_mps = 17.0;
   EXPECT_EQ(validate(p), "");
-  p.model = vehicle::ModelKind::kGuidance;  // the airframe is not flown
+  p.model = aircraft::ModelKind::kGuidance;  // the airframe is not flown
   p.airspeed_mps = 30.0;
   EXPECT_EQ(validate(p), "");
 }
@@ -131,8 +131,8 @@ TEST(TheoremCampaign, BadParametersAreNamed) {
 // A campaign case flown by the 6-DOF model flies the campaign's airframe.
 TEST(TheoremCampaign, SixDofCasesFlyTheCampaignsAirframe) {
   TheoremCampaignParams p;
-  p.model = vehicle::ModelKind::kSixDof;
-  p.airframe = vehicle::ultrastick25e_airframe();
+  p.model = aircraft::ModelKind::kSixDof;
+  p.airframe = aircraft::ultrastick25e_airframe();
   p.airspeed_mps = 17.0;
   p.turn_radius_m = 35.0;
   const TheoremOutcome o = run_theorem_case(p, theorem_case(p, 0, 3.0, TheoremCondition::kExact));

@@ -7,7 +7,8 @@
 #include <fmt/format.h>
 
 #include "mavoid/geometry/random.hpp"
-#include "mavoid/vehicle/autopilot.hpp"
+#include "mavoid/flight/autopilot.hpp"
+#include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::sim {
 
@@ -79,9 +80,9 @@ AircraftPlanning plan_for_aircraft(const SimParams& sim, const planning::FlightC
                                    double start_altitude_m, double start_height_agl_m, bool keep_asked) {
   AircraftPlanning out;
   out.flight = asked;
-  out.holdable_turn_radius_m = std::ceil(vehicle::holdable_turn_radius_m(
+  out.holdable_turn_radius_m = std::ceil(tuning::holdable_turn_radius_m(
       sim.autopilot, sim.wind.steady_ned_mps.head<2>().norm(),
-      sim.model == vehicle::ModelKind::kSixDof ? &sim.airframe : nullptr));
+      sim.model == aircraft::ModelKind::kSixDof ? &sim.airframe : nullptr));
   out.holds_no_turn = !std::isfinite(out.holdable_turn_radius_m);
   if (asked.turn_radius_m < out.holdable_turn_radius_m && !keep_asked) {
     out.flight.turn_radius_m = out.holdable_turn_radius_m;

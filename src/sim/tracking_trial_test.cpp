@@ -19,7 +19,7 @@ SimParams windy(std::uint64_t seed) {
   SimParams s;
   s.seed = seed;
   s.wind.steady_ned_mps = {3.0, 5.2, 0.0};
-  s.wind.gusts = vehicle::dryden_preset("light", 50.0);
+  s.wind.gusts = aircraft::dryden_preset("light", 50.0);
   return s;
 }
 
@@ -43,7 +43,7 @@ TEST(TrackingTrial, TheSameSeedMeasuresTheSameAndTheClearanceCoversWhatWasMeasur
 
 TEST(TrackingTrial, PerfectSensorsInCalmAirStrayLessThanNoiseWindAndGusts) {
   SimParams calm;
-  vehicle::SensorParams& p = calm.sensors;
+  aircraft::SensorParams& p = calm.sensors;
   p.gps_sigma_ne_m = p.gps_sigma_d_m = p.gps_velocity_sigma_mps = 0.0;
   p.gyro_sigma_radps = p.attitude_sigma_rad = p.pitot_sigma_pa = p.baro_sigma_pa = p.rangefinder_sigma_m = 0.0;
   const TrackingTrial exact = fly_tracking_trial(calm, city_flight(50.0));

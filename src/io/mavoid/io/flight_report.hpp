@@ -39,7 +39,7 @@ FlightInfo flight_info(const Scenario& scenario, const std::vector<Vec3>& waypoi
 const char* event_name(sim::EventKind kind);       // sim::to_string: "start", "waypoint", "piece",
                                                     // "collision", "finished", "timeout"
 const char* sim_status_name(sim::SimStatus status); // "ok", "bad-input", "trim-failed"
-const char* path_kind_name(vehicle::PathKind kind); // "line", "orbit"
+const char* path_kind_name(flight::PathKind kind); // "line", "orbit"
 
 // Header
 //   t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,

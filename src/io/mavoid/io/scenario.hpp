@@ -2,7 +2,7 @@
 // Scenario files: everything one simulated flight needs (world, mission, planner, aircraft,
 // autopilot, wind, sensors, simulation), as YAML, parsed and validated once at the edge into
 // the plain structs of the layers below (docs/architecture.md, "Conventions"). Airframe files
-// hold a vehicle::Airframe in the same way (airframes/aerosonde.yaml, airframes/zagi.yaml).
+// hold a aircraft::Airframe in the same way (airframes/aerosonde.yaml, airframes/zagi.yaml).
 //
 // A scenario file, every section optional except world and mission (defaults: the structs'):
 //
@@ -22,7 +22,7 @@
 //   planner:    step_m  goal_bias  max_iterations  time_limit_s  anytime  smooth  seed (= seed)
 //   aircraft:   model: 6dof | guidance   airspeed_mps (default: AutopilotParams{}.airspeed_mps)
 //     airframe: aerosonde (the default) | zagi | ultrastick25e | path/to/airframe.yaml
-//               (built-in: vehicle::builtin_airframe; the Zagi has no rudder and cannot hold a
+//               (built-in: aircraft::builtin_airframe; the Zagi has no rudder and cannot hold a
 //               banked turn, docs/flight-simulation.md)
 //     guidance: {alpha_airspeed_per_s, alpha_roll_per_s, altitude_b_h, altitude_b_hdot,
 //                roll_limit_deg, max_climb_rate_mps, max_descent_rate_mps, min_airspeed_mps,
@@ -34,7 +34,7 @@
 //     yaw_damper_washout_s  stall_margin_deg
 //     airspeed_damping   follower: {course_inf_deg, k_line_per_m, k_orbit}
 //   wind:       steady_ned_mps: [N, E, D]
-//     gusts: off | light | moderate   (Dryden, Beard and McLain Table 4.1, vehicle::dryden_preset)
+//     gusts: off | light | moderate   (Dryden, Beard and McLain Table 4.1, aircraft::dryden_preset)
 //          | {sigma_u_mps, sigma_v_mps, sigma_w_mps, length_u_m, length_v_m, length_w_m}
 //   sensors:    gps_rate_hz  gps_sigma_ne_m  gps_sigma_d_m  gps_time_constant_s
 //     gps_velocity_sigma_mps  gyro_sigma_deg_s  attitude_sigma_deg  pitot_sigma_pa
@@ -53,7 +53,7 @@
 //   reactive:   enabled (true: avoid; false: scan only)  triangle_length_m  triangle_width_m
 //     turn_radius_m (default: the mission's)  point_capacity  map_tolerance_m  map_clearance_m
 //     (default: the mission's clearance_m)  below_margin_m
-//     resume_margin_m   (vehicle::ReactiveParams; needs the laser)
+//     resume_margin_m   (flight::ReactiveParams; needs the laser)
 //
 // SI units; angles are in degrees in the file only (the *_deg names) and radians in the
 // structs. Unknown keys are errors at every level, so that a misspelt name is caught.
@@ -64,7 +64,7 @@
 
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/sim/simulation.hpp"
-#include "mavoid/vehicle/airframe.hpp"
+#include "mavoid/aircraft/airframe.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace mavoid::io {
@@ -104,7 +104,7 @@ struct Scenario {
   // is sim.autopilot.airspeed_mps.
   sim::SimParams sim;
   // A built-in airframe's name ("aerosonde", the default, "zagi", "ultrastick25e";
-  // vehicle::builtin_airframe) or the airframe file's path; sim.airframe holds its numbers.
+  // aircraft::builtin_airframe) or the airframe file's path; sim.airframe holds its numbers.
   std::string airframe = "aerosonde";
   std::string gusts = "off";      // "off", "light", "moderate" or "custom"
   bool real_time = false;         // pace the flight by the wall clock (the caller's business)
@@ -138,21 +138,21 @@ ScenarioLoad parse_scenario(const std::string& yaml_text, const std::string& fil
 // Reads the file and parses it, relative paths taken from the file's folder. Never throws.
 ScenarioLoad load_scenario(const std::string& path);
 
-// Airframe files: name, source and every field of vehicle::Airframe under the struct's names,
+// Airframe files: name, source and every field of aircraft::Airframe under the struct's names,
 // except the actuator limits, which are in degrees (elevator_limit_deg, aileron_limit_deg,
-// rudder_limit_deg). Every number is required; vehicle::validate(Airframe) is applied.
+// rudder_limit_deg). Every number is required; validate(Airframe) is applied.
 struct AirframeLoad {
-  std::optional<vehicle::Airframe> airframe;
+  std::optional<aircraft::Airframe> airframe;
   std::string error;  // "<file>: <field>: <what is wrong>"
   [[nodiscard]] bool ok() const { return airframe.has_value(); }
 };
 AirframeLoad parse_airframe(const std::string& yaml_text, const std::string& file_label);
 AirframeLoad load_airframe(const std::string& path);
-// A built-in airframe by name (vehicle::builtin_airframe: aerosonde, zagi, ultrastick25e), else
+// A built-in airframe by name (aircraft::builtin_airframe: aerosonde, zagi, ultrastick25e), else
 // the airframe file at that path: what --airframe and aircraft.airframe take.
 AirframeLoad builtin_or_file_airframe(const std::string& name_or_path);
 
 // File-format names (stable: part of the formats).
-const char* model_name(vehicle::ModelKind kind);  // "6dof", "guidance"
+const char* model_name(aircraft::ModelKind kind);  // "6dof", "guidance"
 
 }  // namespace mavoid::io

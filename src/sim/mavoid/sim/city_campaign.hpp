@@ -22,7 +22,7 @@ struct CityCampaignParams {
   std::size_t cities = 200;
   double turn_radius_m = 50.0;      // asked (§VII.A)
   double wind_speed_mps = 6.0;      // steady, from a random direction per city (30 % of 20 m/s)
-  std::string gusts = "light";      // Dryden preset (vehicle::dryden_preset): light, moderate or off
+  std::string gusts = "light";      // Dryden preset (aircraft::dryden_preset): light, moderate or off
   double altitude_m = 50.0;         // constant-altitude flight, start and goal at opposite corners
   double clearance_m = 5.0;
   std::size_t max_iterations = 20000;  // the planner's budget (an iteration count: no clock)
@@ -40,7 +40,7 @@ enum class CityAutopilot { kHolding, kBook };
 const char* to_string(CityAutopilot a);  // "holding", "book"
 
 struct CityAircraft {
-  vehicle::Airframe airframe;
+  aircraft::Airframe airframe;
   double airspeed_mps = 20.0;
 };
 

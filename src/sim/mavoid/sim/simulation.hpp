@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "mavoid/planning/constraints.hpp"
-#include "mavoid/vehicle/airframe.hpp"
-#include "mavoid/vehicle/autopilot.hpp"
-#include "mavoid/vehicle/guidance_model.hpp"
-#include "mavoid/vehicle/laser.hpp"
-#include "mavoid/vehicle/model.hpp"
-#include "mavoid/vehicle/sensors.hpp"
-#include "mavoid/vehicle/wind.hpp"
+#include "mavoid/aircraft/airframe.hpp"
+#include "mavoid/flight/autopilot.hpp"
+#include "mavoid/aircraft/guidance_model.hpp"
+#include "mavoid/aircraft/laser.hpp"
+#include "mavoid/aircraft/model.hpp"
+#include "mavoid/aircraft/sensors.hpp"
+#include "mavoid/aircraft/wind.hpp"
 #include "mavoid/world/world.hpp"
 
 namespace mavoid::sim {
@@ -51,18 +51,18 @@ struct SimParams {
   double clearance_search_m = 100.0;  // clearance beyond this reports this
   bool stop_on_collision = true;
   std::uint64_t seed = 1;
-  vehicle::ModelKind model = vehicle::ModelKind::kSixDof;
-  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // or builtin_airframe("ultrastick25e"), ...
-  vehicle::GuidanceParams guidance;
-  vehicle::WindParams wind;
-  vehicle::SensorParams sensors;
-  vehicle::AutopilotParams autopilot;
+  aircraft::ModelKind model = aircraft::ModelKind::kSixDof;
+  aircraft::Airframe airframe = aircraft::aerosonde_airframe();  // or builtin_airframe("ultrastick25e"), ...
+  aircraft::GuidanceParams guidance;
+  aircraft::WindParams wind;
+  aircraft::SensorParams sensors;
+  flight::AutopilotParams autopilot;
   // The laser ranger and the aircraft's reactive planner (paper §IV); off unless enabled. The
   // scan's laser range and gimbal limits are the laser's. reactive.avoidance.turn_radius_m of 0
   // takes the mission's turn radius.
   bool laser_enabled = false;
-  vehicle::LaserParams laser;
-  vehicle::ReactiveParams reactive;
+  aircraft::LaserParams laser;
+  flight::ReactiveParams reactive;
   TrackingBounds tracking;
 };
 
@@ -77,7 +77,7 @@ struct TelemetrySample {
   double altitude_cmd_m = 0.0;
   double course_cmd_rad = 0.0, roll_cmd_rad = 0.0;
   std::size_t active_waypoint = 0;
-  vehicle::PathKind path_kind = vehicle::PathKind::kLine;
+  flight::PathKind path_kind = flight::PathKind::kLine;
   double clearance_m = 0.0;           // last sampled distance to the nearest obstacle
   double terrain_height_m = 0.0;      // ground altitude under the aircraft
   Vec3 wind_ned_mps{Vec3::Zero()};
@@ -120,13 +120,13 @@ struct LaserRecord {
   bool hit = false;
   bool dropout = false;
   bool dimension_scan = false;        // else the trajectory scan aimed it
-  vehicle::ReturnKind seen_as = vehicle::ReturnKind::kMiss;
+  flight::ReturnKind seen_as = flight::ReturnKind::kMiss;
 };
 
 // A reactive decision that changed the path, with what the planner saw: the obstacle points it
 // was given and every triangle side it weighed (AvoidanceSide::point indexes points).
 struct DecisionRecord {
-  vehicle::ReactiveDecision decision;
+  flight::ReactiveDecision decision;
   std::vector<Vec2> points;
   std::vector<reactive::AvoidanceSide> sides;
   // A replan in flight (kReplan, or a decision that tried one): the mission before and after
@@ -222,25 +222,25 @@ class Simulation {
   [[nodiscard]] double time_s() const;
   // The simulated time the flight may take at most (valid after init).
   [[nodiscard]] double max_time_s() const { return max_time_s_; }
-  [[nodiscard]] const vehicle::AircraftState& truth() const;
-  [[nodiscard]] const vehicle::Autopilot& autopilot() const { return *autopilot_; }
+  [[nodiscard]] const aircraft::AircraftState& truth() const;
+  [[nodiscard]] const flight::Autopilot& autopilot() const { return *autopilot_; }
   [[nodiscard]] const FlightResult& result() const { return result_; }
   // Moves the result out once done (the summary is final then).
   FlightResult take_result();
 
  private:
-  void record_telemetry(const vehicle::AircraftState& s);
+  void record_telemetry(const aircraft::AircraftState& s);
   void finish(const std::string& reason, EventKind kind);
-  void record_reactive(const vehicle::AircraftState& s, std::size_t laser_record);
+  void record_reactive(const aircraft::AircraftState& s, std::size_t laser_record);
   const world::World& world_;
   const world::World* map_;
   Mission mission_;
   SimParams params_;
-  std::unique_ptr<vehicle::AircraftModel> model_;
-  std::unique_ptr<vehicle::Autopilot> autopilot_;
-  std::unique_ptr<vehicle::WindModel> wind_;
-  std::unique_ptr<vehicle::SensorSuite> sensors_;
-  std::unique_ptr<vehicle::LaserRanger> laser_;
+  std::unique_ptr<aircraft::AircraftModel> model_;
+  std::unique_ptr<flight::Autopilot> autopilot_;
+  std::unique_ptr<aircraft::WindModel> wind_;
+  std::unique_ptr<aircraft::SensorSuite> sensors_;
+  std::unique_ptr<aircraft::LaserRanger> laser_;
   std::uint32_t laser_shots_ = 0;
   std::uint32_t decisions_seen_ = 0;
   FlightResult result_;
@@ -263,8 +263,8 @@ class Simulation {
   // closing: the flight ends, so an open episode ends now; count_short: and counts however
   // short it was (a collision ended the flight).
   void track_episode(Episode& e, bool now, double value, const std::string& what, EventKind kind, double min_duration_s,
-                     const vehicle::AircraftState& s, bool closing = false, bool count_short = false);
-  void track_envelope(const vehicle::AircraftState& s, double altitude_error_m);
+                     const aircraft::AircraftState& s, bool closing = false, bool count_short = false);
+  void track_envelope(const aircraft::AircraftState& s, double altitude_error_m);
   bool rejoining_ = false;  // resumed after an avoidance, not yet back within the cross-track bound
   double rejoin_started_t_s_ = 0.0, rejoin_budget_s_ = 20.0, max_cross_track_t_s_ = 0.0;
   void judge_tracking();

@@ -32,8 +32,8 @@ struct TheoremCampaignParams {
   double triangle_width_m = 35.0;      // Fig. 10
   double airspeed_mps = 20.0;
   double altitude_m = 50.0;
-  vehicle::ModelKind model = vehicle::ModelKind::kGuidance;
-  vehicle::Airframe airframe = vehicle::aerosonde_airframe();  // flown when model is 6-DOF
+  aircraft::ModelKind model = aircraft::ModelKind::kGuidance;
+  aircraft::Airframe airframe = aircraft::aerosonde_airframe();  // flown when model is 6-DOF
   double min_width_m = 10.0, max_width_m = 25.0;  // the tower's side
   double max_extra_distance_m = 100.0;  // the near face: triangle_length + U(0, this) from the start
   double max_approach_rad = geometry::deg_to_rad(90.0);

@@ -50,7 +50,7 @@ TrackingTrial fly_tracking_trial(const SimParams& sim, const planning::FlightCon
 
 // The constraints to plan with for the aircraft that flies them, as `mavoid fly` and the city
 // campaign plan: at least the turn radius it holds downwind in the steady wind
-// (vehicle::holdable_turn_radius_m, rounded up to the metre), and at least the clearance its
+// (tuning::holdable_turn_radius_m, rounded up to the metre), and at least the clearance its
 // tracking trial needs, unless keep_asked. The trial flies the raised radius on a course
 // kPathPerStraightLine times straight_line_m long (at least 500 m); an altitude or height
 // target of 0 (the start's, to the planner) is flown at start_altitude_m or

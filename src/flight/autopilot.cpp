@@ -1,0 +1,260 @@
+#include "mavoid/flight/autopilot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+
+namespace mavoid::flight {
+
+std::string validate(const AutopilotParams& p) {
+  auto check = [](const char* field, double v, double lo, double hi, bool open_lo) -> std::string {
+    const bool ok = std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi;
+    if (ok) return {};
+    return fmt::format("autopilot.{} = {} is out of range {}{}, {}]", field, v, open_lo ? "(" : "[", lo, hi);
+  };
+  const double deg = geometry::kPi / 180.0;
+  for (const std::string& m : {
+           check("airspeed_mps", p.airspeed_mps, 0.0, 60.0, true),
+           check("roll_limit_rad", p.roll_limit_rad, 0.0, 80.0 * deg, true),
+           check("pitch_limit_rad", p.pitch_limit_rad, 0.0, 45.0 * deg, true),
+           check("roll_error_max_rad", p.roll_error_max_rad, 0.0, 90.0 * deg, true),
+           check("roll_damping", p.roll_damping, 0.0, 5.0, true),
+           check("course_bandwidth_separation", p.course_bandwidth_separation, 1.0, 100.0, false),
+           check("course_damping", p.course_damping, 0.0, 5.0, true),
+           check("pitch_error_max_rad", p.pitch_error_max_rad, 0.0, 45.0 * deg, true),
+           check("pitch_damping", p.pitch_damping, 0.0, 5.0, true),
+           check("altitude_bandwidth_separation", p.altitude_bandwidth_separation, 1.0, 100.0, false),
+           check("altitude_damping", p.altitude_damping, 0.0, 5.0, true),
+           check("climb_rate_feedback", p.climb_rate_feedback, 0.0, 10.0, false),
+           check("course_max_natural_freq_radps", p.course_max_natural_freq_radps, 0.0, 50.0, true),
+           check("altitude_max_natural_freq_radps", p.altitude_max_natural_freq_radps, 0.0, 50.0, true),
+           check("airspeed_natural_freq_radps", p.airspeed_natural_freq_radps, 0.0, 50.0, true),
+           check("airspeed_damping", p.airspeed_damping, 0.0, 5.0, true),
+           check("dutch_roll_damping_min", p.dutch_roll_damping_min, 0.0, 2.0, false),
+           check("yaw_damper_washout_s", p.yaw_damper_washout_s, 0.0, 100.0, true),
+           check("stall_margin_rad", p.stall_margin_rad, 0.0, 10.0 * deg, false),
+           check("switch_lead_s", p.switch_lead_s, 0.0, 5.0, false),
+           check("turn_bank_reserve_rad", p.turn_bank_reserve_rad, 0.0, 30.0 * deg, false),
+           check("follower.course_inf_rad", p.follower.course_inf_rad, 0.0, 90.0 * deg, true),
+           check("follower.k_line_per_m", p.follower.k_line_per_m, 0.0, 10.0, true),
+           check("follower.k_orbit", p.follower.k_orbit, 0.0, 100.0, true),
+       }) {
+    if (!m.empty()) return m;
+  }
+  if (!(p.turn_bank_reserve_rad < p.roll_limit_rad - 5.0 * deg))
+    return fmt::format("autopilot.turn_bank_reserve_rad = {:.1f} deg leaves less than 5 deg of the {:.1f} deg roll limit to turn with",
+                       p.turn_bank_reserve_rad / deg, p.roll_limit_rad / deg);
+  if (p.follower.course_inf_rad >= geometry::kPi / 2.0)
+    return "autopilot.follower.course_inf_rad must be below 90 deg (Nelson et al. 2007)";
+  return {};
+}
+
+double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double bank_rad) {
+  const double groundspeed = airspeed_mps + std::abs(wind_speed_mps);
+  return groundspeed * groundspeed / (geometry::kGravityMps2 * std::tan(bank_rad));
+}
+
+Autopilot::Autopilot(const AutopilotParams& params, const AutopilotGains& gains)
+    : p_(params), g_(gains), follower_(params.follower) {}
+
+std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
+                                    const planning::FlightConstraints& flight) {
+  flight_ = flight;
+  if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0))
+    return "constant-height flight needs a positive height above ground";
+  const std::string error = manager_.load(waypoints, flight.turn_radius_m, flight.kappa,
+                                          flight.has_start_heading() ? flight.start_heading_rad
+                                                                     : std::numeric_limits<double>::quiet_NaN());
+  const std::uint32_t version = status_.mission_version;
+  status_ = {};
+  status_.mission_version = version + 1;
+  course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
+  if (error.empty()) mission_waypoints_ = waypoints;
+  return error;
+}
+
+bool Autopilot::replace_mission(const std::vector<Vec3>& waypoints, double course_rad) {
+  PathManager fresh;
+  if (!fresh.load(waypoints, flight_.turn_radius_m, flight_.kappa, course_rad).empty()) return false;
+  manager_ = std::move(fresh);
+  mission_waypoints_ = waypoints;
+  ++status_.mission_version;
+  return true;
+}
+
+// Step 1's psi_d. On a leg it is the vector field's course toward it. On a corner's arc that
+// course turns with the arc, and a triangle laid along it points where the aircraft is turning
+// away from: the course toward the leg after the corner is taken instead, the direction the
+// aircraft is about to fly (docs/reactive.md, "Theorem V.1 by experiment").
+double Autopilot::desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
+                                               const NavigationEstimate& e) const {
+  if (manager_.finished() || !manager_.current().is_arc) return fc.course_cmd_rad;
+  for (std::size_t i = manager_.index() + 1; i < manager_.pieces().size(); ++i) {
+    const ManagedPiece& next = manager_.pieces()[i];
+    if (next.is_arc) continue;
+    return follower_.follow(next.path, position_ne_m, e.course_rad(), e.groundspeed_mps()).course_cmd_rad;
+  }
+  return fc.course_cmd_rad;
+}
+
+void Autopilot::enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map) {
+  reactive_.emplace(params, seed, map);
+}
+
+reactive::AircraftPose Autopilot::pose() const {
+  const NavigationEstimate& e = nav_.estimate();
+  reactive::AircraftPose pose;
+  pose.position_ned_m = e.position_ned_m;
+  pose.roll_rad = e.roll_rad;
+  pose.pitch_rad = e.pitch_rad;
+  pose.yaw_rad = e.yaw_rad;
+  pose.airspeed_mps = e.airspeed_mps;
+  pose.course_rad = e.course_rad();
+  pose.groundspeed_mps = e.groundspeed_mps();
+  return pose;
+}
+
+reactive::ScanAim Autopilot::laser_aim() {
+  if (!reactive_) return {};
+  return reactive_->aim(pose(), &manager_);
+}
+
+ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
+  const NavigationEstimate& e = nav_.update(r, dt_s);
+  const Vec2 p = e.position_ned_m.head<2>();
+  const double lead_m = p_.switch_lead_s * e.groundspeed_mps();
+  status_.switches += static_cast<std::uint32_t>(manager_.update(p, lead_m));
+
+  // What to follow: the current piece, or after the last waypoint an orbit round it.
+  FollowPath path;
+  double gradient = 0.0;
+  double altitude_cmd = e.altitude_m();
+  if (!manager_.pieces().empty()) {
+    if (!manager_.finished()) {
+      const ManagedPiece& piece = manager_.current();
+      path = piece.path;
+      altitude_cmd = manager_.altitude_cmd_m(p, &gradient);
+      status_.leg = piece.leg;
+      status_.corner_piece = piece.corner_piece;
+    } else {
+      const ManagedPiece& last = manager_.pieces().back();
+      path.kind = PathKind::kOrbit;
+      path.center_ne_m = last.end_ne_m;
+      path.radius_m = flight_.turn_radius_m;
+      path.orbit_direction = 1;
+      altitude_cmd = last.end_alt_m;
+      status_.finished = true;
+      status_.corner_piece = -1;
+    }
+  }
+  status_.path_kind = path.kind;
+  if (flight_.mode == planning::AltitudeMode::kConstantHeight && e.agl_valid) {
+    // §III.D constant height above ground: hold the rangefinder's height, not the map's.
+    altitude_cmd = e.altitude_m() + (flight_.height_agl_m - e.agl_m);
+    gradient = 0.0;
+  }
+  FollowCommand fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+  if (reactive_) {
+    // Paper §IV: each fresh return is stored, then the avoidance decision runs with psi_d the
+    // course just commanded toward the mission path (step 1).
+    if (r.laser.fresh) {
+      last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+      ReplanRequest plan;
+      plan.mission = &mission_waypoints_;
+      // On a corner's arc, `leg` is the waypoint turned round, already reached: the next one is
+      // the first the aircraft could rejoin.
+      plan.next_waypoint = manager_.finished() ? mission_waypoints_.size()
+                                               : manager_.current().leg + (manager_.current().corner_piece >= 0 ? 1 : 0);
+      plan.flight = flight_;
+      reactive_->decide(pose(), e.course_rad(), desired_course_for_avoidance(fc, p, e), manager_, altitude_cmd,
+                        r.laser.t_s, &plan);
+      if (const std::vector<Vec3>* replanned = reactive_->take_new_mission();
+          replanned && replace_mission(*replanned, e.course_rad()) && !manager_.finished()) {
+        // The new mission from this step on: its first piece is the corner from the course.
+        path = manager_.current().path;
+        altitude_cmd = flight_.mode == planning::AltitudeMode::kConstantHeight && e.agl_valid
+                           ? altitude_cmd
+                           : manager_.altitude_cmd_m(p, &gradient);
+        status_.leg = manager_.current().leg;
+        status_.corner_piece = manager_.current().corner_piece;
+        fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+      }
+    }
+    status_.avoiding = reactive_->avoiding() && !manager_.finished();
+    if (status_.avoiding) {
+      reactive_->advance(p, lead_m);
+      path = reactive_->avoidance_path().current().path;
+      status_.path_kind = path.kind;
+      fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
+    }
+  }
+
+  ActuatorCommands out;
+  // Course hold -> roll command (PI with anti-windup, plus the orbit's feed-forward bank).
+  const double course_error = geometry::wrap_pi(fc.course_cmd_rad - e.course_rad());
+  double roll_cmd = fc.roll_ff_rad + g_.kp_course * course_error + g_.ki_course * course_integral_;
+  const double roll_limited = std::clamp(roll_cmd, -p_.roll_limit_rad, p_.roll_limit_rad);
+  if (roll_limited == roll_cmd) course_integral_ += course_error * dt_s;
+  roll_cmd = roll_limited;
+  // Roll hold -> aileron.
+  const double aileron = std::clamp(
+      g_.trim.aileron_rad + g_.kp_roll * (roll_cmd - e.roll_rad) - g_.kd_roll * e.body_rates_radps.x(),
+      -g_.aileron_limit_rad, g_.aileron_limit_rad);
+  // Altitude hold -> pitch command, with the climb along the leg as feed-forward.
+  const double climb_ff = gradient * e.groundspeed_mps();
+  const double altitude_error = altitude_cmd - e.altitude_m();
+  const double gamma_ff = std::asin(std::clamp(climb_ff / std::max(e.airspeed_mps, 1.0), -0.9, 0.9));
+  const double bank = std::min(std::abs(e.roll_rad), 1.2);
+  const double turn_ff = g_.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0);
+  // (the estimated climb rate is -v_down; the commanded one the leg's)
+  // Not over terrain at constant height: there the command moves with the ground under the
+  // aircraft, whose rate the autopilot does not know, and damping the climb would lag the hills.
+  const double flight_path_error = flight_.mode == planning::AltitudeMode::kConstantHeight
+                                       ? 0.0
+                                       : (climb_ff + e.velocity_ned_mps.z()) / std::max(e.airspeed_mps, 1.0);
+  double pitch_cmd = g_.trim_pitch_rad + gamma_ff + turn_ff + g_.kp_altitude * altitude_error +
+                     g_.ki_altitude * altitude_integral_ + g_.kd_altitude * flight_path_error;
+  const double pitch_limited = std::clamp(pitch_cmd, -p_.pitch_limit_rad, p_.pitch_limit_rad);
+  if (pitch_limited == pitch_cmd) altitude_integral_ += altitude_error * dt_s;
+  pitch_cmd = pitch_limited;
+  // Pitch hold -> elevator.
+  const double elevator = std::clamp(
+      g_.trim.elevator_rad + g_.kp_pitch * (pitch_cmd - e.pitch_rad) - g_.kd_pitch * e.body_rates_radps.y(),
+      g_.elevator_min_rad, g_.elevator_max_rad);
+  // Airspeed hold -> throttle.
+  const double airspeed_error = p_.airspeed_mps - e.airspeed_mps;
+  double throttle = g_.trim.throttle + g_.kp_throttle * airspeed_error + g_.ki_throttle * throttle_integral_;
+  const double throttle_limited = std::clamp(throttle, 0.0, 1.0);
+  if (throttle_limited == throttle) throttle_integral_ += airspeed_error * dt_s;
+  throttle = throttle_limited;
+
+  // Yaw damper: the yaw rate less its low-passed part, so that a steady turn's rate is not
+  // opposed.
+  double rudder = g_.trim.rudder_rad;
+  if (g_.k_yaw_damper != 0.0) {
+    const double r_rate = e.body_rates_radps.z();
+    yaw_rate_lowpass_ += (r_rate - yaw_rate_lowpass_) * std::min(1.0, dt_s / p_.yaw_damper_washout_s);
+    rudder = std::clamp(rudder + g_.k_yaw_damper * (r_rate - yaw_rate_lowpass_), -g_.rudder_limit_rad,
+                        g_.rudder_limit_rad);
+  }
+
+  out.surfaces = {elevator, aileron, rudder, throttle};
+  out.roll_cmd_rad = roll_cmd;
+  out.pitch_cmd_rad = pitch_cmd;
+  out.airspeed_cmd_mps = p_.airspeed_mps;
+  out.altitude_cmd_m = altitude_cmd;
+  out.climb_rate_cmd_mps = climb_ff;
+
+  status_.cross_track_m = fc.cross_track_m;
+  status_.altitude_error_m = altitude_error;
+  status_.course_cmd_rad = fc.course_cmd_rad;
+  status_.roll_cmd_rad = roll_cmd;
+  status_.pitch_cmd_rad = pitch_cmd;
+  status_.altitude_cmd_m = altitude_cmd;
+  return out;
+}
+
+}  // namespace mavoid::flight

@@ -1,0 +1,128 @@
+#pragma once
+// Replanning in flight (beyond the paper, docs/reactive.md "Replanning in flight"). The paper's
+// a priori planner took seconds and its reactive planner is two-dimensional: in a street
+// narrower than the avoidance triangles no side is clear of the map. Ours plans the paper's
+// city in about a millisecond, so the aircraft runs it again from where it is, on the map plus
+// the obstacles its laser has found, to the rest of its mission.
+//  - Obstacles: each stored laser hit becomes a conservative prism, a rectangle along the beam
+//    from half_width_m in front of the point to depth_m behind it, half_width_m to each side,
+//    from below the ground to above the world. With half_width_m + the mission's clearance
+//    beyond triangle_width/2, a path planned round it keeps every used point outside the band
+//    in which the reactive planner would see it as a threat to the mission again.
+//  - Rejoin: the first remaining mission waypoint whose own position and every leg and corner
+//    after it are clear of those prisms; planned to with the modified RRT from a point ahead
+//    of the aircraft (on the path it follows when it is on it, else straight ahead on its
+//    course), far enough that the first corner's fillet begins after the aircraft (a fillet
+//    that began behind it was flown 20-30 m wide), the joined mission checked by
+//    planning::PathRules. Failing that, the next waypoint, up to the goal; and when no start
+//    along the path found one, straight ahead with the budget left (in the pop-up campaign,
+//    40 cities, seed 1: 97 collisions in 720 flights without, 87 with; seed 2: 84 and 85).
+//  - Bounded: at most max_iterations RRT iterations in all, over at most max_rejoins_tried
+//    rejoins, so a replan's time and memory have a ceiling (docs/benchmarks.md). It allocates
+//    only while it replans (the world with the prisms, the RRT's tree and the result), never
+//    in the steps between, and frees it all before it returns.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mavoid/geometry/random.hpp"
+#include "mavoid/planning/rrt.hpp"
+#include "mavoid/reactive/point_memory.hpp"
+#include "mavoid/flight/path_manager.hpp"
+#include "mavoid/world/world.hpp"
+
+namespace mavoid::flight {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+struct ReplanParams {
+  bool enabled = true;
+  std::size_t max_iterations = 12000;  // RRT iterations in all, over every rejoin tried
+  // ... and at most this many in one tree: the modified RRT's nearest-node search is linear
+  // (its turn and corner limits rule out a k-d tree), so a tree's cost grows with its square.
+  std::size_t max_iterations_per_plan = 4000;
+  std::size_t max_rejoins_tried = 6;
+  // The RRT's extension step as a multiple of the turn radius: the a priori planner's two radii
+  // (planning::step_used_m). Shorter steps found more ways out but worse ones: in the pop-up
+  // campaign (20 cities, seed 1) 1 radius gave 49 collisions in 360 flights, half a radius 59,
+  // two radii 41.
+  double step_turn_radii = 2.0;
+  // The prism round each laser hit; negative: from the triangles (see ReactiveGuidance).
+  double obstacle_half_width_m = -1.0;
+  double obstacle_depth_m = -1.0;
+  // After a replan that was found (and flown), the next is tried no sooner than this: one
+  // planned with half the clearance may pass the points it was planned round inside the
+  // threat band, and must not be replanned at once.
+  double retry_interval_s = 1.0;
+  // After one that found nothing, no sooner than this: about a laser shot later, when the
+  // aircraft has moved on and seen more, and the RRT draws anew. In the pop-up campaign
+  // (40 cities, seed 1) waiting 1 s gave 105 collisions in 720 flights, 0.3 s 97; each
+  // failed try costs at most max_iterations (docs/benchmarks.md).
+  double retry_failed_s = 0.3;
+  // The new mission runs on for at least lead_s + |roll| / roll_rate_radps of flight
+  // (ReactiveGuidance): the time to roll out of a turn.
+  double lead_s = 1.0;
+  double roll_rate_radps = 1.5;
+};
+
+std::string validate(const ReplanParams& p);
+
+struct ReplanRequest {
+  Vec3 position_ned_m{Vec3::Zero()};      // the aircraft's estimate, at the commanded altitude
+  double course_rad = 0.0;
+  // The new mission flies on (along the path followed, or the course) at least this far
+  // before its first corner (rolling out of a bank takes time), and as far as that corner's
+  // extent needs.
+  double lead_m = 20.0;
+  const std::vector<Vec3>* mission = nullptr;  // the mission flown now
+  // The path the aircraft follows now (may be null). When the aircraft is on it, the new
+  // mission begins where that path takes it in lead_m, by the chord to there, rather than
+  // straight ahead: in a corner's arc the aircraft goes on turning while the replan is loaded,
+  // and straight ahead of it, mid-corner in a street, lies the block on the corner's outside.
+  const PathManager* followed = nullptr;
+  std::size_t next_waypoint = 1;          // the waypoint flown towards
+  planning::FlightConstraints flight;     // the mission's (turn radius, clearance, altitude mode)
+};
+
+struct ReplanResult {
+  enum class Status {
+    kFound,
+    kNoPath,          // no rejoin could be planned to within the budget
+    kStartBlocked,    // the aircraft is within the clearance of the map or the obstacles found
+    kNoRejoin,        // every remaining waypoint (the goal too) is blocked by the obstacles found
+  } status = Status::kNoPath;
+  std::vector<Vec3> waypoints;            // the new mission: from the aircraft to the goal
+  std::size_t rejoin_waypoint = 0;        // the old mission's waypoint it rejoins
+  std::size_t iterations = 0;             // RRT iterations spent in all
+  // The clearance planned with: the mission's, or half of it when the aircraft was already
+  // inside the mission's clearance of the map or of the obstacles found.
+  double clearance_m = 0.0;
+  std::vector<world::Building> obstacles; // the prisms it planned round
+  std::string message;
+  [[nodiscard]] bool found() const { return status == Status::kFound; }
+};
+const char* to_string(ReplanResult::Status status);
+
+// The prism round one laser hit (see above). origin: where the beam was fired from.
+world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m, double depth_m,
+                               const world::World& map);
+
+class Replanner {
+ public:
+  // map: the a priori world the mission was planned in; must outlive the replanner.
+  Replanner(const ReplanParams& params, const world::World& map, std::uint64_t seed);
+  // Plans from the request's state round the memory's hits. Deterministic given the seed and
+  // the sequence of calls.
+  ReplanResult replan(const ReplanRequest& request, const reactive::PointMemory& memory);
+  [[nodiscard]] const ReplanParams& params() const { return p_; }
+
+ private:
+  void plan_round(const world::World& world, const ReplanRequest& request, ReplanResult& out);
+  ReplanParams p_;
+  const world::World& map_;
+  geometry::Rng rng_;
+};
+
+}  // namespace mavoid::flight

@@ -1,0 +1,627 @@
+#include "mavoid/flight/reactive_guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mavoid/geometry/gimbal.hpp"
+
+namespace mavoid::flight {
+
+namespace {
+
+constexpr double kNoSide = std::numeric_limits<double>::infinity();
+
+// The last resort's free ways (ReactiveParams::escape): arcs turning by up to 150 deg in steps
+// of 15 deg, flown as polygons of 30 deg corners whose fillets trace the arc, and two full
+// circles for an orbit; sampled every 5 m.
+constexpr double kEscapeMaxTurnRad = geometry::deg_to_rad(150.0);
+constexpr double kEscapeFanStepRad = geometry::deg_to_rad(15.0);
+constexpr double kEscapeCornerRad = geometry::deg_to_rad(30.0);
+constexpr int kOrbitLoops = 2;
+constexpr double kFreeSampleM = 5.0;
+// Whatever the aircraft has now, a free way keeps at least this from buildings and points
+// (with no margin at all, a way through a building would count as free).
+constexpr double kFreeFloorM = 0.5;
+// The arc's circle is this much wider than the turn radius the fillets are flown at, so that
+// every leg of its polygon is longer than the two fillets on it.
+constexpr double kEscapeCircleScale = 1.02;
+constexpr std::size_t kEscapeWaypoints = 2 + kOrbitLoops * 12 + 2;
+
+// The point s along a turn by turn_rad (positive right) at radius r from p on course, then
+// straight on.
+Vec2 along_turn(const Vec2& p, double course_rad, double r, double turn_rad, double s) {
+  const double sign = turn_rad >= 0.0 ? 1.0 : -1.0;
+  const double arc = r * std::abs(turn_rad);
+  const Vec2 centre = p + sign * r * geometry::right_normal(geometry::unit_from_heading(course_rad));
+  const double along = std::min(s, arc);
+  const double heading = course_rad + sign * along / r;
+  const Vec2 q = centre - sign * r * geometry::right_normal(geometry::unit_from_heading(heading));
+  return s <= arc ? q : Vec2(q + (s - arc) * geometry::unit_from_heading(course_rad + turn_rad));
+}
+
+// The point of the path being followed nearest to q: the planned path's side of an obstacle.
+Vec2 nearest_on(const FollowPath& path, const Vec2& q) {
+  if (path.kind == PathKind::kOrbit) {
+    const Vec2 d = q - path.center_ne_m;
+    const double r = d.norm();
+    return r > 1e-9 ? Vec2(path.center_ne_m + path.radius_m / r * d) : path.center_ne_m;
+  }
+  return path.origin_ne_m + (q - path.origin_ne_m).dot(path.direction_ne) * path.direction_ne;
+}
+
+}  // namespace
+
+std::string validate(const ReactiveParams& p) {
+  auto check = [](const char* field, double v, double lo, double hi) -> std::string {
+    if (std::isfinite(v) && v > lo && v <= hi) return {};
+    return fmt::format("reactive.{} = {} is out of range ({}, {}]", field, v, lo, hi);
+  };
+  for (const std::string& m : {check("triangle_length_m", p.avoidance.triangle_length_m, 0.0, 2000.0),
+                               check("triangle_width_m", p.avoidance.triangle_width_m, 0.0, 1000.0),
+                               check("turn_radius_m", p.avoidance.turn_radius_m, 0.0, 1000.0),
+                               check("map_tolerance_m", p.map_tolerance_m, 0.0, 50.0),
+                               check("below_margin_m", p.below_margin_m, 0.0, 1000.0)}) {
+    if (!m.empty()) return m;
+  }
+  if (!std::isfinite(p.map_clearance_m) || p.map_clearance_m > 100.0)
+    return fmt::format("reactive.map_clearance_m = {} is out of range (negative for the mission's, up to 100]", p.map_clearance_m);
+  if (!(std::isfinite(p.map_tolerance_per_m) && p.map_tolerance_per_m >= 0.0 && p.map_tolerance_per_m <= 0.2))
+    return fmt::format("reactive.map_tolerance_per_m = {} is out of range [0, 0.2]", p.map_tolerance_per_m);
+  if (std::string m = validate(p.replan); !m.empty()) return m;
+  if (p.point_capacity < 1 || p.point_capacity > 100000)
+    return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
+  if (!std::isfinite(p.resume_margin_m) || p.resume_margin_m > 1000.0)
+    return fmt::format("reactive.resume_margin_m = {} is out of range (negative for triangle_width/2, up to 1000]",
+                       p.resume_margin_m);
+  return {};
+}
+
+const char* to_string(ReturnKind kind) {
+  switch (kind) {
+    case ReturnKind::kMiss: return "miss";
+    case ReturnKind::kObstacle: return "obstacle";
+    case ReturnKind::kKnown: return "known";
+    case ReturnKind::kBelow: return "below";
+  }
+  return "?";
+}
+
+const char* to_string(ReactiveDecision::Kind kind) {
+  switch (kind) {
+    case ReactiveDecision::Kind::kAvoid: return "avoid";
+    case ReactiveDecision::Kind::kSwitch: return "switch_side";
+    case ReactiveDecision::Kind::kResume: return "resume";
+    case ReactiveDecision::Kind::kUntrackable: return "untrackable";
+    case ReactiveDecision::Kind::kBlocked: return "blocked";
+    case ReactiveDecision::Kind::kReplan: return "replan";
+    case ReactiveDecision::Kind::kEscape: return "escape";
+  }
+  return "?";
+}
+
+const char* to_string(ReactiveDecision::ReplanCause cause) {
+  switch (cause) {
+    case ReactiveDecision::ReplanCause::kNone: return "none";
+    case ReactiveDecision::ReplanCause::kStreet: return "street";
+    case ReactiveDecision::ReplanCause::kNoSide: return "no_side";
+    case ReactiveDecision::ReplanCause::kRejoin: return "rejoin";
+  }
+  return "?";
+}
+
+ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t seed, const world::World* map)
+    : p_(params),
+      map_(map),
+      scheduler_([&] {
+        reactive::ScanParams scan = params.scan;
+        scan.triangle_width_m = params.avoidance.triangle_width_m;
+        // Points the resume test still needs are not forgotten before it is done with them.
+        const double resume = params.resume_margin_m < 0.0 ? 0.5 * params.avoidance.triangle_width_m : params.resume_margin_m;
+        scan.behind_margin_m = std::max(scan.behind_margin_m, resume + 1.0);
+        return scan;
+      }(), seed),
+      memory_(params.point_capacity),
+      planner_(params.avoidance, params.point_capacity) {
+  if (p_.resume_margin_m < 0.0) p_.resume_margin_m = 0.5 * p_.avoidance.triangle_width_m;
+  if (p_.map_clearance_m < 0.0) p_.map_clearance_m = 5.0;
+  spare_path_.reserve(kEscapeWaypoints);
+  avoidance_path_.reserve(kEscapeWaypoints);
+  avoidance_waypoints_.reserve(kEscapeWaypoints);
+  points_.reserve(params.point_capacity);
+  path_ahead_.resize(static_cast<std::size_t>(std::max(scheduler_.params().look_ahead_steps, 1)));
+  if (map_ && p_.replan.enabled) {
+    ReplanParams replan = p_.replan;
+    if (replan.obstacle_half_width_m < 0.0)
+      replan.obstacle_half_width_m = std::max(0.5 * p_.avoidance.triangle_width_m + 1.0 - p_.map_clearance_m, 2.0);
+    if (replan.obstacle_depth_m < 0.0) replan.obstacle_depth_m = std::max(p_.resume_margin_m, 1.0);
+    p_.replan = replan;
+    replanner_.emplace(replan, *map_, geometry::derive_seed(seed, 7));
+  }
+}
+
+reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, const PathManager* mission) {
+  const bool on_mission = mission && !mission->pieces().empty() && !mission->finished();
+  const FollowPath* path = on_mission ? &mission->current().path : nullptr;
+  int preferred_side = 0;
+  if (path) {
+    // The side of the nearest stored obstacle point's line of sight that the planned path lies on.
+    const Vec2 a = pose.position_ned_m.head<2>();
+    double best = kNoSide;
+    for (std::size_t i = 0; i < memory_.size(); ++i) {
+      if (!memory_[i].hit) continue;
+      const Vec2 q = memory_[i].position_ned_m.head<2>();
+      const double d = (q - a).squaredNorm();
+      if (d < best) {
+        best = d;
+        const double c = geometry::cross2(q - a, nearest_on(*path, q) - a);
+        preferred_side = c > 0.0 ? 1 : (c < 0.0 ? -1 : 0);
+      }
+    }
+  }
+  const PathManager* followed = avoiding_ ? &avoidance_path_ : (on_mission ? mission : nullptr);
+  if (followed && !followed->finished()) {
+    const Vec2 here = pose.position_ned_m.head<2>();
+    for (std::size_t k = 0; k < path_ahead_.size(); ++k) {
+      if (!followed->point_ahead(here, scheduler_.look_ahead_m(static_cast<int>(k)), &path_ahead_[k]))
+        path_ahead_[k] = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return scheduler_.next(pose, memory_, preferred_side, path_ahead_.data());
+  }
+  return scheduler_.next(pose, memory_, preferred_side);
+}
+
+ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const LaserReturn& laser,
+                                    double altitude_cmd_m) {
+  const double range = laser.hit ? laser.range_m : scheduler_.params().laser_range_m;
+  reactive::ScanPoint point;
+  point.origin_ned_m = pose.position_ned_m;
+  point.position_ned_m =
+      geometry::beam_point_ned(pose.position_ned_m, laser.fired, pose.roll_rad, pose.pitch_rad, pose.yaw_rad, range);
+  point.t_s = laser.t_s;
+  point.shot = laser.shot;
+  ReturnKind kind = ReturnKind::kMiss;
+  if (laser.hit) {
+    kind = ReturnKind::kObstacle;
+    const double tolerance = p_.map_tolerance_m + p_.map_tolerance_per_m * range;
+    if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * tolerance) <= tolerance)
+      kind = ReturnKind::kKnown;
+    else if (geometry::altitude_of(point.position_ned_m) < altitude_cmd_m - p_.below_margin_m)
+      kind = ReturnKind::kBelow;
+  }
+  // Known and low returns are stored as free beams up to the return: nothing new in the way there.
+  point.hit = kind == ReturnKind::kObstacle;
+  memory_.add(point);
+  fresh_hit_ = point.hit;
+  if (point.hit) last_hit_ = point.position_ned_m.head<2>();
+  return kind;
+}
+
+void ReactiveGuidance::gather() {
+  points_.clear();
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (memory_[i].hit) points_.push_back(memory_[i].position_ned_m.head<2>());
+  }
+}
+
+bool ReactiveGuidance::threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
+                                    double behind_m) const {
+  const double reach = 1.25 * p_.avoidance.triangle_length_m;
+  const double half_width = 0.5 * p_.avoidance.triangle_width_m;
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (!memory_[i].hit) continue;
+    const Vec2 q = memory_[i].position_ned_m.head<2>();
+    const Vec2 d = q - position;
+    if (d.dot(ahead) < -behind_m || d.squaredNorm() > (reach + behind_m) * (reach + behind_m)) continue;
+    if (mission.distance_ahead_m(q, position, reach + behind_m) <= half_width) return true;
+  }
+  return false;
+}
+
+bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
+  const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
+  const Vec2 beyond = side.end + 3.0 * p_.avoidance.triangle_length_m * u;
+  avoidance_waypoints_.clear();
+  avoidance_waypoints_.push_back({side.apex.x(), side.apex.y(), 0.0});
+  avoidance_waypoints_.push_back({side.end.x(), side.end.y(), 0.0});
+  avoidance_waypoints_.push_back({beyond.x(), beyond.y(), 0.0});
+  // kappa 0 flies over the base corner, never inside it: the side's full offset is kept. Loaded
+  // into the spare manager first, so that a failure leaves the path flown as it was; a side
+  // too short for the corner is flown straight on instead.
+  if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) {
+    const Vec2 straight = side.end + 3.0 * p_.avoidance.triangle_length_m * (side.end - side.apex).normalized();
+    avoidance_waypoints_.pop_back();
+    avoidance_waypoints_.back() = {straight.x(), straight.y(), 0.0};
+    if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 0.0).empty()) return false;
+  }
+  std::swap(avoidance_path_, spare_path_);
+  escaping_ = false;
+  flown_ = side;
+  flown_point_ = point_of(side);
+  beyond_ = geometry::horizontal(avoidance_waypoints_.back());
+  return true;
+}
+
+Vec2 ReactiveGuidance::point_of(const reactive::AvoidanceSide& side) const {
+  const Vec2 n = geometry::right_normal(geometry::unit_from_heading(planner_psi_d_rad_));
+  return side.end - side.side * 0.5 * p_.avoidance.triangle_width_m * n;
+}
+
+bool ReactiveGuidance::continuation_clear(const reactive::AvoidanceSide& side) const {
+  const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
+  return !planner_.crosses_triangle(side.end, side.end + 3.0 * p_.avoidance.triangle_length_m * u, point_of(side));
+}
+
+bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const {
+  if (!map_) return true;
+  const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
+  const Vec2 past = side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  // Buildings only: the altitude hold keeps the terrain (and constant height follows it). From
+  // the aircraft to where it meets the side, along the side, and past its end.
+  const double margin = p_.map_clearance_m;
+  return !map_->segment_obstruction(geometry::Segment2{position, side.track_point}, level, margin, false) &&
+         !map_->segment_obstruction(geometry::Segment2{side.apex, side.end}, level, margin, false) &&
+         !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, margin, false);
+}
+
+bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const {
+  if (!map_) return false;
+  const Vec2 sight = q - position;
+  if (sight.norm() < 1e-6) return false;
+  const Vec2 u = sight.normalized();
+  const Vec2 n = geometry::right_normal(u);
+  const double half_width = 0.5 * p_.avoidance.triangle_width_m;
+  const Vec2 apex = q - p_.avoidance.triangle_length_m * u;
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  for (const double sign : {-1.0, 1.0}) {
+    // The side's apex, its base corner, and on past it as map_clear() asks of a side.
+    const Vec2 end = q + sign * half_width * n;
+    const Vec2 past = end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
+    if (!map_->segment_obstruction(geometry::Segment2{apex, end}, level, p_.map_clearance_m, false) &&
+        !map_->segment_obstruction(geometry::Segment2{end, past}, level, p_.map_clearance_m, false))
+      return false;
+  }
+  return true;
+}
+
+bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const {
+  if (!map_ || mission.finished()) return true;
+  // The follower meets a line it is d off within about d plus two turn radii of flight
+  // (it turns in at up to chi_inf and out again): that point, or the path's end if sooner.
+  Vec2 on_path, rejoin;
+  if (!mission.point_ahead(position, 0.0, &on_path)) return true;
+  const double reach_m = (on_path - position).norm() + 2.0 * p_.avoidance.turn_radius_m;
+  if (!mission.point_ahead(position, reach_m, &rejoin)) rejoin = on_path;  // near its end: straight to it
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
+  return !map_->segment_obstruction(geometry::Segment2{position, rejoin}, level, p_.map_clearance_m, false);
+}
+
+bool ReactiveGuidance::free_at(const Vec2& q, double altitude_m) const {
+  if (map_ && map_->clearance_m(Vec3(q.x(), q.y(), -altitude_m), escape_map_margin_m_) < escape_map_margin_m_) return false;
+  const double r2 = escape_point_margin_m_ * escape_point_margin_m_;
+  for (std::size_t i = 0; i < memory_.size(); ++i)
+    if (memory_[i].hit && (memory_[i].position_ned_m.head<2>() - q).squaredNorm() < r2) return false;
+  return true;
+}
+
+ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& position, double course_rad,
+                                                             double altitude_m) {
+  // Already inside a margin (beside a wall in a street, beside the obstacle): the way out need
+  // not keep more than the aircraft has now.
+  escape_map_margin_m_ = p_.map_clearance_m;
+  if (map_) {
+    const double here = map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m), p_.map_clearance_m);
+    escape_map_margin_m_ = std::clamp(here - 1.0, kFreeFloorM, std::max(p_.map_clearance_m, kFreeFloorM));
+  }
+  escape_point_margin_m_ = 0.5 * p_.avoidance.triangle_width_m;
+  for (std::size_t i = 0; i < memory_.size(); ++i)
+    if (memory_[i].hit)
+      escape_point_margin_m_ =
+          std::min(escape_point_margin_m_,
+                   std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, kFreeFloorM));
+  const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
+  const double horizon_m = scheduler_.params().laser_range_m;
+  auto run = [&](double turn_rad, double length_m) {
+    double s = kFreeSampleM;
+    for (; s <= length_m; s += kFreeSampleM)
+      if (!free_at(along_turn(position, course_rad, r, turn_rad, s), altitude_m)) return s - kFreeSampleM;
+    return length_m;
+  };
+  FreeWay best;
+  // An orbit over clear ground first: the aircraft can hold it until a replan is found.
+  const double circle_m = 2.0 * geometry::kPi * r;
+  for (const double sign : {1.0, -1.0}) {
+    if (run(sign * 2.0 * geometry::kPi, circle_m) >= circle_m) {
+      best.turn_rad = sign * 2.0 * geometry::kPi;
+      best.free_m = std::numeric_limits<double>::infinity();
+      best.orbit = true;
+      return best;
+    }
+  }
+  best.free_m = -1.0;
+  // Else the turn that runs furthest clear, within the laser's range; the smallest turn of equals.
+  for (double magnitude = 0.0; magnitude <= kEscapeMaxTurnRad + 1e-9; magnitude += kEscapeFanStepRad) {
+    for (const double sign : {1.0, -1.0}) {
+      if (magnitude == 0.0 && sign < 0.0) continue;
+      const double free_m = run(sign * magnitude, horizon_m);
+      if (free_m > best.free_m + 1e-9) {
+        best.turn_rad = sign * magnitude;
+        best.free_m = free_m;
+      }
+    }
+  }
+  return best;
+}
+
+bool ReactiveGuidance::fly_free_way(const Vec2& position, double course_rad, const FreeWay& way) {
+  const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
+  const double horizon_m = scheduler_.params().laser_range_m;
+  avoidance_waypoints_.clear();
+  avoidance_waypoints_.push_back({position.x(), position.y(), 0.0});
+  double heading = course_rad;
+  if (std::abs(way.turn_rad) < 1e-9) {
+    const Vec2 on = position + horizon_m * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({on.x(), on.y(), 0.0});
+  } else {
+    // The polygon round the arc's circle: its 30 deg corners, flown as fillets at the turn
+    // radius, trace the arc.
+    const double turn = way.orbit ? (way.turn_rad > 0.0 ? 1.0 : -1.0) * kOrbitLoops * 2.0 * geometry::kPi : way.turn_rad;
+    const int corners = static_cast<int>(std::ceil(std::abs(turn) / kEscapeCornerRad - 1e-9));
+    const double step = turn / corners;
+    const double half_leg = r * std::tan(0.5 * std::abs(step));
+    Vec2 vertex = position + (half_leg + 1.0) * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({vertex.x(), vertex.y(), 0.0});
+    for (int i = 1; i < corners; ++i) {
+      heading += step;
+      vertex += 2.0 * half_leg * geometry::unit_from_heading(heading);
+      avoidance_waypoints_.push_back({vertex.x(), vertex.y(), 0.0});
+    }
+    heading += step;
+    const Vec2 out = vertex + horizon_m * geometry::unit_from_heading(heading);
+    avoidance_waypoints_.push_back({out.x(), out.y(), 0.0});
+  }
+  if (!spare_path_.load(avoidance_waypoints_, p_.avoidance.turn_radius_m, 1.0).empty()) return false;
+  std::swap(avoidance_path_, spare_path_);
+  avoiding_ = true;
+  escaping_ = true;
+  return true;
+}
+
+double ReactiveGuidance::free_ahead_m(const Vec2& position, double altitude_m, double horizon_m) const {
+  Vec2 q;
+  for (double s = kFreeSampleM; s <= horizon_m; s += kFreeSampleM)
+    if (!avoidance_path_.point_ahead(position, s, &q) || !free_at(q, altitude_m)) return s - kFreeSampleM;
+  return horizon_m;
+}
+
+bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+                                  const ReplanRequest& plan, const PathManager& mission,
+                                  ReactiveDecision::ReplanCause cause) {
+  if (!replanner_ || t_s < next_replan_t_s_) return false;
+  ReplanRequest request = plan;
+  request.followed = avoiding_ ? &avoidance_path_ : &mission;
+  request.position_ned_m = pose.position_ned_m;
+  request.position_ned_m.z() = -altitude_m;
+  request.course_rad = course_rad;
+  // A constant-altitude mission left at 0 ("the start's altitude") is flown at its command.
+  if (request.flight.mode == planning::AltitudeMode::kConstantAltitude && request.flight.altitude_m == 0.0)
+    request.flight.altitude_m = altitude_m;
+  // The new mission's first leg runs on (along the path followed, or the course) for the time
+  // it takes to roll out of the present bank and more (Replanner).
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
+  replan_ = replanner_->replan(request, memory_);
+  ++replans_run_;
+  replan_tried_ = true;
+  replan_cause_ = cause;
+  // Not again before the retry interval (ReplanParams: after a found one, and sooner after one
+  // that found nothing).
+  next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
+  // The path manager must take it (it allocates here, at the replan, not in the loop).
+  if (replan_.found() &&
+      !spare_mission_.load(replan_.waypoints, request.flight.turn_radius_m, request.flight.kappa, course_rad).empty()) {
+    replan_.status = ReplanResult::Status::kNoPath;
+    replan_.message = "the path manager cannot fly the replanned mission";
+  }
+  if (!replan_.found()) {
+    next_replan_t_s_ = t_s + p_.replan.retry_failed_s;
+    return false;
+  }
+  new_mission_ = true;
+  avoiding_ = false;
+  escaping_ = false;
+  blocked_said_ = false;
+  return true;
+}
+
+const std::vector<Vec3>* ReactiveGuidance::take_new_mission() {
+  if (!new_mission_) return nullptr;
+  new_mission_ = false;
+  return &replan_.waypoints;
+}
+
+const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& position, double altitude_m) const {
+  // Ranked: clear of the map's buildings, then trackable in time (step 5), then with its
+  // continuation clear of the triangles, then the cheapest (step 6).
+  const reactive::AvoidanceSide* best = nullptr;
+  int best_rank = 0;
+  for (const reactive::AvoidanceSide& s : planner_.sides()) {
+    if (s.crossed || (sign != 0 && s.side != sign)) continue;
+    const int rank = (map_clear(s, position, altitude_m) ? 0 : 4) + (s.trackable ? 0 : 2) + (continuation_clear(s) ? 0 : 1);
+    if (!best || rank < best_rank || (rank == best_rank && s.cost_m < best->cost_m)) {
+      best = &s;
+      best_rank = rank;
+    }
+  }
+  return best;
+}
+
+bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
+                              std::size_t considered) {
+  if (!p_.escape || !map_) return false;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  const FreeWay way = longest_free_way(position, course_rad, altitude_m);
+  if (way.free_m < p_.avoidance.turn_radius_m || !fly_free_way(position, course_rad, way)) return false;
+  open_decision(ReactiveDecision::Kind::kEscape, position, course_rad, t_s, considered);
+  decision_.escape_turn_rad = way.turn_rad;
+  decision_.escape_free_m = way.free_m;
+  decision_.escape_orbit = way.orbit;
+  return true;
+}
+
+void ReactiveGuidance::open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
+                                     std::size_t considered) {
+  decision_ = {};
+  decision_.kind = kind;
+  decision_.t_s = t_s;
+  decision_.position_ne_m = position;
+  decision_.course_rad = course_rad;
+  decision_.psi_d_rad = held_psi_d_rad_;
+  decision_.points_considered = considered;
+  if (replan_tried_) {
+    decision_.replan_tried = true;
+    decision_.replan_cause = replan_cause_;
+    decision_.replan_status = replan_.status;
+    decision_.replan_iterations = replan_.iterations;
+  }
+  ++decisions_;
+}
+
+bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_rad, double psi_d_rad,
+                              const PathManager& mission, double altitude_m, double t_s, const ReplanRequest* plan) {
+  const bool fresh_hit = fresh_hit_;
+  fresh_hit_ = false;
+  replan_tried_ = false;
+  if (!p_.avoid) return false;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
+    open_decision(kind, position, course_rad, t_s, considered);
+    if (side) {
+      decision_.has_side = true;
+      decision_.side = *side;
+      decision_.side_map_clear = map_clear(*side, position, altitude_m);
+    }
+    return true;
+  };
+  // A side both clear of the map and trackable in time: the triangles can pass; else a replan.
+  auto good = [&](const reactive::AvoidanceSide* side) {
+    return side && side->trackable && map_clear(*side, position, altitude_m);
+  };
+  auto replan = [&](ReactiveDecision::ReplanCause cause) {
+    return plan && try_replan(pose, course_rad, altitude_m, t_s, *plan, mission, cause);
+  };
+
+  if (mission.finished()) {
+    // Past the last waypoint the mission's final orbit is flown, obstacles or not.
+    if (!avoiding_) return false;
+    avoiding_ = false;
+    escaping_ = false;
+    return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
+  if (!avoiding_) {
+    // A street: replanned at first sight, up to the laser's range away, while there is room to
+    // turn; the triangles would only see it from 1.25 triangle_length.
+    if (fresh_hit && plan &&
+        mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser_range_m) <=
+            0.5 * p_.avoidance.triangle_width_m &&
+        street_blocked(position, last_hit_, altitude_m) && replan(ReactiveDecision::ReplanCause::kStreet)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
+    // Ahead along the mission path, not the course: rejoining it, the course swings toward the
+    // path and the points just passed would be "ahead" of it again.
+    if (!threat_ahead(position, mission.tangent_at(position), mission, 0.0)) {
+      blocked_said_ = false;
+      return false;
+    }
+    held_psi_d_rad_ = psi_d_rad;
+    gather();
+    const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, psi_d_rad, points_.data(), points_.size());
+    if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
+    planner_psi_d_rad_ = psi_d_rad;
+    const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
+    if (!good(side) && replan(ReactiveDecision::ReplanCause::kNoSide))
+      return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
+    // A side into the map's buildings is not flown while a free way is left.
+    if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+      return true;
+    if (!side || !fly_side(*side)) {
+      // Said once per approach: the decision is re-run at every return, and stays blocked.
+      if (blocked_said_) return false;
+      blocked_said_ = true;
+      return note(ReactiveDecision::Kind::kBlocked, nullptr, d.points_considered);
+    }
+    avoiding_ = true;
+    return note(side->trackable ? ReactiveDecision::Kind::kAvoid : ReactiveDecision::Kind::kUntrackable, side,
+                d.points_considered);
+  }
+
+  // Avoiding: resume once the obstacles on the mission path are behind.
+  const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
+  if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
+    // Beside a street's obstacle the mission path can lie behind a block: back to it by a
+    // replan then (from the side flown), else straight back as the paper does.
+    if (!rejoin_clear(position, mission, altitude_m) && replan(ReactiveDecision::ReplanCause::kRejoin)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
+    avoiding_ = false;
+    escaping_ = false;
+    blocked_said_ = false;
+    return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
+  if (escaping_) {
+    // On the last resort's free way: out by the first replan found, or onto a new free way
+    // when this one has less than two turn radii clear ahead.
+    if (replan(ReactiveDecision::ReplanCause::kNoSide)) {
+      gather();
+      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    }
+    const double needed_m = 2.0 * p_.avoidance.turn_radius_m;
+    if (free_ahead_m(position, altitude_m, needed_m) >= needed_m) return false;
+    gather();
+    return escape(pose, course_rad, altitude_m, t_s, points_.size());
+  }
+  gather();
+  const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, held_psi_d_rad_, points_.data(), points_.size());
+  planner_psi_d_rad_ = held_psi_d_rad_;
+  if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;
+  // Keep the side flown while no newly seen triangle crosses it (its own tracking point lies
+  // beyond its end once the aircraft is on it, so step 5 says nothing about it).
+  if (!planner_.crosses_triangle(flown_.apex, flown_.end, flown_point_) &&
+      !planner_.crosses_triangle(flown_.end, beyond_, flown_point_))
+    return false;
+  // Beside the obstacle already, turning back across its front is worse than a late side of the
+  // same sign: the other sign is taken only when every side of this one is crossed.
+  const reactive::AvoidanceSide* side = choose(flown_.side, position, altitude_m);
+  if (!side) side = choose(0, position, altitude_m);
+  // Beside the obstacle a new side's tracking point lies beyond its end (step 5 says no), and on
+  // open ground the paper's switch is right; a side into the map, none, or a late side with
+  // mapped buildings within triangle_width (a street) asks for a replan.
+  const bool street = map_ && map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m),
+                                                p_.avoidance.triangle_width_m) < p_.avoidance.triangle_width_m;
+  if ((!side || !map_clear(*side, position, altitude_m) || (!side->trackable && street)) &&
+      replan(ReactiveDecision::ReplanCause::kNoSide))
+    return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
+  if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+    return true;
+  if (!side) {
+    // Every side crossed (the paper's triangles always leave the outermost two; kept honest):
+    // stay on the side flown, and say so once.
+    if (blocked_said_) return false;
+    blocked_said_ = true;
+    return note(ReactiveDecision::Kind::kBlocked, nullptr, d.points_considered);
+  }
+  if ((side->apex - flown_.apex).norm() < 0.5 && (side->end - flown_.end).norm() < 0.5) return false;  // the same side
+  if (!fly_side(*side)) return false;
+  return note(ReactiveDecision::Kind::kSwitch, side, d.points_considered);
+}
+
+void ReactiveGuidance::advance(const Vec2& position_ne_m, double lead_m) {
+  if (avoiding_) avoidance_path_.update(position_ne_m, lead_m);
+}
+
+}  // namespace mavoid::flight

@@ -1,0 +1,391 @@
+// Replanning in flight (flight::Replanner, and ReactiveGuidance's use of it): a tower in a street
+// whose walls leave no triangle side is planned round through the next street, the new mission
+// keeps every laser point it used out of the reactive planner's threat band, and the budget holds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mavoid/planning/kappa.hpp"
+#include "mavoid/flight/reactive_guidance.hpp"
+#include "mavoid/flight/replanner.hpp"
+
+namespace mavoid::flight {
+namespace {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+world::Building box(double n0, double n1, double e0, double e1, double top_m, const char* id) {
+  world::Building b;
+  b.footprint = geometry::make_rectangle({n0, e0}, {n1, e1});
+  b.top_alt_m = top_m;
+  b.id = id;
+  return b;
+}
+
+// A street 30 m wide running north between two 80 m blocks from north 200 to 800, open ground
+// round them: the way round a tower in the street is outside a block.
+world::World street() {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  return world::World(bounds, world::Terrain::flat(),
+                      {box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, 80, "east block")});
+}
+
+planning::FlightConstraints flight() {
+  planning::FlightConstraints f;
+  f.mode = planning::AltitudeMode::kConstantAltitude;
+  f.altitude_m = 40.0;
+  f.turn_radius_m = 30.0;
+  f.clearance_m = 5.0;
+  return f;
+}
+
+const std::vector<Vec3>& north_waypoints() {
+  static const std::vector<Vec3> w{Vec3{-200, 0, -40}, Vec3{1100, 0, -40}};
+  return w;
+}
+
+ReplanParams params() {
+  ReplanParams p;
+  p.obstacle_half_width_m = 0.5 * 35.0 + 1.0 - 5.0;  // ReactiveGuidance's default with 35 m triangles
+  p.obstacle_depth_m = 17.5;
+  return p;
+}
+
+// Hits on the face of a tower across the street at north 500, seen from the street's mouth.
+reactive::PointMemory tower_hits(const Vec3& from) {
+  reactive::PointMemory m(16);
+  for (const double east : {-6.0, 0.0, 6.0}) {
+    reactive::ScanPoint p;
+    p.origin_ned_m = from;
+    p.position_ned_m = {500.0, east, -40.0};
+    p.hit = true;
+    m.add(p);
+  }
+  return m;
+}
+
+ReplanRequest request_at(const Vec3& position) {
+  ReplanRequest r;
+  r.position_ned_m = position;
+  r.course_rad = 0.0;
+  r.lead_m = 20.0;
+  r.mission = &north_waypoints();
+  r.next_waypoint = 1;
+  r.flight = flight();
+  return r;
+}
+
+double distance_to_path(const Vec2& q, const std::vector<Vec3>& w) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < w.size(); ++i)
+    d = std::min(d, geometry::distance(geometry::Segment2{geometry::horizontal(w[i - 1]), geometry::horizontal(w[i])}, q));
+  return d;
+}
+
+TEST(Replanner, APrismCoversTheHitAndTheUnseenDepthBehindIt) {
+  const world::World map = street();
+  const world::Building b = obstacle_prism({500, 0, -40}, {100, 0, -40}, 12.5, 17.5, map);
+  EXPECT_TRUE(geometry::contains(b.footprint, {500, 0}));
+  EXPECT_TRUE(geometry::contains(b.footprint, {517, 12}));   // behind, along the beam
+  EXPECT_TRUE(geometry::contains(b.footprint, {488, -12}));  // in front
+  EXPECT_FALSE(geometry::contains(b.footprint, {519, 0}));
+  EXPECT_FALSE(geometry::contains(b.footprint, {500, 13}));
+  EXPECT_LT(b.base_alt_m, 0.0);
+  EXPECT_GT(b.top_alt_m, map.bounds().max_alt_m);
+}
+
+TEST(Replanner, PlansRoundATowerInAStreetOverManySeeds) {
+  // Property over seeds: found; starts at the aircraft on its course; clear of the map and the
+  // prisms by the mission's rules; every laser point it used beyond triangle_width/2 of it.
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  const reactive::PointMemory hits = tower_hits(aircraft);
+  std::vector<world::Building> tower{box(500, 520, -10, 10, 100, "tower")};
+  const world::World truth = map.with_buildings(tower);
+  for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+    Replanner replanner(params(), map, seed);
+    const ReplanResult r = replanner.replan(request_at(aircraft), hits);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << to_string(r.status) << " " << r.message;
+    EXPECT_EQ(r.rejoin_waypoint, 1u);
+    EXPECT_LE(r.iterations, params().max_iterations);
+    EXPECT_EQ(r.obstacles.size(), 3u);
+    EXPECT_TRUE(r.waypoints.front().isApprox(aircraft));
+    // The first leg runs on along the course, far enough for the corner after it.
+    EXPECT_NEAR(geometry::horizontal(r.waypoints[1] - r.waypoints[0]).normalized().x(), 1.0, 1e-9);
+    planning::FlightConstraints f = flight();
+    f.start_heading_rad = 0.0;
+    const world::World planned_in = map.with_buildings(r.obstacles);
+    const auto broken = planning::PathRules(planned_in, f).check(r.waypoints);
+    EXPECT_FALSE(broken.has_value()) << "seed " << seed << ": " << (broken ? broken->message : "");
+    EXPECT_FALSE(planning::PathRules(truth, f).check(r.waypoints).has_value()) << "seed " << seed;
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      EXPECT_GT(distance_to_path(geometry::horizontal(hits[i].position_ned_m), r.waypoints), 17.5) << "seed " << seed;
+    EXPECT_TRUE(r.waypoints.back().isApprox(north_waypoints().back()));
+  }
+}
+
+TEST(Replanner, SaysWhenThereIsNoWayOut) {
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  // The goal itself among the points: nothing left to rejoin.
+  reactive::PointMemory at_goal(4);
+  reactive::ScanPoint p;
+  p.origin_ned_m = aircraft;
+  p.position_ned_m = {1100, 0, -40};
+  p.hit = true;
+  at_goal.add(p);
+  Replanner replanner(params(), map, 1);
+  EXPECT_EQ(replanner.replan(request_at(aircraft), at_goal).status, ReplanResult::Status::kNoRejoin);
+  // The aircraft 8 m from a point: inside its prism, even with half the clearance.
+  const ReplanResult close = replanner.replan(request_at({492, 0, -40}), tower_hits({480, 0, -40}));
+  EXPECT_EQ(close.status, ReplanResult::Status::kStartBlocked);
+  EXPECT_DOUBLE_EQ(close.clearance_m, 2.5);
+  // A budget too small to find the way round: no path, within the budget.
+  ReplanParams tiny = params();
+  tiny.max_iterations = 5;
+  Replanner hurried(tiny, map, 1);
+  const ReplanResult r = hurried.replan(request_at(aircraft), tower_hits(aircraft));
+  EXPECT_EQ(r.status, ReplanResult::Status::kNoPath);
+  EXPECT_LE(r.iterations, 5u);
+}
+
+TEST(Replanner, MidCornerItPlansFromWhereTheCornerTakesTheAircraftNotStraightAhead) {
+  // The mission comes in heading east and turns north into the street at (100, 0); a block
+  // stands on the corner's outside. Halfway round the arc, straight ahead on the course runs
+  // within the clearance of the block; the arc itself keeps 8 m from it.
+  std::vector<world::Building> buildings = street().buildings();
+  buildings.push_back(box(125, 190, 8, 200, 80, "corner block"));
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  const world::World map(bounds, world::Terrain::flat(), buildings);
+  const std::vector<Vec3> mission{Vec3{100, -400, -40}, Vec3{100, 0, -40}, Vec3{1100, 0, -40}};
+  const planning::FlightConstraints f = flight();
+  PathManager corner;
+  ASSERT_EQ(corner.load(mission, f.turn_radius_m, f.kappa), "");
+  // The fillet's centre is (130, -30); halfway round it the course is north-east.
+  const double half = geometry::kPi / 4.0;
+  const Vec3 aircraft{130.0 - f.turn_radius_m * std::cos(half), -30.0 + f.turn_radius_m * std::sin(half), -40.0};
+  corner.update(geometry::horizontal(aircraft), 0.0);
+  ASSERT_GE(corner.current().corner_piece, 0);
+  ReplanRequest rq = request_at(aircraft);
+  rq.course_rad = half;
+  rq.mission = &mission;
+  rq.next_waypoint = 2;
+  const reactive::PointMemory nothing(1);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    rq.followed = &corner;
+    Replanner along(params(), map, seed);
+    const ReplanResult r = along.replan(rq, nothing);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << r.message;
+    EXPECT_DOUBLE_EQ(r.clearance_m, f.clearance_m);
+    // Its second waypoint is on the arc ahead, reached by the chord (turned left of the course).
+    const Vec2 start = geometry::horizontal(r.waypoints[1]);
+    EXPECT_NEAR((start - Vec2{130, -30}).norm(), f.turn_radius_m, 1e-6) << "seed " << seed;
+    const double chord = geometry::heading_of(start - geometry::horizontal(aircraft));
+    EXPECT_LT(chord, half);
+    EXPECT_GT(chord, half - 0.5);
+    // Straight ahead there is no way at the mission's clearance.
+    rq.followed = nullptr;
+    Replanner straight(params(), map, seed);
+    const ReplanResult s = straight.replan(rq, nothing);
+    EXPECT_FALSE(s.found() && s.clearance_m == f.clearance_m) << "seed " << seed;
+  }
+}
+
+TEST(Replanner, IsReproducibleFromItsSeed) {
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  Replanner a(params(), map, 7), b(params(), map, 7);
+  const ReplanResult ra = a.replan(request_at(aircraft), tower_hits(aircraft));
+  const ReplanResult rb = b.replan(request_at(aircraft), tower_hits(aircraft));
+  ASSERT_TRUE(ra.found());
+  ASSERT_EQ(ra.waypoints.size(), rb.waypoints.size());
+  for (std::size_t i = 0; i < ra.waypoints.size(); ++i) EXPECT_TRUE(ra.waypoints[i].isApprox(rb.waypoints[i]));
+}
+
+TEST(Replanner, ParametersOutOfRangeAreNamed) {
+  ReplanParams p;
+  EXPECT_EQ(validate(p), "");
+  p.max_iterations = 0;
+  EXPECT_NE(validate(p).find("replan_iterations"), std::string::npos);
+  p = {};
+  p.obstacle_depth_m = 0.0;
+  EXPECT_NE(validate(p).find("replan_obstacle_depth_m"), std::string::npos);
+  p = {};
+  p.retry_interval_s = -1.0;
+  EXPECT_NE(validate(p).find("replan_retry_s"), std::string::npos);
+  p = {};
+  p.retry_failed_s = std::nan("");
+  EXPECT_NE(validate(p).find("replan_retry_failed_s"), std::string::npos);
+}
+
+reactive::AircraftPose pose_at(double north_m, double east_m) {
+  reactive::AircraftPose p;
+  p.position_ned_m = {north_m, east_m, -40.0};
+  p.airspeed_mps = 20.0;
+  p.course_rad = 0.0;
+  p.groundspeed_mps = 20.0;
+  return p;
+}
+
+LaserReturn return_at(const reactive::AircraftPose& pose, const Vec3& target, double t_s, std::uint32_t shot) {
+  LaserReturn r;
+  r.fresh = true;
+  r.t_s = t_s;
+  r.fired = geometry::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+  r.hit = true;
+  r.range_m = (target - pose.position_ned_m).norm();
+  r.shot = shot;
+  return r;
+}
+
+LaserReturn miss_at(double t_s, std::uint32_t shot) {
+  LaserReturn r;
+  r.fresh = true;
+  r.t_s = t_s;
+  r.shot = shot;
+  return r;
+}
+
+// The north mission as the aircraft flies it, and as the replanner is asked to rejoin it.
+PathManager north_mission() {
+  PathManager m;
+  EXPECT_EQ(m.load(north_waypoints(), 30.0, 1.0), "");
+  return m;
+}
+
+ReplanRequest north_plan() {
+  ReplanRequest plan;
+  plan.mission = &north_waypoints();
+  plan.next_waypoint = 1;
+  plan.flight = flight();
+  return plan;
+}
+
+ReactiveParams guidance_params() {
+  ReactiveParams p;
+  p.avoidance = {90.0, 35.0, 30.0};
+  p.map_clearance_m = 5.0;
+  return p;
+}
+
+TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
+  // Seen 400 m away, far beyond the triangles' reach: neither side round it clears the walls,
+  // so the aircraft replans at once, and the new mission is handed over once.
+  const world::World map = street();
+  ReactiveParams p = guidance_params();
+  ReactiveGuidance g(p, 1, &map);
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  const auto pose = pose_at(100, 0);
+  EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0), ReturnKind::kObstacle);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+  const ReactiveDecision& d = g.last_decision();
+  EXPECT_EQ(d.kind, ReactiveDecision::Kind::kReplan);
+  EXPECT_EQ(d.replan_cause, ReactiveDecision::ReplanCause::kStreet);
+  EXPECT_EQ(d.replan_status, ReplanResult::Status::kFound);
+  EXPECT_FALSE(g.avoiding());
+  const std::vector<Vec3>* replanned = g.take_new_mission();
+  ASSERT_NE(replanned, nullptr);
+  EXPECT_GE(replanned->size(), 3u);
+  EXPECT_EQ(g.take_new_mission(), nullptr);
+  EXPECT_EQ(g.replans_run(), 1u);
+
+  // The same tower on open ground: the triangles pass it, no replan.
+  const world::World open(map.bounds(), world::Terrain::flat(), {});
+  ReactiveGuidance h(p, 1, &open);
+  h.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_FALSE(h.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+  EXPECT_EQ(h.replans_run(), 0u);
+  // And without the mission's waypoints the aircraft keeps the paper's triangles only.
+  ReactiveGuidance k(p, 1, &map);
+  k.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_FALSE(k.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
+  EXPECT_EQ(k.replans_run(), 0u);
+}
+
+TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
+  // Open ground but for a wall west of the mission, north of a point on it: the triangles pass
+  // the point; beside it and past it, turning straight back to the mission would cross the
+  // wall, so the aircraft replans its way back; without the wall it resumes as the paper does.
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  ReactiveParams p = guidance_params();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const bool wall : {true, false}) {
+    std::vector<world::Building> buildings;
+    if (wall) buildings.push_back(box(570, 700, -25, -10, 80, "wall"));
+    const world::World map(bounds, world::Terrain::flat(), buildings);
+    ReactiveGuidance g(p, 1, &map);
+    const auto seen_from = pose_at(420, 0);
+    g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(seen_from, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kAvoid) << "wall " << wall;
+    // Past the point on the west, 40 m off the mission path.
+    const auto past = pose_at(560, -40);
+    g.record(past, miss_at(3.0, 2), 40.0);
+    ASSERT_TRUE(g.decide(past, 0.0, 0.0, mission, 40.0, 3.0, &plan));
+    const ReactiveDecision& d = g.last_decision();
+    if (wall) {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kReplan);
+      EXPECT_EQ(d.replan_cause, ReactiveDecision::ReplanCause::kRejoin);
+      const std::vector<Vec3>* back = g.take_new_mission();
+      ASSERT_NE(back, nullptr);
+      EXPECT_FALSE(planning::PathRules(map, flight()).check(*back).has_value());
+    } else {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kResume);
+      EXPECT_EQ(g.replans_run(), 0u);
+    }
+  }
+}
+
+TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGroundInsteadOfHittingAWall) {
+  // The aircraft 50 m short of the street's mouth, a point in the street 100 m ahead: both
+  // triangle sides run into the blocks, and no replan is to be had (off here). The paper's
+  // planner flies the least bad side into a wall; the last resort orbits over the open ground
+  // it is still on, and holds the orbit while nothing changes.
+  const world::World map = street();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const bool escape : {true, false}) {
+    ReactiveParams p = guidance_params();
+    p.replan.enabled = false;
+    p.escape = escape;
+    ReactiveGuidance g(p, 1, &map);
+    const auto pose = pose_at(150, 0);
+    g.record(pose, return_at(pose, {250, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    const ReactiveDecision& d = g.last_decision();
+    if (!escape) {
+      EXPECT_TRUE(d.has_side);
+      EXPECT_FALSE(d.side_map_clear);
+      continue;
+    }
+    ASSERT_EQ(d.kind, ReactiveDecision::Kind::kEscape);
+    EXPECT_TRUE(d.escape_orbit);
+    EXPECT_TRUE(g.avoiding());
+    EXPECT_TRUE(g.escaping());
+    // Round the whole orbit the path keeps the clearance from the blocks and triangle_width/2
+    // from the point.
+    const PathManager& way = g.avoidance_path();
+    const Vec2 start = geometry::horizontal(pose.position_ned_m);
+    Vec2 q;
+    for (double s = 0.0; s <= 2.0 * geometry::kPi * 30.0; s += 2.0) {
+      ASSERT_TRUE(way.point_ahead(start, s, &q));
+      EXPECT_GE(map.clearance_m({q.x(), q.y(), -40.0}, 10.0), 5.0) << "s " << s;
+      EXPECT_GE((q - Vec2{250, 0}).norm(), 17.5) << "s " << s;
+    }
+    g.record(pose, miss_at(0.4, 2), 40.0);
+    EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.4, &plan));
+    EXPECT_TRUE(g.escaping());
+  }
+}
+
+}  // namespace
+}  // namespace mavoid::flight
