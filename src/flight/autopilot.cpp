@@ -60,20 +60,184 @@ double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double b
 Autopilot::Autopilot(const AutopilotParams& params, const AutopilotGains& gains)
     : p_(params), g_(gains), follower_(params.follower) {}
 
+const char* to_string(FlightMode mode) {
+  switch (mode) {
+    case FlightMode::kAuto: return "auto";
+    case FlightMode::kLoiter: return "loiter";
+    case FlightMode::kReturn: return "return";
+  }
+  return "?";
+}
+
 std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
                                     const planning::FlightConstraints& flight) {
-  flight_ = flight;
   if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0))
     return "constant-height flight needs a positive height above ground";
-  const std::string error = manager_.load(waypoints, flight.turn_radius_m, flight.kappa,
-                                          flight.has_start_heading() ? flight.start_heading_rad
-                                                                     : std::numeric_limits<double>::quiet_NaN());
-  const std::uint32_t version = status_.mission_version;
+  if (in_flight()) {
+    // Replaced in flight: from here, on the course flown, towards the new mission's item 1.
+    if (waypoints.size() < 2) return fmt::format("a mission needs at least 2 waypoints, not {}", waypoints.size());
+    std::vector<Vec3> from_here = waypoints;
+    const NavigationEstimate& e = nav_.estimate();
+    from_here.front() = {e.position_ned_m.x(), e.position_ned_m.y(), waypoints[1].z()};
+    PathManager fresh;
+    if (std::string m = fresh.load(from_here, flight.turn_radius_m, flight.kappa, e.course_rad()); !m.empty()) return m;
+    flight_ = flight;
+    manager_ = std::move(fresh);
+    mission_waypoints_ = std::move(from_here);
+    loaded_mission_ = waypoints;
+    item_offset_ = 0;
+    ++status_.mission_version;
+    status_.mode = FlightMode::kAuto;
+    status_.paused = false;
+    status_.mission_items = waypoints.size();
+    status_.finished = false;
+    return {};
+  }
+  PathManager fresh;
+  if (std::string m = fresh.load(waypoints, flight.turn_radius_m, flight.kappa,
+                                 flight.has_start_heading() ? flight.start_heading_rad
+                                                            : std::numeric_limits<double>::quiet_NaN());
+      !m.empty())
+    return m;
+  flight_ = flight;
+  manager_ = std::move(fresh);
+  const AutopilotStatus before = status_;
   status_ = {};
-  status_.mission_version = version + 1;
+  status_.mission_version = before.mission_version + 1;
+  status_.armed = before.armed;
+  status_.mission_items = waypoints.size();
   course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
-  if (error.empty()) mission_waypoints_ = waypoints;
-  return error;
+  mission_waypoints_ = waypoints;
+  loaded_mission_ = waypoints;
+  item_offset_ = 0;
+  if (!home_ned_m_) home_ned_m_ = waypoints.front();
+  return {};
+}
+
+std::string Autopilot::fly_mission_from(std::size_t first_item) {
+  const NavigationEstimate& e = nav_.estimate();
+  std::vector<Vec3> from_here;
+  from_here.reserve(loaded_mission_.size() - first_item + 1);
+  from_here.push_back({e.position_ned_m.x(), e.position_ned_m.y(), loaded_mission_[first_item].z()});
+  from_here.insert(from_here.end(), loaded_mission_.begin() + static_cast<std::ptrdiff_t>(first_item),
+                   loaded_mission_.end());
+  if (!replace_mission(from_here, e.course_rad()))
+    return fmt::format("no path from the aircraft to mission item {} at the turn radius {:.0f} m", first_item,
+                       flight_.turn_radius_m);
+  item_offset_ = first_item - 1;
+  status_.mode = FlightMode::kAuto;
+  status_.paused = false;
+  status_.finished = false;
+  return {};
+}
+
+std::string Autopilot::set_current_item(std::size_t item) {
+  if (loaded_mission_.empty()) return "no mission loaded";
+  if (item < 1 || item >= loaded_mission_.size())
+    return fmt::format("mission item {} is out of range [1, {}]", item, loaded_mission_.size() - 1);
+  if (!in_flight()) return "the aircraft's position is not known yet";
+  return fly_mission_from(item);
+}
+
+std::string Autopilot::start_circle() {
+  const NavigationEstimate& e = nav_.estimate();
+  const Vec2 p = e.position_ned_m.head<2>();
+  const double radius = flight_.turn_radius_m;
+  const Vec2 along = geometry::unit_from_heading(e.course_rad());
+  const double altitude = status_.altitude_cmd_m;  // in flight, update() has set it
+  const auto circle_for = [&](int direction) {
+    FollowPath c;
+    c.kind = PathKind::kOrbit;
+    c.center_ne_m = p + direction * radius * Vec2{-along.y(), along.x()};  // right of the course for +1
+    c.radius_m = radius;
+    c.orbit_direction = direction;
+    return c;
+  };
+  const auto clear = [&](const FollowPath& c) {
+    if (!map_) return true;
+    geometry::Arc2 whole{c.center_ne_m, radius, 0.0, 2.0 * geometry::kPi};
+    return !map_->arc_obstruction(whole, world::AltitudeSpan::within(altitude, altitude), flight_.clearance_m, false)
+                .has_value();
+  };
+  circle_ = circle_for(1);
+  status_.circle_clear_of_map = clear(circle_);
+  if (!status_.circle_clear_of_map && clear(circle_for(-1))) {
+    circle_ = circle_for(-1);
+    status_.circle_clear_of_map = true;
+  }
+  circle_altitude_m_ = altitude;
+  return {};
+}
+
+std::string Autopilot::set_mode(FlightMode mode) {
+  if (!in_flight()) return "the aircraft's position is not known yet";
+  switch (mode) {
+    case FlightMode::kAuto: {
+      if (status_.mode == FlightMode::kAuto) return {};
+      // Back to the mission at the item it was flying towards when it left it.
+      const std::size_t item = std::clamp<std::size_t>(status_.mission_item, 1, loaded_mission_.size() - 1);
+      return fly_mission_from(item);
+    }
+    case FlightMode::kLoiter:
+      status_.mode = FlightMode::kLoiter;
+      status_.paused = false;
+      return start_circle();
+    case FlightMode::kReturn: {
+      if (!home_ned_m_) return "no home set";
+      const NavigationEstimate& e = nav_.estimate();
+      const Vec3 here{e.position_ned_m.x(), e.position_ned_m.y(), home_ned_m_->z()};
+      std::vector<Vec3> home_path{here, *home_ned_m_};
+      if (map_ && !map_->segment_free(here, *home_ned_m_, flight_.clearance_m)) {
+        // Round the map and what the laser has stored, as a replan in flight.
+        Replanner planner(reactive_ ? reactive_->params().replan : ReplanParams{}, *map_, 1);
+        ReplanRequest rq;
+        rq.position_ned_m = here;
+        rq.course_rad = e.course_rad();
+        rq.lead_m = e.groundspeed_mps();
+        rq.mission = &home_path;
+        rq.next_waypoint = 1;
+        rq.flight = flight_;
+        const reactive::PointMemory none(1);
+        const ReplanResult r = planner.replan(rq, reactive_ ? reactive_->memory() : none);
+        if (r.found()) home_path = r.waypoints;
+      }
+      if (!replace_mission(home_path, e.course_rad()))
+        return fmt::format("no path home at the turn radius {:.0f} m", flight_.turn_radius_m);
+      item_offset_ = 0;
+      status_.mode = FlightMode::kReturn;
+      status_.paused = false;
+      status_.finished = false;
+      return {};
+    }
+  }
+  return "unknown mode";
+}
+
+std::string Autopilot::pause() {
+  if (status_.mode != FlightMode::kAuto) return fmt::format("pause is for the auto mode, not {}", to_string(status_.mode));
+  if (!in_flight()) return "the aircraft's position is not known yet";
+  if (status_.paused) return {};
+  status_.paused = true;
+  return start_circle();
+}
+
+std::string Autopilot::resume() {
+  if (status_.mode != FlightMode::kAuto || !status_.paused) return "not paused";
+  const std::size_t item = std::clamp<std::size_t>(status_.mission_item, 1, loaded_mission_.size() - 1);
+  return fly_mission_from(item);
+}
+
+std::string Autopilot::set_home(const Vec3& home_ned_m) {
+  if (!home_ned_m.allFinite()) return "home must be finite";
+  home_ned_m_ = home_ned_m;
+  return {};
+}
+
+std::string Autopilot::arm(bool armed) {
+  if (!armed && nav_.estimate().initialised && status_.armed)
+    return "disarming in flight is refused: the motor keeps running";
+  status_.armed = armed;
+  return {};
 }
 
 bool Autopilot::replace_mission(const std::vector<Vec3>& waypoints, double course_rad) {
@@ -101,6 +265,7 @@ double Autopilot::desired_course_for_avoidance(const FollowCommand& fc, const Ve
 }
 
 void Autopilot::enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map) {
+  map_ = map;
   reactive_.emplace(params, seed, map);
 }
 
@@ -126,13 +291,19 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   const NavigationEstimate& e = nav_.update(r, dt_s);
   const Vec2 p = e.position_ned_m.head<2>();
   const double lead_m = p_.switch_lead_s * e.groundspeed_mps();
-  status_.switches += static_cast<std::uint32_t>(manager_.update(p, lead_m));
+  const bool circling_on_command = on_commanded_circle();
+  // Circling on command, the mission's pieces wait where the aircraft left them.
+  if (!circling_on_command) status_.switches += static_cast<std::uint32_t>(manager_.update(p, lead_m));
 
   // What to follow: the current piece, or after the last waypoint an orbit round it.
   FollowPath path;
   double gradient = 0.0;
   double altitude_cmd = e.altitude_m();
-  if (!manager_.pieces().empty()) {
+  if (circling_on_command) {
+    path = circle_;
+    altitude_cmd = circle_altitude_m_;
+    status_.corner_piece = -1;
+  } else if (!manager_.pieces().empty()) {
     if (!manager_.finished()) {
       const ManagedPiece& piece = manager_.current();
       path = piece.path;
@@ -160,8 +331,9 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   if (reactive_) {
     // Paper §IV: each fresh return is stored, then the avoidance decision runs with psi_d the
     // course just commanded toward the mission path (step 1).
-    if (r.laser.fresh) {
-      last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+    if (r.laser.fresh) last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+    // Circling on command, the mission is not flown, and nothing on it is avoided.
+    if (r.laser.fresh && !circling_on_command) {
       ReplanRequest plan;
       plan.mission = &mission_waypoints_;
       // On a corner's arc, `leg` is the waypoint turned round, already reached: the next one is
@@ -183,7 +355,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
         fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
       }
     }
-    status_.avoiding = reactive_->avoiding() && !manager_.finished();
+    status_.avoiding = reactive_->avoiding() && !manager_.finished() && !circling_on_command;
     if (status_.avoiding) {
       reactive_->advance(p, lead_m);
       path = reactive_->avoidance_path().current().path;
@@ -228,8 +400,8 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   const double airspeed_error = p_.airspeed_mps - e.airspeed_mps;
   double throttle = g_.trim.throttle + g_.kp_throttle * airspeed_error + g_.ki_throttle * throttle_integral_;
   const double throttle_limited = std::clamp(throttle, 0.0, 1.0);
-  if (throttle_limited == throttle) throttle_integral_ += airspeed_error * dt_s;
-  throttle = throttle_limited;
+  if (throttle_limited == throttle && status_.armed) throttle_integral_ += airspeed_error * dt_s;
+  throttle = status_.armed ? throttle_limited : 0.0;
 
   // Yaw damper: the yaw rate less its low-passed part, so that a steady turn's rate is not
   // opposed.
@@ -254,6 +426,13 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   status_.roll_cmd_rad = roll_cmd;
   status_.pitch_cmd_rad = pitch_cmd;
   status_.altitude_cmd_m = altitude_cmd;
+  status_.circling = circling_on_command || status_.finished;
+  // On a corner's arc `leg` is the waypoint turned round; the item flown towards is the next.
+  // Away from the mission (loiter, return, paused) it stays the item to go back to.
+  if (status_.mode == FlightMode::kAuto && !status_.paused) {
+    const std::size_t towards = status_.leg + (status_.corner_piece >= 0 ? 1 : 0);
+    status_.mission_item = std::min(towards + item_offset_, status_.mission_items > 0 ? status_.mission_items - 1 : 0);
+  }
   return out;
 }
 

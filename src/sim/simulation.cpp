@@ -131,6 +131,7 @@ std::string Simulation::init() {
     model_ = std::make_unique<aircraft::GuidanceModel>(params_.guidance);
   }
   autopilot_ = std::make_unique<flight::Autopilot>(params_.autopilot, gains);
+  autopilot_->arm(true);  // the aircraft starts in the air, its motor running
   if (std::string m = autopilot_->load_mission(mission_.waypoints, flight); !m.empty())
     return fail(SimStatus::kBadInput, m);
   const auto& pieces = autopilot_->manager().pieces();

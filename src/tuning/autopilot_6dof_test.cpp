@@ -131,6 +131,7 @@ using testing::StepResponse;  // sampled every 10 ms, the step here
 struct AutopilotFlight {
   RigidBodyModel model{design().airframe};
   Autopilot autopilot{design().params, design().gains};
+  AutopilotFlight() { autopilot.arm(true); }  // the aircraft starts in the air
   ActuatorCommands last_commands;
   void run(double seconds, const std::function<void(const AircraftState&)>& each = {}) {
     const int n = static_cast<int>(std::round(seconds / kDt6));

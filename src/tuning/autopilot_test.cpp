@@ -150,6 +150,7 @@ struct Loop {
   }();
   GuidanceModel model{gp};
   Autopilot autopilot{ap, design_gains(ap, gp)};
+  Loop() { autopilot.arm(true); }  // the aircraft starts in the air
   Vec3 wind{Vec3::Zero()};
   void run(double seconds, const std::function<void(const AircraftState&)>& each = {}) {
     const int n = static_cast<int>(std::round(seconds / kDt));

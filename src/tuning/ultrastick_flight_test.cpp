@@ -192,6 +192,7 @@ struct AutopilotFlight {
   double max_alpha = -std::numeric_limits<double>::infinity();
   explicit AutopilotFlight(const AutopilotParams& p = stick().params, std::optional<std::uint64_t> seed = {})
       : autopilot(p, stick().gains) {
+    autopilot.arm(true);  // the aircraft starts in the air
     if (seed) sensors.emplace(SensorParams{}, *seed);
   }
   // Loads the mission and puts the aircraft at `start` in trimmed level flight on `course_rad`.
@@ -578,6 +579,7 @@ TEST(UltraStickAutopilot, YawDamperDampsAKickedSideslip) {
     const AutopilotGains g = design_gains(p, d.tf, d.trim.surfaces, d.trim.pitch_rad, d.airframe);
     RigidBodyModel model{d.airframe};
     Autopilot autopilot(p, g);
+    autopilot.arm(true);
     planning::FlightConstraints fc;
     EXPECT_EQ(autopilot.load_mission(kLongLine, fc), "");
     EXPECT_EQ(model.reset({{0, 0, -kStartAlt}, 0.0, kVa, 0.0}, Vec3::Zero()), "");

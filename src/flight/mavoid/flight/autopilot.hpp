@@ -116,6 +116,19 @@ struct AutopilotGains {
   double elevator_min_rad = 0, elevator_max_rad = 0;
 };
 
+// The flight computer's modes, as a ground station commands them (MAVLink's AUTO, LOITER and
+// RTL; ArduPlane and PX4 fly the same three this way).
+//  - kAuto: the mission, from the item flown towards. Paused (pause()), it circles where it was
+//    paused until resume(), and the mission goes on from the same item.
+//  - kLoiter: a circle at the mission's turn radius through where the mode was entered, at the
+//    altitude commanded then, turning to the side whose circle is clear of the map.
+//  - kReturn: home (set_home, or the first waypoint of the first mission loaded), straight when
+//    that line is clear of the map, else planned round the map and the laser's points with the
+//    in-flight replanner; then it circles over home.
+// After a mission's last waypoint the aircraft circles round it, whatever the mode.
+enum class FlightMode { kAuto, kLoiter, kReturn };
+const char* to_string(FlightMode mode);
+
 // What the autopilot reports each step, for telemetry and events.
 struct AutopilotStatus {
   std::size_t leg = 0;             // index of the waypoint the aircraft flies towards
@@ -133,16 +146,45 @@ struct AutopilotStatus {
   // Counts the missions loaded: load_mission's and those the aircraft replanned in flight
   // (ReactiveGuidance, kReplan), whose waypoints mission_waypoints() then holds.
   std::uint32_t mission_version = 0;
+  FlightMode mode = FlightMode::kAuto;
+  bool paused = false;             // in kAuto, circling until resume()
+  bool armed = false;              // the motor may run (disarmed: throttle 0)
+  // The item of the mission as loaded that the aircraft flies towards (MAVLink's
+  // MISSION_CURRENT): `leg` counts in the waypoints flown now, which begin where the aircraft
+  // took up the mission (set_current_item, a mission loaded in flight).
+  std::size_t mission_item = 0;
+  std::size_t mission_items = 0;   // the mission as loaded, its waypoints
+  bool circling = false;           // on a circle: loiter, pause, over home or past the last waypoint
+  bool circle_clear_of_map = true; // the circle flown keeps the mission's clearance of the map
 };
 
+// The flight computer: the navigation filter, the loops, the path manager and follower and the
+// reactive planner, behind one interface that a simulator, a MAVLink link and a test drive the
+// same way: sensor readings in and actuator commands and the laser's aim out each step, and
+// between steps typed commands (each returns an empty string when taken, else why it was
+// refused, and changes nothing then) and a status.
 class Autopilot {
  public:
   Autopilot(const AutopilotParams& params, const AutopilotGains& gains);
   // A waypoint mission (NED) flown with the planner's constraints: turn radius and kappa of
-  // the corners, altitude mode and its target. The first waypoint is where the aircraft
-  // starts; legs run between consecutive waypoints.
+  // the corners, altitude mode and its target. Before flight the first waypoint is where the
+  // aircraft starts, and legs run between consecutive waypoints. In flight (a mission already
+  // loaded and the aircraft's position known) it replaces the mission: the first waypoint is
+  // taken as the mission's start (as MAVLink's item 0, home) and the aircraft flies from where
+  // it is, on its course, towards the second; the loops keep their states. Either way the mode
+  // becomes kAuto, not paused.
   std::string load_mission(const std::vector<Vec3>& waypoints,
                            const planning::FlightConstraints& flight);
+  // Flies from where the aircraft is towards item `item` (1 .. items - 1) of the mission as
+  // loaded (MAVLink's MISSION_SET_CURRENT), in kAuto.
+  std::string set_current_item(std::size_t item);
+  std::string set_mode(FlightMode mode);
+  std::string pause();   // kAuto only
+  std::string resume();  // a paused kAuto
+  std::string set_home(const Vec3& home_ned_m);
+  // Arming is always taken; disarming only before the position is known (on the ground): a
+  // flight computer does not stop the motor in the air.
+  std::string arm(bool armed);
   ActuatorCommands update(const SensorReadings& sensors, double dt_s);
   [[nodiscard]] const AutopilotStatus& status() const { return status_; }
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
@@ -172,6 +214,22 @@ class Autopilot {
   planning::FlightConstraints flight_;
   std::vector<Vec3> mission_waypoints_;
   AutopilotStatus status_;
+  // The mission as loaded (status_.mission_item counts in it), and the item its first waypoint
+  // after the start flown now is (mission_waypoints_ begins where the aircraft took it up).
+  std::vector<Vec3> loaded_mission_;
+  std::size_t item_offset_ = 0;
+  std::optional<Vec3> home_ned_m_;
+  FollowPath circle_;                // while loitering or paused
+  double circle_altitude_m_ = 0.0;
+  const world::World* map_ = nullptr;
+  [[nodiscard]] bool on_commanded_circle() const {
+    return status_.mode == FlightMode::kLoiter || (status_.mode == FlightMode::kAuto && status_.paused);
+  }
+  // The circle at the turn radius through the aircraft's position, on its course, turning to
+  // the side clear of the map (right when both are, or neither).
+  std::string start_circle();
+  // Flies waypoints[first_item..] of the loaded mission from where the aircraft is.
+  std::string fly_mission_from(std::size_t first_item);
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
   double yaw_rate_lowpass_ = 0;  // the yaw damper's washout state
@@ -181,6 +239,7 @@ class Autopilot {
   // Flies a mission replanned in flight from where the aircraft is, on its course; the loops'
   // states are kept. False (and the mission unchanged) when it cannot be loaded.
   bool replace_mission(const std::vector<Vec3>& waypoints, double course_rad);
+  [[nodiscard]] bool in_flight() const { return nav_.estimate().initialised && !manager_.pieces().empty(); }
   [[nodiscard]] double desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
                                                     const NavigationEstimate& e) const;
 };
