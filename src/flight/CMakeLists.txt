@@ -10,7 +10,7 @@ target_link_libraries(mavoid_flight PUBLIC mavoid_vehicle mavoid_reactive mavoid
 target_compile_options(mavoid_flight PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_flight fmt::fmt)
-mavoid_test(navigation_test navigation_test.cpp)
+mavoid_test(navigation_test navigation_test.cpp flight_computer_test.cpp)
 # Its own binary: it replaces the global operator new to count allocations.
 mavoid_test(reactive_guidance_test reactive_guidance_test.cpp)
 mavoid_test(replanner_test replanner_test.cpp)

@@ -76,21 +76,11 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   if (in_flight()) {
     // Replaced in flight: from here, on the course flown, towards the new mission's item 1.
     if (waypoints.size() < 2) return fmt::format("a mission needs at least 2 waypoints, not {}", waypoints.size());
-    std::vector<Vec3> from_here = waypoints;
-    const NavigationEstimate& e = nav_.estimate();
-    from_here.front() = {e.position_ned_m.x(), e.position_ned_m.y(), waypoints[1].z()};
-    PathManager fresh;
-    if (std::string m = fresh.load(from_here, flight.turn_radius_m, flight.kappa, e.course_rad()); !m.empty()) return m;
-    flight_ = flight;
-    manager_ = std::move(fresh);
-    mission_waypoints_ = std::move(from_here);
+    std::vector<std::size_t> items(waypoints.size());
+    for (std::size_t k = 0; k < items.size(); ++k) items[k] = k;
+    if (std::string m = take_up(waypoints, std::move(items), flight, FlightMode::kAuto); !m.empty()) return m;
     loaded_mission_ = waypoints;
-    item_offset_ = 0;
-    ++status_.mission_version;
-    status_.mode = FlightMode::kAuto;
-    status_.paused = false;
     status_.mission_items = waypoints.size();
-    status_.finished = false;
     return {};
   }
   PathManager fresh;
@@ -109,26 +99,75 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
   mission_waypoints_ = waypoints;
   loaded_mission_ = waypoints;
-  item_offset_ = 0;
+  item_of_flown_.resize(waypoints.size());
+  for (std::size_t k = 0; k < waypoints.size(); ++k) item_of_flown_[k] = k;
   if (!home_ned_m_) home_ned_m_ = waypoints.front();
   return {};
 }
 
-std::string Autopilot::fly_mission_from(std::size_t first_item) {
+std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::size_t> items,
+                               const planning::FlightConstraints& flight, FlightMode mode) {
   const NavigationEstimate& e = nav_.estimate();
-  std::vector<Vec3> from_here;
-  from_here.reserve(loaded_mission_.size() - first_item + 1);
-  from_here.push_back({e.position_ned_m.x(), e.position_ned_m.y(), loaded_mission_[first_item].z()});
-  from_here.insert(from_here.end(), loaded_mission_.begin() + static_cast<std::ptrdiff_t>(first_item),
-                   loaded_mission_.end());
-  if (!replace_mission(from_here, e.course_rad()))
-    return fmt::format("no path from the aircraft to mission item {} at the turn radius {:.0f} m", first_item,
-                       flight_.turn_radius_m);
-  item_offset_ = first_item - 1;
-  status_.mode = FlightMode::kAuto;
+  waypoints.front() = {e.position_ned_m.x(), e.position_ned_m.y(), waypoints[1].z()};
+  const double course = e.course_rad();
+  PathManager fresh;
+  const bool first_leg_clear = !map_ || map_->segment_free(waypoints[0], waypoints[1], flight.clearance_m);
+  if (!first_leg_clear || !fresh.load(waypoints, flight.turn_radius_m, flight.kappa, course).empty()) {
+    // Not straight from here (behind the aircraft, or across the map): planned as a replan in
+    // flight, round the map and what the laser has stored, or over open ground with no map.
+    world::World open_ground;
+    if (!map_) {
+      world::WorldBounds bounds;
+      double lowest = e.altitude_m();
+      for (const Vec3& w : waypoints) {
+        bounds.horizontal.extend(geometry::horizontal(w) + Vec2::Constant(10.0 * flight.turn_radius_m + 1000.0));
+        bounds.horizontal.extend(geometry::horizontal(w) - Vec2::Constant(10.0 * flight.turn_radius_m + 1000.0));
+        lowest = std::min(lowest, geometry::altitude_of(w));
+      }
+      bounds.min_alt_m = lowest - 1000.0;
+      bounds.max_alt_m = std::max(e.altitude_m(), lowest) + 10000.0;
+      open_ground = world::World(bounds, world::Terrain::flat(lowest - 500.0), {});
+    }
+    Replanner planner(reactive_ ? reactive_->params().replan : ReplanParams{}, map_ ? *map_ : open_ground, 1);
+    ReplanRequest rq;
+    rq.position_ned_m = waypoints.front();
+    rq.course_rad = course;
+    rq.lead_m = e.groundspeed_mps();
+    rq.mission = &waypoints;
+    rq.next_waypoint = 1;
+    rq.flight = flight;
+    const reactive::PointMemory none(1);
+    const ReplanResult r = planner.replan(rq, reactive_ ? reactive_->memory() : none);
+    if (!r.found()) return fmt::format("no way from the aircraft to waypoint {}: {}", items[1], r.message);
+    if (!fresh.load(r.waypoints, flight.turn_radius_m, flight.kappa, course).empty())
+      return fmt::format("no way from the aircraft to waypoint {} at the turn radius {:.0f} m", items[1],
+                         flight.turn_radius_m);
+    // The plan's own points lead to the waypoint it rejoins; the rest are the mission's.
+    const std::size_t tail = waypoints.size() - r.rejoin_waypoint;
+    std::vector<std::size_t> planned_items(r.waypoints.size(), items[r.rejoin_waypoint]);
+    for (std::size_t k = 0; k < tail; ++k) planned_items[r.waypoints.size() - tail + k] = items[r.rejoin_waypoint + k];
+    waypoints = r.waypoints;
+    items = std::move(planned_items);
+  }
+  flight_ = flight;
+  manager_ = std::move(fresh);
+  mission_waypoints_ = std::move(waypoints);
+  item_of_flown_ = std::move(items);
+  ++status_.mission_version;
+  status_.mode = mode;
   status_.paused = false;
   status_.finished = false;
   return {};
+}
+
+std::string Autopilot::fly_mission_from(std::size_t first_item) {
+  std::vector<Vec3> from_here{loaded_mission_[first_item]};  // its first is replaced by the aircraft's position
+  std::vector<std::size_t> items{first_item};
+  for (std::size_t k = first_item; k < loaded_mission_.size(); ++k) {
+    from_here.push_back(loaded_mission_[k]);
+    items.push_back(k);
+  }
+  return take_up(std::move(from_here), std::move(items), flight_, FlightMode::kAuto);
 }
 
 std::string Autopilot::set_current_item(std::size_t item) {
@@ -184,30 +223,9 @@ std::string Autopilot::set_mode(FlightMode mode) {
       return start_circle();
     case FlightMode::kReturn: {
       if (!home_ned_m_) return "no home set";
-      const NavigationEstimate& e = nav_.estimate();
-      const Vec3 here{e.position_ned_m.x(), e.position_ned_m.y(), home_ned_m_->z()};
-      std::vector<Vec3> home_path{here, *home_ned_m_};
-      if (map_ && !map_->segment_free(here, *home_ned_m_, flight_.clearance_m)) {
-        // Round the map and what the laser has stored, as a replan in flight.
-        Replanner planner(reactive_ ? reactive_->params().replan : ReplanParams{}, *map_, 1);
-        ReplanRequest rq;
-        rq.position_ned_m = here;
-        rq.course_rad = e.course_rad();
-        rq.lead_m = e.groundspeed_mps();
-        rq.mission = &home_path;
-        rq.next_waypoint = 1;
-        rq.flight = flight_;
-        const reactive::PointMemory none(1);
-        const ReplanResult r = planner.replan(rq, reactive_ ? reactive_->memory() : none);
-        if (r.found()) home_path = r.waypoints;
-      }
-      if (!replace_mission(home_path, e.course_rad()))
-        return fmt::format("no path home at the turn radius {:.0f} m", flight_.turn_radius_m);
-      item_offset_ = 0;
-      status_.mode = FlightMode::kReturn;
-      status_.paused = false;
-      status_.finished = false;
-      return {};
+      // Items of the way home count as the mission's item to go back to, which they keep.
+      const std::size_t back_to = status_.mission_item;
+      return take_up({*home_ned_m_, *home_ned_m_}, {back_to, back_to}, flight_, FlightMode::kReturn);
     }
   }
   return "unknown mode";
@@ -240,10 +258,18 @@ std::string Autopilot::arm(bool armed) {
   return {};
 }
 
-bool Autopilot::replace_mission(const std::vector<Vec3>& waypoints, double course_rad) {
+bool Autopilot::replace_mission(const std::vector<Vec3>& waypoints, std::size_t rejoin_waypoint, double course_rad) {
   PathManager fresh;
   if (!fresh.load(waypoints, flight_.turn_radius_m, flight_.kappa, course_rad).empty()) return false;
   manager_ = std::move(fresh);
+  // The replan's own waypoints lead to the one it rejoins; the rest are the old mission's.
+  if (!item_of_flown_.empty() && rejoin_waypoint < mission_waypoints_.size() &&
+      mission_waypoints_.size() - rejoin_waypoint <= waypoints.size()) {
+    const std::size_t tail = mission_waypoints_.size() - rejoin_waypoint;
+    std::vector<std::size_t> items(waypoints.size(), item_of_flown_[rejoin_waypoint]);
+    for (std::size_t k = 0; k < tail; ++k) items[waypoints.size() - tail + k] = item_of_flown_[rejoin_waypoint + k];
+    item_of_flown_ = std::move(items);
+  }
   mission_waypoints_ = waypoints;
   ++status_.mission_version;
   return true;
@@ -344,7 +370,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
       reactive_->decide(pose(), e.course_rad(), desired_course_for_avoidance(fc, p, e), manager_, altitude_cmd,
                         r.laser.t_s, &plan);
       if (const std::vector<Vec3>* replanned = reactive_->take_new_mission();
-          replanned && replace_mission(*replanned, e.course_rad()) && !manager_.finished()) {
+          replanned && replace_mission(*replanned, reactive_->last_replan().rejoin_waypoint, e.course_rad()) && !manager_.finished()) {
         // The new mission from this step on: its first piece is the corner from the course.
         path = manager_.current().path;
         altitude_cmd = flight_.mode == planning::AltitudeMode::kConstantHeight && e.agl_valid
@@ -429,9 +455,9 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   status_.circling = circling_on_command || status_.finished;
   // On a corner's arc `leg` is the waypoint turned round; the item flown towards is the next.
   // Away from the mission (loiter, return, paused) it stays the item to go back to.
-  if (status_.mode == FlightMode::kAuto && !status_.paused) {
-    const std::size_t towards = status_.leg + (status_.corner_piece >= 0 ? 1 : 0);
-    status_.mission_item = std::min(towards + item_offset_, status_.mission_items > 0 ? status_.mission_items - 1 : 0);
+  if (status_.mode == FlightMode::kAuto && !status_.paused && !item_of_flown_.empty()) {
+    const std::size_t towards = std::min(status_.leg + (status_.corner_piece >= 0 ? 1 : 0), item_of_flown_.size() - 1);
+    status_.mission_item = item_of_flown_[towards];
   }
   return out;
 }

@@ -185,6 +185,10 @@ class Autopilot {
   // Arming is always taken; disarming only before the position is known (on the ground): a
   // flight computer does not stop the motor in the air.
   std::string arm(bool armed);
+  // The a priori map the mission was planned in (may be null; must outlive the autopilot):
+  // the circles of loiter and pause and the way home are checked against it.
+  // enable_reactive sets it too.
+  void set_map(const world::World* map) { map_ = map; }
   ActuatorCommands update(const SensorReadings& sensors, double dt_s);
   [[nodiscard]] const AutopilotStatus& status() const { return status_; }
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
@@ -214,10 +218,11 @@ class Autopilot {
   planning::FlightConstraints flight_;
   std::vector<Vec3> mission_waypoints_;
   AutopilotStatus status_;
-  // The mission as loaded (status_.mission_item counts in it), and the item its first waypoint
-  // after the start flown now is (mission_waypoints_ begins where the aircraft took it up).
+  // The mission as loaded (status_.mission_item counts in it), and for each waypoint flown now
+  // the loaded mission's item it is or leads to (mission_waypoints_ begins where the aircraft
+  // took the mission up, and a replan adds waypoints of its own).
   std::vector<Vec3> loaded_mission_;
-  std::size_t item_offset_ = 0;
+  std::vector<std::size_t> item_of_flown_;
   std::optional<Vec3> home_ned_m_;
   FollowPath circle_;                // while loitering or paused
   double circle_altitude_m_ = 0.0;
@@ -230,6 +235,12 @@ class Autopilot {
   std::string start_circle();
   // Flies waypoints[first_item..] of the loaded mission from where the aircraft is.
   std::string fly_mission_from(std::size_t first_item);
+  // Flies waypoints (whose first is replaced by the aircraft's position) from here on its
+  // course: straight onto the second when the path manager can and the map allows, else
+  // planned round the map (Replanner; over open ground without a map). items: the loaded
+  // mission's item of each waypoint. In `mode`, not paused; nothing changes when it fails.
+  std::string take_up(std::vector<Vec3> waypoints, std::vector<std::size_t> items,
+                      const planning::FlightConstraints& flight, FlightMode mode);
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
   double yaw_rate_lowpass_ = 0;  // the yaw damper's washout state
@@ -238,7 +249,7 @@ class Autopilot {
   [[nodiscard]] reactive::AircraftPose pose() const;
   // Flies a mission replanned in flight from where the aircraft is, on its course; the loops'
   // states are kept. False (and the mission unchanged) when it cannot be loaded.
-  bool replace_mission(const std::vector<Vec3>& waypoints, double course_rad);
+  bool replace_mission(const std::vector<Vec3>& waypoints, std::size_t rejoin_waypoint, double course_rad);
   [[nodiscard]] bool in_flight() const { return nav_.estimate().initialised && !manager_.pieces().empty(); }
   [[nodiscard]] double desired_course_for_avoidance(const FollowCommand& fc, const Vec2& position_ne_m,
                                                     const NavigationEstimate& e) const;
