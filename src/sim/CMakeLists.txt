@@ -6,4 +6,4 @@ target_compile_options(mavoid_sim PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_sim fmt::fmt)
 mavoid_test(sim_test simulation_test.cpp reactive_flight_test.cpp theorem_campaign_test.cpp tracking_trial_test.cpp
-           popup_campaign_test.cpp)
+           popup_campaign_test.cpp live_simulation_test.cpp)

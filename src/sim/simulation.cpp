@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -78,7 +79,7 @@ std::string validate(const SimParams& p) {
 }
 
 Simulation::Simulation(const world::World& world, Mission mission, SimParams params, const world::World* map)
-    : world_(world), map_(map ? map : &world), mission_(std::move(mission)), params_(std::move(params)) {}
+    : truth_(&world), map_(map ? map : &world), mission_(std::move(mission)), params_(std::move(params)) {}
 
 Simulation::~Simulation() = default;
 
@@ -101,7 +102,7 @@ std::string Simulation::init() {
   planning::FlightConstraints& flight = mission_.flight;
   if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0)) {
     const Vec3& w0 = mission_.waypoints.front();
-    flight.height_agl_m = geometry::altitude_of(w0) - world_.terrain().height_at(geometry::horizontal(w0));
+    flight.height_agl_m = geometry::altitude_of(w0) - truth_->terrain().height_at(geometry::horizontal(w0));
     if (!(flight.height_agl_m > 0.0))
       return fail(SimStatus::kBadInput, "constant-height mission: the first waypoint is not above the terrain");
   }
@@ -175,14 +176,16 @@ std::string Simulation::init() {
 
   // Default budget: three times the trajectory at the slowest groundspeed the wind allows.
   const double slowest = std::max(airspeed - params_.wind.steady_ned_mps.head<2>().norm(), 0.25 * airspeed);
-  max_time_s_ = params_.max_time_s > 0.0 ? params_.max_time_s : 3.0 * total_length / slowest + 60.0;
-  if (const double steps = max_time_s_ / params_.dt_s; steps > kMaxFlightSteps)
+  max_time_s_ = params_.max_time_s > 0.0      ? params_.max_time_s
+                : !params_.end_with_mission ? std::numeric_limits<double>::infinity()
+                                            : 3.0 * total_length / slowest + 60.0;
+  if (const double steps = max_time_s_ / params_.dt_s; params_.end_with_mission && steps > kMaxFlightSteps)
     return fail(SimStatus::kBadInput,
                 fmt::format("the flight would take {:.3g} steps ({:.0f} s of flight at sim.dt_s = {:g} s), more than the "
                             "{:.0e} a run may ask for; raise sim.dt_s or lower sim.max_time_s",
                             steps, max_time_s_, params_.dt_s, kMaxFlightSteps));
   last_position_ = model_->state().position_ned_m;
-  last_clearance_m_ = world_.clearance_m(last_position_, params_.clearance_search_m);
+  last_clearance_m_ = truth_->clearance_m(last_position_, params_.clearance_search_m);
   result_.summary.min_clearance_m = last_clearance_m_;
   result_.summary.min_airspeed_mps = model_->state().airspeed_mps;
   {
@@ -207,16 +210,25 @@ std::string Simulation::init() {
   return {};
 }
 
+std::string Simulation::add_popup(PopupBox box) {
+  if (box.id.empty()) box.id = fmt::format("popup {} put in flight", ++popups_added_);
+  if (std::string m = validate(std::vector<PopupBox>{box}); !m.empty()) return m;
+  world::World truth = with_popups(*truth_, {box});
+  truth_with_popups_ = std::move(truth);
+  truth_ = &*truth_with_popups_;
+  return {};
+}
+
 bool Simulation::step() {
   if (done_) return false;
   const aircraft::AircraftState& truth = model_->state();
-  const double terrain = world_.terrain().height_at(geometry::horizontal(truth.position_ned_m));
+  const double terrain = truth_->terrain().height_at(geometry::horizontal(truth.position_ned_m));
   vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
   std::size_t laser_record = kNoRecord;
   if (laser_ && laser_->due(truth.time_s)) {
     // The aircraft says where to point; the simulated laser fires there from the true state.
     const reactive::ScanAim aim = autopilot_->laser_aim();
-    const aircraft::LaserShot shot = laser_->fire(truth, aim.gimbal, world_);
+    const aircraft::LaserShot shot = laser_->fire(truth, aim.gimbal, *truth_);
     readings.laser = {true, truth.time_s, shot.gimbal, shot.hit, shot.range_m, ++laser_shots_};
     LaserRecord rec;
     rec.t_s = truth.time_s;
@@ -318,10 +330,10 @@ bool Simulation::step() {
       (autopilot_->estimate().position_ned_m.head<2>() - s.position_ned_m.head<2>()).norm());
 
   // Collisions: the straight piece flown over the step against buildings and terrain.
-  if (auto hit = world_.segment_obstruction(last_position_, s.position_ned_m, 0.0);
+  if (auto hit = truth_->segment_obstruction(last_position_, s.position_ned_m, 0.0);
       hit && hit->kind != world::Obstruction::Kind::kOutOfBounds) {
     summary.collided = true;
-    summary.collision = Collision{t, s.position_ned_m, describe(world_, *hit)};
+    summary.collision = Collision{t, s.position_ned_m, describe(*truth_, *hit)};
     result_.events.push_back({t, EventKind::kCollision, s.position_ned_m, autopilot_->status().leg,
                               fmt::format("hit {}", summary.collision->obstacle)});
     if (params_.stop_on_collision) {
@@ -333,7 +345,7 @@ bool Simulation::step() {
   last_position_ = s.position_ned_m;
 
   if (t + 1e-9 >= next_clearance_s_) {
-    last_clearance_m_ = world_.clearance_m(s.position_ned_m, params_.clearance_search_m);
+    last_clearance_m_ = truth_->clearance_m(s.position_ned_m, params_.clearance_search_m);
     if (last_clearance_m_ < summary.min_clearance_m) {
       summary.min_clearance_m = last_clearance_m_;
       summary.min_clearance_t_s = t;
@@ -345,7 +357,7 @@ bool Simulation::step() {
     record_telemetry(s);
     next_telemetry_s_ += params_.telemetry_period_s;
   }
-  if (manager.finished()) {
+  if (manager.finished() && params_.end_with_mission) {
     summary.completed = true;
     summary.waypoints_reached = flown_waypoints_.size() - 1;
     finish("finished", EventKind::kFinished);
@@ -463,7 +475,7 @@ void Simulation::record_telemetry(const aircraft::AircraftState& s) {
   row.active_waypoint = manager.finished() ? flown_waypoints_.size() - 1 : manager.current().leg;
   row.path_kind = st.path_kind;
   row.clearance_m = last_clearance_m_;
-  row.terrain_height_m = world_.terrain().height_at(geometry::horizontal(s.position_ned_m));
+  row.terrain_height_m = truth_->terrain().height_at(geometry::horizontal(s.position_ned_m));
   row.wind_ned_mps = s.wind_ned_mps;
   row.avoiding = st.avoiding;
   row.alpha_rad = s.alpha_rad;

@@ -50,6 +50,10 @@ struct SimParams {
   double clearance_period_s = 0.1;    // clearance to the world sampled this often
   double clearance_search_m = 100.0;  // clearance beyond this reports this
   bool stop_on_collision = true;
+  // true: the flight ends past the mission's last waypoint (`mavoid fly`). false: it runs on
+  // live, the aircraft circling after the last waypoint and taking commands between steps,
+  // until a collision or max_time_s (0: no end).
+  bool end_with_mission = true;
   std::uint64_t seed = 1;
   aircraft::ModelKind model = aircraft::ModelKind::kSixDof;
   aircraft::Airframe airframe = aircraft::aerosonde_airframe();  // or builtin_airframe("ultrastick25e"), ...
@@ -205,6 +209,13 @@ struct FlightResult {
   std::vector<DecisionRecord> decisions;
 };
 
+// A pop-up obstacle (paper §IV): a box the simulator knows and the map does not, centred at
+// center_ne_m, height_m above the ground at its centre, standing on the lowest ground under it.
+struct PopupBox {
+  Vec2 center_ne_m{Vec2::Zero()};
+  double width_n_m = 20.0, width_e_m = 20.0, height_m = 50.0;
+  std::string id;  // "popup 1", "popup 2", ... when empty
+};
 class Simulation {
  public:
   // world is the truth the simulator knows (the aircraft's code never sees it). map is the a
@@ -224,6 +235,14 @@ class Simulation {
   [[nodiscard]] double max_time_s() const { return max_time_s_; }
   [[nodiscard]] const aircraft::AircraftState& truth() const;
   [[nodiscard]] const flight::Autopilot& autopilot() const { return *autopilot_; }
+  // The flight computer, to command between steps as a ground station does over its link
+  // (load_mission, set_mode, pause, ...; valid after init). The simulation follows what it is
+  // told: a new mission's pieces, its mode.
+  [[nodiscard]] flight::Autopilot& flight_computer() { return *autopilot_; }
+  // Puts a pop-up obstacle into the true world between steps (the aircraft's map does not
+  // hold it): the laser sees it and the aircraft may hit it from the next step. An empty id
+  // becomes "popup N put in flight". Empty, or why the box was refused.
+  std::string add_popup(PopupBox box);
   [[nodiscard]] const FlightResult& result() const { return result_; }
   // Moves the result out once done (the summary is final then).
   FlightResult take_result();
@@ -232,7 +251,9 @@ class Simulation {
   void record_telemetry(const aircraft::AircraftState& s);
   void finish(const std::string& reason, EventKind kind);
   void record_reactive(const aircraft::AircraftState& s, std::size_t laser_record);
-  const world::World& world_;
+  const world::World* truth_;                       // the caller's world, or the one below
+  std::optional<world::World> truth_with_popups_;   // with the pop-ups put in flight
+  std::size_t popups_added_ = 0;
   const world::World* map_;
   Mission mission_;
   SimParams params_;
@@ -283,13 +304,6 @@ class Simulation {
 FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,
                  const world::World* map = nullptr);
 
-// A pop-up obstacle (paper §IV): a box the simulator knows and the map does not, centred at
-// center_ne_m, height_m above the ground at its centre, standing on the lowest ground under it.
-struct PopupBox {
-  Vec2 center_ne_m{Vec2::Zero()};
-  double width_n_m = 20.0, width_e_m = 20.0, height_m = 50.0;
-  std::string id;  // "popup 1", "popup 2", ... when empty
-};
 // Empty, or what is wrong with popups[index] ("popups[1].width_n_m = -3 is out of range ...").
 std::string validate(const std::vector<PopupBox>& popups);
 
