@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "mavoid/sim/simulation.hpp"
 
@@ -78,6 +80,90 @@ TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
     // The truth the flight was judged in holds the pop-up: the aircraft kept clear of it.
     EXPECT_GT(r.summary.min_clearance_m, 2.0) << what;
   }
+}
+
+// Whoever subscribes is told what FlightResult would keep, as it happens; with keep_records
+// false the result keeps the summary alone and memory does not grow with the flight.
+struct Recorder final : FlightObserver {
+  std::size_t steps = 0;
+  double last_truth_t_s = -1.0;
+  bool readings_matched_truth = true;
+  std::vector<TelemetrySample> telemetry;
+  std::vector<Event> events;
+  std::vector<LaserRecord> laser;
+  std::vector<DecisionRecord> decisions;
+  void on_step(const StepView& v) override {
+    ++steps;
+    if (!(v.truth.time_s > last_truth_t_s)) readings_matched_truth = false;
+    last_truth_t_s = v.truth.time_s;
+    // The readings of the step are those of its start, one step before the truth after it.
+    if (std::abs(v.readings.time_s - (v.truth.time_s - 0.01)) > 1e-9) readings_matched_truth = false;
+  }
+  void on_telemetry(const TelemetrySample& row) override { telemetry.push_back(row); }
+  void on_event(const Event& e) override { events.push_back(e); }
+  void on_laser(const LaserRecord& l) override { laser.push_back(l); }
+  void on_decision(const DecisionRecord& d) override { decisions.push_back(d); }
+};
+
+TEST(LiveSimulation, ObserversAreToldWhatTheResultKeepsAndCanBeAllThereIs) {
+  const world::World map = open_field();
+  const world::World truth = with_popups(map, {{Vec2{500, 0}, 20, 20, 80, "tower"}});
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 40), ned_from(1200, 0, 40)};
+  m.flight.turn_radius_m = 40.0;
+  SimParams p = live_params(aircraft::ModelKind::kGuidance);
+  p.end_with_mission = true;
+  p.max_time_s = 0.0;
+  const FlightResult kept = fly(truth, m, p, &map);
+  ASSERT_EQ(kept.status, SimStatus::kOk) << kept.message;
+  ASSERT_GE(kept.summary.avoidances, 1u);
+
+  p.keep_records = false;
+  Recorder rec;
+  Simulation sim(truth, m, p, &map);
+  sim.subscribe(&rec);
+  sim.subscribe(&rec);  // once is enough
+  ASSERT_EQ(sim.init(), "");
+  while (sim.step()) {
+  }
+  const FlightResult& told = sim.result();
+  EXPECT_TRUE(told.telemetry.empty());
+  EXPECT_TRUE(told.events.empty());
+  EXPECT_TRUE(told.laser.empty());
+  EXPECT_TRUE(told.decisions.empty());
+  EXPECT_EQ(told.summary.avoidances, kept.summary.avoidances);
+  EXPECT_EQ(told.summary.flight_time_s, kept.summary.flight_time_s);
+  EXPECT_EQ(told.summary.min_clearance_m, kept.summary.min_clearance_m);
+
+  EXPECT_TRUE(rec.readings_matched_truth);
+  EXPECT_EQ(rec.steps, static_cast<std::size_t>(std::llround(kept.summary.flight_time_s / p.dt_s)));
+  ASSERT_EQ(rec.telemetry.size(), kept.telemetry.size());
+  for (std::size_t i = 0; i < rec.telemetry.size(); ++i)
+    EXPECT_EQ(rec.telemetry[i].position_ned_m, kept.telemetry[i].position_ned_m) << i;
+  ASSERT_EQ(rec.events.size(), kept.events.size());
+  for (std::size_t i = 0; i < rec.events.size(); ++i) {
+    EXPECT_EQ(rec.events[i].kind, kept.events[i].kind) << i;
+    EXPECT_EQ(rec.events[i].detail, kept.events[i].detail) << i;
+    EXPECT_EQ(rec.events[i].record, kNoRecord) << i;  // nothing kept to point at
+  }
+  ASSERT_EQ(rec.laser.size(), kept.laser.size());
+  for (std::size_t i = 0; i < rec.laser.size(); ++i) {
+    EXPECT_EQ(rec.laser[i].end_ned_m, kept.laser[i].end_ned_m) << i;
+    EXPECT_EQ(rec.laser[i].seen_as, kept.laser[i].seen_as) << i;
+  }
+  ASSERT_EQ(rec.decisions.size(), kept.decisions.size());
+  for (std::size_t i = 0; i < rec.decisions.size(); ++i)
+    EXPECT_EQ(rec.decisions[i].decision.kind, kept.decisions[i].decision.kind) << i;
+
+  // Unsubscribed, an observer hears nothing more.
+  Recorder late;
+  Simulation again(truth, m, p, &map);
+  again.subscribe(&late);
+  ASSERT_EQ(again.init(), "");
+  for (int i = 0; i < 100; ++i) again.step();
+  again.unsubscribe(&late);
+  for (int i = 0; i < 100; ++i) again.step();
+  EXPECT_EQ(late.steps, 100u);
 }
 
 }  // namespace

@@ -198,7 +198,7 @@ std::string Simulation::init() {
     rejoin_budget_s_ = std::max(20.0, 10.0 * mission_.flight.turn_radius_m / airspeed);
   }
   result_.summary.min_clearance_position_ned_m = last_position_;
-  result_.events.push_back({0.0, EventKind::kStart, last_position_, first.leg,
+  emit({0.0, EventKind::kStart, last_position_, first.leg,
                             fmt::format("{} model, {:.1f} m/s, {} pieces", to_string(model_->kind()),
                                         airspeed, pieces.size())});
   record_telemetry(model_->state());
@@ -208,6 +208,20 @@ std::string Simulation::init() {
   mission_version_ = autopilot_->status().mission_version;
   flown_waypoints_ = autopilot_->mission_waypoints();
   return {};
+}
+
+void Simulation::emit(Event event) {
+  for (FlightObserver* o : observers_) o->on_event(event);
+  if (params_.keep_records) result_.events.push_back(std::move(event));
+}
+
+void Simulation::subscribe(FlightObserver* observer) {
+  if (observer && std::find(observers_.begin(), observers_.end(), observer) == observers_.end())
+    observers_.push_back(observer);
+}
+
+void Simulation::unsubscribe(FlightObserver* observer) {
+  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
 }
 
 std::string Simulation::add_popup(PopupBox box) {
@@ -225,26 +239,28 @@ bool Simulation::step() {
   const double terrain = truth_->terrain().height_at(geometry::horizontal(truth.position_ned_m));
   vehicle::SensorReadings readings = sensors_->sample(truth, terrain);
   std::size_t laser_record = kNoRecord;
+  std::optional<LaserRecord> shot;
   if (laser_ && laser_->due(truth.time_s)) {
     // The aircraft says where to point; the simulated laser fires there from the true state.
     const reactive::ScanAim aim = autopilot_->laser_aim();
-    const aircraft::LaserShot shot = laser_->fire(truth, aim.gimbal, *truth_);
-    readings.laser = {true, truth.time_s, shot.gimbal, shot.hit, shot.range_m, ++laser_shots_};
+    const aircraft::LaserShot fired = laser_->fire(truth, aim.gimbal, *truth_);
+    readings.laser = {true, truth.time_s, fired.gimbal, fired.hit, fired.range_m, ++laser_shots_};
     LaserRecord rec;
     rec.t_s = truth.time_s;
-    rec.origin_ned_m = shot.origin_ned_m;
-    rec.end_ned_m = shot.origin_ned_m + (shot.hit ? shot.range_m : params_.laser.range_max_m) * shot.direction_ned;
-    rec.hit = shot.hit;
-    rec.dropout = shot.dropout;
+    rec.origin_ned_m = fired.origin_ned_m;
+    rec.end_ned_m = fired.origin_ned_m + (fired.hit ? fired.range_m : params_.laser.range_max_m) * fired.direction_ned;
+    rec.hit = fired.hit;
+    rec.dropout = fired.dropout;
     rec.dimension_scan = aim.purpose == reactive::ScanAim::Purpose::kDimension;
-    laser_record = result_.laser.size();
-    result_.laser.push_back(rec);
-    result_.events.push_back(
+    // Kept (and told to observers) once the aircraft has said what it made of the return.
+    laser_record = params_.keep_records ? result_.laser.size() : kNoRecord;
+    shot = rec;
+    emit(
         {truth.time_s, EventKind::kLaserShot, rec.end_ned_m, autopilot_->status().leg,
          fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}", rec.dimension_scan ? "dimension" : "trajectory",
-                     geometry::rad_to_deg(shot.gimbal.azimuth_rad), geometry::rad_to_deg(shot.gimbal.elevation_rad),
-                     shot.hit ? fmt::format("hit at {:.1f} m", shot.range_m)
-                              : (shot.dropout ? std::string("dropout") : std::string("nothing within range"))),
+                     geometry::rad_to_deg(fired.gimbal.azimuth_rad), geometry::rad_to_deg(fired.gimbal.elevation_rad),
+                     fired.hit ? fmt::format("hit at {:.1f} m", fired.range_m)
+                              : (fired.dropout ? std::string("dropout") : std::string("nothing within range"))),
          laser_record});
   }
   last_commands_ = autopilot_->update(readings, params_.dt_s);
@@ -254,7 +270,11 @@ bool Simulation::step() {
   const aircraft::AircraftState& s = model_->state();
   const double t = s.time_s;
   FlightSummary& summary = result_.summary;
-  if (laser_) record_reactive(s, laser_record);
+  if (laser_) record_reactive(s, shot ? &*shot : nullptr);
+  if (!observers_.empty()) {
+    const StepView view{s, readings, last_commands_, autopilot_->status(), autopilot_->estimate()};
+    for (FlightObserver* o : observers_) o->on_step(view);
+  }
   summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
 
   // Path-manager transitions.
@@ -271,13 +291,13 @@ bool Simulation::step() {
     const bool leg_done = last_piece_ >= manager.pieces().size() || manager.pieces()[last_piece_].leg != ended.leg;
     if (leg_done) {
       summary.waypoints_reached = ended.leg;
-      result_.events.push_back({t, EventKind::kWaypointSwitch, s.position_ned_m,
+      emit({t, EventKind::kWaypointSwitch, s.position_ned_m,
                                 last_piece_ < manager.pieces().size() ? manager.pieces()[last_piece_].leg : ended.leg,
                                 fmt::format("reached waypoint {}", ended.leg)});
     }
     if (last_piece_ < manager.pieces().size()) {
       const auto& next = manager.pieces()[last_piece_];
-      result_.events.push_back({t, EventKind::kPieceSwitch, s.position_ned_m, next.leg,
+      emit({t, EventKind::kPieceSwitch, s.position_ned_m, next.leg,
                                 next.is_arc ? fmt::format("corner arc {} ({} turn, radius {:.0f} m)",
                                                           next.corner_piece, next.arc.sweep_rad > 0 ? "right" : "left",
                                                           next.arc.radius_m)
@@ -334,7 +354,7 @@ bool Simulation::step() {
       hit && hit->kind != world::Obstruction::Kind::kOutOfBounds) {
     summary.collided = true;
     summary.collision = Collision{t, s.position_ned_m, describe(*truth_, *hit)};
-    result_.events.push_back({t, EventKind::kCollision, s.position_ned_m, autopilot_->status().leg,
+    emit({t, EventKind::kCollision, s.position_ned_m, autopilot_->status().leg,
                               fmt::format("hit {}", summary.collision->obstacle)});
     if (params_.stop_on_collision) {
       last_position_ = s.position_ned_m;
@@ -370,10 +390,12 @@ bool Simulation::step() {
   return true;
 }
 
-void Simulation::record_reactive(const aircraft::AircraftState& s, std::size_t laser_record) {
+void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* shot) {
   FlightSummary& summary = result_.summary;
-  if (laser_record != kNoRecord) {
-    result_.laser[laser_record].seen_as = autopilot_->last_return();
+  if (shot) {
+    shot->seen_as = autopilot_->last_return();
+    for (FlightObserver* o : observers_) o->on_laser(*shot);
+    if (params_.keep_records) result_.laser.push_back(*shot);
     ++summary.laser_shots;
     if (autopilot_->last_return() == flight::ReturnKind::kObstacle) ++summary.obstacle_returns;
   }
@@ -448,9 +470,10 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, std::size_t l
     if (d.replan_tried)
       detail += fmt::format("; a replan was tried first and found none ({})", to_string(d.replan_status));
   }
-  result_.events.push_back({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg,
-                            std::move(detail), result_.decisions.size()});
-  result_.decisions.push_back(std::move(rec));
+  for (FlightObserver* o : observers_) o->on_decision(rec);
+  emit({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg, std::move(detail),
+        params_.keep_records ? result_.decisions.size() : kNoRecord});
+  if (params_.keep_records) result_.decisions.push_back(std::move(rec));
 }
 
 void Simulation::record_telemetry(const aircraft::AircraftState& s) {
@@ -483,7 +506,9 @@ void Simulation::record_telemetry(const aircraft::AircraftState& s) {
   row.elevator_rad = last_commands_.surfaces.elevator_rad;
   row.aileron_rad = last_commands_.surfaces.aileron_rad;
   row.rudder_rad = last_commands_.surfaces.rudder_rad;
-  result_.telemetry.push_back(row);
+  last_telemetry_t_s_ = row.t_s;
+  for (FlightObserver* o : observers_) o->on_telemetry(row);
+  if (params_.keep_records) result_.telemetry.push_back(row);
 }
 
 namespace {
@@ -497,7 +522,7 @@ void Simulation::track_episode(Episode& e, bool now, double value, const std::st
                                double min_duration_s, const aircraft::AircraftState& s, bool closing, bool count_short) {
   const double t = s.time_s;
   const auto event = [&](std::string detail) {
-    result_.events.push_back({t, kind, s.position_ned_m, autopilot_->status().leg, std::move(detail)});
+    emit({t, kind, s.position_ned_m, autopilot_->status().leg, std::move(detail)});
   };
   const auto begin_event = [&] {
     e.counted = true;
@@ -588,8 +613,8 @@ void Simulation::finish(const std::string& reason, EventKind kind) {
       cross_track_count_ > 0 ? std::sqrt(cross_track_sq_sum_ / static_cast<double>(cross_track_count_)) : 0.0;
   judge_tracking();
   if (kind != EventKind::kCollision)
-    result_.events.push_back({s.time_s, kind, s.position_ned_m, autopilot_->status().leg, reason});
-  if (result_.telemetry.empty() || result_.telemetry.back().t_s < s.time_s) record_telemetry(s);
+    emit({s.time_s, kind, s.position_ned_m, autopilot_->status().leg, reason});
+  if (last_telemetry_t_s_ < s.time_s) record_telemetry(s);
 }
 
 void Simulation::judge_tracking() {

@@ -54,6 +54,10 @@ struct SimParams {
   // live, the aircraft circling after the last waypoint and taking commands between steps,
   // until a collision or max_time_s (0: no end).
   bool end_with_mission = true;
+  // false: the flight's telemetry, events, laser shots and decisions go to the observers only
+  // (FlightObserver) and FlightResult keeps the summary alone, so that a live run's memory
+  // does not grow with its length.
+  bool keep_records = true;
   std::uint64_t seed = 1;
   aircraft::ModelKind model = aircraft::ModelKind::kSixDof;
   aircraft::Airframe airframe = aircraft::aerosonde_airframe();  // or builtin_airframe("ultrastick25e"), ...
@@ -216,6 +220,25 @@ struct PopupBox {
   double width_n_m = 20.0, width_e_m = 20.0, height_m = 50.0;
   std::string id;  // "popup 1", "popup 2", ... when empty
 };
+// What the simulation tells whoever subscribes, as it happens: the telemetry writer, the
+// event log, a MAVLink endpoint. Each call is made between two steps, on the thread that steps.
+struct StepView {
+  const aircraft::AircraftState& truth;        // after the step
+  const vehicle::SensorReadings& readings;     // what the flight computer read in the step
+  const vehicle::ActuatorCommands& commands;   // what it sent
+  const flight::AutopilotStatus& status;       // what it reports
+  const flight::NavigationEstimate& estimate;  // what it believes
+};
+class FlightObserver {
+ public:
+  virtual ~FlightObserver() = default;
+  virtual void on_step(const StepView& /*view*/) {}
+  virtual void on_telemetry(const TelemetrySample& /*row*/) {}  // every SimParams::telemetry_period_s
+  virtual void on_event(const Event& /*event*/) {}
+  virtual void on_laser(const LaserRecord& /*shot*/) {}         // with what the aircraft made of it
+  virtual void on_decision(const DecisionRecord& /*decision*/) {}
+};
+
 class Simulation {
  public:
   // world is the truth the simulator knows (the aircraft's code never sees it). map is the a
@@ -246,11 +269,18 @@ class Simulation {
   [[nodiscard]] const FlightResult& result() const { return result_; }
   // Moves the result out once done (the summary is final then).
   FlightResult take_result();
+  // Observers are told of what happens from then on: subscribed before init, of the start's
+  // event and first telemetry row too. Not owned; each must outlive its subscription.
+  void subscribe(FlightObserver* observer);
+  void unsubscribe(FlightObserver* observer);
 
  private:
   void record_telemetry(const aircraft::AircraftState& s);
   void finish(const std::string& reason, EventKind kind);
-  void record_reactive(const aircraft::AircraftState& s, std::size_t laser_record);
+  void record_reactive(const aircraft::AircraftState& s, LaserRecord* shot);
+  void emit(Event event);
+  std::vector<FlightObserver*> observers_;
+  double last_telemetry_t_s_ = -1.0;
   const world::World* truth_;                       // the caller's world, or the one below
   std::optional<world::World> truth_with_popups_;   // with the pop-ups put in flight
   std::size_t popups_added_ = 0;
