@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "mavoid/planning/flight_constraints.hpp"
 #include "mavoid/planning/kappa.hpp"
 
 namespace mavoid::flight {
@@ -41,8 +42,7 @@ std::string PathManager::load(const std::vector<Vec3>& waypoints_in, double r, d
   const bool arrival = std::isfinite(arrival_heading_rad);
   w.clear();
   if (arrival) {
-    const Vec2 back = -10.0 * r * geometry::unit_from_heading(arrival_heading_rad);
-    w.push_back(Vec3{waypoints_in[0].x() + back.x(), waypoints_in[0].y() + back.y(), waypoints_in[0].z()});
+    w.push_back(planning::point_before_start(waypoints_in[0], arrival_heading_rad, r));
   }
   w.insert(w.end(), waypoints_in.begin(), waypoints_in.end());
   const std::size_t offset = arrival ? 1 : 0;  // built index - offset = mission index

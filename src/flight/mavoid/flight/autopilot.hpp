@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mavoid/planning/constraints.hpp"
+#include "mavoid/planning/flight_constraints.hpp"
 #include "mavoid/reactive/point_memory.hpp"
 #include "mavoid/reactive/scan_scheduler.hpp"
 #include "mavoid/flight/navigation.hpp"

@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "mavoid/planning/constraints.hpp"
 #include "mavoid/flight/path_follower.hpp"
+#include "mavoid/geometry/arc.hpp"
+#include "mavoid/geometry/segment.hpp"
 
 namespace mavoid::flight {
 
@@ -32,7 +33,7 @@ class PathManager {
   // Builds the pieces. Empty string or the reason (fewer than two waypoints, a zero-length leg,
   // a turn the corner geometry cannot hold).
   // With arrival_heading_rad finite, the aircraft arrives at the first waypoint on that
-  // heading: the corner there is flown too (planning::PathRules::before_start), and the first
+  // heading: the corner there is flown too (planning::point_before_start), and the first
   // piece is its first arc.
   std::string load(const std::vector<Vec3>& waypoints_ned, double turn_radius_m, double kappa,
                    double arrival_heading_rad = std::numeric_limits<double>::quiet_NaN());
