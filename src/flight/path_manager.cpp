@@ -16,14 +16,6 @@ namespace {
 using geometry::Arc2;
 using geometry::kPi;
 
-// Altitude along leg (a -> b) at horizontal distance s from a.
-double leg_altitude(const Vec3& a, const Vec3& b, double s) {
-  const double length = (geometry::horizontal(b) - geometry::horizontal(a)).norm();
-  if (length <= 0.0) return geometry::altitude_of(b);
-  const double t = std::clamp(s / length, 0.0, 1.0);
-  return geometry::altitude_of(a) + t * (geometry::altitude_of(b) - geometry::altitude_of(a));
-}
-
 Vec2 arc_tangent(const Arc2& arc, double angle_rad) {
   const double sign = arc.sweep_rad >= 0.0 ? 1.0 : -1.0;
   return sign * Vec2{-std::sin(angle_rad), std::cos(angle_rad)};
@@ -46,94 +38,38 @@ std::string PathManager::load(const std::vector<Vec3>& waypoints_in, double r, d
   }
   w.insert(w.end(), waypoints_in.begin(), waypoints_in.end());
   const std::size_t offset = arrival ? 1 : 0;  // built index - offset = mission index
-  for (std::size_t i = 1; i < w.size(); ++i) {
-    if ((geometry::horizontal(w[i]) - geometry::horizontal(w[i - 1])).norm() < 1e-6)
-      return fmt::format("waypoints {} and {} are at the same horizontal position", i - 1 - offset, i - offset);
+
+  if (std::string m = planning::kappa_trajectory(w, r, kappa, trajectory_, {true, offset}); !m.empty()) {
+    pieces_.clear();
+    return m;
   }
-
-  auto push_line = [&](const Vec2& a, const Vec2& b, double alt_a, double alt_b, const Vec2& dir,
-                       std::size_t leg) {
+  for (const planning::FlownPiece& f : trajectory_) {
     ManagedPiece piece;
-    piece.path.kind = PathKind::kLine;
-    piece.path.origin_ne_m = a;
-    piece.path.direction_ne = dir;
-    piece.segment = {a, b};
-    piece.start_ne_m = a;
-    piece.end_ne_m = b;
-    piece.end_normal = dir;
-    piece.start_alt_m = alt_a;
-    piece.end_alt_m = alt_b;
-    piece.length_m = (b - a).norm();
-    piece.leg = leg - offset;
+    piece.is_arc = f.is_arc;
+    piece.leg = f.leg;
+    piece.corner_piece = f.corner_piece;
+    piece.start_alt_m = f.start_alt_m;
+    piece.end_alt_m = f.end_alt_m;
+    piece.length_m = f.length_m();
+    if (f.is_arc) {
+      piece.arc = f.arc;
+      piece.path.kind = PathKind::kOrbit;
+      piece.path.center_ne_m = f.arc.center;
+      piece.path.radius_m = f.arc.radius_m;
+      piece.path.orbit_direction = f.arc.sweep_rad >= 0.0 ? 1 : -1;
+      piece.start_ne_m = f.arc.start();
+      piece.end_ne_m = f.arc.end();
+      piece.end_normal = arc_tangent(f.arc, f.arc.start_angle_rad + f.arc.sweep_rad);
+    } else {
+      piece.path.kind = PathKind::kLine;
+      piece.path.origin_ne_m = f.segment.a;
+      piece.path.direction_ne = f.direction_ne;
+      piece.segment = f.segment;
+      piece.start_ne_m = f.segment.a;
+      piece.end_ne_m = f.segment.b;
+      piece.end_normal = f.direction_ne;
+    }
     pieces_.push_back(piece);
-  };
-  auto push_arc = [&](const Arc2& arc, double alt_a, double alt_b, std::size_t leg, int corner_piece) {
-    ManagedPiece piece;
-    piece.is_arc = true;
-    piece.arc = arc;
-    piece.path.kind = PathKind::kOrbit;
-    piece.path.center_ne_m = arc.center;
-    piece.path.radius_m = arc.radius_m;
-    piece.path.orbit_direction = arc.sweep_rad >= 0.0 ? 1 : -1;
-    piece.start_ne_m = arc.start();
-    piece.end_ne_m = arc.end();
-    piece.end_normal = arc_tangent(arc, arc.start_angle_rad + arc.sweep_rad);
-    piece.start_alt_m = alt_a;
-    piece.end_alt_m = alt_b;
-    piece.length_m = arc.length();
-    piece.leg = leg - offset;
-    piece.corner_piece = corner_piece;
-    pieces_.push_back(piece);
-  };
-
-  Vec2 cursor = geometry::horizontal(w.front());
-  double cursor_alt = geometry::altitude_of(w.front());
-  for (std::size_t i = 1; i < w.size(); ++i) {
-    const Vec2 prev = geometry::horizontal(w[i - 1]);
-    const Vec2 here = geometry::horizontal(w[i]);
-    const Vec2 dir_in = (here - prev).normalized();
-    const double leg_length = (here - prev).norm();
-    if (i + 1 == w.size()) {
-      push_line(cursor, here, cursor_alt, geometry::altitude_of(w[i]), dir_in, i);
-      break;
-    }
-    const Vec2 next = geometry::horizontal(w[i + 1]);
-    const Vec2 dir_out = (next - here).normalized();
-    const planning::Corner corner = planning::kappa_corner(here, dir_in, dir_out, r, kappa);
-    const double leg_out = (next - here).norm();
-    const double room_in = leg_length - (cursor - prev).norm();  // what the previous corner left
-    if (!std::isfinite(corner.extent_m) || corner.extent_m > room_in + 1e-6 || corner.extent_m > leg_out + 1e-6)
-      return fmt::format("the corner at waypoint {} ({:.0f} deg turn) needs {:.0f} m of each leg at a {:.0f} m turn radius, "
-                         "but its legs leave {:.0f} m and {:.0f} m",
-                         i - offset, geometry::rad_to_deg(corner.turn_angle_rad), corner.extent_m, r, room_in, leg_out);
-    if (corner.arc_count == 0) {  // straight through
-      push_line(cursor, here, cursor_alt, geometry::altitude_of(w[i]), dir_in, i);
-      cursor = here;
-      cursor_alt = geometry::altitude_of(w[i]);
-      continue;
-    }
-    const double entry_alt = leg_altitude(w[i - 1], w[i], leg_length - corner.extent_m);
-    const double exit_alt = leg_altitude(w[i], w[i + 1], corner.extent_m);
-    push_line(cursor, corner.entry, cursor_alt, entry_alt, dir_in, i);
-    const double corner_length = corner.length_m();
-    double done = 0.0;
-    for (int k = 0; k < corner.arc_count; ++k) {
-      const Arc2& arc = corner.arcs[static_cast<std::size_t>(k)];
-      // Split arcs sweeping more than a half turn: a half-plane at the end of such an arc
-      // would be crossed already at its start.
-      const int parts = std::abs(arc.sweep_rad) > 0.9 * kPi ? 2 : 1;
-      for (int part = 0; part < parts; ++part) {
-        Arc2 sub = arc;
-        sub.sweep_rad = arc.sweep_rad / parts;
-        sub.start_angle_rad = arc.start_angle_rad + part * sub.sweep_rad;
-        const double a0 = entry_alt + (exit_alt - entry_alt) * (corner_length > 0 ? done / corner_length : 1.0);
-        done += sub.length();
-        const double a1 = entry_alt + (exit_alt - entry_alt) * (corner_length > 0 ? done / corner_length : 1.0);
-        push_arc(sub, a0, a1, i, k);
-      }
-    }
-    cursor = corner.exit;
-    cursor_alt = exit_alt;
   }
   if (arrival) {
     // The aircraft starts at the first arc of the corner at the mission's first waypoint,
@@ -147,6 +83,7 @@ void PathManager::reserve(std::size_t waypoints) {
   scratch_.reserve(waypoints + 1);
   // Per corner: the leg before it and at most three arcs, each split in two.
   pieces_.reserve(7 * (waypoints + 1));
+  trajectory_.reserve(7 * (waypoints + 1));
 }
 
 double PathManager::progress_m(const Vec2& p) const {

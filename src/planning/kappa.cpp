@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace mavoid::planning {
 
 using geometry::cross2;
@@ -119,29 +121,108 @@ Corner kappa_corner(const Vec2& w, const Vec2& q_in, const Vec2& q_out, double r
   return corner;
 }
 
-std::vector<FlownPiece> flown_path(const std::vector<Vec3>& waypoints, double r, double kappa) {
-  std::vector<FlownPiece> pieces;
-  if (waypoints.size() < 2) return pieces;
-  Vec2 cursor = geometry::horizontal(waypoints.front());
-  for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    const Vec2 w = geometry::horizontal(waypoints[i]);
-    const Vec2 prev = geometry::horizontal(waypoints[i - 1]);
-    if (i + 1 == waypoints.size()) {
-      pieces.push_back({false, {cursor, w}, {}});
+namespace {
+// Altitude along leg (a -> b) at horizontal distance s from a.
+double leg_altitude(const Vec3& a, const Vec3& b, double s) {
+  const double length = (geometry::horizontal(b) - geometry::horizontal(a)).norm();
+  if (length <= 0.0) return geometry::altitude_of(b);
+  const double t = std::clamp(s / length, 0.0, 1.0);
+  return geometry::altitude_of(a) + t * (geometry::altitude_of(b) - geometry::altitude_of(a));
+}
+}  // namespace
+
+std::string kappa_trajectory(const std::vector<Vec3>& w, double r, double kappa, std::vector<FlownPiece>& out,
+                             const TrajectoryOptions& options) {
+  out.clear();
+  const std::size_t offset = options.index_offset;
+  if (w.size() < 2) return "a mission needs at least two waypoints";
+  if (!(r > 0.0) || !std::isfinite(r)) return fmt::format("turn radius {} m must be positive", r);
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    if ((geometry::horizontal(w[i]) - geometry::horizontal(w[i - 1])).norm() < 1e-6)
+      return fmt::format("waypoints {} and {} are at the same horizontal position", i - 1 - offset, i - offset);
+  }
+  const auto push_line = [&](const Vec2& a, const Vec2& b, double alt_a, double alt_b, const Vec2& dir, std::size_t leg) {
+    FlownPiece piece;
+    piece.segment = {a, b};
+    piece.direction_ne = dir;
+    piece.leg = leg - offset;
+    piece.start_alt_m = alt_a;
+    piece.end_alt_m = alt_b;
+    out.push_back(piece);
+  };
+  Vec2 cursor = geometry::horizontal(w.front());
+  double cursor_alt = geometry::altitude_of(w.front());
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const Vec2 prev = geometry::horizontal(w[i - 1]);
+    const Vec2 here = geometry::horizontal(w[i]);
+    const Vec2 dir_in = (here - prev).normalized();
+    const double leg_length = (here - prev).norm();
+    if (i + 1 == w.size()) {
+      push_line(cursor, here, cursor_alt, geometry::altitude_of(w[i]), dir_in, i);
       break;
     }
-    const Vec2 next = geometry::horizontal(waypoints[i + 1]);
-    if ((w - prev).norm() < 1e-9 || (next - w).norm() < 1e-9) {
-      pieces.push_back({false, {cursor, w}, {}});
-      cursor = w;
+    const Vec2 next = geometry::horizontal(w[i + 1]);
+    const Vec2 dir_out = (next - here).normalized();
+    const Corner corner = kappa_corner(here, dir_in, dir_out, r, kappa);
+    const double leg_out = (next - here).norm();
+    const double room_in = leg_length - (cursor - prev).norm();  // what the previous corner left
+    if (!std::isfinite(corner.extent_m) || corner.extent_m > room_in + 1e-6 || corner.extent_m > leg_out + 1e-6)
+      return fmt::format("the corner at waypoint {} ({:.0f} deg turn) needs {:.0f} m of each leg at a {:.0f} m turn radius, "
+                         "but its legs leave {:.0f} m and {:.0f} m",
+                         i - offset, geometry::rad_to_deg(corner.turn_angle_rad), corner.extent_m, r, room_in, leg_out);
+    if (corner.arc_count == 0) {  // straight through
+      push_line(cursor, here, cursor_alt, geometry::altitude_of(w[i]), dir_in, i);
+      cursor = here;
+      cursor_alt = geometry::altitude_of(w[i]);
       continue;
     }
-    const Corner corner = kappa_corner(w, (w - prev).normalized(), (next - w).normalized(), r, kappa);
-    pieces.push_back({false, {cursor, corner.entry}, {}});
+    const double entry_alt = leg_altitude(w[i - 1], w[i], leg_length - corner.extent_m);
+    const double exit_alt = leg_altitude(w[i], w[i + 1], corner.extent_m);
+    push_line(cursor, corner.entry, cursor_alt, entry_alt, dir_in, i);
+    const double corner_length = corner.length_m();
+    double done = 0.0;
     for (int k = 0; k < corner.arc_count; ++k) {
-      pieces.push_back({true, {}, corner.arcs[static_cast<std::size_t>(k)]});
+      const Arc2& arc = corner.arcs[static_cast<std::size_t>(k)];
+      const int parts = options.split_long_arcs && std::abs(arc.sweep_rad) > 0.9 * geometry::kPi ? 2 : 1;
+      for (int part = 0; part < parts; ++part) {
+        FlownPiece piece;
+        piece.is_arc = true;
+        piece.arc = arc;
+        piece.arc.sweep_rad = arc.sweep_rad / parts;
+        piece.arc.start_angle_rad = arc.start_angle_rad + part * piece.arc.sweep_rad;
+        piece.start_alt_m = entry_alt + (exit_alt - entry_alt) * (corner_length > 0 ? done / corner_length : 1.0);
+        done += piece.arc.length();
+        piece.end_alt_m = entry_alt + (exit_alt - entry_alt) * (corner_length > 0 ? done / corner_length : 1.0);
+        piece.leg = i - offset;
+        piece.corner_piece = k;
+        out.push_back(piece);
+      }
     }
     cursor = corner.exit;
+    cursor_alt = exit_alt;
+  }
+  return {};
+}
+
+std::vector<FlownPiece> flown_path(const std::vector<Vec3>& waypoints, double r, double kappa) {
+  std::vector<FlownPiece> pieces;
+  if (kappa_trajectory(waypoints, r, kappa, pieces).empty() || waypoints.size() < 2) return pieces;
+  // Not flyable at this radius: from the end of what is, straight through the rest.
+  Vec2 cursor = geometry::horizontal(waypoints.front());
+  std::size_t next = 1;
+  if (!pieces.empty()) {
+    cursor = pieces.back().is_arc ? pieces.back().arc.end() : pieces.back().segment.b;
+    next = pieces.back().leg + (pieces.back().is_arc ? 1 : 0);
+  }
+  for (std::size_t i = std::max<std::size_t>(next, 1); i < waypoints.size(); ++i) {
+    const Vec2 w = geometry::horizontal(waypoints[i]);
+    if ((w - cursor).norm() < 1e-9) continue;
+    FlownPiece piece;
+    piece.segment = {cursor, w};
+    piece.direction_ne = (w - cursor).normalized();
+    piece.leg = i;
+    pieces.push_back(piece);
+    cursor = w;
   }
   return pieces;
 }

@@ -11,6 +11,7 @@
 #include "mavoid/flight/path_follower.hpp"
 #include "mavoid/geometry/arc.hpp"
 #include "mavoid/geometry/segment.hpp"
+#include "mavoid/planning/kappa.hpp"
 
 namespace mavoid::flight {
 
@@ -71,6 +72,7 @@ class PathManager {
  private:
   std::vector<ManagedPiece> pieces_;
   std::vector<Vec3> scratch_;
+  std::vector<planning::FlownPiece> trajectory_;  // kappa_trajectory's, reused
   std::size_t index_ = 0;
 };
 
