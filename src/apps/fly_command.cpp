@@ -82,9 +82,7 @@ void apply_plan_overrides(io::Scenario& sc, const PlanOptions& o, const CLI::App
   if (given(cmd, "--start")) sc.start = parse_point(o.start, "--start");
   if (given(cmd, "--goal")) sc.goal = parse_point(o.goal, "--goal");
   if (given(cmd, "--mode")) {
-    f.mode = o.mode == "constant-climb"    ? planning::AltitudeMode::kConstantClimb
-             : o.mode == "constant-height" ? planning::AltitudeMode::kConstantHeight
-                                           : planning::AltitudeMode::kConstantAltitude;
+    f.mode = planning::altitude_mode_from_name(o.mode).value();  // the option took only a mode's name
   }
   if (given(cmd, "--turn-radius")) f.turn_radius_m = o.planner.flight.turn_radius_m;
   if (given(cmd, "--kappa")) f.kappa = o.planner.flight.kappa;

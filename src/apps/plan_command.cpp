@@ -70,7 +70,12 @@ void add_plan_options(CLI::App& app, PlanOptions& o) {
   app.add_option("--start", o.start, "start N,E,ALT in metres (default: the city's south-west intersection at 50 m)");
   app.add_option("--goal", o.goal, "goal N,E,ALT in metres (default: the city's north-east intersection at 50 m)");
   app.add_option("--mode", o.mode, "altitude mode (§III.D)")
-      ->check(CLI::IsMember({"constant-climb", "constant-altitude", "constant-height"}))->capture_default_str();
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const planning::AltitudeMode m : planning::kAltitudeModes) names.emplace_back(planning::to_string(m));
+        return names;
+      }()))
+      ->capture_default_str();
   app.add_option("--turn-radius", p.flight.turn_radius_m, "minimum turn radius, m")->capture_default_str();
   app.add_option("--kappa", p.flight.kappa, "kappa of the corner trajectories, 0 (over the waypoint) to 1 (fillet)")->capture_default_str();
   app.add_option("--max-turn", o.max_turn_deg, "largest heading change at a waypoint, deg (default 114.6)");
@@ -330,9 +335,7 @@ int run_plan(const PlanOptions& o) {
       for (const std::string& n : lw.notes) std::cerr << "mavoid plan: note: " << n << "\n";
 
     planning::PlannerParams params = o.planner;
-    if (o.mode == "constant-climb") params.flight.mode = planning::AltitudeMode::kConstantClimb;
-    else if (o.mode == "constant-height") params.flight.mode = planning::AltitudeMode::kConstantHeight;
-    else params.flight.mode = planning::AltitudeMode::kConstantAltitude;
+    params.flight.mode = planning::altitude_mode_from_name(o.mode).value();  // the option took only a mode's name
     if (o.max_turn_deg) params.flight.max_turn_rad = deg_to_rad(*o.max_turn_deg);
     if (o.max_climb_deg) params.flight.max_climb_rad = deg_to_rad(*o.max_climb_deg);
     if (o.max_descent_deg) params.flight.max_descent_rad = deg_to_rad(*o.max_descent_deg);

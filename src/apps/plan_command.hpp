@@ -26,7 +26,7 @@ struct PlanOptions {
   WorldOptions world;
   std::string start;  // N,E,ALT
   std::string goal;
-  std::string mode = "constant-altitude";
+  std::string mode = planning::to_string(planning::AltitudeMode::kConstantAltitude);
   // Unset: the planner's defaults. Set: used as given (0 is a value, not "the default").
   std::optional<double> max_turn_deg;
   std::optional<double> max_climb_deg;

@@ -473,7 +473,7 @@ TEST(ScenarioErrors, WrongTypeNamesFileAndField) {
             "test.yaml: mission.waypoints[1][2]: expected a finite number, got .nan");
   EXPECT_EQ(error_of(kMinimal + "aircraft: {model: 3dof}\n"), "test.yaml: aircraft.model = '3dof' is not one of: 6dof, guidance");
   EXPECT_EQ(error_of("world: {city: {}}\nmission: {waypoints: [[0, 0, 50], [1, 0, 5]], mode: level}\n"),
-            "test.yaml: mission.mode = 'level' is not one of: constant-altitude, constant-climb, constant-height");
+            "test.yaml: mission.mode = 'level' is not one of: constant-climb, constant-altitude, constant-height");
 }
 
 TEST(ScenarioErrors, OutOfRangeNamesFileFieldValueAndRange) {

@@ -31,7 +31,7 @@ ojson points_json(const std::vector<Vec3>& pts) {
 }
 
 void add_flight(ojson& o, const planning::FlightConstraints& c) {
-  o["mode"] = mode_name(c.mode);
+  o["mode"] = planning::to_string(c.mode);
   o["turn_radius_m"] = c.turn_radius_m;
   o["kappa"] = c.kappa;
   o["max_turn_rad"] = c.max_turn_rad;
@@ -57,15 +57,6 @@ const char* status_name(planning::PlanStatus status) {
     case planning::PlanStatus::kStartInvalid: return "start-invalid";
     case planning::PlanStatus::kGoalInvalid: return "goal-invalid";
     case planning::PlanStatus::kInvalidParameters: return "invalid-parameters";
-  }
-  return "unknown";
-}
-
-const char* mode_name(planning::AltitudeMode mode) {
-  switch (mode) {
-    case planning::AltitudeMode::kConstantClimb: return "constant-climb";
-    case planning::AltitudeMode::kConstantAltitude: return "constant-altitude";
-    case planning::AltitudeMode::kConstantHeight: return "constant-height";
   }
   return "unknown";
 }
@@ -198,10 +189,9 @@ PathRead parse_path_json(const std::string& text, const std::string& label) {
     }
     if (f.contains("mode")) {
       const std::string mode = f["mode"].is_string() ? f["mode"].get<std::string>() : "";
-      if (mode == mode_name(planning::AltitudeMode::kConstantClimb)) c.mode = planning::AltitudeMode::kConstantClimb;
-      else if (mode == mode_name(planning::AltitudeMode::kConstantHeight)) c.mode = planning::AltitudeMode::kConstantHeight;
-      else if (mode == mode_name(planning::AltitudeMode::kConstantAltitude)) c.mode = planning::AltitudeMode::kConstantAltitude;
-      else return fail(fmt::format("{}.mode: '{}' is not an altitude mode", section, mode));
+      const std::optional<planning::AltitudeMode> m = planning::altitude_mode_from_name(mode);
+      if (!m) return fail(fmt::format("{}.mode: '{}' is not an altitude mode ({})", section, mode, planning::altitude_mode_names()));
+      c.mode = *m;
     }
     if (std::string why = planning::validate(c); !why.empty()) return fail(std::string(section) + ": " + why);
   }

@@ -498,10 +498,8 @@ void read_world(const Section& top, const std::string& base_dir, Scenario& sc) {
 
 planning::AltitudeMode read_mode(const YAML::Node& n, const std::string& path) {
   const std::string m = to_text(n, path);
-  if (m == "constant-altitude") return planning::AltitudeMode::kConstantAltitude;
-  if (m == "constant-climb") return planning::AltitudeMode::kConstantClimb;
-  if (m == "constant-height") return planning::AltitudeMode::kConstantHeight;
-  fail(fmt::format("{} = '{}' is not one of: constant-altitude, constant-climb, constant-height", path, m));
+  if (const std::optional<planning::AltitudeMode> mode = planning::altitude_mode_from_name(m)) return *mode;
+  fail(fmt::format("{} = '{}' is not one of: {}", path, m, planning::altitude_mode_names()));
 }
 
 void read_mission(const Section& top, Scenario& sc) {

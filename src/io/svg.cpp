@@ -72,7 +72,7 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
                                       r.tree.size(), r.iterations);
     if (!r.found() && !r.message.empty()) summary += " \u2014 " + r.message;
     out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"summary\">{}</text>\n", margin, ty + 38.0, xml_escape(summary));
-    std::string params = fmt::format("{}", mode_name(flight.mode));
+    std::string params = fmt::format("{}", planning::to_string(flight.mode));
     if (std::isfinite(flight_alt)) params += fmt::format(" at {:.1f} m", flight_alt);
     params += fmt::format(", turn radius {:g} m, \u03ba = {:g}, clearance {:g} m, {} buildings", flight.turn_radius_m,
                           flight.kappa, flight.clearance_m, w.buildings().size());

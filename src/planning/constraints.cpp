@@ -19,6 +19,18 @@ const char* to_string(AltitudeMode mode) {
   return "?";
 }
 
+std::optional<AltitudeMode> altitude_mode_from_name(std::string_view name) {
+  for (const AltitudeMode m : kAltitudeModes)
+    if (name == to_string(m)) return m;
+  return std::nullopt;
+}
+
+std::string altitude_mode_names() {
+  std::string names;
+  for (const AltitudeMode m : kAltitudeModes) names += (names.empty() ? "" : ", ") + std::string(to_string(m));
+  return names;
+}
+
 std::string validate(const FlightConstraints& c) {
   auto bad = [](const char* field, double v, const char* range) {
     return fmt::format("{} = {} is out of range: {}", field, v, range);

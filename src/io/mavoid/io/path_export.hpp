@@ -22,7 +22,6 @@ namespace mavoid::io {
 
 // File-format names of the enums (stable: they are part of the formats below).
 const char* status_name(planning::PlanStatus status);  // "found", "no-path-within-budget", ...
-const char* mode_name(planning::AltitudeMode mode);    // "constant-climb", ...
 
 // {"status", "message", "waypoints": [{"north_m", "east_m", "alt_m"}], "raw_waypoints",
 //  "start", "goal", "parameters": {every PlannerParams and FlightConstraints field},

@@ -3,9 +3,12 @@
 // of the corners, turn and slope limits, clearance, start heading. The planner checks paths
 // against them (constraints.hpp, PathRules); the aircraft's path manager flies its corners with
 // them. Knows nothing of the world.
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "mavoid/geometry/vec.hpp"
 
@@ -19,7 +22,14 @@ enum class AltitudeMode {
   kConstantAltitude,  // every waypoint on the plane altitude_m
   kConstantHeight,    // every waypoint height_agl_m above the terrain; legs follow the terrain
 };
-const char* to_string(AltitudeMode mode);
+const char* to_string(AltitudeMode mode);  // "constant-climb", "constant-altitude", "constant-height"
+// Every mode, in the order their names are listed to a user.
+inline constexpr std::array<AltitudeMode, 3> kAltitudeModes{AltitudeMode::kConstantClimb, AltitudeMode::kConstantAltitude,
+                                                            AltitudeMode::kConstantHeight};
+// The mode a file or an option names, as to_string spells it; none for any other text.
+std::optional<AltitudeMode> altitude_mode_from_name(std::string_view name);
+// "constant-climb, constant-altitude, constant-height", for messages.
+std::string altitude_mode_names();
 
 struct FlightConstraints {
   AltitudeMode mode = AltitudeMode::kConstantAltitude;
