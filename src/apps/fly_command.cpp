@@ -147,9 +147,9 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     sc.airframe = o.airframe;
   }
   if (o.airspeed_mps) {
-    if (!(*o.airspeed_mps > 0.0 && *o.airspeed_mps <= 60.0))
-      throw BadInput{fmt::format("--airspeed {} is out of range (0, 60] m/s", *o.airspeed_mps)};
     s.autopilot.airspeed_mps = *o.airspeed_mps;
+    // The range is the autopilot's own (flight::validate), said with the option's name.
+    if (std::string why = validate(s.autopilot); !why.empty()) throw BadInput{"--airspeed: " + why};
   }
   if (o.max_time_s) {
     // 0 is the simulator's "not set"; given on the command line, it would be a default in disguise.
@@ -196,14 +196,19 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     sc.popups_on_path.push_back(b);
   }
   flight::ReactiveParams& r = s.reactive;
-  const auto reactive_option = [&](const char* name, const std::optional<double>& value, double* field, double hi) {
+  // The ranges are the reactive planner's own (flight::validate), said with the option's name. A
+  // turn radius of 0 there means "the mission's"; given as an option it must be a radius.
+  const auto reactive_option = [&](const char* name, const std::optional<double>& value, double* field) {
     if (!value) return;
-    if (!(*value > 0.0 && *value <= hi)) throw BadInput{fmt::format("{} {} is out of range (0, {}] m", name, *value, hi)};
+    if (!(*value > 0.0)) throw BadInput{fmt::format("{} {} must be a positive length in metres", name, *value)};
     *field = *value;
+    flight::ReactiveParams checked = r;
+    if (checked.avoidance.turn_radius_m == 0.0) checked.avoidance.turn_radius_m = 1.0;  // the mission's, not known yet
+    if (std::string why = validate(checked); !why.empty()) throw BadInput{fmt::format("{}: {}", name, why)};
   };
-  reactive_option("--triangle-length", o.triangle_length_m, &r.avoidance.triangle_length_m, 2000.0);
-  reactive_option("--triangle-width", o.triangle_width_m, &r.avoidance.triangle_width_m, 1000.0);
-  reactive_option("--reactive-turn-radius", o.reactive_turn_radius_m, &r.avoidance.turn_radius_m, 1000.0);
+  reactive_option("--triangle-length", o.triangle_length_m, &r.avoidance.triangle_length_m);
+  reactive_option("--triangle-width", o.triangle_width_m, &r.avoidance.triangle_width_m);
+  reactive_option("--reactive-turn-radius", o.reactive_turn_radius_m, &r.avoidance.turn_radius_m);
   if (o.no_reactive) r.avoid = false;
   if (o.no_replan) r.replan.enabled = false;
   if (o.no_escape) r.escape = false;
