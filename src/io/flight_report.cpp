@@ -40,29 +40,10 @@ std::string dump(const ojson& j) { return j.dump(-1, ' ', false, ojson::error_ha
 }  // namespace
 
 // The simulator's own names, so that the files and its messages agree.
-const char* event_name(sim::EventKind kind) { return sim::to_string(kind); }
-
-const char* sim_status_name(sim::SimStatus status) {
-  switch (status) {
-    case sim::SimStatus::kOk: return "ok";
-    case sim::SimStatus::kBadInput: return "bad-input";
-    case sim::SimStatus::kTrimFailed: return "trim-failed";
-  }
-  return "unknown";
-}
-
-const char* path_kind_name(flight::PathKind kind) {
-  switch (kind) {
-    case flight::PathKind::kLine: return "line";
-    case flight::PathKind::kOrbit: return "orbit";
-  }
-  return "unknown";
-}
-
 FlightInfo flight_info(const Scenario& s, const std::vector<Vec3>& waypoints) {
   FlightInfo i;
   i.scenario = s.name;
-  i.model = model_name(s.sim.model);
+  i.model = aircraft::to_string(s.sim.model);
   i.seed = s.seed;
   i.airspeed_mps = s.sim.autopilot.airspeed_mps;
   i.wind_steady_ned_mps = s.sim.wind.steady_ned_mps;
@@ -89,7 +70,7 @@ std::string telemetry_csv(const sim::FlightResult& r) {
       cell(out, values[k], decimals[k]);
       out += ',';
     }
-    out += fmt::format("{},{},", s.active_waypoint, path_kind_name(s.path_kind));
+    out += fmt::format("{},{},", s.active_waypoint, flight::to_string(s.path_kind));
     cell(out, s.clearance_m, 3);
     out += ',';
     cell(out, s.terrain_height_m, 3);
@@ -202,7 +183,7 @@ std::string events_jsonl(const sim::FlightResult& r) {
   for (const sim::Event& e : r.events) {
     ojson o;
     o["t_s"] = number(e.t_s);
-    o["event"] = event_name(e.kind);
+    o["event"] = sim::to_string(e.kind);
     o["north_m"] = number(e.position_ned_m.x());
     o["east_m"] = number(e.position_ned_m.y());
     o["alt_m"] = number(-e.position_ned_m.z());
@@ -229,7 +210,7 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["dt_s"] = number(info.dt_s);
   o["planned_path_length_m"] = number(info.planned_path_length_m);
   o["waypoint_count"] = info.waypoint_count;
-  o["status"] = sim_status_name(r.status);
+  o["status"] = sim::to_string(r.status);
   o["message"] = r.message;
   o["completed"] = s.completed;
   o["end_reason"] = s.end_reason;

@@ -64,7 +64,7 @@ std::vector<std::size_t> decimated(std::size_t n, std::size_t max_points) {
 std::string flight_summary_text(const sim::FlightResult& r, std::size_t waypoint_count) {
   const sim::FlightSummary& s = r.summary;
   if (r.status != sim::SimStatus::kOk)
-    return fmt::format("{}{}", sim_status_name(r.status), r.message.empty() ? "" : ": " + r.message);
+    return fmt::format("{}{}", sim::to_string(r.status), r.message.empty() ? "" : ": " + r.message);
   std::string text;
   if (s.collided) {
     text = "COLLISION";

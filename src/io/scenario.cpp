@@ -913,14 +913,6 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file_label, co
 
 }  // namespace
 
-const char* model_name(aircraft::ModelKind kind) {
-  switch (kind) {
-    case aircraft::ModelKind::kSixDof: return "6dof";
-    case aircraft::ModelKind::kGuidance: return "guidance";
-  }
-  return "unknown";
-}
-
 ScenarioLoad parse_scenario(const std::string& yaml_text, const std::string& file_label, const std::string& base_dir) {
   ScenarioLoad out;
   try {

@@ -44,6 +44,15 @@ const char* to_string(EventKind kind) {
   return "?";
 }
 
+const char* to_string(SimStatus status) {
+  switch (status) {
+    case SimStatus::kOk: return "ok";
+    case SimStatus::kBadInput: return "bad-input";
+    case SimStatus::kTrimFailed: return "trim-failed";
+  }
+  return "?";
+}
+
 std::string validate(const SimParams& p) {
   if (!(std::isfinite(p.dt_s) && p.dt_s > 0.0 && p.dt_s <= 0.1))
     return fmt::format("sim.dt_s = {} is out of range (0, 0.1]", p.dt_s);

@@ -35,11 +35,9 @@ struct FlightInfo {
 // The setup of a scenario flown along these waypoints.
 FlightInfo flight_info(const Scenario& scenario, const std::vector<Vec3>& waypoints);
 
-// File-format names (stable: part of the formats below).
-const char* event_name(sim::EventKind kind);       // sim::to_string: "start", "waypoint", "piece",
-                                                    // "collision", "finished", "timeout"
-const char* sim_status_name(sim::SimStatus status); // "ok", "bad-input", "trim-failed"
-const char* path_kind_name(flight::PathKind kind); // "line", "orbit"
+// The names in the formats below are the enums' own to_string (sim::to_string of an event kind
+// or a status, flight::to_string of a path kind, aircraft::to_string of a model): stable, part
+// of the formats.
 
 // Header
 //   t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,

@@ -153,6 +153,5 @@ AirframeLoad load_airframe(const std::string& path);
 AirframeLoad builtin_or_file_airframe(const std::string& name_or_path);
 
 // File-format names (stable: part of the formats).
-const char* model_name(aircraft::ModelKind kind);  // "6dof", "guidance"
 
 }  // namespace mavoid::io

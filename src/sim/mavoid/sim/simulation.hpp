@@ -201,6 +201,7 @@ struct FlightSummary {
 };
 
 enum class SimStatus { kOk, kBadInput, kTrimFailed };
+const char* to_string(SimStatus status);  // "ok", "bad-input", "trim-failed"
 
 struct FlightResult {
   SimStatus status = SimStatus::kOk;
