@@ -484,12 +484,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     } else {
       Vec3 start, goal;
       if (sc.start) start = *sc.start;
-      else if (lw.generator) start = geometry::ned_from(0, 0, 50);
+      else if (lw.generator) start = world::city_default_start(*lw.generator);
       else throw BadInput{"--start is required unless the world is a generated city"};
       if (sc.goal) goal = *sc.goal;
       else if (lw.generator) {
-        const double far = lw.generator->blocks_per_side * world::city_pitch_m(*lw.generator);
-        goal = geometry::ned_from(far, far, 50);
+        goal = world::city_default_goal(*lw.generator);
       } else {
         throw BadInput{"--goal is required unless the world is a generated city"};
       }

@@ -355,15 +355,14 @@ int run_plan(const PlanOptions& o) {
     if (!o.start.empty()) {
       start = parse_point(o.start, "--start");
     } else if (lw.generator) {
-      start = geometry::ned_from(0, 0, 50);
+      start = world::city_default_start(*lw.generator);
     } else {
       throw BadInput{"--start is required unless the world is a generated city"};
     }
     if (!o.goal.empty()) {
       goal = parse_point(o.goal, "--goal");
     } else if (lw.generator) {
-      const double far = lw.generator->blocks_per_side * world::city_pitch_m(*lw.generator);
-      goal = geometry::ned_from(far, far, 50);
+      goal = world::city_default_goal(*lw.generator);
     } else {
       throw BadInput{"--goal is required unless the world is a generated city"};
     }

@@ -34,4 +34,14 @@ World generate_city(const CityParams& params);
 // City pitch: distance between neighbouring intersection centres.
 inline double city_pitch_m(const CityParams& p) { return p.street_width_m + p.building_width_m; }
 
+// The paper's mission through a generated city (§VI.B, "corner to corner"): from the centre of
+// the south-west intersection to the north-east one, at 50 m. `mavoid plan` and `mavoid fly`
+// fly it when no start or goal is given.
+inline constexpr double kCityMissionAltitudeM = 50.0;
+inline Vec3 city_default_start(const CityParams& /*p*/) { return geometry::ned_from(0.0, 0.0, kCityMissionAltitudeM); }
+inline Vec3 city_default_goal(const CityParams& p) {
+  const double far = p.blocks_per_side * city_pitch_m(p);
+  return geometry::ned_from(far, far, kCityMissionAltitudeM);
+}
+
 }  // namespace mavoid::world
