@@ -71,6 +71,7 @@ const char* to_string(FlightMode mode) {
 
 std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
                                     const planning::FlightConstraints& flight) {
+  if (std::string why = planning::validate(flight); !why.empty()) return why;
   if (flight.mode == planning::AltitudeMode::kConstantHeight && !(flight.height_agl_m > 0.0))
     return "constant-height flight needs a positive height above ground";
   if (in_flight()) {
@@ -96,6 +97,7 @@ std::string Autopilot::load_mission(const std::vector<Vec3>& waypoints,
   status_.mission_version = before.mission_version + 1;
   status_.armed = before.armed;
   status_.mission_items = waypoints.size();
+  status_.altitude_cmd_m = geometry::altitude_of(waypoints.front());  // until the first step commands one
   course_integral_ = altitude_integral_ = throttle_integral_ = yaw_rate_lowpass_ = 0.0;
   mission_waypoints_ = waypoints;
   loaded_mission_ = waypoints;
@@ -111,8 +113,22 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
   waypoints.front() = {e.position_ned_m.x(), e.position_ned_m.y(), waypoints[1].z()};
   const double course = e.course_rad();
   PathManager fresh;
-  const bool first_leg_clear = !map_ || map_->segment_free(waypoints[0], waypoints[1], flight.clearance_m);
-  if (!first_leg_clear || !fresh.load(waypoints, flight.turn_radius_m, flight.kappa, course).empty()) {
+  // Straight means every piece from the aircraft up to and round waypoint 1 clear of the map:
+  // the turn onto the leg from the course flown, the leg and the corner there (the corners
+  // beyond are the ground's plan).
+  const auto first_pieces_clear = [&] {
+    if (!map_) return true;
+    for (const ManagedPiece& piece : fresh.pieces()) {
+      if (piece.leg > 1) break;
+      const auto span = world::AltitudeSpan::linear_from(piece.start_alt_m, piece.end_alt_m);
+      const bool terrain = flight.mode != planning::AltitudeMode::kConstantHeight;
+      const auto hit = piece.is_arc ? map_->arc_obstruction(piece.arc, span, flight.clearance_m, terrain)
+                                    : map_->segment_obstruction(piece.segment, span, flight.clearance_m, terrain);
+      if (hit) return false;
+    }
+    return true;
+  };
+  if (!fresh.load(waypoints, flight.turn_radius_m, flight.kappa, course).empty() || !first_pieces_clear()) {
     // Not straight from here (behind the aircraft, or across the map): planned as a replan in
     // flight, round the map and what the laser has stored, or over open ground with no map.
     world::World open_ground;
@@ -138,10 +154,10 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
     rq.flight = flight;
     const reactive::PointMemory none(1);
     const ReplanResult r = planner.replan(rq, reactive_ ? reactive_->memory() : none);
-    if (!r.found()) return fmt::format("no way from the aircraft to waypoint {}: {}", items[1], r.message);
+    const std::string target = mode == FlightMode::kReturn ? std::string("home") : fmt::format("mission item {}", items[1]);
+    if (!r.found()) return fmt::format("no way from the aircraft to {}: {}", target, r.message);
     if (!fresh.load(r.waypoints, flight.turn_radius_m, flight.kappa, course).empty())
-      return fmt::format("no way from the aircraft to waypoint {} at the turn radius {:.0f} m", items[1],
-                         flight.turn_radius_m);
+      return fmt::format("no way from the aircraft to {} at the turn radius {:.0f} m", target, flight.turn_radius_m);
     // The plan's own points lead to the waypoint it rejoins; the rest are the mission's.
     const std::size_t tail = waypoints.size() - r.rejoin_waypoint;
     std::vector<std::size_t> planned_items(r.waypoints.size(), items[r.rejoin_waypoint]);
@@ -157,6 +173,10 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
   status_.mode = mode;
   status_.paused = false;
   status_.finished = false;
+  if (mode == FlightMode::kAuto) status_.mission_item = item_of_flown_[1];
+  // The triangle side flown round an obstacle belonged to the path left; the new one is
+  // judged afresh at the next return.
+  if (reactive_) reactive_->drop_avoidance();
   return {};
 }
 
@@ -192,19 +212,30 @@ std::string Autopilot::start_circle() {
     c.orbit_direction = direction;
     return c;
   };
+  // Clear of the map by the mission's clearance, and of the laser's stored hits (obstacles the
+  // map does not hold) by half the triangles' width, as the reactive planner keeps them.
   const auto clear = [&](const FollowPath& c) {
+    if (reactive_) {
+      const double margin = std::max(flight_.clearance_m, 0.5 * reactive_->params().avoidance.triangle_width_m);
+      const reactive::PointMemory& memory = reactive_->memory();
+      for (std::size_t i = 0; i < memory.size(); ++i) {
+        const reactive::ScanPoint& q = memory[i];
+        if (q.hit && std::abs((q.position_ned_m.head<2>() - c.center_ne_m).norm() - radius) < margin) return false;
+      }
+    }
     if (!map_) return true;
     geometry::Arc2 whole{c.center_ne_m, radius, 0.0, 2.0 * geometry::kPi};
     return !map_->arc_obstruction(whole, world::AltitudeSpan::within(altitude, altitude), flight_.clearance_m, false)
                 .has_value();
   };
   circle_ = circle_for(1);
-  status_.circle_clear_of_map = clear(circle_);
-  if (!status_.circle_clear_of_map && clear(circle_for(-1))) {
+  status_.circle_clear = clear(circle_);
+  if (!status_.circle_clear && clear(circle_for(-1))) {
     circle_ = circle_for(-1);
-    status_.circle_clear_of_map = true;
+    status_.circle_clear = true;
   }
   circle_altitude_m_ = altitude;
+  if (reactive_) reactive_->drop_avoidance();  // its side was round the path left
   return {};
 }
 
@@ -212,7 +243,7 @@ std::string Autopilot::set_mode(FlightMode mode) {
   if (!in_flight()) return "the aircraft's position is not known yet";
   switch (mode) {
     case FlightMode::kAuto: {
-      if (status_.mode == FlightMode::kAuto) return {};
+      if (status_.mode == FlightMode::kAuto) return status_.paused ? resume() : std::string();
       // Back to the mission at the item it was flying towards when it left it.
       const std::size_t item = std::clamp<std::size_t>(status_.mission_item, 1, loaded_mission_.size() - 1);
       return fly_mission_from(item);

@@ -72,6 +72,20 @@ planning::FlightConstraints constraints() {
   return f;
 }
 
+world::Building block(double n0, double n1, double e0, double e1) {
+  world::Building b;
+  b.footprint = geometry::make_rectangle({n0, e0}, {n1, e1});
+  b.top_alt_m = 100.0;
+  return b;
+}
+
+world::World map_with(std::vector<world::Building> buildings) {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-1000, -1000});
+  bounds.horizontal.extend(Vec2{4000, 4000});
+  return world::World(bounds, world::Terrain::flat(), std::move(buildings));
+}
+
 // Feeds readings [from, to) of the log; returns the last commands.
 vehicle::ActuatorCommands play(Autopilot& ap, const std::vector<vehicle::SensorReadings>& log, std::size_t from,
                                std::size_t to) {
@@ -107,15 +121,20 @@ TEST(FlightComputer, FliesTheMissionAndTakesAReplacementInFlightFromWhereItIs) {
   EXPECT_NEAR(ap.status().course_cmd_rad, 0.0, 0.05);
   const std::uint32_t version = ap.status().mission_version;
 
-  // A refused mission changes nothing.
+  // A refused mission changes nothing: too short, or under constraints out of range.
   EXPECT_NE(ap.load_mission({{0, 0, -kAlt}}, constraints()), "");
+  planning::FlightConstraints bad = constraints();
+  bad.kappa = 1.5;
+  EXPECT_NE(ap.load_mission(kNorthThenEast, bad), "");
   EXPECT_EQ(ap.status().mission_version, version);
+  EXPECT_EQ(ap.status().mission_items, 3u);
 
   // A new mission to the west: flown from the aircraft's position, turning left onto it.
-  const std::vector<Vec3> west{{0, 0, -kAlt}, {100, -2000, -kAlt}, {-500, -2500, -kAlt}};
+  const std::vector<Vec3> west{{0, 0, -kAlt}, {100, -2000, -kAlt}, {-500, -2500, -kAlt}, {-2000, -2500, -kAlt}};
   ASSERT_EQ(ap.load_mission(west, constraints()), "");
   EXPECT_EQ(ap.status().mission_version, version + 1);
-  EXPECT_EQ(ap.status().mission_items, 3u);
+  EXPECT_EQ(ap.status().mission_items, 4u);
+  EXPECT_EQ(ap.status().mission_item, 1u) << "the new mission's, at once";
   EXPECT_NEAR(ap.mission_waypoints().front().x(), 100.0, 1.0);  // where the aircraft was
   EXPECT_EQ(ap.mission_waypoints()[1], west[1]);
   const vehicle::ActuatorCommands c = play(ap, log, 500, 520);
@@ -151,6 +170,50 @@ TEST(FlightComputer, LoiterCirclesThroughWhereItWasAndAutoGoesBackToTheSameItem)
   EXPECT_FALSE(ap.status().circling);
   EXPECT_EQ(ap.status().mission_item, 1u);
   EXPECT_EQ(ap.mission_waypoints().back(), kNorthThenEast.back());
+}
+
+TEST(FlightComputer, LeavingTheMissionAndComingBackKeepsTheItemItLeft) {
+  Autopilot ap(AutopilotParams{}, hand_gains());
+  ASSERT_EQ(ap.arm(true), "");
+  const auto log = recorded_flight_north(30.0);
+  ASSERT_EQ(ap.load_mission(kNorthThenEast, constraints()), "");
+  play(ap, log, 0, 300);
+  ASSERT_EQ(ap.set_current_item(2), "");
+  play(ap, log, 300, 400);
+  ASSERT_EQ(ap.status().mission_item, 2u);
+  for (const FlightMode away : {FlightMode::kLoiter, FlightMode::kReturn}) {
+    ASSERT_EQ(ap.set_mode(away), "") << to_string(away);
+    play(ap, log, 400, 500);
+    EXPECT_EQ(ap.status().mission_item, 2u) << to_string(away);
+    ASSERT_EQ(ap.set_mode(FlightMode::kAuto), "");
+    EXPECT_EQ(ap.status().mission_item, 2u) << to_string(away);
+    EXPECT_EQ(ap.mission_waypoints().back(), kNorthThenEast[2]);
+  }
+  // Auto asked while paused resumes.
+  ASSERT_EQ(ap.pause(), "");
+  ASSERT_EQ(ap.set_mode(FlightMode::kAuto), "");
+  EXPECT_FALSE(ap.status().paused);
+}
+
+TEST(FlightComputer, ATurnOntoAClearLegThatCrossesABlockIsPlannedRoundIt) {
+  // The leg east from the aircraft (north 100) is clear, but the turn onto it from its course
+  // north cuts through a block inside the corner.
+  const world::World map = map_with({block(60, 85, 15, 35)});
+  Autopilot ap(AutopilotParams{}, hand_gains());
+  ap.set_map(&map);
+  ASSERT_EQ(ap.arm(true), "");
+  const auto log = recorded_flight_north(20.0);
+  const std::vector<Vec3> mission{{0, 0, -kAlt}, {3000, 0, -kAlt}, {100, 2000, -kAlt}};
+  ASSERT_EQ(ap.load_mission(mission, constraints()), "");
+  play(ap, log, 0, 500);
+  ASSERT_EQ(ap.set_current_item(2), "");
+  EXPECT_GT(ap.mission_waypoints().size(), 2u) << "not the straight turn";
+  for (const ManagedPiece& piece : ap.manager().pieces()) {
+    const auto span = world::AltitudeSpan::linear_from(piece.start_alt_m, piece.end_alt_m);
+    EXPECT_FALSE(piece.is_arc ? map.arc_obstruction(piece.arc, span, constraints().clearance_m)
+                              : map.segment_obstruction(piece.segment, span, constraints().clearance_m));
+  }
+  EXPECT_EQ(ap.status().mission_item, 2u);
 }
 
 TEST(FlightComputer, PauseCirclesAndResumeGoesOnFromTheSameItem) {
@@ -191,20 +254,6 @@ TEST(FlightComputer, SetCurrentItemFliesFromHereToThatItemAndRefusesOneOutOfRang
   EXPECT_EQ(ap.mission_waypoints().back(), kNorthThenEast[2]);
 }
 
-world::Building block(double n0, double n1, double e0, double e1) {
-  world::Building b;
-  b.footprint = geometry::make_rectangle({n0, e0}, {n1, e1});
-  b.top_alt_m = 100.0;
-  return b;
-}
-
-world::World map_with(std::vector<world::Building> buildings) {
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-1000, -1000});
-  bounds.horizontal.extend(Vec2{4000, 4000});
-  return world::World(bounds, world::Terrain::flat(), std::move(buildings));
-}
-
 TEST(FlightComputer, LoiterTurnsToTheSideWhoseCircleIsClearOfTheMap) {
   // A block east of the aircraft, where its right-hand circle would go.
   const world::World map = map_with({block(0, 400, 60, 300)});
@@ -216,7 +265,7 @@ TEST(FlightComputer, LoiterTurnsToTheSideWhoseCircleIsClearOfTheMap) {
   play(ap, log, 0, 500);  // at north 100
   ASSERT_EQ(ap.set_mode(FlightMode::kLoiter), "");
   const vehicle::ActuatorCommands c = play(ap, log, 500, 550);
-  EXPECT_TRUE(ap.status().circle_clear_of_map);
+  EXPECT_TRUE(ap.status().circle_clear);
   EXPECT_LT(c.roll_cmd_rad, -0.1) << "left: the right-hand circle meets the block";
 }
 
@@ -246,7 +295,7 @@ TEST(FlightComputer, ReturnFliesHomeStraightWhenItCanElseTurnsOrGoesRoundTheMap)
     play(ap, log, 500, 520);
     EXPECT_EQ(ap.status().mission_item, 1u) << "the item to go back to";
     // Auto again: the mission's item it left.
-    play(ap, log, 500, 600);
+    play(ap, log, 520, 600);
     ASSERT_EQ(ap.set_mode(FlightMode::kAuto), "");
     EXPECT_EQ(ap.mission_waypoints().back(), kNorthThenEast.back());
   }

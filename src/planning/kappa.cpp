@@ -221,6 +221,8 @@ std::vector<FlownPiece> flown_path(const std::vector<Vec3>& waypoints, double r,
     piece.segment = {cursor, w};
     piece.direction_ne = (w - cursor).normalized();
     piece.leg = i;
+    piece.start_alt_m = geometry::altitude_of(waypoints[i - 1]);
+    piece.end_alt_m = geometry::altitude_of(waypoints[i]);
     pieces.push_back(piece);
     cursor = w;
   }

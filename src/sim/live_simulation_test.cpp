@@ -51,8 +51,8 @@ TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
     // A tower on the new mission's first leg, 60 % of the way along from the aircraft.
     const Vec2 from = sim.autopilot().mission_waypoints().front().head<2>();
     const Vec2 at = from + 0.6 * (second[1].head<2>() - from);
-    ASSERT_EQ(sim.add_popup({at, 20, 20, 80, ""}), "") << what;
     EXPECT_NE(sim.add_popup({at, -5, 20, 80, ""}), "") << "a bad box is refused";
+    ASSERT_EQ(sim.add_popup({at, 20, 20, 80, ""}), "") << what;
 
     bool reached_end = false;
     double circling_s = 0.0;
@@ -73,6 +73,12 @@ TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
     for (const LaserRecord& l : r.laser)
       if (l.hit && l.seen_as == flight::ReturnKind::kObstacle && (l.end_ned_m.head<2>() - at).norm() < 16.0) ++on_popup;
     EXPECT_GT(on_popup, 2u) << what;
+    // Each laser event points at its kept record.
+    for (const Event& e : r.events)
+      if (e.kind == EventKind::kLaserShot) {
+        ASSERT_LT(e.record, r.laser.size());
+        EXPECT_EQ(e.position_ned_m, r.laser[e.record].end_ned_m);
+      }
     // It went the new mission's way: past the second waypoint's east.
     double max_east = 0.0;
     for (const TelemetrySample& s : r.telemetry) max_east = std::max(max_east, s.position_ned_m.y());
@@ -80,6 +86,30 @@ TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
     // The truth the flight was judged in holds the pop-up: the aircraft kept clear of it.
     EXPECT_GT(r.summary.min_clearance_m, 2.0) << what;
   }
+}
+
+// Circling on command is not a tracking error: the mission's pieces wait while the aircraft
+// loiters, and the plan is held once it is back on them.
+TEST(LiveSimulation, ALoiterOnCommandIsNotCountedAgainstTheTrackingOfThePlan) {
+  const world::World field = open_field();
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 40), ned_from(1500, 0, 40)};
+  m.flight.turn_radius_m = 40.0;
+  SimParams p = live_params(aircraft::ModelKind::kGuidance);
+  p.end_with_mission = true;
+  p.max_time_s = 0.0;
+  Simulation sim(field, m, p);
+  ASSERT_EQ(sim.init(), "");
+  for (int i = 0; i < 1000; ++i) ASSERT_TRUE(sim.step());
+  ASSERT_EQ(sim.flight_computer().set_mode(flight::FlightMode::kLoiter), "");
+  for (int i = 0; i < 3000; ++i) ASSERT_TRUE(sim.step());  // 30 s on the circle
+  EXPECT_TRUE(sim.autopilot().status().circling);
+  ASSERT_EQ(sim.flight_computer().set_mode(flight::FlightMode::kAuto), "");
+  while (sim.step()) {
+  }
+  const FlightResult& r = sim.result();
+  EXPECT_TRUE(r.summary.completed);
+  EXPECT_TRUE(r.summary.tracking_held) << (r.summary.tracking_exceeded.empty() ? "" : r.summary.tracking_exceeded[0]);
 }
 
 // Whoever subscribes is told what FlightResult would keep, as it happens; with keep_records

@@ -234,8 +234,9 @@ void Simulation::unsubscribe(FlightObserver* observer) {
 }
 
 std::string Simulation::add_popup(PopupBox box) {
-  if (box.id.empty()) box.id = fmt::format("popup {} put in flight", ++popups_added_);
+  if (box.id.empty()) box.id = fmt::format("popup {} put in flight", popups_added_ + 1);
   if (std::string m = validate(std::vector<PopupBox>{box}); !m.empty()) return m;
+  ++popups_added_;
   world::World truth = with_popups(*truth_, {box});
   truth_with_popups_ = std::move(truth);
   truth_ = &*truth_with_popups_;
@@ -316,7 +317,14 @@ bool Simulation::step() {
 
   // Truth tracking error from the kappa-trajectory piece being flown (leaving the mission on
   // purpose is measured apart, in max_avoidance_offset_m).
-  if (!manager.finished() && autopilot_->status().avoiding) {
+  // Away from the mission on command (a circle, the way home) the mission's pieces wait: no
+  // tracking error is measured from them, as none is while avoiding.
+  const flight::AutopilotStatus& st = autopilot_->status();
+  const bool off_mission = st.mode != flight::FlightMode::kAuto || st.paused;
+  if (off_mission) {
+    rejoining_ = true;
+    rejoin_started_t_s_ = t;
+  } else if (!manager.finished() && st.avoiding) {
     summary.max_avoidance_offset_m =
         std::max(summary.max_avoidance_offset_m, manager.distance_to_trajectory_m(s.position_ned_m.head<2>()));
     summary.time_avoiding_s += params_.dt_s;
@@ -386,7 +394,8 @@ bool Simulation::step() {
     record_telemetry(s);
     next_telemetry_s_ += params_.telemetry_period_s;
   }
-  if (manager.finished() && params_.end_with_mission) {
+  // The mission ends past its last waypoint in auto; home reached on return is not its end.
+  if (manager.finished() && params_.end_with_mission && st.mode == flight::FlightMode::kAuto) {
     summary.completed = true;
     summary.waypoints_reached = flown_waypoints_.size() - 1;
     finish("finished", EventKind::kFinished);

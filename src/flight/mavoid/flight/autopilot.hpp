@@ -155,7 +155,9 @@ struct AutopilotStatus {
   std::size_t mission_item = 0;
   std::size_t mission_items = 0;   // the mission as loaded, its waypoints
   bool circling = false;           // on a circle: loiter, pause, over home or past the last waypoint
-  bool circle_clear_of_map = true; // the circle flown keeps the mission's clearance of the map
+  // The circle flown keeps the mission's clearance of the map and half the triangles' width of
+  // the laser's stored hits.
+  bool circle_clear = true;
 };
 
 // The flight computer: the navigation filter, the loops, the path manager and follower and the

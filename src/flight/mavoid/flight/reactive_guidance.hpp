@@ -164,6 +164,12 @@ class ReactiveGuidance {
   void advance(const Vec2& position_ne_m, double lead_m);
 
   [[nodiscard]] bool avoiding() const { return avoiding_; }
+  // The path flown round an obstacle is given up (the flight computer left the mission it was
+  // round: a new mission, a circle); the points stay, and the next return is judged afresh.
+  void drop_avoidance() {
+    avoiding_ = false;
+    escaping_ = false;
+  }
   [[nodiscard]] bool escaping() const { return escaping_; }
   [[nodiscard]] const PathManager& avoidance_path() const { return avoidance_path_; }
   [[nodiscard]] const ReactiveDecision& last_decision() const { return decision_; }

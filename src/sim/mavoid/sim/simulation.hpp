@@ -271,7 +271,10 @@ class Simulation {
   // Moves the result out once done (the summary is final then).
   FlightResult take_result();
   // Observers are told of what happens from then on: subscribed before init, of the start's
-  // event and first telemetry row too. Not owned; each must outlive its subscription.
+  // event and first telemetry row too. Not owned; each must outlive its subscription. Not to
+  // be called from within an observer's callback. An event's `record` indexes
+  // FlightResult::laser or decisions once the step is over (the record is kept after the
+  // event is told).
   void subscribe(FlightObserver* observer);
   void unsubscribe(FlightObserver* observer);
 
