@@ -33,13 +33,26 @@ SimParams live_params(aircraft::ModelKind model) {
   return p;
 }
 
+Mission north_to(double north_m) {
+  Mission m;
+  m.waypoints = {ned_from(0, 0, 40), ned_from(north_m, 0, 40)};
+  m.flight.turn_radius_m = 40.0;
+  return m;
+}
+
+// A flight that ends with its mission, guidance model.
+SimParams to_the_end() {
+  SimParams p = live_params(aircraft::ModelKind::kGuidance);
+  p.end_with_mission = true;
+  p.max_time_s = 0.0;
+  return p;
+}
+
 TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
   const world::World field = open_field();
   for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
     const std::string what = to_string(model);
-    Mission first;
-    first.waypoints = {ned_from(0, 0, 40), ned_from(1500, 0, 40)};
-    first.flight.turn_radius_m = 40.0;
+    const Mission first = north_to(1500);
     Simulation sim(field, first, live_params(model));
     ASSERT_EQ(sim.init(), "") << what;
     for (int i = 0; i < 1000; ++i) ASSERT_TRUE(sim.step()) << what;  // 10 s north
@@ -92,13 +105,7 @@ TEST(LiveSimulation, AMissionUploadedInFlightIsFlownAndAPopUpPutOnItIsAvoided) {
 // loiters, and the plan is held once it is back on them.
 TEST(LiveSimulation, ALoiterOnCommandIsNotCountedAgainstTheTrackingOfThePlan) {
   const world::World field = open_field();
-  Mission m;
-  m.waypoints = {ned_from(0, 0, 40), ned_from(1500, 0, 40)};
-  m.flight.turn_radius_m = 40.0;
-  SimParams p = live_params(aircraft::ModelKind::kGuidance);
-  p.end_with_mission = true;
-  p.max_time_s = 0.0;
-  Simulation sim(field, m, p);
+  Simulation sim(field, north_to(1500), to_the_end());
   ASSERT_EQ(sim.init(), "");
   for (int i = 0; i < 1000; ++i) ASSERT_TRUE(sim.step());
   ASSERT_EQ(sim.flight_computer().set_mode(flight::FlightMode::kLoiter), "");
@@ -138,12 +145,8 @@ struct Recorder final : FlightObserver {
 TEST(LiveSimulation, ObserversAreToldWhatTheResultKeepsAndCanBeAllThereIs) {
   const world::World map = open_field();
   const world::World truth = with_popups(map, {{Vec2{500, 0}, 20, 20, 80, "tower"}});
-  Mission m;
-  m.waypoints = {ned_from(0, 0, 40), ned_from(1200, 0, 40)};
-  m.flight.turn_radius_m = 40.0;
-  SimParams p = live_params(aircraft::ModelKind::kGuidance);
-  p.end_with_mission = true;
-  p.max_time_s = 0.0;
+  const Mission m = north_to(1200);
+  SimParams p = to_the_end();
   const FlightResult kept = fly(truth, m, p, &map);
   ASSERT_EQ(kept.status, SimStatus::kOk) << kept.message;
   ASSERT_GE(kept.summary.avoidances, 1u);
