@@ -198,7 +198,7 @@ std::string Autopilot::set_current_item(std::size_t item) {
   return fly_mission_from(item);
 }
 
-std::string Autopilot::start_circle() {
+void Autopilot::start_circle() {
   const NavigationEstimate& e = nav_.estimate();
   const Vec2 p = e.position_ned_m.head<2>();
   const double radius = flight_.turn_radius_m;
@@ -236,7 +236,6 @@ std::string Autopilot::start_circle() {
   }
   circle_altitude_m_ = altitude;
   if (reactive_) reactive_->drop_avoidance();  // its side was round the path left
-  return {};
 }
 
 std::string Autopilot::set_mode(FlightMode mode) {
@@ -251,7 +250,8 @@ std::string Autopilot::set_mode(FlightMode mode) {
     case FlightMode::kLoiter:
       status_.mode = FlightMode::kLoiter;
       status_.paused = false;
-      return start_circle();
+      start_circle();
+      return {};
     case FlightMode::kReturn: {
       if (!home_ned_m_) return "no home set";
       // Items of the way home count as the mission's item to go back to, which they keep.
@@ -267,7 +267,8 @@ std::string Autopilot::pause() {
   if (!in_flight()) return "the aircraft's position is not known yet";
   if (status_.paused) return {};
   status_.paused = true;
-  return start_circle();
+  start_circle();
+  return {};
 }
 
 std::string Autopilot::resume() {

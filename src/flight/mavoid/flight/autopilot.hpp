@@ -234,7 +234,7 @@ class Autopilot {
   }
   // The circle at the turn radius through the aircraft's position, on its course, turning to
   // the side clear of the map (right when both are, or neither).
-  std::string start_circle();
+  void start_circle();
   // Flies waypoints[first_item..] of the loaded mission from where the aircraft is.
   std::string fly_mission_from(std::size_t first_item);
   // Flies waypoints (whose first is replaced by the aircraft's position) from here on its
