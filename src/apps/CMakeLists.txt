@@ -2,7 +2,7 @@
 add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp
   popup_campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_apps PUBLIC mavoid_io CLI11::CLI11 PRIVATE fmt::fmt)
+target_link_libraries(mavoid_apps PUBLIC mavoid_report CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid main.cpp)

@@ -16,9 +16,10 @@
 
 #include "cli_support.hpp"
 #include "parallel_runs.hpp"
-#include "mavoid/io/campaign_report.hpp"
 #include "mavoid/io/scenario.hpp"
+#include "mavoid/report/rate_plot.hpp"
 #include "mavoid/sim/city_campaign.hpp"
+#include "mavoid/sim/statistics.hpp"
 #include "mavoid/sim/theorem_campaign.hpp"
 
 namespace mavoid::apps {
@@ -133,12 +134,12 @@ int run_campaign(const CampaignOptions& o) {
     std::string rates_text =
         "condition,ratio,flights,collisions,rate,ci_low,ci_high,flights_beyond_length,collisions_beyond_length,"
         "rate_beyond_length,ci_low_beyond_length,ci_high_beyond_length\n";
-    std::vector<io::RateSeries> series;
+    std::vector<report::RateSeries> series;
     for (const TheoremCondition condition : conditions) {
-      io::RateSeries all{fmt::format("{}: all flights", sim::to_string(condition)), {}};
-      io::RateSeries held{fmt::format("{}: begun >= L away", sim::to_string(condition)), {}};
+      report::RateSeries all{fmt::format("{}: all flights", sim::to_string(condition)), {}};
+      report::RateSeries held{fmt::format("{}: begun >= L away", sim::to_string(condition)), {}};
       for (const double ratio : p.ratios) {
-        io::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
+        report::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
         for (const TheoremOutcome& flight : outcomes) {
           if (flight.c.condition != condition || flight.c.ratio != ratio || !flight.planned) continue;
           ++a.runs;
@@ -148,9 +149,11 @@ int run_campaign(const CampaignOptions& o) {
             h.events += flight.collided ? 1 : 0;
           }
         }
-        for (io::RatePoint* r : {&a, &h}) {
+        for (report::RatePoint* r : {&a, &h}) {
           r->rate = r->runs > 0 ? static_cast<double>(r->events) / static_cast<double>(r->runs) : 0.0;
-          io::wilson_interval(r->events, r->runs, &r->ci_low, &r->ci_high);
+          const sim::RateInterval ci = sim::wilson_interval(r->events, r->runs);
+          r->ci_low = ci.low;
+          r->ci_high = ci.high;
         }
         all.points.push_back(a);
         if (h.runs > 0) held.points.push_back(h);
@@ -191,7 +194,7 @@ int run_campaign(const CampaignOptions& o) {
     doc["wall_time_s"] = wall_s;
     doc["rates"] = rates;
 
-    io::RatePlotOptions plot;
+    report::RatePlotOptions plot;
     plot.title = "Theorem V.1 by experiment: collision rate against triangle_length / r_t";
     plot.subtitle = fmt::format("L = triangle_length; \"begun >= L away\": the avoidance began at least L from the tower "
                                 "(the theorem's assumption 3). {} placements per point, r_t {:.0f} m, triangle_width {:.0f} m, "
@@ -201,13 +204,13 @@ int run_campaign(const CampaignOptions& o) {
     out.write("runs.csv", runs_csv(outcomes, p.turn_radius_m));
     out.write("rates.csv", rates_text);
     out.write("rates.json", doc.dump(2) + "\n");
-    out.write("collision_rate.svg", io::render_rate_plot_svg(series, plot));
+    out.write("collision_rate.svg", report::render_rate_plot_svg(series, plot));
     out.commit();
     if (!o.quiet) {
       std::cout << fmt::format("{} flights in {:.1f} s on {} threads\n", outcomes.size(), wall_s, threads);
-      for (const io::RateSeries& s : series) {
+      for (const report::RateSeries& s : series) {
         std::cout << s.label << ":";
-        for (const io::RatePoint& r : s.points)
+        for (const report::RatePoint& r : s.points)
           std::cout << fmt::format("  {:.1f}: {}/{}", r.x, r.events, r.runs);
         std::cout << "\n";
       }
@@ -259,11 +262,9 @@ std::vector<sim::CityAutopilot> parse_autopilots(const std::string& text) {
   return out;
 }
 
-// The q-quantile of sorted values by the nearest-rank rule (0 for none).
+// The table and summary.json write 0 for a condition with no flight to measure.
 double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return 0.0;
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+  return sorted.empty() ? 0.0 : sim::nearest_rank_quantile(sorted, q);
 }
 
 }  // namespace

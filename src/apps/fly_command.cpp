@@ -14,15 +14,17 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "mavoid/io/flight_report.hpp"
+#include "mavoid/aircraft/wind.hpp"
+#include "mavoid/io/flight_records.hpp"
 #include "mavoid/io/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/io/scenario.hpp"
-#include "mavoid/io/svg.hpp"
 #include "mavoid/io/world_json.hpp"
+#include "mavoid/report/flight_pictures.hpp"
+#include "mavoid/report/plan_svg.hpp"
+#include "mavoid/report/report_page.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
-#include "mavoid/aircraft/wind.hpp"
 #include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::apps {
@@ -525,9 +527,9 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       extra["seed"] = sc.planner_seed;
       extra["scenario"] = sc.name;
       out.write("path.json", io::path_json(*plan, sc.planner, extra));
-      io::SvgOptions svg;
+      report::SvgOptions svg;
       svg.title = fmt::format("mavoid fly: plan {}", planning::to_string(plan->status));
-      out.write("plan.svg", io::render_plan_svg(w, *plan, plan->flight, svg));
+      out.write("plan.svg", report::render_plan_svg(w, *plan, plan->flight, svg));
       if (!plan->found()) {
         const bool written = out.commit(io::RunOutcome::kFailed);
         std::cout << fmt::format("{}: {}\nno flight: nothing to fly\n", planning::to_string(plan->status), plan->message);
@@ -626,7 +628,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     out.write("telemetry.csv", io::telemetry_csv(result));
     out.write("events.jsonl", io::events_jsonl(result));
     out.write("summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    io::GroundTrackOptions track;
+    report::GroundTrackOptions track;
     track.title = fmt::format("mavoid fly: {}", sc.name);
     if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude) {
       track.flight_altitude_m = geometry::altitude_of(mission.waypoints.front());
@@ -634,18 +636,18 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     }
     track.info = info;
     track.popups = sc.popups;
-    out.write("ground_track.svg", io::render_ground_track_svg(w, result, mission.waypoints, track));
-    io::AltitudeProfileOptions profile;
+    out.write("ground_track.svg", report::render_ground_track_svg(w, result, mission.waypoints, track));
+    report::AltitudeProfileOptions profile;
     profile.title = fmt::format("mavoid fly: {} (altitude)", sc.name);
     profile.info = info;
     profile.popups = sc.popups;
-    out.write("altitude_profile.svg", io::render_altitude_profile_svg(w, result, mission.waypoints, profile));
-    io::ReportPage page;
+    out.write("altitude_profile.svg", report::render_altitude_profile_svg(w, result, mission.waypoints, profile));
+    report::ReportPage page;
     page.title = fmt::format("mavoid fly: {}", sc.name);
     page.pictures = {"ground_track.svg", "altitude_profile.svg", plan ? "plan.svg" : ""};
     page.data_files = {"summary.json", "telemetry.csv", "events.jsonl", "path.plan", "world.json"};
     if (plan) page.data_files.push_back("path.json");
-    out.write("report.html", io::report_html(summary, page));
+    out.write("report.html", report::report_html(summary, page));
     out.commit();
 
     if (!o.plan.quiet) {

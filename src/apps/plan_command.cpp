@@ -19,8 +19,8 @@
 #include "mavoid/io/footprints.hpp"
 #include "mavoid/io/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
-#include "mavoid/io/svg.hpp"
 #include "mavoid/io/world_json.hpp"
+#include "mavoid/report/plan_svg.hpp"
 
 namespace mavoid::apps {
 
@@ -384,9 +384,9 @@ int run_plan(const PlanOptions& o) {
     extra["origin"] = {{"lat_deg", origin.lat_deg}, {"lon_deg", origin.lon_deg}, {"alt_m", origin.alt_m}};
     out.write("world.json", io::world_to_json(w, lw.generator));
     out.write("path.json", io::path_json(result, params, extra));
-    io::SvgOptions svg;
+    report::SvgOptions svg;
     svg.title = fmt::format("mavoid plan: {}", planning::to_string(result.status));
-    out.write("plan.svg", io::render_plan_svg(w, result, result.flight, svg));
+    out.write("plan.svg", report::render_plan_svg(w, result, result.flight, svg));
     std::string exported;
     if (result.found()) {
       const io::MissionFiles files = io::mission_files(result.waypoints, result.flight, w.terrain(), frame);

@@ -9,9 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "mavoid/io/campaign_report.hpp"
-#include "mavoid/io/flight_report.hpp"
+#include "mavoid/io/flight_records.hpp"
+#include "mavoid/report/flight_pictures.hpp"
+#include "mavoid/report/rate_plot.hpp"
+#include "mavoid/report/report_page.hpp"
 #include "mavoid/sim/popup_campaign.hpp"
+#include "mavoid/sim/statistics.hpp"
 #include "parallel_runs.hpp"
 
 namespace mavoid::apps {
@@ -57,13 +60,6 @@ std::vector<PopupCondition> parse_popup_conditions(const std::string& text) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string remake_command(const PopupCampaignOptions& o, const sim::PopupOutcome& f) {
   return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g} --conditions {} --out out/popup-case", o.seed, f.city,
                      f.fraction, f.width_m, sim::to_string(f.condition));
@@ -94,7 +90,7 @@ int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& 
       if (!o.quiet) std::cout << fmt::format("{}: not flown: {}\n", name, f.message);
       continue;
     }
-    io::GroundTrackOptions track;
+    report::GroundTrackOptions track;
     track.title = fmt::format("pop-up campaign, seed {}, city {}, tower {:g} m at {:g} of the path: {}", o.seed, f.city, f.width_m,
                               f.fraction, name);
     track.flight_altitude_m = p.altitude_m;
@@ -106,7 +102,7 @@ int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& 
     out.write(name + "-events.jsonl", io::events_jsonl(r));
     out.write(name + "-telemetry.csv", io::telemetry_csv(r));
     out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
-    out.write(name + "-ground_track.svg", io::render_ground_track_svg(drawn, r, r.decisions.empty() || c == PopupCondition::kOracle
+    out.write(name + "-ground_track.svg", report::render_ground_track_svg(drawn, r, r.decisions.empty() || c == PopupCondition::kOracle
                                                                                    ? std::vector<geometry::Vec3>{}
                                                                                    : plan.mission.waypoints,
                                                                       track));
@@ -222,12 +218,12 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                                    remake_command(o, f));
         }
       }
-      double low = 0.0, high = 0.0;
-      io::wilson_interval(round_collisions, round, &low, &high);
+      const sim::RateInterval ci = sim::wilson_interval(round_collisions, round);
+      const double low = ci.low, high = ci.high;
       const double rate = round > 0 ? 100.0 * static_cast<double>(round_collisions) / static_cast<double>(round) : 0.0;
       table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} |\n",
                            sim::to_string(conditions[c]), flown, collisions, tower, collisions - tower, round_collisions, round, rate,
-                           100.0 * low, 100.0 * high, sight_collisions, median(detection), replans, failed, escapes);
+                           100.0 * low, 100.0 * high, sight_collisions, sim::median(detection), replans, failed, escapes);
       groups.push_back({{"condition", sim::to_string(conditions[c])},
                         {"flown", flown},
                         {"collisions", collisions},
@@ -236,7 +232,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                         {"collisions_where_a_way_round_exists", round_collisions},
                         {"rate_where_a_way_round_exists", {{"value", round > 0 ? rate / 100.0 : 0.0}, {"wilson95", {low, high}}}},
                         {"collisions_with_a_way_round_from_first_sight", sight_collisions},
-                        {"first_detection_median_m", std::isfinite(median(detection)) ? median(detection) : -1.0},
+                        {"first_detection_median_m", std::isfinite(sim::median(detection)) ? sim::median(detection) : -1.0},
                         {"replans", replans},
                         {"replans_failed", failed},
                         {"escapes", escapes}});

@@ -14,9 +14,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/io/atomic_file.hpp"
 #include "mavoid/io/path_export.hpp"
-#include "mavoid/io/svg.hpp"
 #include "mavoid/io/world_json.hpp"
 #include "mavoid/planning/kappa.hpp"
 #include "mavoid/world/city.hpp"
@@ -36,6 +36,8 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }
 
 using io::testing::TempDir;
+using fixtures::grid_world;
+using fixtures::turning_plan;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -79,28 +81,6 @@ void expect_same_world(const world::World& a, const world::World& b) {
     ASSERT_EQ(x.footprint.size(), y.footprint.size());
     for (std::size_t k = 0; k < x.footprint.size(); ++k) EXPECT_EQ(x.footprint.vertices[k], y.footprint.vertices[k]);
   }
-}
-
-// A small world with a grid terrain, an origin and an L-shaped building.
-world::World grid_world() {
-  world::HeightGrid g;
-  g.north_of_row0_m = 200.0;
-  g.east_of_col0_m = -100.0;
-  g.spacing_north_m = 100.0;
-  g.spacing_east_m = 50.0;
-  g.rows = 4;
-  g.cols = 7;
-  for (std::size_t i = 0; i < g.rows * g.cols; ++i) g.heights_m.push_back(10.0 + 0.1 * static_cast<double>(i * i) + 1.0 / 3.0);
-  world::WorldBounds b;
-  b.horizontal.extend(Vec2(-100.0, -100.0));
-  b.horizontal.extend(Vec2(200.0, 200.0));
-  b.min_alt_m = 0.0;
-  b.max_alt_m = 400.0;
-  geometry::Polygon2 l_shape{{{0, 0}, {60, 0}, {60, 20}, {20, 20}, {20, 50}, {0, 50}}};
-  std::vector<world::Building> buildings{{l_shape, 12.5, 47.25, "L block"},
-                                         {geometry::make_rectangle({100, 100}, {130, 140}), 15.0, 80.0, "tower"}};
-  return world::World(b, world::Terrain::from_grid(g), std::move(buildings),
-                      world::GeoOrigin{40.2338, -111.6585, 1387.0});
 }
 
 // The JSON of a valid world for the malformed-input cases to break.
@@ -380,26 +360,6 @@ TEST(AtomicFile, FailureReportsAndLeavesNothing) {
 
 namespace {
 
-planning::PlanResult turning_plan() {
-  planning::PlanResult r;
-  r.status = planning::PlanStatus::kFound;
-  r.waypoints = {geometry::ned_from(0, 0, 80), geometry::ned_from(300, 0, 80), geometry::ned_from(300, 400, 80),
-                 geometry::ned_from(600, 400, 90)};
-  r.raw_waypoints = {r.waypoints[0], geometry::ned_from(150, 20, 80), r.waypoints[1], geometry::ned_from(320, 200, 80),
-                     r.waypoints[2], r.waypoints[3]};
-  r.tree = {{r.waypoints[0], -1}, {geometry::ned_from(150, 20, 80), 0}, {geometry::ned_from(100, -80, 80), 0},
-            {r.waypoints[1], 1}};
-  r.iterations = 42;
-  r.first_path_iteration = 40;
-  r.paths_found = 1;
-  r.start = r.waypoints.front();
-  r.goal = r.waypoints.back();
-  r.length_m = planning::path_length_m(r.waypoints);
-  r.flight.turn_radius_m = 50.0;
-  r.flight.altitude_m = 80.0;
-  return r;
-}
-
 const world::GeoOrigin kProvo{40.2338, -111.6585, 1387.0};
 
 }  // namespace
@@ -568,21 +528,6 @@ TEST(Kml, LineStringAndPlacemarks) {
   EXPECT_NE(rel.find(fmt::format(",{:.3f}", 80.0 - ground)), std::string::npos);
 }
 
-// ------------------------------------------------------------------------------ SVG
-
-namespace {
-
-// Centre of an SVG arc from its endpoint form (SVG 1.1 Implementation Notes F.6.5, for
-// rx = ry = r and no rotation).
-Vec2 svg_arc_centre(const Vec2& p1, const Vec2& p2, double r, bool large_arc, bool sweep) {
-  const Vec2 h = 0.5 * (p1 - p2);
-  const double num = std::max(0.0, r * r * r * r - r * r * h.y() * h.y() - r * r * h.x() * h.x());
-  const double den = r * r * h.y() * h.y() + r * r * h.x() * h.x();
-  const double coef = (large_arc != sweep ? 1.0 : -1.0) * std::sqrt(num / den);
-  return Vec2(coef * h.y(), -coef * h.x()) + 0.5 * (p1 + p2);
-}
-
-
 TEST(PathJson, ReadsBackTheWaypointsAndTheFlightUsed) {
   planning::PlanResult r;
   r.status = planning::PlanStatus::kFound;
@@ -638,78 +583,3 @@ TEST(PathJson, ValuesOutOfRangeOrOfTheWrongTypeAreRefusedNotIgnored) {
   EXPECT_EQ(error_with(ok, R"(, "origin": {"lat_deg": 40.2, "lon_deg": -111.6, "alt_m": 1400})"), "");
 }
 
-}  // namespace
-
-TEST(Svg, WellFormedWithArcsAndEscapedIds) {
-  world::CityParams p;
-  p.blocks_per_side = 4;
-  world::World city = world::generate_city(p);
-  std::vector<world::Building> buildings = city.buildings();
-  buildings[0].id = "Smith & Sons <HQ>";
-  for (std::size_t i = 0; i < buildings.size(); ++i) buildings[i].top_alt_m = 100.0 + static_cast<double>(i);
-  buildings[1].top_alt_m = 20.0;  // the one below the 80 m flight altitude
-  const world::World w(city.bounds(), city.terrain(), buildings);
-  const planning::PlanResult r = turning_plan();
-  io::SvgOptions o;
-  o.title = "City \"A\" & friends";
-  const std::string svg = io::render_plan_svg(w, r, r.flight, o);
-  ASSERT_EQ(svg.rfind("<svg", 0), 0u);
-  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
-  EXPECT_EQ(count_of(svg, "<g"), count_of(svg, "</g>"));
-  EXPECT_EQ(count_of(svg, "<svg"), count_of(svg, "</svg>"));
-  EXPECT_EQ(count_of(svg, "<polygon"), count_of(svg, "/polygon>") + count_of(svg, "pointer-events=\"none\"/>"));
-  EXPECT_NE(svg.find("Smith &amp; Sons &lt;HQ&gt;"), std::string::npos);
-  EXPECT_EQ(svg.find("Smith & Sons"), std::string::npos);
-  EXPECT_NE(svg.find("City &quot;A&quot; &amp; friends"), std::string::npos);
-  EXPECT_NE(svg.find("below flight altitude (1)"), std::string::npos);
-  EXPECT_NE(svg.find("id=\"tree\""), std::string::npos);
-  EXPECT_NE(svg.find("id=\"raw-path\""), std::string::npos);
-  EXPECT_NE(svg.find("scale-bar"), std::string::npos);
-  EXPECT_NE(svg.find("north-arrow"), std::string::npos);
-  EXPECT_EQ(svg.find("nan"), std::string::npos);
-
-  // The flown path turns right (north, then east): its first arc's centre lies east of the
-  // arc's start, i.e. at larger screen x. A wrong sweep flag puts it on the other side.
-  const std::size_t d0 = svg.find(" d=\"", svg.find("id=\"flown\""));
-  ASSERT_NE(d0, std::string::npos);
-  std::istringstream d(svg.substr(d0 + 4, svg.find('"', d0 + 4) - d0 - 4));
-  std::string cmd;
-  Vec2 pen(0, 0);
-  bool found_arc = false;
-  while (d >> cmd) {
-    if (cmd == "M" || cmd == "L") {
-      d >> pen.x() >> pen.y();
-    } else if (cmd == "A") {
-      double rx = 0, ry = 0, rot = 0;
-      int large = 0, sweep = 0;
-      Vec2 end;
-      d >> rx >> ry >> rot >> large >> sweep >> end.x() >> end.y();
-      EXPECT_EQ(rx, ry);
-      const Vec2 c = svg_arc_centre(pen, end, rx, large != 0, sweep != 0);
-      EXPECT_GT(c.x() - pen.x(), 0.9 * rx) << "arc centre on the wrong side";
-      EXPECT_NEAR(c.y(), pen.y(), 0.5);
-      found_arc = true;
-      break;
-    }
-  }
-  EXPECT_TRUE(found_arc);
-}
-
-TEST(Svg, GridTerrainAndDegenerateInputs) {
-  const world::World w = grid_world();
-  planning::PlanResult r = turning_plan();
-  r.flight.mode = planning::AltitudeMode::kConstantClimb;
-  const std::string svg = io::render_plan_svg(w, r, r.flight, {});
-  EXPECT_EQ(count_of(svg, "<g"), count_of(svg, "</g>"));
-  EXPECT_NE(svg.find("id=\"terrain\""), std::string::npos);
-  EXPECT_NE(svg.find("terrain height (m)"), std::string::npos);
-  EXPECT_EQ(svg.find("below flight altitude"), std::string::npos);
-
-  // An empty world and a failed plan with NaNs still give a picture.
-  planning::PlanResult failed;
-  failed.start = Vec3(std::nan(""), 0, 0);
-  failed.waypoints = {Vec3(std::nan(""), 1, 2), Vec3(3, 4, 5)};
-  const std::string empty = io::render_plan_svg(world::World(), failed, planning::FlightConstraints{}, {});
-  EXPECT_EQ(empty.rfind("<svg", 0), 0u);
-  EXPECT_EQ(count_of(empty, "<g"), count_of(empty, "</g>"));
-}

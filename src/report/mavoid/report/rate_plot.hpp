@@ -5,14 +5,14 @@
 #include <string>
 #include <vector>
 
-namespace mavoid::io {
+namespace mavoid::report {
 
 struct RatePoint {
   double x = 0.0;             // the swept parameter (triangle_length / r_t)
   std::size_t runs = 0;
   std::size_t events = 0;     // collisions
   double rate = 0.0;          // events / runs
-  double ci_low = 0.0;        // 95 % Wilson score interval of the rate
+  double ci_low = 0.0;        // 95 % Wilson score interval of the rate (sim::wilson_interval)
   double ci_high = 0.0;
 };
 
@@ -33,11 +33,6 @@ struct RatePlotOptions {
   std::string marker_label = "Theorem V.1: triangle_length >= 3 r_t";
 };
 
-// The 95 % Wilson score interval for events out of runs (Wilson 1927): [low, high] in [0, 1],
-// z = 1.959963984540054. runs == 0 gives [0, 1]; no events gives low = 0 exactly, events == runs
-// high = 1 exactly; events above runs count as runs. A null pointer is left alone.
-void wilson_interval(std::size_t events, std::size_t runs, double* low, double* high);
-
 // Line plot, one polyline and marker set per series, each point with its interval as an error
 // bar, axes from 0 to 1 (rate, in percent) and over the x range of the points, padded, with
 // ticks at each swept value when they fit; legend (label and total runs drawn), title,
@@ -49,4 +44,4 @@ void wilson_interval(std::size_t events, std::size_t runs, double* low, double* 
 // axes and the note "no runs".
 std::string render_rate_plot_svg(const std::vector<RateSeries>& series, const RatePlotOptions& options = {});
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report

@@ -1,4 +1,4 @@
-// The Wilson interval and the collision-rate picture of a campaign (campaign_report.hpp).
+// The collision-rate picture of a campaign (rate_plot.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "mavoid/io/campaign_report.hpp"
+#include "mavoid/report/rate_plot.hpp"
+#include "mavoid/sim/statistics.hpp"
 
 namespace {
 
@@ -25,13 +26,15 @@ std::size_t count(const std::string& s, const std::string& what) {
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 // A point of events out of runs, with its Wilson interval.
-io::RatePoint point(double x, std::size_t events, std::size_t runs) {
-  io::RatePoint p;
+report::RatePoint point(double x, std::size_t events, std::size_t runs) {
+  report::RatePoint p;
   p.x = x;
   p.runs = runs;
   p.events = events;
   p.rate = runs > 0 ? static_cast<double>(events) / static_cast<double>(runs) : kNaN;
-  io::wilson_interval(events, runs, &p.ci_low, &p.ci_high);
+  const sim::RateInterval ci = sim::wilson_interval(events, runs);
+  p.ci_low = ci.low;
+  p.ci_high = ci.high;
   return p;
 }
 
@@ -84,9 +87,9 @@ std::vector<double> attribute_of(const std::string& svg, const std::string& cls,
   return out;
 }
 
-std::vector<io::RateSeries> two_series() {
-  io::RateSeries a{"no wind, exact laser", {}};
-  io::RateSeries b{"wind 5 m/s, noisy laser", {}};
+std::vector<report::RateSeries> two_series() {
+  report::RateSeries a{"no wind, exact laser", {}};
+  report::RateSeries b{"wind 5 m/s, noisy laser", {}};
   const std::vector<double> xs{1.0, 1.5, 2.0, 2.5, 3.0, 4.0};
   const std::vector<std::size_t> ea{90, 40, 15, 4, 0, 0}, eb{130, 80, 40, 12, 3, 1};
   for (std::size_t i = 0; i < xs.size(); ++i) {
@@ -94,62 +97,6 @@ std::vector<io::RateSeries> two_series() {
     b.points.push_back(point(xs[i], eb[i], 200));
   }
   return {a, b};
-}
-
-TEST(WilsonInterval, KnownValues) {
-  struct Case {
-    std::size_t events, runs;
-    double low, high;
-  };
-  // Computed independently from the score interval's closed form with z = 1.959963984540054.
-  for (const Case& c : {Case{0, 10, 0.0, 0.277533}, Case{5, 10, 0.236593, 0.763407}, Case{10, 10, 0.722467, 1.0},
-                        Case{0, 0, 0.0, 1.0}, Case{12, 200, 0.034652, 0.101932}, Case{3, 7, 0.158220, 0.749542},
-                        Case{1, 1, 0.206549, 1.0}}) {
-    double low = kNaN, high = kNaN;
-    io::wilson_interval(c.events, c.runs, &low, &high);
-    EXPECT_NEAR(low, c.low, 1e-4) << c.events << " of " << c.runs;
-    EXPECT_NEAR(high, c.high, 1e-4) << c.events << " of " << c.runs;
-  }
-}
-
-TEST(WilsonInterval, ExactAtTheEndsAndContainsTheRate) {
-  double low = kNaN, high = kNaN;
-  io::wilson_interval(0, 1000, &low, &high);
-  EXPECT_EQ(low, 0.0);
-  EXPECT_NEAR(high, 0.003827, 1e-5);
-  io::wilson_interval(1000, 1000, &low, &high);
-  EXPECT_EQ(high, 1.0);
-  for (std::size_t runs = 1; runs <= 60; ++runs) {
-    double previous_low = -1.0;
-    for (std::size_t events = 0; events <= runs; ++events) {
-      io::wilson_interval(events, runs, &low, &high);
-      const double rate = static_cast<double>(events) / static_cast<double>(runs);
-      ASSERT_LE(0.0, low);
-      ASSERT_LE(low, rate);
-      ASSERT_LE(rate, high);
-      ASSERT_LE(high, 1.0);
-      ASSERT_GT(low, previous_low - 1e-12) << "the interval moves up with the events";
-      previous_low = low;
-    }
-  }
-  // Narrower with more runs at the same rate.
-  double l1, h1, l2, h2;
-  io::wilson_interval(10, 100, &l1, &h1);
-  io::wilson_interval(100, 1000, &l2, &h2);
-  EXPECT_LT(h2 - l2, h1 - l1);
-}
-
-TEST(WilsonInterval, OddInputs) {
-  double low = kNaN, high = kNaN;
-  io::wilson_interval(12, 10, &low, &high);  // more events than runs: all of them
-  double all_low = kNaN, all_high = kNaN;
-  io::wilson_interval(10, 10, &all_low, &all_high);
-  EXPECT_EQ(low, all_low);
-  EXPECT_EQ(high, all_high);
-  io::wilson_interval(3, 10, nullptr, &high);  // a null pointer is left alone
-  io::wilson_interval(3, 10, &low, nullptr);
-  EXPECT_LT(low, 0.3);
-  EXPECT_GT(high, 0.3);
 }
 
 TEST(RatePlotSvg, TheStructureCheckCatchesBadXml) {
@@ -161,15 +108,15 @@ TEST(RatePlotSvg, TheStructureCheckCatchesBadXml) {
 }
 
 TEST(RatePlotSvg, StructureAndCounts) {
-  std::vector<io::RateSeries> s = two_series();
+  std::vector<report::RateSeries> s = two_series();
   // Points that cannot be drawn are left out.
   s[1].points.push_back(point(kNaN, 1, 10));
   s[1].points.push_back(point(kInf, 1, 10));
   s[1].points.push_back(point(5.0, 0, 0));  // no runs: no rate
-  io::RatePlotOptions opt;
+  report::RatePlotOptions opt;
   opt.title = "Theorem V.1 sweep";
   opt.subtitle = "straight-line legs, pop-up across the leg, 200 runs per ratio";
-  const std::string svg = io::render_rate_plot_svg(s, opt);
+  const std::string svg = report::render_rate_plot_svg(s, opt);
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_EQ(count(svg, "class=\"point\""), 12u);
   EXPECT_EQ(count(svg, "class=\"ci\""), 12u);
@@ -197,15 +144,15 @@ TEST(RatePlotSvg, StructureAndCounts) {
 }
 
 TEST(RatePlotSvg, Tooltip) {
-  const std::string svg = io::render_rate_plot_svg({{"one", {point(2.5, 12, 200)}}});
+  const std::string svg = report::render_rate_plot_svg({{"one", {point(2.5, 12, 200)}}});
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_TRUE(contains(svg, "<title>ratio 2.5: 12 of 200 runs collided (6.0 %, 95 % CI 3.5-10.2 %)</title>")) << svg;
 }
 
 TEST(RatePlotSvg, MarkerOnlyInsideTheRange) {
-  const std::vector<io::RateSeries> s = two_series();  // x from 1 to 4
-  io::RatePlotOptions opt;
-  const std::string at3 = io::render_rate_plot_svg(s, opt);
+  const std::vector<report::RateSeries> s = two_series();  // x from 1 to 4
+  report::RatePlotOptions opt;
+  const std::string at3 = report::render_rate_plot_svg(s, opt);
   EXPECT_EQ(count(at3, "class=\"marker\""), 1u);
   EXPECT_TRUE(contains(at3, "Theorem V.1: triangle_length &gt;= 3 r_t"));
   // The marker's line sits at x = 3, midway between the two series' points there (set 3 px
@@ -216,20 +163,20 @@ TEST(RatePlotSvg, MarkerOnlyInsideTheRange) {
   ASSERT_EQ(cx.size(), 12u);
   EXPECT_NEAR(std::stod(at3.substr(line + 5)), 0.5 * (cx[4] + cx[10]), 0.11);
   opt.marker_x = kNaN;
-  const std::string none = io::render_rate_plot_svg(s, opt);
+  const std::string none = report::render_rate_plot_svg(s, opt);
   EXPECT_EQ(count(none, "class=\"marker\""), 0u);
   EXPECT_FALSE(contains(none, "Theorem V.1:"));
   opt.marker_x = 12.0;
-  EXPECT_EQ(count(io::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
+  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
   opt.marker_x = -kInf;
-  EXPECT_EQ(count(io::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
+  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
   opt.marker_x = 1.0;  // at the edge of the points, inside the padded range
-  EXPECT_EQ(count(io::render_rate_plot_svg(s, opt), "class=\"marker\""), 1u);
+  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 1u);
 }
 
 TEST(RatePlotSvg, RatesMapToThePlotArea) {
-  io::RateSeries s{"ends", {point(1.0, 0, 20), point(2.0, 10, 20), point(3.0, 20, 20)}};
-  const std::string svg = io::render_rate_plot_svg({s});
+  report::RateSeries s{"ends", {point(1.0, 0, 20), point(2.0, 10, 20), point(3.0, 20, 20)}};
+  const std::string svg = report::render_rate_plot_svg({s});
   EXPECT_EQ(xml_problem(svg), "");
   const std::vector<double> top = attribute_of(svg, "plot-area", "y"), h = attribute_of(svg, "plot-area", "height");
   ASSERT_EQ(top.size(), 1u);
@@ -250,13 +197,13 @@ TEST(RatePlotSvg, RatesMapToThePlotArea) {
 }
 
 TEST(RatePlotSvg, EscapesText) {
-  io::RatePlotOptions opt;
+  report::RatePlotOptions opt;
   opt.title = "wind & <gusts>";
   opt.subtitle = "r_t < 3 \"quoted\"";
   opt.x_label = "a & b";
   opt.marker_label = "bound <3>";
   opt.marker_x = 2.0;
-  const std::string svg = io::render_rate_plot_svg({{"laser & <noise>", {point(1.0, 1, 10), point(3.0, 0, 10)}}}, opt);
+  const std::string svg = report::render_rate_plot_svg({{"laser & <noise>", {point(1.0, 1, 10), point(3.0, 0, 10)}}}, opt);
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_TRUE(contains(svg, "wind &amp; &lt;gusts&gt;"));
   EXPECT_TRUE(contains(svg, "r_t &lt; 3 &quot;quoted&quot;"));
@@ -269,7 +216,7 @@ TEST(RatePlotSvg, EscapesText) {
 }
 
 TEST(RatePlotSvg, EmptyInputSaysNoRuns) {
-  const std::string none = io::render_rate_plot_svg({});
+  const std::string none = report::render_rate_plot_svg({});
   EXPECT_EQ(xml_problem(none), "");
   EXPECT_TRUE(contains(none, ">no runs</text>"));
   EXPECT_EQ(count(none, "class=\"point\""), 0u);
@@ -277,7 +224,7 @@ TEST(RatePlotSvg, EmptyInputSaysNoRuns) {
   EXPECT_TRUE(contains(none, "triangle_length / r_t"));  // the axes are there
   EXPECT_TRUE(contains(none, ">0 %</text>"));
   // A series whose points cannot be drawn: listed, with no points.
-  const std::string nan_only = io::render_rate_plot_svg({{"broken", {point(kNaN, 1, 2), point(1.0, 0, 0)}}});
+  const std::string nan_only = report::render_rate_plot_svg({{"broken", {point(kNaN, 1, 2), point(1.0, 0, 0)}}});
   EXPECT_EQ(xml_problem(nan_only), "");
   EXPECT_TRUE(contains(nan_only, ">no runs</text>"));
   EXPECT_EQ(count(nan_only, "class=\"point\""), 0u);
@@ -287,25 +234,25 @@ TEST(RatePlotSvg, EmptyInputSaysNoRuns) {
 }
 
 TEST(RatePlotSvg, OddInputsDrawSomething) {
-  io::RatePlotOptions opt;
+  report::RatePlotOptions opt;
   opt.width_px = kNaN;
   opt.height_px = -5.0;
   opt.title = std::string(500, 'T');
   opt.subtitle = std::string(3000, 's') + " and more words to wrap over several lines of the page";
-  io::RatePoint wild = point(2.0, 5, 10);
+  report::RatePoint wild = point(2.0, 5, 10);
   wild.rate = 7.0;  // beyond 1, drawn at the top
   wild.ci_low = kNaN;  // interval missing: taken from the events and runs
-  io::RatePoint single = point(1e12, 1, 3);
-  std::vector<io::RateSeries> many;
+  report::RatePoint single = point(1e12, 1, 3);
+  std::vector<report::RateSeries> many;
   for (int i = 0; i < 10; ++i) many.push_back({"series " + std::to_string(i), {point(2.0, 1, 4), point(2.0, 2, 4)}});
   many.push_back({"", {wild}});
-  for (const std::vector<io::RateSeries>& s :
-       {many, std::vector<io::RateSeries>{{"one point", {single}}}, std::vector<io::RateSeries>{{"same x", {wild, wild}}}}) {
-    const std::string svg = io::render_rate_plot_svg(s, opt);
+  for (const std::vector<report::RateSeries>& s :
+       {many, std::vector<report::RateSeries>{{"one point", {single}}}, std::vector<report::RateSeries>{{"same x", {wild, wild}}}}) {
+    const std::string svg = report::render_rate_plot_svg(s, opt);
     EXPECT_EQ(xml_problem(svg), "");
     EXPECT_FALSE(contains(svg, "nan"));
     std::size_t points = 0;
-    for (const io::RateSeries& one : s) points += one.points.size();
+    for (const report::RateSeries& one : s) points += one.points.size();
     EXPECT_EQ(count(svg, "class=\"point\""), points);
     EXPECT_EQ(count(svg, "class=\"ci\""), points);
     for (double cy : attribute_of(svg, "point", "cy")) EXPECT_GE(cy, attribute_of(svg, "plot-area", "y")[0] - 0.11);

@@ -1,6 +1,6 @@
 // Pictures of experiment campaigns: the collision rate against the swept ratio, one line per
-// condition, each point with its 95 % Wilson interval (campaign_report.hpp). The look (style
-// sheet, colours, legend column) is that of the other pictures of io, through svg_support.hpp.
+// condition, each point with its 95 % Wilson interval (sim::wilson_interval). The look (style
+// sheet, colours, legend column) is that of the other pictures, through svg_support.hpp.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,18 +11,16 @@
 
 #include <fmt/format.h>
 
-#include "mavoid/io/campaign_report.hpp"
 #include "mavoid/io/path_export.hpp"
+#include "mavoid/report/rate_plot.hpp"
+#include "mavoid/sim/statistics.hpp"
 #include "svg_support.hpp"
 
-namespace mavoid::io {
+namespace mavoid::report {
 
 namespace {
 
 using namespace svg_detail;
-
-// The 97.5 % quantile of the standard normal distribution.
-constexpr double kZ95 = 1.959963984540054;
 
 // One colour per series: Okabe and Ito's palette without its yellow (too pale on white), which
 // stays distinguishable with the common colour-vision deficiencies. Past the last colour the
@@ -105,7 +103,11 @@ std::vector<Drawn> drawable_points(const RateSeries& s) {
     d.runs = p.runs;
     d.events = p.events;
     double lo = p.ci_low, hi = p.ci_high;
-    if (!(std::isfinite(lo) && std::isfinite(hi)) && p.runs > 0) wilson_interval(p.events, p.runs, &lo, &hi);
+    if (!(std::isfinite(lo) && std::isfinite(hi)) && p.runs > 0) {
+      const sim::RateInterval ci = sim::wilson_interval(p.events, p.runs);
+      lo = ci.low;
+      hi = ci.high;
+    }
     d.has_ci = std::isfinite(lo) && std::isfinite(hi);
     if (d.has_ci) {
       d.lo = std::clamp(std::min(lo, hi), 0.0, 1.0);
@@ -125,23 +127,6 @@ std::string tooltip(const Drawn& d) {
 }
 
 }  // namespace
-
-void wilson_interval(std::size_t events, std::size_t runs, double* low, double* high) {
-  double lo = 0.0, hi = 1.0;
-  if (runs > 0) {
-    const double n = static_cast<double>(runs);
-    const double k = static_cast<double>(std::min(events, runs));
-    const double p = k / n;
-    const double z2 = kZ95 * kZ95;
-    const double denom = 1.0 + z2 / n;
-    const double centre = (p + z2 / (2.0 * n)) / denom;
-    const double half = kZ95 * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denom;
-    lo = events == 0 ? 0.0 : std::clamp(centre - half, 0.0, 1.0);
-    hi = events >= runs ? 1.0 : std::clamp(centre + half, 0.0, 1.0);
-  }
-  if (low != nullptr) *low = lo;
-  if (high != nullptr) *high = hi;
-}
 
 std::string render_rate_plot_svg(const std::vector<RateSeries>& series, const RatePlotOptions& opt) try {
   const double width = std::isfinite(opt.width_px) ? std::clamp(opt.width_px, 360.0, 10000.0) : 900.0;
@@ -332,4 +317,4 @@ std::string render_rate_plot_svg(const std::vector<RateSeries>& series, const Ra
          "<text x=\"10\" y=\"30\">the collision rate could not be drawn</text></svg>\n";
 }
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report

@@ -6,15 +6,16 @@
 
 #include <fmt/format.h>
 
-#include "mavoid/io/flight_report.hpp"
 #include "mavoid/io/path_export.hpp"
+#include "mavoid/report/flight_pictures.hpp"
 #include "svg_support.hpp"
 
-namespace mavoid::io {
+namespace mavoid::report {
 
 namespace {
 
 using namespace svg_detail;
+using io::FlightInfo;
 
 constexpr const char* kTrackColour = "#d81b60";     // flown track: magenta over blue roofs
 constexpr const char* kPlannedColour = "#f26b1d";   // planned kappa-trajectory, as in plan.svg
@@ -1070,4 +1071,4 @@ std::string render_altitude_profile_svg(const world::World& w, const sim::Flight
   return svg_failed("the altitude profile");
 }
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report

@@ -1,76 +1,19 @@
 #pragma once
-// A simulated flight out to files: the telemetry as CSV, the events as JSON lines, a summary
-// as JSON, and two pictures (SVG): the ground track on the map and the altitude profile along
-// the track. Everything here reads a sim::FlightResult and never throws; NaN and infinity are
-// written as empty CSV cells, JSON null, and left out of pictures.
+// Pictures of a simulated flight (SVG): the ground track on the map and the altitude profile
+// along the track. They read a sim::FlightResult, never throw, and leave NaN and infinity out.
 #include <cstddef>
-#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "mavoid/io/scenario.hpp"
+#include "mavoid/io/flight_records.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/world/world.hpp"
 
-namespace mavoid::io {
+namespace mavoid::report {
 
-// What the summary says about the flight besides the result: how it was set up.
-struct FlightInfo {
-  std::string scenario;                  // the scenario's name
-  std::string model;                     // "6dof" or "guidance"
-  std::uint64_t seed = 0;
-  double airspeed_mps = std::numeric_limits<double>::quiet_NaN();  // commanded
-  Vec3 wind_steady_ned_mps{Vec3::Zero()};
-  bool gusts = false;
-  std::string gusts_preset;              // "off", "light", "moderate", "custom" (free text)
-  double dt_s = std::numeric_limits<double>::quiet_NaN();
-  double planned_path_length_m = std::numeric_limits<double>::quiet_NaN();  // 3-D, waypoints
-  std::size_t waypoint_count = 0;
-};
-
-// The setup of a scenario flown along these waypoints.
-FlightInfo flight_info(const Scenario& scenario, const std::vector<Vec3>& waypoints);
-
-// The names in the formats below are the enums' own to_string (sim::to_string of an event kind
-// or a status, flight::to_string of a path kind, aircraft::to_string of a model): stable, part
-// of the formats.
-
-// Header
-//   t_s,north_m,east_m,alt_m,airspeed_mps,groundspeed_mps,course_deg,heading_deg,roll_deg,
-//   pitch_deg,climb_rate_mps,throttle,cross_track_m,altitude_cmd_m,active_waypoint,path_kind,
-//   clearance_m,terrain_m,wind_n_mps,wind_e_mps,wind_d_mps,avoiding,alpha_deg,sideslip_deg,
-//   elevator_deg,aileron_deg,rudder_deg
-// then one row per telemetry sample: times and lengths to the millimetre, attitude and course
-// to 0.001 deg, angle of attack, sideslip and surfaces to 0.01 deg, throttle to 1e-4;
-// path_kind "line" or "orbit", avoiding 0 or 1. Locale independent.
-std::string telemetry_csv(const sim::FlightResult& result);
-
-// One JSON object per line and event:
-//   {"t_s", "event", "north_m", "east_m", "alt_m", "waypoint", "detail"}
-std::string events_jsonl(const sim::FlightResult& result);
-
-// {"scenario", "model", "seed", "airspeed_mps", "wind_steady_ned_mps": [n, e, d], "gusts",
-//  "gusts_preset", "dt_s", "planned_path_length_m", "waypoint_count",
-//  "status", "message", "completed", "end_reason", "collided",
-//  "collision": null | {"t_s", "north_m", "east_m", "alt_m", "obstacle"},
-//  "min_clearance_m", "min_clearance_at": {"t_s", "north_m", "east_m", "alt_m"},
-//  "max_cross_track_m", "rms_cross_track_m", "flight_time_s", "distance_flown_m",
-//  "waypoints_reached", "telemetry_samples", "events"}
-// Non-finite numbers are null.
-nlohmann::json summary_json(const sim::FlightResult& result, const FlightInfo& info);
-
-// report.html: one page that a browser opens, with the flight's summary as a table and the
-// pictures written beside it (file names relative to the page; empty names are left out).
-struct ReportPage {
-  std::string title;
-  std::vector<std::string> pictures;   // e.g. ground_track.svg, altitude_profile.svg, plan.svg
-  std::vector<std::string> data_files; // e.g. telemetry.csv, events.jsonl, summary.json
-};
-std::string report_html(const nlohmann::json& summary, const ReportPage& page);
+using geometry::Vec3;
 
 struct GroundTrackOptions {
   double map_size_px = 1000.0;         // the map's longer side
@@ -85,7 +28,7 @@ struct GroundTrackOptions {
   double clearance_m = 0.0;
   // The setup, for the third title line and the wind arrow (without it the wind arrow shows
   // the mean wind of the telemetry).
-  std::optional<FlightInfo> info;
+  std::optional<io::FlightInfo> info;
   // Pop-up obstacles: in the truth the aircraft flew through, not on the map that world is.
   // Drawn over the map's buildings in their own colour, and kept in view.
   std::vector<sim::PopupBox> popups;
@@ -119,7 +62,7 @@ struct AltitudeProfileOptions {
   double height_px = 560.0;
   std::string title;
   std::size_t max_points = 5000;       // samples drawn along the track
-  std::optional<FlightInfo> info;
+  std::optional<io::FlightInfo> info;
   // Pop-up obstacles (not on the map that world is): their roofs (terrain at the centre plus
   // height_m) count as buildings under the track, drawn in the pop-up colour.
   std::vector<sim::PopupBox> popups;
@@ -135,4 +78,4 @@ std::string render_altitude_profile_svg(const world::World& world, const sim::Fl
                                         const std::vector<Vec3>& waypoints,
                                         const AltitudeProfileOptions& options = {});
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report

@@ -1,4 +1,4 @@
-#include "mavoid/io/svg.hpp"
+#include "mavoid/report/plan_svg.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,11 @@
 #include "mavoid/planning/kappa.hpp"
 #include "svg_support.hpp"
 
-namespace mavoid::io {
+namespace mavoid::report {
 
 namespace {
+
+using io::status_name;
 
 using namespace svg_detail;
 
@@ -204,4 +206,4 @@ std::string render_plan_svg(const world::World& w, const planning::PlanResult& r
   return {};
 }
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report

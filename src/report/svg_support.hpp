@@ -1,8 +1,8 @@
 #pragma once
-// Drawing helpers shared by the SVG maps of io (the plan of svg.cpp, the ground track and the
+// Drawing helpers shared by the SVG maps of report (the plan of plan_svg.cpp, the ground track and the
 // altitude profile of flight_svg.cpp), so that every map has the same look: north up at one
 // scale, terrain underneath with a hillshade, buildings shaded by roof altitude, a scale bar,
-// a north arrow and a legend column. Private to the io library.
+// a north arrow and a legend column. Private to the report library.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,12 +20,13 @@
 #include "mavoid/planning/kappa.hpp"
 #include "mavoid/world/world.hpp"
 
-namespace mavoid::io::svg_detail {
+namespace mavoid::report::svg_detail {
 
 using geometry::Box2;
 using geometry::kPi;
 using geometry::Vec2;
 using geometry::Vec3;
+using io::xml_escape;
 
 inline bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 inline bool finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
@@ -435,4 +436,4 @@ struct Legend {
   }
 };
 
-}  // namespace mavoid::io::svg_detail
+}  // namespace mavoid::report::svg_detail

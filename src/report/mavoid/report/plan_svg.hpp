@@ -8,7 +8,7 @@
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/world/world.hpp"
 
-namespace mavoid::io {
+namespace mavoid::report {
 
 struct SvgOptions {
   double map_size_px = 1000.0;        // the map's longer side
@@ -28,4 +28,4 @@ struct SvgOptions {
 std::string render_plan_svg(const world::World& world, const planning::PlanResult& result,
                             const planning::FlightConstraints& flight, const SvgOptions& options = {});
 
-}  // namespace mavoid::io
+}  // namespace mavoid::report
