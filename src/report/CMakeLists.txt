@@ -3,7 +3,8 @@
 # text; the files themselves are written by the apps through io's atomic writes.
 add_library(mavoid_report
   plan_svg.cpp                                                 # plan.svg
-  flight_svg.cpp                                               # ground_track.svg, altitude_profile.svg
+  ground_track_svg.cpp                                         # a flight's ground_track.svg
+  altitude_profile_svg.cpp                                     # a flight's altitude_profile.svg
   rate_plot.cpp                                                # a campaign's collision_rate.svg
   report_page.cpp)                                             # report.html
 target_include_directories(mavoid_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #pragma once
-// Drawing helpers shared by the SVG maps of report (the plan of plan_svg.cpp, the ground track and the
-// altitude profile of flight_svg.cpp), so that every map has the same look: north up at one
+// Drawing helpers shared by the SVG maps of report (the plan of plan_svg.cpp, the ground track
+// of ground_track_svg.cpp, the altitude profile of altitude_profile_svg.cpp), so that every
+// map has the same look: north up at one
 // scale, terrain underneath with a hillshade, buildings shaded by roof altitude, a scale bar,
 // a north arrow and a legend column. Private to the report library.
 #include <algorithm>
