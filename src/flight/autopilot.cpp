@@ -340,6 +340,12 @@ reactive::AircraftPose Autopilot::pose() const {
   return pose;
 }
 
+std::optional<DecisionReport> Autopilot::decision_report() const {
+  if (!reactive_) return std::nullopt;
+  return DecisionReport{reactive_->decision_count(), reactive_->replans_run(), reactive_->last_decision(), reactive_->points(),
+                        reactive_->sides(), reactive_->last_replan()};
+}
+
 reactive::ScanAim Autopilot::laser_aim() {
   if (!reactive_) return {};
   return reactive_->aim(pose(), &manager_);
@@ -389,7 +395,7 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
   if (reactive_) {
     // Paper §IV: each fresh return is stored, then the avoidance decision runs with psi_d the
     // course just commanded toward the mission path (step 1).
-    if (r.laser.fresh) last_return_ = reactive_->record(pose(), r.laser, altitude_cmd);
+    if (r.laser.fresh) status_.last_return = reactive_->record(pose(), r.laser, altitude_cmd);
     // Circling on command, the mission is not flown, and nothing on it is avoided.
     if (r.laser.fresh && !circling_on_command) {
       ReplanRequest plan;

@@ -208,7 +208,7 @@ TEST(FlightComputer, ATurnOntoAClearLegThatCrossesABlockIsPlannedRoundIt) {
   play(ap, log, 0, 500);
   ASSERT_EQ(ap.set_current_item(2), "");
   EXPECT_GT(ap.mission_waypoints().size(), 2u) << "not the straight turn";
-  for (const ManagedPiece& piece : ap.manager().pieces()) {
+  for (const ManagedPiece& piece : ap.trajectory()) {
     const auto span = world::AltitudeSpan::linear_from(piece.start_alt_m, piece.end_alt_m);
     EXPECT_FALSE(piece.is_arc ? map.arc_obstruction(piece.arc, span, constraints().clearance_m)
                               : map.segment_obstruction(piece.segment, span, constraints().clearance_m));

@@ -177,18 +177,17 @@ double PathManager::distance_to_current_m(const Vec2& p) const {
   return piece.is_arc ? geometry::distance(piece.arc, p) : geometry::distance(piece.segment, p);
 }
 
-double PathManager::distance_to_trajectory_m(const Vec2& p) const {
+double distance_to_trajectory_m(const std::vector<ManagedPiece>& pieces, std::size_t index, const Vec2& p) {
   auto distance_to = [&](const ManagedPiece& piece) {
     return piece.is_arc ? geometry::distance(piece.arc, p) : geometry::distance(piece.segment, p);
   };
-  // The pieces round the current one: a kappa-corner's pieces can be a few centimetres long,
-  // so one step may pass two switch half-planes, and an aircraft inside a turn meets the next
-  // piece before its half-plane. Measuring from the current piece alone read 0.4 m as 5.3 m.
-  const std::size_t i = std::min(index_, pieces_.size() - 1);
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t k = i >= 2 ? i - 2 : 0; k <= std::min(i + 1, pieces_.size() - 1); ++k)
-    d = std::min(d, distance_to(pieces_[k]));
+  if (pieces.empty()) return d;
+  const std::size_t i = std::min(index, pieces.size() - 1);
+  for (std::size_t k = i >= 2 ? i - 2 : 0; k <= std::min(i + 1, pieces.size() - 1); ++k) d = std::min(d, distance_to(pieces[k]));
   return d;
 }
+
+double PathManager::distance_to_trajectory_m(const Vec2& p) const { return flight::distance_to_trajectory_m(pieces_, index_, p); }
 
 }  // namespace mavoid::flight

@@ -88,7 +88,12 @@ std::string validate(const SimParams& p) {
 }
 
 Simulation::Simulation(const world::World& world, Mission mission, SimParams params, const world::World* map)
-    : truth_(&world), map_(map ? map : &world), mission_(std::move(mission)), params_(std::move(params)) {}
+    : truth_(&world), map_(map ? map : &world), mission_(std::move(mission)), params_(std::move(params)) {
+  if (params_.keep_records) {
+    recorder_.emplace(result_);
+    observers_.push_back(&*recorder_);
+  }
+}
 
 Simulation::~Simulation() = default;
 
@@ -144,7 +149,7 @@ std::string Simulation::init() {
   autopilot_->arm(true);  // the aircraft starts in the air, its motor running
   if (std::string m = autopilot_->load_mission(mission_.waypoints, flight); !m.empty())
     return fail(SimStatus::kBadInput, m);
-  const auto& pieces = autopilot_->manager().pieces();
+  const auto& pieces = autopilot_->trajectory();
   if (pieces.empty()) return fail(SimStatus::kBadInput, "the mission has no path to fly");
 
   // The trajectory the autopilot will fly, for reports.
@@ -213,7 +218,7 @@ std::string Simulation::init() {
   record_telemetry(model_->state());
   next_telemetry_s_ = params_.telemetry_period_s;
   next_clearance_s_ = params_.clearance_period_s;
-  last_piece_ = autopilot_->manager().index();
+  last_piece_ = autopilot_->trajectory_piece();
   mission_version_ = autopilot_->status().mission_version;
   flown_waypoints_ = autopilot_->mission_waypoints();
   return {};
@@ -221,7 +226,6 @@ std::string Simulation::init() {
 
 void Simulation::emit(Event event) {
   for (FlightObserver* o : observers_) o->on_event(event);
-  if (params_.keep_records) result_.events.push_back(std::move(event));
 }
 
 void Simulation::subscribe(FlightObserver* observer) {
@@ -263,7 +267,7 @@ bool Simulation::step() {
     rec.dropout = fired.dropout;
     rec.dimension_scan = aim.purpose == reactive::ScanAim::Purpose::kDimension;
     // Kept (and told to observers) once the aircraft has said what it made of the return.
-    laser_record = params_.keep_records ? result_.laser.size() : kNoRecord;
+    laser_record = recorder_ ? result_.laser.size() : kNoRecord;
     shot = rec;
     emit(
         {truth.time_s, EventKind::kLaserShot, rec.end_ned_m, autopilot_->status().leg,
@@ -287,26 +291,31 @@ bool Simulation::step() {
   }
   summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
 
-  // Path-manager transitions.
-  const flight::PathManager& manager = autopilot_->manager();
-  if (autopilot_->status().mission_version != mission_version_) {
+  // The flight computer's progress along its kappa-trajectory, as it reports it (read afresh
+  // at each use: an observer told of an event may command it).
+  const flight::Autopilot& computer = *autopilot_;
+  const std::vector<flight::ManagedPiece>& pieces = computer.trajectory();
+  const auto mission_finished = [&] { return computer.trajectory_piece() >= pieces.size(); };
+  const auto distance_to_mission_m = [&](const Vec2& p) {
+    return flight::distance_to_trajectory_m(pieces, computer.trajectory_piece(), p);
+  };
+  if (computer.status().mission_version != mission_version_) {
     // Replanned in flight: the new mission's pieces from its first.
-    mission_version_ = autopilot_->status().mission_version;
-    flown_waypoints_ = autopilot_->mission_waypoints();
-    last_piece_ = manager.index();
+    mission_version_ = computer.status().mission_version;
+    flown_waypoints_ = computer.mission_waypoints();
+    last_piece_ = computer.trajectory_piece();
   }
-  while (last_piece_ < manager.index()) {
-    const auto& ended = manager.pieces()[last_piece_];
+  while (last_piece_ < computer.trajectory_piece()) {
+    const auto& ended = pieces[last_piece_];
     ++last_piece_;
-    const bool leg_done = last_piece_ >= manager.pieces().size() || manager.pieces()[last_piece_].leg != ended.leg;
+    const bool leg_done = last_piece_ >= pieces.size() || pieces[last_piece_].leg != ended.leg;
     if (leg_done) {
       summary.waypoints_reached = ended.leg;
-      emit({t, EventKind::kWaypointSwitch, s.position_ned_m,
-                                last_piece_ < manager.pieces().size() ? manager.pieces()[last_piece_].leg : ended.leg,
-                                fmt::format("reached waypoint {}", ended.leg)});
+      emit({t, EventKind::kWaypointSwitch, s.position_ned_m, last_piece_ < pieces.size() ? pieces[last_piece_].leg : ended.leg,
+            fmt::format("reached waypoint {}", ended.leg)});
     }
-    if (last_piece_ < manager.pieces().size()) {
-      const auto& next = manager.pieces()[last_piece_];
+    if (last_piece_ < pieces.size()) {
+      const auto& next = pieces[last_piece_];
       emit({t, EventKind::kPieceSwitch, s.position_ned_m, next.leg,
                                 next.is_arc ? fmt::format("corner arc {} ({} turn, radius {:.0f} m)",
                                                           next.corner_piece, next.arc.sweep_rad > 0 ? "right" : "left",
@@ -324,14 +333,14 @@ bool Simulation::step() {
   if (off_mission) {
     rejoining_ = true;
     rejoin_started_t_s_ = t;
-  } else if (!manager.finished() && st.avoiding) {
+  } else if (!mission_finished() && st.avoiding) {
     summary.max_avoidance_offset_m =
-        std::max(summary.max_avoidance_offset_m, manager.distance_to_trajectory_m(s.position_ned_m.head<2>()));
+        std::max(summary.max_avoidance_offset_m, distance_to_mission_m(s.position_ned_m.head<2>()));
     summary.time_avoiding_s += params_.dt_s;
     rejoining_ = true;
     rejoin_started_t_s_ = t;
-  } else if (!manager.finished()) {
-    const double e = manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
+  } else if (!mission_finished()) {
+    const double e = distance_to_mission_m(s.position_ned_m.head<2>());
     summary.max_cross_track_m = std::max(summary.max_cross_track_m, e);
     if (rejoining_ && e <= summary.cross_track_bound_m) rejoining_ = false;
     // A rejoin may take as long as flying ten turn radii (at least 20 s); after that the error
@@ -395,7 +404,7 @@ bool Simulation::step() {
     next_telemetry_s_ += params_.telemetry_period_s;
   }
   // The mission ends past its last waypoint in auto; home reached on return is not its end.
-  if (manager.finished() && params_.end_with_mission && st.mode == flight::FlightMode::kAuto) {
+  if (mission_finished() && params_.end_with_mission && st.mode == flight::FlightMode::kAuto) {
     summary.completed = true;
     summary.waypoints_reached = flown_waypoints_.size() - 1;
     finish("finished", EventKind::kFinished);
@@ -411,28 +420,27 @@ bool Simulation::step() {
 void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* shot) {
   FlightSummary& summary = result_.summary;
   if (shot) {
-    shot->seen_as = autopilot_->last_return();
+    shot->seen_as = autopilot_->status().last_return;
     for (FlightObserver* o : observers_) o->on_laser(*shot);
-    if (params_.keep_records) result_.laser.push_back(*shot);
     ++summary.laser_shots;
-    if (autopilot_->last_return() == flight::ReturnKind::kObstacle) ++summary.obstacle_returns;
+    if (shot->seen_as == flight::ReturnKind::kObstacle) ++summary.obstacle_returns;
   }
-  const flight::ReactiveGuidance* reactive = autopilot_->reactive();
-  if (!reactive) return;
-  summary.replans_failed = reactive->replans_run() - summary.replans;
-  if (reactive->decision_count() == decisions_seen_) return;
-  decisions_seen_ = reactive->decision_count();
-  const flight::ReactiveDecision& d = reactive->last_decision();
+  const std::optional<flight::DecisionReport> report = autopilot_->decision_report();
+  if (!report) return;
+  summary.replans_failed = report->replans_run - summary.replans;
+  if (report->decisions == decisions_seen_) return;
+  decisions_seen_ = report->decisions;
+  const flight::ReactiveDecision& d = report->decision;
   DecisionRecord rec{d, {}, {}, {}, {}, {}};
   if (d.kind != flight::ReactiveDecision::Kind::kResume) {
-    rec.points = reactive->points();
+    rec.points = report->points;
     // A replan or a new free way ran no six steps: the planner's sides are an earlier decision's.
     if (d.kind != flight::ReactiveDecision::Kind::kReplan && d.kind != flight::ReactiveDecision::Kind::kEscape)
-      rec.sides = reactive->sides();
+      rec.sides = report->sides;
   }
   if (d.replan_tried) {
     rec.mission_before = flown_waypoints_;
-    rec.replan_obstacles = reactive->last_replan().obstacles;
+    rec.replan_obstacles = report->last_replan.obstacles;
     if (d.kind == flight::ReactiveDecision::Kind::kReplan) rec.mission_after = autopilot_->mission_waypoints();
   }
   switch (d.kind) {
@@ -468,7 +476,7 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
                                d.escape_free_m);
     if (d.replan_tried) detail += fmt::format(" (the replan: {})", to_string(d.replan_status));
   } else if (d.kind == flight::ReactiveDecision::Kind::kReplan) {
-    const flight::ReplanResult& r = reactive->last_replan();
+    const flight::ReplanResult& r = report->last_replan;
     detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "
                          "mission at its waypoint {}",
                          d.replan_cause == flight::ReactiveDecision::ReplanCause::kStreet
@@ -488,10 +496,9 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
     if (d.replan_tried)
       detail += fmt::format("; a replan was tried first and found none ({})", to_string(d.replan_status));
   }
+  const std::size_t record = recorder_ ? result_.decisions.size() : kNoRecord;
   for (FlightObserver* o : observers_) o->on_decision(rec);
-  emit({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg, std::move(detail),
-        params_.keep_records ? result_.decisions.size() : kNoRecord});
-  if (params_.keep_records) result_.decisions.push_back(std::move(rec));
+  emit({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg, std::move(detail), record});
 }
 
 void Simulation::record_telemetry(const aircraft::AircraftState& s) {
@@ -507,13 +514,15 @@ void Simulation::record_telemetry(const aircraft::AircraftState& s) {
   row.climb_rate_mps = s.climb_rate_mps();
   row.throttle = s.throttle;
   const flight::AutopilotStatus& st = autopilot_->status();
-  const flight::PathManager& manager = autopilot_->manager();
-  row.cross_track_m = manager.finished() ? 0.0 : manager.distance_to_trajectory_m(s.position_ned_m.head<2>());
+  const std::vector<flight::ManagedPiece>& pieces = autopilot_->trajectory();
+  const std::size_t piece = autopilot_->trajectory_piece();
+  const bool mission_finished = piece >= pieces.size();
+  row.cross_track_m = mission_finished ? 0.0 : flight::distance_to_trajectory_m(pieces, piece, s.position_ned_m.head<2>());
   // Before the autopilot's first step its command is the first piece's altitude.
-  row.altitude_cmd_m = steps_ == 0 ? manager.pieces().front().start_alt_m : st.altitude_cmd_m;
+  row.altitude_cmd_m = steps_ == 0 ? pieces.front().start_alt_m : st.altitude_cmd_m;
   row.course_cmd_rad = st.course_cmd_rad;
   row.roll_cmd_rad = st.roll_cmd_rad;
-  row.active_waypoint = manager.finished() ? flown_waypoints_.size() - 1 : manager.current().leg;
+  row.active_waypoint = mission_finished ? flown_waypoints_.size() - 1 : pieces[piece].leg;
   row.path_kind = st.path_kind;
   row.clearance_m = last_clearance_m_;
   row.terrain_height_m = truth_->terrain().height_at(geometry::horizontal(s.position_ned_m));
@@ -526,7 +535,6 @@ void Simulation::record_telemetry(const aircraft::AircraftState& s) {
   row.rudder_rad = last_commands_.surfaces.rudder_rad;
   last_telemetry_t_s_ = row.t_s;
   for (FlightObserver* o : observers_) o->on_telemetry(row);
-  if (params_.keep_records) result_.telemetry.push_back(row);
 }
 
 namespace {

@@ -158,6 +158,20 @@ struct AutopilotStatus {
   // The circle flown keeps the mission's clearance of the map and half the triangles' width of
   // the laser's stored hits.
   bool circle_clear = true;
+  ReturnKind last_return = ReturnKind::kMiss;  // what the last fresh laser return was, to the aircraft
+};
+
+// The reactive planner's latest decision and what it was made from, as the flight computer
+// reports it: the decision, the stored points it considered, the triangle sides weighed (an
+// earlier decision's when this one ran no six steps), the last replan (the prisms it planned
+// round, its waypoints and rejoin), and the counts so far. Valid until the next update().
+struct DecisionReport {
+  std::uint32_t decisions = 0;    // decisions made so far; the latest is `decision`
+  std::uint32_t replans_run = 0;  // replans tried so far, found or not
+  const ReactiveDecision& decision;
+  const std::vector<Vec2>& points;
+  const std::vector<reactive::AvoidanceSide>& sides;
+  const ReplanResult& last_replan;
 };
 
 // The flight computer: the navigation filter, the loops, the path manager and follower and the
@@ -194,9 +208,11 @@ class Autopilot {
   ActuatorCommands update(const SensorReadings& sensors, double dt_s);
   [[nodiscard]] const AutopilotStatus& status() const { return status_; }
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }
-  [[nodiscard]] const PathManager& manager() const { return manager_; }
-  // The mission flown now: as loaded, or as replanned in flight.
+  // The mission flown now: as loaded, or as replanned in flight; its kappa-trajectory, and the
+  // piece of it flown (trajectory().size() once past the last waypoint).
   [[nodiscard]] const std::vector<Vec3>& mission_waypoints() const { return mission_waypoints_; }
+  [[nodiscard]] const std::vector<ManagedPiece>& trajectory() const { return manager_.pieces(); }
+  [[nodiscard]] std::size_t trajectory_piece() const { return manager_.index(); }
 
   // The reactive planner of paper §IV in the loop (ReactiveGuidance): after enable_reactive,
   // laser_aim() says where to point the beam for the next shot, update() stores each fresh
@@ -207,9 +223,8 @@ class Autopilot {
   [[nodiscard]] bool scanning() const { return reactive_.has_value(); }
   reactive::ScanAim laser_aim();
   [[nodiscard]] const reactive::PointMemory* points() const { return reactive_ ? &reactive_->memory() : nullptr; }
-  [[nodiscard]] const ReactiveGuidance* reactive() const { return reactive_ ? &*reactive_ : nullptr; }
-  // What the last fresh laser return was, to the aircraft.
-  [[nodiscard]] ReturnKind last_return() const { return last_return_; }
+  // Empty without the reactive planner.
+  [[nodiscard]] std::optional<DecisionReport> decision_report() const;
 
  private:
   AutopilotParams p_;
@@ -247,7 +262,6 @@ class Autopilot {
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
   double yaw_rate_lowpass_ = 0;  // the yaw damper's washout state
   std::optional<ReactiveGuidance> reactive_;
-  ReturnKind last_return_ = ReturnKind::kMiss;
   [[nodiscard]] reactive::AircraftPose pose() const;
   // Flies a mission replanned in flight from where the aircraft is, on its course; the loops'
   // states are kept. False (and the mission unchanged) when it cannot be loaded.

@@ -29,6 +29,12 @@ struct ManagedPiece {
   int corner_piece = -1;         // -1 on a leg; else which arc of the corner at waypoint `leg`
 };
 
+// The horizontal distance from p to a kappa-trajectory flown at piece `index`: the least over
+// the pieces round it (a corner's pieces can be a few centimetres long, so one step may pass two
+// switch half-planes, and an aircraft inside a turn meets the next piece before its half-plane;
+// measuring from the current piece alone read 0.4 m as 5.3 m). Infinity without pieces.
+double distance_to_trajectory_m(const std::vector<ManagedPiece>& pieces, std::size_t index, const Vec2& p);
+
 class PathManager {
  public:
   // Builds the pieces. Empty string or the reason (fewer than two waypoints, a zero-length leg,

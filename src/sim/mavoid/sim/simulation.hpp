@@ -240,6 +240,20 @@ class FlightObserver {
   virtual void on_decision(const DecisionRecord& /*decision*/) {}
 };
 
+// The records a FlightResult keeps (telemetry, events, laser shots, decisions), kept by an
+// observer like any other: the simulation subscribes its own first when SimParams::keep_records.
+class FlightRecorder final : public FlightObserver {
+ public:
+  explicit FlightRecorder(FlightResult& result) : result_(result) {}
+  void on_telemetry(const TelemetrySample& row) override { result_.telemetry.push_back(row); }
+  void on_event(const Event& event) override { result_.events.push_back(event); }
+  void on_laser(const LaserRecord& shot) override { result_.laser.push_back(shot); }
+  void on_decision(const DecisionRecord& decision) override { result_.decisions.push_back(decision); }
+
+ private:
+  FlightResult& result_;
+};
+
 class Simulation {
  public:
   // world is the truth the simulator knows (the aircraft's code never sees it). map is the a
@@ -284,6 +298,7 @@ class Simulation {
   void record_reactive(const aircraft::AircraftState& s, LaserRecord* shot);
   void emit(Event event);
   std::vector<FlightObserver*> observers_;
+  std::optional<FlightRecorder> recorder_;  // first of observers_ when keep_records
   double last_telemetry_t_s_ = -1.0;
   const world::World* truth_;                       // the caller's world, or the one below
   std::optional<world::World> truth_with_popups_;   // with the pop-ups put in flight
