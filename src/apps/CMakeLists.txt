@@ -2,24 +2,12 @@
 add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp
   popup_campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_apps PUBLIC mavoid_report CLI11::CLI11 PRIVATE fmt::fmt)
+target_link_libraries(mavoid_apps PUBLIC mavoid_ground mavoid_report CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid main.cpp)
 target_link_libraries(mavoid PRIVATE mavoid_apps)
 target_compile_options(mavoid PRIVATE ${MAVOID_WARNINGS})
-
-set(MAVOID_TEST_LIBS mavoid_apps fmt::fmt)
-mavoid_test(real_data_plan_test real_data_plan_test.cpp)
-if(TARGET real_data_plan_test)
-  target_compile_definitions(real_data_plan_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
-endif()
-# Reads the rasters a second time through GDAL itself, to check mavoid's terrain against them.
-set(MAVOID_TEST_LIBS mavoid_apps GDAL::GDAL fmt::fmt)
-mavoid_test(real_terrain_test real_terrain_test.cpp)
-if(TARGET real_terrain_test)
-  target_compile_definitions(real_terrain_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
-endif()
 
 # End-to-end tests of the program as a user runs it.
 if(MAVOID_TESTS)

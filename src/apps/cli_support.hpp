@@ -1,6 +1,6 @@
 #pragma once
-// Small pieces shared by the mavoid subcommands: number lists from the command line, the
-// default geodetic origin, bad-input errors, and the output folder written atomically.
+// Small pieces shared by the mavoid subcommands: number lists from the command line,
+// bad-input errors, and the output folder written atomically.
 #include <cstddef>
 #include <exception>
 #include <filesystem>
@@ -17,10 +17,6 @@
 #include "mavoid/world/world.hpp"
 
 namespace mavoid::apps {
-
-// BYU campus, Provo, Utah, where the paper flew (§VII): the origin of generated cities, so that
-// their waypoints can be written as GPS coordinates.
-inline constexpr world::GeoOrigin kDefaultOrigin{40.2466, -111.6493, 1400.0};
 
 // Bad input from the user: the message names the option or file; the command exits 2.
 struct BadInput {

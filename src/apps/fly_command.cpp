@@ -1,5 +1,4 @@
 #include "fly_command.hpp"
-#include "mavoid/aircraft/rigid_body.hpp"
 
 #include <unistd.h>
 
@@ -15,6 +14,9 @@
 
 #include "cli_support.hpp"
 #include "mavoid/aircraft/wind.hpp"
+#include "mavoid/ground/flight_summary.hpp"
+#include "mavoid/ground/mission.hpp"
+#include "mavoid/ground/world_sources.hpp"
 #include "mavoid/io/flight_records.hpp"
 #include "mavoid/io/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
@@ -25,7 +27,6 @@
 #include "mavoid/report/report_page.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/sim/tracking_trial.hpp"
-#include "mavoid/tuning/gains.hpp"
 
 namespace mavoid::apps {
 
@@ -38,25 +39,8 @@ namespace {
 
 bool given(const CLI::App& cmd, const char* name) { return cmd.count(name) > 0; }
 
-// The scenario's world source as the world options of the command line.
-WorldOptions world_options_of(const io::Scenario& sc) {
-  WorldOptions w;
-  switch (sc.world_kind) {
-    case io::Scenario::WorldKind::kFile: w.world_file = sc.world_file; break;
-    case io::Scenario::WorldKind::kCity: w.city = sc.city.value_or(world::CityParams{}); break;
-    case io::Scenario::WorldKind::kImport:
-      w.dem_files = sc.dem_paths;
-      w.buildings_file = sc.buildings_file;
-      break;
-  }
-  if (sc.origin) w.origin = fmt::format("{},{},{}", sc.origin->lat_deg, sc.origin->lon_deg, sc.origin->alt_m);
-  w.dem_spacing_m = sc.dem_spacing_m;
-  w.default_building_height_m = sc.default_building_height_m;
-  return w;
-}
-
 // Options given on the command line replace the scenario's values.
-void apply_world_overrides(WorldOptions& w, const WorldOptions& cli, const CLI::App& cmd) {
+void apply_world_overrides(ground::WorldSources& w, const WorldOptions& cli, const CLI::App& cmd) {
   if (given(cmd, "--world") || given(cmd, "--dem") || given(cmd, "--buildings")) {
     w.world_file.clear();
     w.dem_files.clear();
@@ -65,7 +49,7 @@ void apply_world_overrides(WorldOptions& w, const WorldOptions& cli, const CLI::
     w.dem_files = cli.dem_files;
     w.buildings_file = cli.buildings_file;
   }
-  if (given(cmd, "--origin")) w.origin = cli.origin;
+  if (given(cmd, "--origin")) w.origin = parse_origin(cli.origin);
   if (given(cmd, "--dem-spacing")) w.dem_spacing_m = cli.dem_spacing_m;
   if (given(cmd, "--default-building-height")) w.default_building_height_m = cli.default_building_height_m;
   world::CityParams& c = w.city;
@@ -261,106 +245,6 @@ sim::TrackingTrial run_tracking_trial(const io::Scenario& sc, const planning::Fl
   return t;
 }
 
-// A path given by hand (--waypoints, --path, a scenario's) gets the planner's rules: a turn,
-// slope or leg the aircraft cannot fly is bad input; an obstacle in the way is only a note,
-// since flying into one is how a collision is studied.
-// Where the mission asks more of the aircraft than it can do: a turn radius tighter than it can
-// hold downwind, climbs or descents steeper than it can hold at its airspeed (the path's own,
-// and the limits it was planned with). One sentence each, with the numbers.
-std::vector<std::string> plan_beyond_aircraft(const io::Scenario& sc, const sim::Mission& m, const world::World& w) {
-  std::vector<std::string> out;
-  const double airspeed = sc.sim.autopilot.airspeed_mps;
-  const double wind = sc.sim.wind.steady_ned_mps.head<2>().norm();
-  // Downwind, with the autopilot's bank reserve unused (for the entry's overshoot and gusts).
-  const aircraft::Airframe* airframe = sc.sim.model == aircraft::ModelKind::kSixDof ? &sc.sim.airframe : nullptr;
-  const double needed = tuning::holdable_turn_radius_m(sc.sim.autopilot, wind, airframe);
-  const double bank_deg =
-      geometry::rad_to_deg(tuning::holdable_bank_rad(sc.sim.autopilot, airframe) - sc.sim.autopilot.turn_bank_reserve_rad);
-  if (!std::isfinite(needed))
-    out.push_back(fmt::format("the aircraft holds no banked turn at {:.0f} m/s: {:.1f} deg of bank, less its {:.0f} deg "
-                              "reserve, short of its stall stop", airspeed, bank_deg + geometry::rad_to_deg(sc.sim.autopilot.turn_bank_reserve_rad),
-                              geometry::rad_to_deg(sc.sim.autopilot.turn_bank_reserve_rad)));
-  else if (m.flight.turn_radius_m < needed)
-    out.push_back(fmt::format("turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold at {:.0f} m/s in "
-                              "{:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it",
-                              m.flight.turn_radius_m, needed, airspeed, wind, bank_deg, std::ceil(needed)));
-  double climb_rad = 0.0, descent_rad = 0.0;
-  std::string aircraft;
-  if (sc.sim.model == aircraft::ModelKind::kSixDof) {
-    const aircraft::ClimbEnvelope e = aircraft::climb_envelope(sc.sim.airframe, airspeed, sc.sim.autopilot.pitch_limit_rad);
-    if (!e.why.empty()) {
-      out.push_back(fmt::format("the {} cannot fly level at {:.0f} m/s: {}", sc.sim.airframe.name, airspeed, e.why));
-      return out;
-    }
-    climb_rad = e.max_climb_rad;
-    descent_rad = e.max_descent_rad;
-    aircraft = fmt::format("the {} holds at {:.0f} m/s with its pitch within {:.0f} deg", sc.sim.airframe.name, airspeed,
-                           geometry::rad_to_deg(sc.sim.autopilot.pitch_limit_rad));
-  } else {
-    climb_rad = std::asin(std::min(1.0, sc.sim.guidance.max_climb_rate_mps / airspeed));
-    descent_rad = std::asin(std::min(1.0, sc.sim.guidance.max_descent_rate_mps / airspeed));
-    aircraft = fmt::format("the guidance model holds at {:.0f} m/s ({:.1f} and {:.1f} m/s)", airspeed,
-                           sc.sim.guidance.max_climb_rate_mps, sc.sim.guidance.max_descent_rate_mps);
-  }
-  const double slack = deg_to_rad(0.5);
-  const auto deg = [](double rad) { return geometry::rad_to_deg(rad); };
-  // The limits matter only where the altitude changes (a constant-altitude mission ignores them).
-  const bool slopes = m.flight.mode != planning::AltitudeMode::kConstantAltitude;
-  if (slopes && (m.flight.max_climb_rad > climb_rad + slack || m.flight.max_descent_rad > descent_rad + slack))
-    out.push_back(fmt::format("planned with climbs up to {:.1f} deg and descents up to {:.1f} deg, beyond the {:.1f} and "
-                              "{:.1f} deg {}",
-                              deg(m.flight.max_climb_rad), deg(m.flight.max_descent_rad), deg(climb_rad), deg(descent_rad),
-                              aircraft));
-  // The path's own steepest legs: over the terrain's grade for a height-above-ground mission.
-  double path_climb = 0.0, path_descent = 0.0;
-  std::size_t climb_leg = 0, descent_leg = 0;
-  for (std::size_t i = 0; i + 1 < m.waypoints.size(); ++i) {
-    const Vec3 &a = m.waypoints[i], &b = m.waypoints[i + 1];
-    const double run = (geometry::horizontal(b) - geometry::horizontal(a)).norm();
-    if (!(run > 0.0)) continue;
-    double up = 0.0, down = 0.0;
-    if (m.flight.mode == planning::AltitudeMode::kConstantHeight) {
-      up = down = std::atan(w.terrain().max_grade_along(geometry::horizontal(a), geometry::horizontal(b)));
-    } else {
-      const double g = std::atan((geometry::altitude_of(b) - geometry::altitude_of(a)) / run);
-      up = std::max(g, 0.0);
-      down = std::max(-g, 0.0);
-    }
-    if (up > path_climb) path_climb = up, climb_leg = i + 1;
-    if (down > path_descent) path_descent = down, descent_leg = i + 1;
-  }
-  if (path_climb > climb_rad + slack)
-    out.push_back(fmt::format("leg {} climbs at {:.1f} deg{}, steeper than the {:.1f} deg {}", climb_leg, deg(path_climb),
-                              m.flight.mode == planning::AltitudeMode::kConstantHeight ? " (the ground's grade under it)" : "",
-                              deg(climb_rad), aircraft));
-  if (path_descent > descent_rad + slack)
-    out.push_back(fmt::format("leg {} descends at {:.1f} deg{}, steeper than the {:.1f} deg {}", descent_leg,
-                              deg(path_descent),
-                              m.flight.mode == planning::AltitudeMode::kConstantHeight ? " (the ground's grade under it)" : "",
-                              deg(descent_rad), aircraft));
-  return out;
-}
-
-void check_given_path(const world::World& w, const sim::Mission& m, bool quiet) {
-  world::WorldBounds everywhere;
-  everywhere.horizontal.extend(Vec2{-1e7, -1e7});
-  everywhere.horizontal.extend(Vec2{1e7, 1e7});
-  everywhere.min_alt_m = -1e5;
-  everywhere.max_alt_m = 1e5;
-  const world::World empty(everywhere, world::Terrain::flat(-1e5), {});
-  if (m.flight.mode != planning::AltitudeMode::kConstantHeight) {
-    const planning::PathRules geometric(empty, m.flight);
-    if (const auto v = geometric.check(m.waypoints)) {
-      using Kind = planning::Violation::Kind;
-      if (v->kind == Kind::kTurnTooSharp || v->kind == Kind::kSlopeTooSteep || v->kind == Kind::kLegTooShort)
-        throw BadInput{fmt::format("the path cannot be flown: {}", v->message)};
-    }
-  }
-  const planning::PathRules rules(w, m.flight);
-  if (const auto v = rules.check(m.waypoints); v && !quiet)
-    std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << v->message << "\n";
-}
-
 }  // namespace
 
 void add_fly_options(CLI::App& app, FlyOptions& o) {
@@ -420,7 +304,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       sc.flight.altitude_m = 50.0;
       sc.planner.max_iterations = o.plan.planner.max_iterations;
     }
-    WorldOptions world_options = world_options_of(sc);
+    ground::WorldSources world_options = ground::world_sources_of(sc);
     apply_world_overrides(world_options, o.plan.world, cmd);
     if (!world_options.world_file.empty() || !world_options.dem_files.empty() || !world_options.buildings_file.empty())
       for (const char* name : kCityOptions)
@@ -455,7 +339,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     check_time_limit(sc.planner_time_limit_s);
     if (std::string why = sim::validate(sc.sim); !why.empty()) throw BadInput{why};
 
-    LoadedWorld lw = load_world(world_options);
+    ground::LoadedWorld lw = ground::load_world(world_options);
     if (!lw.error.empty()) throw BadInput{lw.error};
     check_planning_grid(lw, sc.flight.mode);
     const world::World& w = *lw.world;
@@ -472,7 +356,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     if (!aircraft::builtin_airframe(sc.airframe)) inputs.push_back(sc.airframe);
     OutputFolder out(o.plan.out_dir, inputs, o.plan.force);
     out.write("world.json", io::world_to_json(w, lw.generator));
-    const world::GeoOrigin origin = w.origin() ? *w.origin() : kDefaultOrigin;
+    const world::GeoOrigin origin = w.origin() ? *w.origin() : ground::kDefaultOrigin;
     const io::LocalFrame frame(origin);
 
     // The mission: given waypoints, or a plan from start to goal.
@@ -482,18 +366,17 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     std::optional<double> turn_radius_asked_m, clearance_asked_m;
     std::optional<sim::TrackingTrial> trial;
     if (!sc.waypoints.empty()) {
-      mission.waypoints = sc.waypoints;
+      mission = ground::given_mission(sc.waypoints, sc.flight, w.terrain());
+      const ground::GivenPathCheck check = ground::check_given_path(lw.planning_world(), mission);
+      if (!check.cannot_fly.empty()) throw BadInput{fmt::format("the path cannot be flown: {}", check.cannot_fly)};
+      if (!check.breaks_rules.empty() && !o.plan.quiet)
+        std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << check.breaks_rules
+                  << "\n";
     } else {
-      Vec3 start, goal;
-      if (sc.start) start = *sc.start;
-      else if (lw.generator) start = world::city_default_start(*lw.generator);
-      else throw BadInput{"--start is required unless the world is a generated city"};
-      if (sc.goal) goal = *sc.goal;
-      else if (lw.generator) {
-        goal = world::city_default_goal(*lw.generator);
-      } else {
-        throw BadInput{"--goal is required unless the world is a generated city"};
-      }
+      const ground::Endpoints ends = ground::plan_endpoints(sc, lw.generator);
+      if (!ends.error.empty()) throw BadInput{ends.error};
+      const Vec3& start = ends.start;
+      const Vec3& goal = ends.goal;
       // Plan for the aircraft that flies it: at least the turn radius it holds in this wind, and
       // a clearance that covers the errors its tracking trial measures.
       planning::FlightConstraints& f = sc.planner.flight;
@@ -545,24 +428,9 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       mission.waypoints = plan->waypoints;
       mission.flight = plan->flight;  // the altitude and height targets the planner resolved
     }
-    if (!plan) {
-      // As the planner does: 0 means the first waypoint's altitude (or height above ground).
-      const Vec3& first = mission.waypoints.front();
-      if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude && mission.flight.altitude_m == 0.0)
-        mission.flight.altitude_m = geometry::altitude_of(first);
-      if (mission.flight.mode == planning::AltitudeMode::kConstantHeight && mission.flight.height_agl_m == 0.0)
-        mission.flight.height_agl_m = geometry::altitude_of(first) - w.terrain().height_at(geometry::horizontal(first));
-      check_given_path(lw.planning_world(), mission, o.plan.quiet);
-    }
     // Before take-off: where the plan asks more than this aircraft can do.
-    std::vector<std::string> beyond = plan_beyond_aircraft(sc, mission, w);
     if (!trial) trial = run_tracking_trial(sc, mission.flight, planning::path_length_m(mission.waypoints));
-    if (mission.flight.clearance_m < trial->needed_clearance_m)
-      beyond.push_back(fmt::format("clearance {:.1f} m is less than the {:.1f} m the aircraft needs: in its tracking trial "
-                                   "({} flights) it strayed up to {:.1f} m from the path and {:.1f} m from the altitude; "
-                                   "--clearance {:.1f} plans for it",
-                                   mission.flight.clearance_m, trial->needed_clearance_m, trial->flights,
-                                   trial->max_cross_track_m, trial->max_altitude_error_m, trial->needed_clearance_m));
+    const std::vector<std::string> beyond = ground::plan_beyond_aircraft(sc.sim, mission, w, *trial);
     if (!o.plan.quiet)
       for (const std::string& b : beyond) std::cerr << "mavoid fly: warning: " << b << "\n";
     {
@@ -572,59 +440,22 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     }
 
     const auto wall0 = std::chrono::steady_clock::now();
-    for (const io::Scenario::PopupOnPath& p : sc.popups_on_path) {
-      sim::PopupBox b;
-      b.center_ne_m = sim::point_along(mission.waypoints, p.fraction);
-      b.width_n_m = p.width_n_m;
-      b.width_e_m = p.width_e_m;
-      b.height_m = p.height_m;
-      sc.popups.push_back(b);
-    }
+    for (const sim::PopupBox& b : ground::popups_on_path(mission.waypoints, sc.popups_on_path)) sc.popups.push_back(b);
     const world::World truth = sc.popups.empty() ? w : sim::with_popups(w, sc.popups);
     const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time, o.plan.quiet);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (result.status != sim::SimStatus::kOk) throw BadInput{result.message};
 
     io::FlightInfo info = io::flight_info(sc, mission.waypoints);
-    nlohmann::json summary = io::summary_json(result, info);
-    summary["wall_time_s"] = wall_s;
-    summary["plan_beyond_aircraft"] = beyond;
-    summary["turn_radius_m"] = mission.flight.turn_radius_m;
-    summary["turn_radius_asked_m"] = turn_radius_asked_m ? nlohmann::json(*turn_radius_asked_m) : nlohmann::json(nullptr);
-    summary["clearance_m"] = mission.flight.clearance_m;
-    summary["clearance_asked_m"] = clearance_asked_m ? nlohmann::json(*clearance_asked_m) : nlohmann::json(nullptr);
-    summary["tracking_trial"] = {{"flights", trial->flights},
-                                 {"max_cross_track_m", trial->max_cross_track_m},
-                                 {"max_altitude_error_m", trial->max_altitude_error_m},
-                                 {"needed_clearance_m", trial->needed_clearance_m}};
-    summary["max_navigation_error_m"] = result.summary.max_navigation_error_m;
-    summary["airframe"] = sc.sim.model == aircraft::ModelKind::kSixDof ? sc.sim.airframe.name : "none (guidance model)";
-    {
-      nlohmann::json popups = nlohmann::json::array();
-      for (std::size_t i = 0; i < sc.popups.size(); ++i) {
-        const sim::PopupBox& b = sc.popups[i];
-        popups.push_back({{"id", b.id.empty() ? fmt::format("popup {}", i + 1) : b.id},
-                          {"center_ne_m", {b.center_ne_m.x(), b.center_ne_m.y()}},
-                          {"size_m", {b.width_n_m, b.width_e_m}},
-                          {"height_m", b.height_m}});
-      }
-      summary["popups"] = popups;
-      const aircraft::LaserParams& l = sc.sim.laser;
-      summary["laser"] = sc.sim.laser_enabled ? nlohmann::json{{"rate_hz", l.rate_hz}, {"range_m", l.range_max_m},
-                                                               {"fixed_forward", l.fixed_forward},
-                                                               {"range_sigma_m", l.range_sigma_m},
-                                                               {"dropout_probability", l.dropout_probability}}
-                                              : nlohmann::json(nullptr);
-      const flight::ReactiveParams& r = sc.sim.reactive;
-      summary["reactive"] =
-          sc.sim.laser_enabled
-              ? nlohmann::json{{"enabled", r.avoid},
-                               {"triangle_length_m", r.avoidance.triangle_length_m},
-                               {"triangle_width_m", r.avoidance.triangle_width_m},
-                               {"turn_radius_m", r.avoidance.turn_radius_m > 0.0 ? r.avoidance.turn_radius_m
-                                                                                 : mission.flight.turn_radius_m}}
-              : nlohmann::json(nullptr);
-    }
+    ground::FlightSetup setup;
+    setup.wall_time_s = wall_s;
+    setup.plan_beyond_aircraft = beyond;
+    setup.flight = mission.flight;
+    setup.turn_radius_asked_m = turn_radius_asked_m;
+    setup.clearance_asked_m = clearance_asked_m;
+    setup.trial = *trial;
+    setup.popups = sc.popups;
+    const nlohmann::json summary = ground::flight_summary_json(result, info, sc.sim, setup);
     out.write("telemetry.csv", io::telemetry_csv(result));
     out.write("events.jsonl", io::events_jsonl(result));
     out.write("summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");

@@ -6,12 +6,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "mavoid/ground/world_sources.hpp"
 #include "mavoid/planning/rrt.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace mavoid::apps {
 
-// Where the world comes from, as given on the command line (shared with later commands).
+// Where the world comes from, as given on the command line (shared with later commands);
+// ground::WorldSources once parsed.
 struct WorldOptions {
   std::string world_file;                 // --world
   std::vector<std::string> dem_files;     // --dem (repeatable: adjacent tiles)
@@ -62,20 +64,11 @@ struct TimedPlan {
 TimedPlan plan_within(const world::World& w, const geometry::Vec3& start, const geometry::Vec3& goal,
                       const planning::PlannerParams& params, std::uint64_t seed, double time_limit_s);
 
-// A world built from WorldOptions, or the reason it could not be.
-struct LoadedWorld {
-  std::optional<world::World> world;           // the truth: what the simulator flies in
-  // With --dem-spacing, the same world over a coarser terrain that bounds the raster from
-  // above (world::upper_bound_grid), for the planner; else empty and the planner uses world.
-  std::optional<world::World> planning;
-  [[nodiscard]] const world::World& planning_world() const { return planning ? *planning : *world; }
-  std::optional<world::CityParams> generator;  // set when the world is a generated city
-  std::string error;
-  std::vector<std::string> notes;
-  std::vector<std::string> inputs;  // every file read, so that no output folder swallows one
-};
-LoadedWorld load_world(const WorldOptions& o);
+// --origin LAT,LON[,ALT]; throws BadInput naming the option.
+world::GeoOrigin parse_origin(const std::string& text);
+// The world's sources as given, the origin parsed.
+ground::WorldSources world_sources(const WorldOptions& o);
 // A planning grid (--dem-spacing) does not go with a height-above-ground mission; throws BadInput.
-void check_planning_grid(const LoadedWorld& lw, planning::AltitudeMode mode);
+void check_planning_grid(const ground::LoadedWorld& lw, planning::AltitudeMode mode);
 
 }  // namespace mavoid::apps

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "plan_command.hpp"
+#include "mavoid/ground/world_sources.hpp"
 
 using namespace mavoid;
 using geometry::Vec3;
@@ -39,9 +39,9 @@ planning::PlanResult plan_and_check(const world::World& w, const Vec3& start, co
 
 TEST(RealData, ConstantHeightOverTheVolcano) {
   REQUIRE_DATA("volcano.asc");
-  apps::WorldOptions o;
+  ground::WorldSources o;
   o.dem_files = {data("volcano.asc")};
-  const apps::LoadedWorld lw = apps::load_world(o);
+  const ground::LoadedWorld lw = ground::load_world(o);
   ASSERT_TRUE(lw.error.empty()) << lw.error;
   const world::World& w = *lw.world;
   const geometry::Box2 ext = w.terrain().extent();
@@ -62,9 +62,9 @@ TEST(RealData, ConstantHeightOverTheVolcano) {
 TEST(RealData, ConstantHeightOverSanFranciscoTiles) {
   REQUIRE_DATA("elevation1.tif");
   REQUIRE_DATA("elevation2.tif");
-  apps::WorldOptions o;
+  ground::WorldSources o;
   o.dem_files = {data("elevation1.tif"), data("elevation2.tif")};
-  const apps::LoadedWorld lw = apps::load_world(o);
+  const ground::LoadedWorld lw = ground::load_world(o);
   ASSERT_TRUE(lw.error.empty()) << lw.error;
   const world::World& w = *lw.world;
   ASSERT_TRUE(w.origin().has_value());
@@ -81,9 +81,9 @@ TEST(RealData, ConstantHeightOverSanFranciscoTiles) {
 TEST(RealData, AmongOpenStreetMapBuildings) {
   const std::string osm = "planet_10.068,48.135_10.071,48.137.osm";
   REQUIRE_DATA(osm);
-  apps::WorldOptions o;
+  ground::WorldSources o;
   o.buildings_file = data(osm);
-  const apps::LoadedWorld lw = apps::load_world(o);
+  const ground::LoadedWorld lw = ground::load_world(o);
   ASSERT_TRUE(lw.error.empty()) << lw.error;
   const world::World& w = *lw.world;
   ASSERT_GE(w.buildings().size(), 30u);

@@ -22,8 +22,7 @@
 #include "mavoid/io/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/sim/simulation.hpp"
-#include "cli_support.hpp"
-#include "plan_command.hpp"
+#include "mavoid/ground/world_sources.hpp"
 
 using namespace mavoid;
 using geometry::Box2;
@@ -121,20 +120,20 @@ class RealTerrain : public ::testing::TestWithParam<Case> {
  protected:
   // The case's rasters as `mavoid plan --dem ... [--dem-spacing]` loads them; empty when one
   // is missing (the test then skips).
-  std::optional<apps::LoadedWorld> load(double planning_spacing_m) const {
-    apps::WorldOptions o;
+  std::optional<ground::LoadedWorld> load(double planning_spacing_m) const {
+    ground::WorldSources o;
     for (const std::string& f : GetParam().files) {
       if (!std::filesystem::exists(data(f))) return std::nullopt;
       o.dem_files.push_back(data(f));
     }
     o.dem_spacing_m = planning_spacing_m;
-    return apps::load_world(o);
+    return ground::load_world(o);
   }
 };
 #define LOAD_OR_SKIP(lw, spacing)                                                        \
-  const std::optional<apps::LoadedWorld> lw##_loaded = load(spacing);                    \
+  const std::optional<ground::LoadedWorld> lw##_loaded = load(spacing);                    \
   if (!lw##_loaded) GTEST_SKIP() << "test data missing; run scripts/fetch-test-data.sh"; \
-  const apps::LoadedWorld& lw = *lw##_loaded;                                            \
+  const ground::LoadedWorld& lw = *lw##_loaded;                                            \
   ASSERT_TRUE(lw.error.empty()) << lw.error
 
 // At every post the simulator's surface is the post's value to 1 cm, and the planner's grid
@@ -186,7 +185,7 @@ TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectl
   const world::World& w = *lw.world;
   std::vector<std::unique_ptr<RawRaster>> tiles;
   for (const std::string& f : k.files) tiles.push_back(read_raw(data(f)));
-  const world::GeoOrigin origin = w.origin() ? *w.origin() : apps::kDefaultOrigin;
+  const world::GeoOrigin origin = w.origin() ? *w.origin() : ground::kDefaultOrigin;
   const io::LocalFrame frame(origin);
   const bool geo = static_cast<bool>(tiles.front()->to_wgs84);
   const double origin_alt = geo ? origin.alt_m : 0.0;
@@ -296,9 +295,9 @@ TEST(RealTerrainSpike, ANarrowSpikeBetweenPostsIsClearedOrReported) {
     v[static_cast<std::size_t>(20 * n + 20)] = 548.0f;
     ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, n, n, v.data(), n, n, GDT_Float32, 0, 0, nullptr), CE_None);
   }
-  apps::WorldOptions o;
+  ground::WorldSources o;
   o.dem_files = {path};
-  const apps::LoadedWorld lw = apps::load_world(o);
+  const ground::LoadedWorld lw = ground::load_world(o);
   std::filesystem::remove(path);
   ASSERT_TRUE(lw.error.empty()) << lw.error;
   const world::World& w = *lw.world;

@@ -168,10 +168,7 @@ PlanResult plan_path(const world::World& world, const Vec3& start_in, const Vec3
     return result;
   }
   FlightConstraints& fc = params.flight;
-  // Resolve the mode's surface from the start when it is not given.
-  if (fc.mode == AltitudeMode::kConstantAltitude && fc.altitude_m == 0.0) fc.altitude_m = altitude_of(start_in);
-  if (fc.mode == AltitudeMode::kConstantHeight && fc.height_agl_m == 0.0)
-    fc.height_agl_m = altitude_of(start_in) - world.terrain().height_at(horizontal(start_in));
+  fc = with_start_targets(fc, altitude_of(start_in), altitude_of(start_in) - world.terrain().height_at(horizontal(start_in)));
   result.flight = fc;
   const PathRules rules(world, fc);
   const Vec3 start = rules.on_surface(start_in);

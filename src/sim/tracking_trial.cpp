@@ -88,6 +88,8 @@ AircraftPlanning plan_for_aircraft(const SimParams& sim, const planning::FlightC
     out.flight.turn_radius_m = out.holdable_turn_radius_m;
     out.radius_raised = true;
   }
+  // The trial flies level courses at the start's altitude, or its height above ground, in any
+  // mode (a climbing mission's too), so both are taken from the start, not only the mode's.
   planning::FlightConstraints trial_flight = out.flight;
   if (trial_flight.altitude_m == 0.0) trial_flight.altitude_m = start_altitude_m;
   if (trial_flight.height_agl_m == 0.0) trial_flight.height_agl_m = start_height_agl_m;

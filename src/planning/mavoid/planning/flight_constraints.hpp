@@ -51,6 +51,17 @@ struct FlightConstraints {
 
 std::string validate(const FlightConstraints& c);
 
+// The mission's target with "0 = the start's" resolved from where the mission starts: a
+// constant-altitude mission's altitude_m from the start's altitude, a constant-height
+// mission's height_agl_m from the start's height above ground. A target given, and the other
+// modes, are kept. The one reading of that 0, for the planner, a path given by hand and the
+// tracking trial.
+inline FlightConstraints with_start_targets(FlightConstraints c, double start_altitude_m, double start_height_agl_m) {
+  if (c.mode == AltitudeMode::kConstantAltitude && c.altitude_m == 0.0) c.altitude_m = start_altitude_m;
+  if (c.mode == AltitudeMode::kConstantHeight && c.height_agl_m == 0.0) c.height_agl_m = start_height_agl_m;
+  return c;
+}
+
 // A point on the aircraft's track before a start reached on heading_rad: ten turn radii back,
 // a virtual incoming leg longer than any corner needs, so that the start's corner is checked
 // (PathRules) and flown (the path manager) like any other.
