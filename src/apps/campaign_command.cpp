@@ -16,6 +16,7 @@
 
 #include "cli_support.hpp"
 #include "parallel_runs.hpp"
+#include "mavoid/io/campaign_records.hpp"
 #include "mavoid/io/scenario.hpp"
 #include "mavoid/report/rate_plot.hpp"
 #include "mavoid/sim/city_campaign.hpp"
@@ -41,24 +42,6 @@ std::vector<TheoremCondition> parse_conditions(const std::string& text) {
     else throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: exact, wind-noise, exact-paper, exact-oracle", text, item)};
   }
   if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of exact, wind-noise", text)};
-  return out;
-}
-
-std::string runs_csv(const std::vector<TheoremOutcome>& outcomes, double turn_radius_m) {
-  std::string out =
-      "condition,ratio,placement,leg_heading_deg,approach_deg,distance_m,lateral_m,width_m,wind_n_mps,wind_e_mps,"
-      "collided,completed,avoidances,untrackable_avoidances,first_decision_distance_m,avoidance_began_beyond_length,"
-      "min_clearance_m,flight_time_s,flight_seed,planned,replans\n";
-  for (const TheoremOutcome& o : outcomes) {
-    const sim::TheoremCase& c = o.c;
-    const bool beyond = o.first_decision_distance_m >= c.ratio * turn_radius_m;
-    out += fmt::format("{},{:.3f},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{},{:.3f},{:.3f},{},{},{}\n",
-                       sim::to_string(c.condition), c.ratio, c.index, geometry::rad_to_deg(c.leg_heading_rad),
-                       geometry::rad_to_deg(c.approach_rad), c.distance_m, c.lateral_m, c.width_m, c.wind_ned_mps.x(),
-                       c.wind_ned_mps.y(), o.collided ? 1 : 0, o.completed ? 1 : 0, o.avoidances, o.untrackable,
-                       o.first_decision_distance_m, beyond ? 1 : 0, o.min_clearance_m, o.flight_time_s, c.flight_seed,
-                       o.planned ? 1 : 0, o.replans);
-  }
   return out;
 }
 
@@ -130,46 +113,19 @@ int run_campaign(const CampaignOptions& o) {
 
     // Rates per condition and ratio: all flights, and those where the avoidance began at least
     // triangle_length from the tower (the theorem's assumption 3).
-    nlohmann::ordered_json rates = nlohmann::ordered_json::array();
-    std::string rates_text =
-        "condition,ratio,flights,collisions,rate,ci_low,ci_high,flights_beyond_length,collisions_beyond_length,"
-        "rate_beyond_length,ci_low_beyond_length,ci_high_beyond_length\n";
+    const std::vector<sim::TheoremRate> rates = sim::theorem_rates(outcomes, conditions, p.ratios, p.turn_radius_m);
+    const auto point = [](double ratio, const sim::RateCount& c) {
+      const sim::RateInterval ci = c.interval();
+      return report::RatePoint{ratio, c.runs, c.events, c.rate(), ci.low, ci.high};
+    };
     std::vector<report::RateSeries> series;
     for (const TheoremCondition condition : conditions) {
       report::RateSeries all{fmt::format("{}: all flights", sim::to_string(condition)), {}};
       report::RateSeries held{fmt::format("{}: begun >= L away", sim::to_string(condition)), {}};
-      for (const double ratio : p.ratios) {
-        report::RatePoint a{ratio, 0, 0, 0, 0, 0}, h{ratio, 0, 0, 0, 0, 0};
-        for (const TheoremOutcome& flight : outcomes) {
-          if (flight.c.condition != condition || flight.c.ratio != ratio || !flight.planned) continue;
-          ++a.runs;
-          a.events += flight.collided ? 1 : 0;
-          if (flight.first_decision_distance_m >= ratio * p.turn_radius_m) {
-            ++h.runs;
-            h.events += flight.collided ? 1 : 0;
-          }
-        }
-        for (report::RatePoint* r : {&a, &h}) {
-          r->rate = r->runs > 0 ? static_cast<double>(r->events) / static_cast<double>(r->runs) : 0.0;
-          const sim::RateInterval ci = sim::wilson_interval(r->events, r->runs);
-          r->ci_low = ci.low;
-          r->ci_high = ci.high;
-        }
-        all.points.push_back(a);
-        if (h.runs > 0) held.points.push_back(h);
-        rates_text += fmt::format("{},{:.3f},{},{},{:.5f},{:.5f},{:.5f},{},{},{:.5f},{:.5f},{:.5f}\n", sim::to_string(condition),
-                                  ratio, a.runs, a.events, a.rate, a.ci_low, a.ci_high, h.runs, h.events, h.rate, h.ci_low,
-                                  h.ci_high);
-        rates.push_back({{"condition", sim::to_string(condition)},
-                         {"ratio", ratio},
-                         {"flights", a.runs},
-                         {"collisions", a.events},
-                         {"rate", a.rate},
-                         {"ci95", {a.ci_low, a.ci_high}},
-                         {"flights_beyond_length", h.runs},
-                         {"collisions_beyond_length", h.events},
-                         {"rate_beyond_length", h.rate},
-                         {"ci95_beyond_length", {h.ci_low, h.ci_high}}});
+      for (const sim::TheoremRate& r : rates) {
+        if (r.condition != condition) continue;
+        all.points.push_back(point(r.ratio, r.all));
+        if (r.beyond_length.runs > 0) held.points.push_back(point(r.ratio, r.beyond_length));
       }
       series.push_back(std::move(all));
       series.push_back(std::move(held));
@@ -192,7 +148,7 @@ int run_campaign(const CampaignOptions& o) {
     doc["flights"] = outcomes.size();
     doc["threads"] = threads;
     doc["wall_time_s"] = wall_s;
-    doc["rates"] = rates;
+    doc["rates"] = io::theorem_rates_json(rates);
 
     report::RatePlotOptions plot;
     plot.title = "Theorem V.1 by experiment: collision rate against triangle_length / r_t";
@@ -201,8 +157,8 @@ int run_campaign(const CampaignOptions& o) {
                                 "{} model at {:.0f} m/s; wind-noise: {:.0f} % wind, light gusts, laser and sensor noise; seed {}",
                                 p.placements, p.turn_radius_m, p.triangle_width_m, o.model, p.airspeed_mps,
                                 100.0 * p.wind_fraction, p.seed);
-    out.write("runs.csv", runs_csv(outcomes, p.turn_radius_m));
-    out.write("rates.csv", rates_text);
+    out.write("runs.csv", io::theorem_runs_csv(outcomes, p.turn_radius_m));
+    out.write("rates.csv", io::theorem_rates_csv(rates));
     out.write("rates.json", doc.dump(2) + "\n");
     out.write("collision_rate.svg", report::render_rate_plot_svg(series, plot));
     out.commit();

@@ -5,7 +5,8 @@ add_library(mavoid_io
   world_json.cpp atomic_file.cpp output_folder.cpp input_file.cpp  # files written and read
   path_export.cpp                                              # path.json, QGroundControl .plan, KML
   scenario.cpp                                                 # scenario and airframe files (YAML)
-  flight_records.cpp)                                          # a flight's telemetry, events, summary
+  flight_records.cpp                                           # a flight's telemetry, events, summary
+  campaign_records.cpp)                                        # the Theorem V.1 campaign's runs and rates
 target_include_directories(mavoid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Debian 12 ships GeographicLib with a find module only, no imported target.
 target_include_directories(mavoid_io SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
@@ -16,7 +17,7 @@ target_compile_options(mavoid_io PRIVATE ${MAVOID_WARNINGS})
 # gdal_io_test writes its own small rasters through GDAL, and reads the real data that
 # scripts/fetch-test-data.sh puts in test-data/ (MAVOID_TEST_DATA overrides the folder).
 set(MAVOID_TEST_LIBS mavoid_io mavoid_fixtures GDAL::GDAL fmt::fmt)
-mavoid_test(io_test gdal_io_test.cpp export_test.cpp input_file_test.cpp)
+mavoid_test(io_test gdal_io_test.cpp export_test.cpp input_file_test.cpp campaign_records_test.cpp)
 if(TARGET io_test)
   target_compile_definitions(io_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
 endif()

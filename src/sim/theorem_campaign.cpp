@@ -160,4 +160,26 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   return out;
 }
 
+std::vector<TheoremRate> theorem_rates(const std::vector<TheoremOutcome>& outcomes, const std::vector<TheoremCondition>& conditions,
+                                       const std::vector<double>& ratios, double turn_radius_m) {
+  std::vector<TheoremRate> out;
+  for (const TheoremCondition condition : conditions)
+    for (const double ratio : ratios) {
+      TheoremRate r;
+      r.condition = condition;
+      r.ratio = ratio;
+      for (const TheoremOutcome& flight : outcomes) {
+        if (flight.c.condition != condition || flight.c.ratio != ratio || !flight.planned) continue;
+        ++r.all.runs;
+        r.all.events += flight.collided ? 1 : 0;
+        if (flight.first_decision_distance_m >= ratio * turn_radius_m) {
+          ++r.beyond_length.runs;
+          r.beyond_length.events += flight.collided ? 1 : 0;
+        }
+      }
+      out.push_back(r);
+    }
+  return out;
+}
+
 }  // namespace mavoid::sim

@@ -143,3 +143,50 @@ TEST(TheoremCampaign, SixDofCasesFlyTheCampaignsAirframe) {
 
 }  // namespace
 }  // namespace mavoid::sim
+
+namespace {
+
+using namespace mavoid;
+
+// Flights made by hand: who collided, how far from the tower the avoidance began.
+sim::TheoremOutcome flight(sim::TheoremCondition condition, double ratio, bool collided, double first_decision_m,
+                           bool planned = true) {
+  sim::TheoremOutcome o;
+  o.c.condition = condition;
+  o.c.ratio = ratio;
+  o.collided = collided;
+  o.first_decision_distance_m = first_decision_m;
+  o.planned = planned;
+  return o;
+}
+
+TEST(TheoremRates, CountPlannedFlightsPerConditionAndRatioAndThoseBegunBeyondTheTrianglesLength) {
+  using C = sim::TheoremCondition;
+  const double r_t = 30.0;
+  // At ratio 2, triangle_length is 60 m.
+  const std::vector<sim::TheoremOutcome> flights{
+      flight(C::kExact, 2.0, true, 40.0),       flight(C::kExact, 2.0, false, 60.0), flight(C::kExact, 2.0, true, 75.0),
+      flight(C::kExact, 2.0, true, 80.0, false),  // not planned: not flown, not counted
+      flight(C::kExact, 3.0, false, 95.0),      flight(C::kWindAndNoise, 2.0, true, -1.0)};
+  const std::vector<sim::TheoremRate> rates =
+      sim::theorem_rates(flights, {C::kExact, C::kWindAndNoise}, {2.0, 3.0}, r_t);
+  ASSERT_EQ(rates.size(), 4u);
+  EXPECT_EQ(rates[0].condition, C::kExact);
+  EXPECT_EQ(rates[0].ratio, 2.0);
+  EXPECT_EQ(rates[0].all.runs, 3u);
+  EXPECT_EQ(rates[0].all.events, 2u);
+  EXPECT_EQ(rates[0].beyond_length.runs, 2u);
+  EXPECT_EQ(rates[0].beyond_length.events, 1u);
+  EXPECT_DOUBLE_EQ(rates[0].all.rate(), 2.0 / 3.0);
+  EXPECT_EQ(rates[1].ratio, 3.0);
+  EXPECT_EQ(rates[1].all.runs, 1u);
+  EXPECT_EQ(rates[1].beyond_length.runs, 1u);
+  EXPECT_EQ(rates[2].condition, C::kWindAndNoise);
+  EXPECT_EQ(rates[2].all.events, 1u);
+  EXPECT_EQ(rates[2].beyond_length.runs, 0u);  // it never decided
+  EXPECT_EQ(rates[3].all.runs, 0u);
+  EXPECT_EQ(rates[3].all.rate(), 0.0);
+  EXPECT_EQ(rates[3].all.interval().high, 1.0);
+}
+
+}  // namespace

@@ -16,6 +16,14 @@ struct RateInterval {
 // runs high = 1 exactly; events above runs count as runs.
 RateInterval wilson_interval(std::size_t events, std::size_t runs);
 
+// events out of runs: the rate (0 without runs) and its Wilson interval.
+struct RateCount {
+  std::size_t runs = 0;
+  std::size_t events = 0;
+  [[nodiscard]] double rate() const { return runs > 0 ? static_cast<double>(events) / static_cast<double>(runs) : 0.0; }
+  [[nodiscard]] RateInterval interval() const { return wilson_interval(events, runs); }
+};
+
 // The q-quantile (q in [0, 1]) of values sorted ascending by the nearest-rank rule: the
 // smallest value with at least q of the sample at or below it; q = 0 is the least. NaN for
 // an empty sample.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "mavoid/sim/simulation.hpp"
+#include "mavoid/sim/statistics.hpp"
 #include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::sim {
@@ -83,5 +84,18 @@ struct TheoremOutcome {
 
 // Flies one case.
 TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCase& c);
+
+// The collisions of one condition at one ratio, over the flights planned: all of them, and
+// those whose avoidance began at least triangle_length (ratio x turn_radius_m) from the tower,
+// the theorem's assumption 3.
+struct TheoremRate {
+  TheoremCondition condition = TheoremCondition::kExact;
+  double ratio = 0.0;
+  RateCount all;
+  RateCount beyond_length;
+};
+// One per condition and ratio, conditions outer, in the order given.
+std::vector<TheoremRate> theorem_rates(const std::vector<TheoremOutcome>& outcomes, const std::vector<TheoremCondition>& conditions,
+                                       const std::vector<double>& ratios, double turn_radius_m);
 
 }  // namespace mavoid::sim
