@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/ground/flight_summary.hpp"
 #include "mavoid/ground/mission.hpp"
@@ -14,11 +15,11 @@
 namespace {
 
 using namespace mavoid;
+using fixtures::contains;
 using geometry::ned_from;
 using geometry::Vec2;
 using geometry::Vec3;
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
 world::World open_ground() {
   world::WorldBounds b;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/ground/world_sources.hpp"
 #include "mavoid/io/world_json.hpp"
@@ -18,9 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace mavoid;
+using fixtures::contains;
 using geometry::Vec2;
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
 // A file under a fresh folder of the system's temporary directory, removed at the end.
 class TempFile {

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/io/atomic_file.hpp"
 #include "mavoid/io/path_export.hpp"
@@ -26,14 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace mavoid;
+using fixtures::count_of;
 using geometry::Vec2;
 using geometry::Vec3;
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size())) ++n;
-  return n;
-}
 
 using io::testing::TempDir;
 using fixtures::grid_world;

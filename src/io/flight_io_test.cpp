@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/io/flight_records.hpp"
 #include "mavoid/io/scenario.hpp"
@@ -28,6 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace mavoid;
+using fixtures::contains;
 using geometry::deg_to_rad;
 using geometry::Vec2;
 using geometry::Vec3;
@@ -61,7 +63,6 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 bool starts(const std::string& text, const std::string& what) { return text.rfind(what, 0) == 0; }
 
 // ------------------------------------------------------------------------------ scenarios

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/report/flight_pictures.hpp"
 #include "mavoid/world/city.hpp"
@@ -18,6 +19,8 @@
 namespace {
 
 using namespace mavoid;
+using fixtures::contains;
+using fixtures::count_of;
 using fixtures::hand_flight;
 using fixtures::sample;
 using geometry::deg_to_rad;
@@ -26,7 +29,6 @@ using geometry::Vec3;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 // The text round the first occurrence of what, for failure messages.
 std::string around(const std::string& text, const std::string& what) {
   const std::size_t at = text.find(what);
@@ -202,12 +204,6 @@ TEST(Pictures, LongTracksAreDecimated) {
 
 // ------------------------------------------------------------------------------ reactive pictures
 
-std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
-  return n;
-}
-
 // The points of the first polyline of this class.
 std::size_t polyline_points(const std::string& svg, const std::string& cls) {
   const std::size_t at = svg.find("class=\"" + cls + "\" points=\"");
@@ -320,33 +316,33 @@ TEST(Pictures, GroundTrackShowsWhyTheAircraftTurned) {
   ASSERT_TRUE(looks_like_svg(svg));
 
   // The pop-up, over the map's buildings, named and in the legend.
-  EXPECT_EQ(occurrences(svg, "class=\"popup\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"popup\""), 1u);
   EXPECT_GT(svg.find("id=\"popups\""), svg.find("id=\"buildings\""));
   EXPECT_TRUE(contains(svg, "popup 1: pop-up (not on the map), 20.0 x 20.0 m, roof 60.0 m"));
   EXPECT_TRUE(contains(svg, ">pop-up (not on the map)</text>"));
 
   // Every beam (the dropout dashed), a dot per return by kind, none for misses and the dropout.
-  EXPECT_EQ(occurrences(svg, "class=\"laser-beam"), 10u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-beam dropout\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit obstacle\""), 3u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit known\""), 2u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit below\""), 2u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit "), 7u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-beam"), 10u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-beam dropout\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit obstacle\""), 3u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit known\""), 2u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit below\""), 2u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit "), 7u);
   EXPECT_TRUE(contains(svg, ">return: new obstacle (3)</text>"));
   EXPECT_TRUE(contains(svg, ">return: on the map</text>"));
   EXPECT_TRUE(contains(svg, ">return: below flight</text>"));
   EXPECT_TRUE(contains(svg, ">laser beam</text>"));
 
   // The sides weighed, each once, the flown one bold with its r, and the two decisions labelled.
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side crossed\""), 2u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side untrackable\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side chosen\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side"), 5u);
-  EXPECT_EQ(occurrences(svg, "class=\"track-point\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"decision avoid\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"decision resume\""), 1u);
-  EXPECT_EQ(occurrences(svg, "class=\"decision "), 2u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side crossed\""), 2u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side untrackable\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side chosen\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side"), 5u);
+  EXPECT_EQ(count_of(svg, "class=\"track-point\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"decision avoid\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"decision resume\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"decision "), 2u);
   EXPECT_TRUE(contains(svg, ">avoid 6.0 s</text>"));
   EXPECT_TRUE(contains(svg, ">resume 10.0 s</text>"));
   // The flown side's r is where the record says, measured from the pop-up's west edge (east -10 m).
@@ -359,7 +355,7 @@ TEST(Pictures, GroundTrackShowsWhyTheAircraftTurned) {
   EXPECT_NEAR(cx - popup_x, (flown.track_point.y() + 10.0) * scale, 0.2);
 
   // The stretch flown while avoiding, drawn over the track from the sample before it.
-  EXPECT_EQ(occurrences(svg, "class=\"track-avoiding\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"track-avoiding\""), 1u);
   EXPECT_EQ(polyline_points(svg, "track-avoiding"), 42u);
   EXPECT_GT(svg.find("class=\"track-avoiding\""), svg.find("id=\"track\""));
   EXPECT_TRUE(contains(svg, ">flown while avoiding</text>"));
@@ -375,7 +371,7 @@ TEST(Pictures, GroundTrackShowsWhyTheAircraftTurned) {
   far.popups.push_back(popup_at(Vec2(1500, 1500), 30, 30, 40));
   const std::string wide = report::render_ground_track_svg(w, r, kSquare, far);
   EXPECT_NE(map_placement(wide), map_placement(plain));
-  EXPECT_EQ(occurrences(wide, "class=\"popup\""), 2u);
+  EXPECT_EQ(count_of(wide, "class=\"popup\""), 2u);
   // Nor when the world has no bounds to clip to: the map is the track's.
   const world::World empty;
   EXPECT_EQ(map_placement(report::render_ground_track_svg(empty, r, kSquare, {})),
@@ -402,8 +398,8 @@ TEST(Pictures, DecisionLabelsDoNotOverprintEachOther) {
     r.decisions.push_back(d);
   }
   const std::string svg = report::render_ground_track_svg(w, r, kSquare);
-  EXPECT_EQ(occurrences(svg, "class=\"decision switch\""), 4u);
-  EXPECT_EQ(occurrences(svg, "decision-label"), 2u);
+  EXPECT_EQ(count_of(svg, "class=\"decision switch\""), 4u);
+  EXPECT_EQ(count_of(svg, "decision-label"), 2u);
   EXPECT_TRUE(contains(svg, ">switch 10.0 s</text>"));
   EXPECT_TRUE(contains(svg, ">switch 30.0 s</text>"));
 }
@@ -431,18 +427,18 @@ TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
   report::GroundTrackOptions opt;
   opt.max_laser_beams = 100;
   const std::string svg = report::render_ground_track_svg(w, r, kSquare, opt);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side chosen\""), 25u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side crossed\""), 6u);
-  EXPECT_EQ(occurrences(svg, "class=\"avoid-side untrackable\""), 6u);
-  EXPECT_EQ(occurrences(svg, "class=\"track-point\""), 25u);
-  EXPECT_EQ(occurrences(svg, "class=\"decision switch\""), 24u);
-  EXPECT_EQ(occurrences(svg, "decision-label"), 6u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side chosen\""), 25u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side crossed\""), 6u);
+  EXPECT_EQ(count_of(svg, "class=\"avoid-side untrackable\""), 6u);
+  EXPECT_EQ(count_of(svg, "class=\"track-point\""), 25u);
+  EXPECT_EQ(count_of(svg, "class=\"decision switch\""), 24u);
+  EXPECT_EQ(count_of(svg, "decision-label"), 6u);
   EXPECT_TRUE(contains(svg, ">switch 3.5 s</text>"));
   EXPECT_FALSE(contains(svg, ">switch 4.0 s</text>"));
   // Beams every tenth shot; every obstacle return, the map's returns only with their beams.
-  EXPECT_EQ(occurrences(svg, "class=\"laser-beam\""), 100u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit obstacle\""), 500u);
-  EXPECT_EQ(occurrences(svg, "class=\"laser-hit known\""), 0u);  // the tenth shots are all even
+  EXPECT_EQ(count_of(svg, "class=\"laser-beam\""), 100u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit obstacle\""), 500u);
+  EXPECT_EQ(count_of(svg, "class=\"laser-hit known\""), 0u);  // the tenth shots are all even
   // Non-finite records are left out, and write no "nan".
   r.laser[0].end_ned_m.x() = kNaN;
   r.laser[10].origin_ned_m.y() = std::numeric_limits<double>::infinity();
@@ -456,12 +452,12 @@ TEST(Pictures, ManyDecisionsAndShotsStayLegible) {
   EXPECT_TRUE(looks_like_svg(bad));
   EXPECT_FALSE(contains(bad, "nan")) << around(bad, "nan");
   EXPECT_FALSE(contains(bad, "inf")) << around(bad, "inf");
-  EXPECT_EQ(occurrences(bad, "class=\"popup\""), 0u);
-  EXPECT_EQ(occurrences(bad, "class=\"laser-beam\""), 98u);
-  EXPECT_EQ(occurrences(bad, "class=\"laser-hit obstacle\""), 499u);
-  EXPECT_EQ(occurrences(bad, "class=\"decision "), 24u);
-  EXPECT_EQ(occurrences(bad, "class=\"track-point\""), 24u);
-  EXPECT_EQ(occurrences(bad, "class=\"avoid-side crossed\""), 5u);
+  EXPECT_EQ(count_of(bad, "class=\"popup\""), 0u);
+  EXPECT_EQ(count_of(bad, "class=\"laser-beam\""), 98u);
+  EXPECT_EQ(count_of(bad, "class=\"laser-hit obstacle\""), 499u);
+  EXPECT_EQ(count_of(bad, "class=\"decision "), 24u);
+  EXPECT_EQ(count_of(bad, "class=\"track-point\""), 24u);
+  EXPECT_EQ(count_of(bad, "class=\"avoid-side crossed\""), 5u);
 }
 
 TEST(Pictures, AltitudeProfileShowsPopUpsAndAvoiding) {
@@ -476,12 +472,12 @@ TEST(Pictures, AltitudeProfileShowsPopUpsAndAvoiding) {
   opt.popups = {popup_at(Vec2(100, 0), 20, 20, 60), popup_at(Vec2(100, 300), 20, 20, 90)};  // one under the track
   const std::string svg = report::render_altitude_profile_svg(empty, r, {}, opt);
   EXPECT_TRUE(looks_like_svg(svg));
-  EXPECT_EQ(occurrences(svg, "class=\"popup-roof\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"popup-roof\""), 1u);
   EXPECT_TRUE(contains(svg, "popup 1: pop-up, roof 60.0 m"));
   EXPECT_FALSE(contains(svg, "popup 2"));
   EXPECT_TRUE(contains(svg, ">pop-up under the track</text>"));
   EXPECT_FALSE(contains(svg, ">building under the track</text>"));
-  EXPECT_EQ(occurrences(svg, "class=\"avoiding\""), 1u);
+  EXPECT_EQ(count_of(svg, "class=\"avoiding\""), 1u);
   EXPECT_TRUE(contains(svg, ">flown while avoiding</text>"));
   // The pop-up's block spans the samples inside it: north 90..110 m, x from 89 to 111 m.
   const std::size_t at = svg.find("class=\"popup-roof\" x=\"");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/report/plan_svg.hpp"
 #include "mavoid/world/city.hpp"
@@ -15,16 +16,11 @@
 namespace {
 
 using namespace mavoid;
+using fixtures::count_of;
 using fixtures::grid_world;
 using fixtures::turning_plan;
 using geometry::Vec2;
 using geometry::Vec3;
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size())) ++n;
-  return n;
-}
 
 // Centre of an SVG arc from its endpoint form (SVG 1.1 Implementation Notes F.6.5, for
 // rx = ry = r and no rotation).

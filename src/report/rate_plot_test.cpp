@@ -8,22 +8,18 @@
 #include <string>
 #include <vector>
 
+#include "mavoid/fixtures/text.hpp"
 #include "mavoid/report/rate_plot.hpp"
 #include "mavoid/sim/statistics.hpp"
 
 namespace {
 
 using namespace mavoid;
+using fixtures::contains;
+using fixtures::count_of;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + what.size())) ++n;
-  return n;
-}
-
-bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 // A point of events out of runs, with its Wilson interval.
 report::RatePoint point(double x, std::size_t events, std::size_t runs) {
@@ -118,10 +114,10 @@ TEST(RatePlotSvg, StructureAndCounts) {
   opt.subtitle = "straight-line legs, pop-up across the leg, 200 runs per ratio";
   const std::string svg = report::render_rate_plot_svg(s, opt);
   EXPECT_EQ(xml_problem(svg), "");
-  EXPECT_EQ(count(svg, "class=\"point\""), 12u);
-  EXPECT_EQ(count(svg, "class=\"ci\""), 12u);
-  EXPECT_EQ(count(svg, "class=\"series\""), 2u);
-  EXPECT_EQ(count(svg, "<title>"), 12u);
+  EXPECT_EQ(count_of(svg, "class=\"point\""), 12u);
+  EXPECT_EQ(count_of(svg, "class=\"ci\""), 12u);
+  EXPECT_EQ(count_of(svg, "class=\"series\""), 2u);
+  EXPECT_EQ(count_of(svg, "<title>"), 12u);
   EXPECT_TRUE(contains(svg, "data-label=\"no wind, exact laser\""));
   EXPECT_TRUE(contains(svg, "data-label=\"wind 5 m/s, noisy laser\""));
   EXPECT_TRUE(contains(svg, ">Theorem V.1 sweep</text>"));
@@ -153,7 +149,7 @@ TEST(RatePlotSvg, MarkerOnlyInsideTheRange) {
   const std::vector<report::RateSeries> s = two_series();  // x from 1 to 4
   report::RatePlotOptions opt;
   const std::string at3 = report::render_rate_plot_svg(s, opt);
-  EXPECT_EQ(count(at3, "class=\"marker\""), 1u);
+  EXPECT_EQ(count_of(at3, "class=\"marker\""), 1u);
   EXPECT_TRUE(contains(at3, "Theorem V.1: triangle_length &gt;= 3 r_t"));
   // The marker's line sits at x = 3, midway between the two series' points there (set 3 px
   // either side so that their error bars do not overlap).
@@ -164,14 +160,14 @@ TEST(RatePlotSvg, MarkerOnlyInsideTheRange) {
   EXPECT_NEAR(std::stod(at3.substr(line + 5)), 0.5 * (cx[4] + cx[10]), 0.11);
   opt.marker_x = kNaN;
   const std::string none = report::render_rate_plot_svg(s, opt);
-  EXPECT_EQ(count(none, "class=\"marker\""), 0u);
+  EXPECT_EQ(count_of(none, "class=\"marker\""), 0u);
   EXPECT_FALSE(contains(none, "Theorem V.1:"));
   opt.marker_x = 12.0;
-  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
+  EXPECT_EQ(count_of(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
   opt.marker_x = -kInf;
-  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
+  EXPECT_EQ(count_of(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 0u);
   opt.marker_x = 1.0;  // at the edge of the points, inside the padded range
-  EXPECT_EQ(count(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 1u);
+  EXPECT_EQ(count_of(report::render_rate_plot_svg(s, opt), "class=\"marker\""), 1u);
 }
 
 TEST(RatePlotSvg, RatesMapToThePlotArea) {
@@ -219,17 +215,17 @@ TEST(RatePlotSvg, EmptyInputSaysNoRuns) {
   const std::string none = report::render_rate_plot_svg({});
   EXPECT_EQ(xml_problem(none), "");
   EXPECT_TRUE(contains(none, ">no runs</text>"));
-  EXPECT_EQ(count(none, "class=\"point\""), 0u);
-  EXPECT_EQ(count(none, "class=\"series\""), 0u);
+  EXPECT_EQ(count_of(none, "class=\"point\""), 0u);
+  EXPECT_EQ(count_of(none, "class=\"series\""), 0u);
   EXPECT_TRUE(contains(none, "triangle_length / r_t"));  // the axes are there
   EXPECT_TRUE(contains(none, ">0 %</text>"));
   // A series whose points cannot be drawn: listed, with no points.
   const std::string nan_only = report::render_rate_plot_svg({{"broken", {point(kNaN, 1, 2), point(1.0, 0, 0)}}});
   EXPECT_EQ(xml_problem(nan_only), "");
   EXPECT_TRUE(contains(nan_only, ">no runs</text>"));
-  EXPECT_EQ(count(nan_only, "class=\"point\""), 0u);
-  EXPECT_EQ(count(nan_only, "class=\"ci\""), 0u);
-  EXPECT_EQ(count(nan_only, "class=\"series\""), 1u);
+  EXPECT_EQ(count_of(nan_only, "class=\"point\""), 0u);
+  EXPECT_EQ(count_of(nan_only, "class=\"ci\""), 0u);
+  EXPECT_EQ(count_of(nan_only, "class=\"series\""), 1u);
   EXPECT_TRUE(contains(nan_only, "broken (0 runs)"));
 }
 
@@ -253,8 +249,8 @@ TEST(RatePlotSvg, OddInputsDrawSomething) {
     EXPECT_FALSE(contains(svg, "nan"));
     std::size_t points = 0;
     for (const report::RateSeries& one : s) points += one.points.size();
-    EXPECT_EQ(count(svg, "class=\"point\""), points);
-    EXPECT_EQ(count(svg, "class=\"ci\""), points);
+    EXPECT_EQ(count_of(svg, "class=\"point\""), points);
+    EXPECT_EQ(count_of(svg, "class=\"ci\""), points);
     for (double cy : attribute_of(svg, "point", "cy")) EXPECT_GE(cy, attribute_of(svg, "plot-area", "y")[0] - 0.11);
   }
 }
