@@ -59,12 +59,7 @@ void add_campaign_options(CLI::App& app, CampaignOptions& o) {
   app.add_option("--conditions", o.conditions,
                  "exact (no wind, exact laser and sensors: the theorem's assumptions) and/or wind-noise (wind, light "
                  "gusts, laser noise and dropouts, sensor noise); default both");
-  app.add_option("--threads", o.threads, "worker threads (default: every core)");
-  app.add_option("--seed", o.seed, "the campaign's seed: placements and every flight's noise follow from it");
-  app.add_option("--out", o.out_dir, "output folder (default out/campaign): new, empty, or an earlier output of mavoid's");
-  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
-  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
-  app.add_flag("--quiet", o.quiet, "print nothing on success");
+  add_campaign_run_options(app, o.run, "placements and every flight's noise");
 }
 
 int run_campaign(const CampaignOptions& o) {
@@ -86,13 +81,13 @@ int run_campaign(const CampaignOptions& o) {
     const io::AirframeLoad loaded = io::builtin_or_file_airframe(airframe);
     if (!loaded.ok()) throw BadInput{"--airframe: " + loaded.error};
     p.airframe = *loaded.airframe;
-    p.seed = o.seed;
+    p.seed = o.run.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
-    const unsigned threads = worker_threads(o.threads);
+    const unsigned threads = worker_threads(o.run.threads);
     std::vector<std::string> inputs;
     if (!aircraft::builtin_airframe(airframe)) inputs.push_back(airframe);
-    OutputFolder out(o.out_dir, inputs, o.force);  // refused before any flight, not after them
+    OutputFolder out(o.run.out_dir, inputs, o.run.force);  // refused before any flight, not after them
 
     // Every (condition, ratio, placement) is one task; results land in their own slot, so the
     // files do not depend on the number of threads.
@@ -102,7 +97,7 @@ int run_campaign(const CampaignOptions& o) {
         for (std::size_t i = 0; i < p.placements; ++i) cases.push_back(sim::theorem_case(p, i, ratio, condition));
     std::vector<TheoremOutcome> outcomes(cases.size());
     const double wall_s = run_on_every_core(
-        cases.size(), threads, o.progress && !o.quiet, [&](std::size_t i) { outcomes[i] = sim::run_theorem_case(p, cases[i]); },
+        cases.size(), threads, o.run.progress && !o.run.quiet, [&](std::size_t i) { outcomes[i] = sim::run_theorem_case(p, cases[i]); },
         [&](std::size_t i, const char* what) {
           outcomes[i].c = cases[i];
           outcomes[i].status = sim::SimStatus::kBadInput;
@@ -162,7 +157,7 @@ int run_campaign(const CampaignOptions& o) {
     out.write("rates.json", doc.dump(2) + "\n");
     out.write("collision_rate.svg", report::render_rate_plot_svg(series, plot));
     out.commit();
-    if (!o.quiet) {
+    if (!o.run.quiet) {
       std::cout << fmt::format("{} flights in {:.1f} s on {} threads\n", outcomes.size(), wall_s, threads);
       for (const report::RateSeries& s : series) {
         std::cout << s.label << ":";
@@ -234,12 +229,7 @@ void add_city_campaign_options(CLI::App& app, CityCampaignOptions& o) {
                  "aircraft to fly, NAME|FILE:AIRSPEED comma-separated (default aerosonde:20,ultrastick25e:17)");
   app.add_option("--autopilots", o.autopilots,
                  "holding (today's, planning for the radius the aircraft holds) and/or book (the PI altitude loop, the radius asked); default both");
-  app.add_option("--threads", o.threads, "worker threads (default: every core)");
-  app.add_option("--seed", o.seed, "the campaign's seed: cities, winds, plans and every flight's noise follow from it");
-  app.add_option("--out", o.out_dir, "output folder (default out/city-campaign): new, empty, or an earlier output of mavoid's");
-  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
-  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
-  app.add_flag("--quiet", o.quiet, "print nothing on success");
+  add_campaign_run_options(app, o.run, "cities, winds, plans and every flight's noise");
 }
 
 int run_city_campaign(const CityCampaignOptions& o) {
@@ -249,15 +239,15 @@ int run_city_campaign(const CityCampaignOptions& o) {
     p.turn_radius_m = o.turn_radius_m;
     p.wind_speed_mps = o.wind_speed_mps;
     p.gusts = o.gusts;
-    p.seed = o.seed;
+    p.seed = o.run.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<sim::CityAircraft> aircraft = parse_aircraft(o.aircraft);
     const std::vector<sim::CityAutopilot> autopilots = parse_autopilots(o.autopilots);
-    const unsigned threads = worker_threads(o.threads);
+    const unsigned threads = worker_threads(o.run.threads);
     std::vector<std::string> inputs;
     for (const sim::CityAircraft& a : aircraft)
       if (!aircraft::builtin_airframe(a.airframe.name) && std::filesystem::exists(a.airframe.name)) inputs.push_back(a.airframe.name);
-    OutputFolder out(o.out_dir, inputs, o.force);
+    OutputFolder out(o.run.out_dir, inputs, o.run.force);
 
     struct Task {
       std::size_t aircraft, autopilot;
@@ -269,7 +259,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
         for (std::size_t i = 0; i < p.cities; ++i) tasks.push_back({a, k, sim::city_case(p, i)});
     std::vector<sim::CityOutcome> outcomes(tasks.size());
     const double wall_s = run_on_every_core(
-        tasks.size(), threads, o.progress && !o.quiet,
+        tasks.size(), threads, o.run.progress && !o.run.quiet,
         [&](std::size_t i) {
           outcomes[i] = sim::run_city_case(p, tasks[i].c, aircraft[tasks[i].aircraft], autopilots[tasks[i].autopilot]);
         },
@@ -354,7 +344,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
     out.write("summary.json", doc.dump(2) + "\n");
     out.write("table.md", table);
     out.commit();
-    if (!o.quiet) {
+    if (!o.run.quiet) {
       std::cout << fmt::format("{} cases in {:.1f} s on {} threads; per flight, its largest error:\n", outcomes.size(), wall_s, threads)
                 << table;
       std::cout << "wrote " << out.target().string() << "/{runs.csv,summary.json,table.md,manifest.json}\n";

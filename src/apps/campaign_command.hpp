@@ -3,6 +3,8 @@
 // on every core with a progress bar, the results written as files a script can read.
 #include <CLI/CLI.hpp>
 
+#include "parallel_runs.hpp"
+
 #include <string>
 
 namespace mavoid::apps {
@@ -17,12 +19,7 @@ struct CampaignOptions {
   std::string model = "guidance";                // --model guidance|6dof
   std::string airframe;                          // --airframe NAME|FILE (6-DOF only); empty: aerosonde
   std::string conditions = "exact,wind-noise";   // --conditions
-  unsigned threads = 0;                          // --threads (0: every core)
-  std::uint64_t seed = 1;                        // --seed
-  std::string out_dir = "out/campaign";          // --out
-  bool force = false;                            // --force
-  bool progress = true;                          // --no-progress turns the bar off
-  bool quiet = false;
+  CampaignRun run{0, 1, "out/campaign", false, true, false};  // --threads --seed --out --force --no-progress --quiet
 };
 
 void add_campaign_options(CLI::App& app, CampaignOptions& o);
@@ -36,12 +33,7 @@ struct CityCampaignOptions {
   std::string gusts = "light";                   // --gusts
   std::string aircraft = "aerosonde:20,ultrastick25e:17";  // --aircraft NAME|FILE:AIRSPEED,...
   std::string autopilots = "holding,book";       // --autopilots
-  unsigned threads = 0;
-  std::uint64_t seed = 1;
-  std::string out_dir = "out/city-campaign";
-  bool force = false;
-  bool progress = true;
-  bool quiet = false;
+  CampaignRun run{0, 1, "out/city-campaign", false, true, false};  // --threads --seed --out --force --no-progress --quiet
 };
 
 void add_city_campaign_options(CLI::App& app, CityCampaignOptions& o);

@@ -7,16 +7,38 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <iostream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "cli_support.hpp"
 
 namespace mavoid::apps {
+
+// How every campaign runs: its workers, its seed, where its files go, what it prints.
+struct CampaignRun {
+  unsigned threads = 0;     // --threads (0: every core)
+  std::uint64_t seed = 1;   // --seed
+  std::string out_dir;      // --out
+  bool force = false;       // --force
+  bool progress = true;     // --no-progress turns the bar off
+  bool quiet = false;       // --quiet
+};
+// The options above, with what this campaign's seed decides and its default folder.
+inline void add_campaign_run_options(CLI::App& app, CampaignRun& o, const char* seed_decides) {
+  app.add_option("--threads", o.threads, "worker threads (default: every core)");
+  app.add_option("--seed", o.seed, fmt::format("the campaign's seed: {} follow from it", seed_decides));
+  app.add_option("--out", o.out_dir,
+                 fmt::format("output folder (default {}): new, empty, or an earlier output of mavoid's", o.out_dir));
+  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
+  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
+  app.add_flag("--quiet", o.quiet, "print nothing on success");
+}
 
 // The bar on a terminal; a line every tenth of the way otherwise (a log stays short).
 class Progress {

@@ -61,7 +61,7 @@ std::vector<PopupCondition> parse_popup_conditions(const std::string& text) {
 }
 
 std::string remake_command(const PopupCampaignOptions& o, const sim::PopupOutcome& f) {
-  return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g} --conditions {} --out out/popup-case", o.seed, f.city,
+  return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g} --conditions {} --out out/popup-case", o.run.seed, f.city,
                      f.fraction, f.width_m, sim::to_string(f.condition));
 }
 
@@ -80,18 +80,18 @@ int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& 
   if (std::string why = sim::validate(one); !why.empty()) throw BadInput{"--case: " + why};
   const sim::PopupCityPlan plan = sim::plan_popup_city(one, static_cast<std::size_t>(parts[0]));
   if (!plan.planned) throw BadInput{fmt::format("--case '{}': city {} has no mission: {}", o.one_case, plan.city.index, plan.message)};
-  OutputFolder out(o.out_dir, {}, o.force);
+  OutputFolder out(o.run.out_dir, {}, o.run.force);
   const sim::PopupBox tower = sim::popup_tower(plan, parts[1], parts[2], p.tower_height_m);
   for (const PopupCondition c : conditions) {
     sim::FlightResult r;
     const sim::PopupOutcome f = sim::run_popup_case(one, plan, parts[1], parts[2], c, &r);
     const std::string name = sim::to_string(c);
     if (!f.flown) {
-      if (!o.quiet) std::cout << fmt::format("{}: not flown: {}\n", name, f.message);
+      if (!o.run.quiet) std::cout << fmt::format("{}: not flown: {}\n", name, f.message);
       continue;
     }
     report::GroundTrackOptions track;
-    track.title = fmt::format("pop-up campaign, seed {}, city {}, tower {:g} m at {:g} of the path: {}", o.seed, f.city, f.width_m,
+    track.title = fmt::format("pop-up campaign, seed {}, city {}, tower {:g} m at {:g} of the path: {}", o.run.seed, f.city, f.width_m,
                               f.fraction, name);
     track.flight_altitude_m = p.altitude_m;
     track.clearance_m = plan.mission.flight.clearance_m;
@@ -106,14 +106,14 @@ int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& 
                                                                                    ? std::vector<geometry::Vec3>{}
                                                                                    : plan.mission.waypoints,
                                                                       track));
-    if (!o.quiet)
+    if (!o.run.quiet)
       std::cout << fmt::format("{}: {}{}, first detection {:.0f} m, {} avoidances, {} replans ({} found none), least clearance {:.1f} m\n",
                                name, f.completed ? "finished" : "did not finish",
                                f.collided ? fmt::format(", COLLISION with {}", f.obstacle) : std::string(), f.first_detection_m,
                                f.avoidances, f.replans, f.replans_failed, f.min_clearance_m);
   }
   out.commit();
-  if (!o.quiet) std::cout << "wrote " << out.target().string() << "/CONDITION-{events.jsonl,telemetry.csv,summary.json,ground_track.svg}\n";
+  if (!o.run.quiet) std::cout << "wrote " << out.target().string() << "/CONDITION-{events.jsonl,telemetry.csv,summary.json,ground_track.svg}\n";
   return 0;
 }
 
@@ -125,12 +125,7 @@ void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o) {
   app.add_option("--widths", o.widths, "the square towers' widths, m (default 20,40)");
   app.add_option("--conditions", o.conditions, "paper, scan, replan and/or oracle (default all four)");
   app.add_option("--case", o.one_case, "fly one tower, CITY:FRACTION:WIDTH, and write each condition's flight files");
-  app.add_option("--threads", o.threads, "worker threads (default: every core)");
-  app.add_option("--seed", o.seed, "the campaign's seed: cities, winds, plans and every flight's noise follow from it");
-  app.add_option("--out", o.out_dir, "output folder (default out/popup-campaign): new, empty, or an earlier output of mavoid's");
-  app.add_flag("--force", o.force, "replace --out even when it is a folder or file that mavoid did not write");
-  app.add_flag("--no-progress{false}", o.progress, "no progress bar on stderr");
-  app.add_flag("--quiet", o.quiet, "print nothing on success");
+  add_campaign_run_options(app, o.run, "cities, winds, plans and every flight's noise");
 }
 
 int run_popup_campaign(const PopupCampaignOptions& o) {
@@ -139,19 +134,19 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     p.cities = o.cities;
     p.fractions = parse_numbers("--fractions", o.fractions);
     p.widths_m = parse_numbers("--widths", o.widths);
-    p.seed = o.seed;
+    p.seed = o.run.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<PopupCondition> conditions = parse_popup_conditions(o.conditions);
     if (!o.one_case.empty()) return run_one_case(o, p, conditions);
-    const unsigned threads = worker_threads(o.threads);
-    OutputFolder out(o.out_dir, {}, o.force);
+    const unsigned threads = worker_threads(o.run.threads);
+    OutputFolder out(o.run.out_dir, {}, o.run.force);
 
     // One task per city: its plan and tracking trial are shared by all its towers.
     const std::size_t per_city = p.fractions.size() * p.widths_m.size() * conditions.size();
     std::vector<sim::PopupOutcome> outcomes(p.cities * per_city);
     std::vector<std::string> unplanned(p.cities);
     const double wall_s = run_on_every_core(
-        p.cities, threads, o.progress && !o.quiet,
+        p.cities, threads, o.run.progress && !o.run.quiet,
         [&](std::size_t city) {
           const sim::PopupCityPlan plan = sim::plan_popup_city(p, city);
           if (!plan.planned) unplanned[city] = plan.message;
@@ -265,7 +260,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     out.write("collisions.md", remakes.empty() ? std::string("No collision of replan or oracle where a way round exists.\n")
                                                : "Collisions where a way round exists, each with the command that remakes it:\n\n" + remakes);
     out.commit();
-    if (!o.quiet) {
+    if (!o.run.quiet) {
       std::cout << fmt::format("{} flights in {:.1f} s on {} threads ({} of {} cities without a mission):\n", outcomes.size(), wall_s,
                                threads, no_city, p.cities)
                 << table;

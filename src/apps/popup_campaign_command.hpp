@@ -3,6 +3,8 @@
 // paper's reactive planner, with the path scan, with the replan in flight, and by an oracle that
 // knew the tower (sim::PopupCampaignParams); --case re-flies one tower with every file.
 #include <CLI/CLI.hpp>
+
+#include "parallel_runs.hpp"
 #include <cstdint>
 #include <string>
 
@@ -14,12 +16,7 @@ struct PopupCampaignOptions {
   std::string widths = "20,40";                        // --widths, m
   std::string conditions = "paper,scan,replan,oracle"; // --conditions
   std::string one_case;                                // --case CITY:FRACTION:WIDTH
-  unsigned threads = 0;
-  std::uint64_t seed = 1;
-  std::string out_dir = "out/popup-campaign";
-  bool force = false;
-  bool progress = true;
-  bool quiet = false;
+  CampaignRun run{0, 1, "out/popup-campaign", false, true, false};  // --threads --seed --out --force --no-progress --quiet
 };
 void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o);
 // Exit codes: 0 the campaign ran (its findings are in the files); 2 bad input.
