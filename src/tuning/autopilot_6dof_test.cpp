@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "step_response.hpp"
+#include "closed_loops.hpp"
 #include "test_readings.hpp"
 
 #include <algorithm>
@@ -62,53 +63,9 @@ const Design& design() {
 
 using testing::perfect_readings;
 
-// The loops of Autopilot::update written out one by one (same laws, limits and anti-windup),
-// acting on the true state, so that each can be closed alone round the rigid body.
-// InnerLoopsAreTheAutopilotsLaws checks the roll and pitch laws against the Autopilot itself.
-struct Loops {
-  const AutopilotGains& g = design().gains;
-  const AutopilotParams& p = design().params;
-  double course_integral = 0.0, altitude_integral = 0.0, throttle_integral = 0.0;
-  double max_abs_roll_cmd = 0.0;
-
-  // Roll hold -> aileron (eqs. 6.6-6.8).
-  [[nodiscard]] double aileron(double roll_cmd, const AircraftState& s) const {
-    return std::clamp(g.trim.aileron_rad + g.kp_roll * (roll_cmd - s.roll_rad) - g.kd_roll * s.body_rates_radps.x(),
-                      -g.aileron_limit_rad, g.aileron_limit_rad);
-  }
-  // Course hold -> roll command (PI, integrating only when unsaturated).
-  double roll_cmd(double course_cmd, const AircraftState& s) {
-    const double e = geometry::wrap_pi(course_cmd - s.course_rad());
-    const double raw = g.kp_course * e + g.ki_course * course_integral;
-    const double limited = std::clamp(raw, -p.roll_limit_rad, p.roll_limit_rad);
-    if (limited == raw) course_integral += e * kDt6;
-    max_abs_roll_cmd = std::max(max_abs_roll_cmd, std::abs(limited));
-    return limited;
-  }
-  // Pitch hold -> elevator (eqs. 6.21-6.24).
-  [[nodiscard]] double elevator(double pitch_cmd, const AircraftState& s) const {
-    return std::clamp(g.trim.elevator_rad + g.kp_pitch * (pitch_cmd - s.pitch_rad) - g.kd_pitch * s.body_rates_radps.y(),
-                      g.elevator_min_rad, g.elevator_max_rad);
-  }
-  // Altitude hold -> pitch command (trim pitch and bank feed-forward plus PI, eqs. 6.26-6.27,
-  // and the climb-rate feedback toward level flight).
-  double pitch_cmd(double altitude_cmd, const AircraftState& s) {
-    const double e = altitude_cmd - s.altitude_m();
-    const double bank = std::min(std::abs(s.roll_rad), 1.2);
-    const double raw = g.trim_pitch_rad + g.alpha_per_load_rad * (1.0 / std::cos(bank) - 1.0) + g.kp_altitude * e +
-                       g.ki_altitude * altitude_integral - g.kd_altitude * s.climb_rate_mps() / s.airspeed_mps;
-    const double limited = std::clamp(raw, -p.pitch_limit_rad, p.pitch_limit_rad);
-    if (limited == raw) altitude_integral += e * kDt6;
-    return limited;
-  }
-  // Airspeed hold -> throttle (eqs. 6.38-6.39).
-  double throttle(double airspeed_cmd, const AircraftState& s) {
-    const double e = airspeed_cmd - s.airspeed_mps;
-    const double raw = g.trim.throttle + g.kp_throttle * e + g.ki_throttle * throttle_integral;
-    const double limited = std::clamp(raw, 0.0, 1.0);
-    if (limited == raw) throttle_integral += e * kDt6;
-    return limited;
-  }
+// The Aerosonde's loops (closed_loops.hpp) at the simulation's step.
+struct Loops : testing::ClosedLoops {
+  Loops() : ClosedLoops(design().gains, design().params, kDt6) {}
 };
 
 // The Aerosonde reset in trimmed level flight northbound at kStartAlt, still air.
