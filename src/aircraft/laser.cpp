@@ -13,15 +13,15 @@ std::string validate(const LaserParams& p) {
     return fmt::format("laser.{} = {} is out of range {}", field, v, range);
   };
   const double half_pi = geometry::kPi / 2.0;
-  if (!(std::isfinite(p.range_max_m) && p.range_max_m > 0.0 && p.range_max_m <= 10000.0))
-    return bad("range_max_m", p.range_max_m, "(0, 10000]");
+  if (!(std::isfinite(p.reach.range_m) && p.reach.range_m > 0.0 && p.reach.range_m <= 10000.0))
+    return bad("reach.range_m", p.reach.range_m, "(0, 10000]");
   if (!(std::isfinite(p.rate_hz) && p.rate_hz > 0.0 && p.rate_hz <= 1000.0)) return bad("rate_hz", p.rate_hz, "(0, 1000]");
-  if (!(std::isfinite(p.azimuth_limit_rad) && p.azimuth_limit_rad >= 0.0 && p.azimuth_limit_rad <= geometry::kPi))
-    return bad("azimuth_limit_rad", p.azimuth_limit_rad, "[0, pi]");
-  if (!(std::isfinite(p.elevation_min_rad) && p.elevation_min_rad >= -half_pi && p.elevation_min_rad <= 0.0))
-    return bad("elevation_min_rad", p.elevation_min_rad, "[-pi/2, 0]");
-  if (!(std::isfinite(p.elevation_max_rad) && p.elevation_max_rad >= 0.0 && p.elevation_max_rad <= half_pi))
-    return bad("elevation_max_rad", p.elevation_max_rad, "[0, pi/2]");
+  if (!(std::isfinite(p.reach.azimuth_limit_rad) && p.reach.azimuth_limit_rad >= 0.0 && p.reach.azimuth_limit_rad <= geometry::kPi))
+    return bad("reach.azimuth_limit_rad", p.reach.azimuth_limit_rad, "[0, pi]");
+  if (!(std::isfinite(p.reach.elevation_min_rad) && p.reach.elevation_min_rad >= -half_pi && p.reach.elevation_min_rad <= 0.0))
+    return bad("reach.elevation_min_rad", p.reach.elevation_min_rad, "[-pi/2, 0]");
+  if (!(std::isfinite(p.reach.elevation_max_rad) && p.reach.elevation_max_rad >= 0.0 && p.reach.elevation_max_rad <= half_pi))
+    return bad("reach.elevation_max_rad", p.reach.elevation_max_rad, "[0, pi/2]");
   if (!(std::isfinite(p.fixed_elevation_rad) && std::abs(p.fixed_elevation_rad) <= half_pi))
     return bad("fixed_elevation_rad", p.fixed_elevation_rad, "[-pi/2, pi/2]");
   if (!(std::isfinite(p.range_sigma_m) && p.range_sigma_m >= 0.0 && p.range_sigma_m <= 100.0))
@@ -39,8 +39,8 @@ LaserShot LaserRanger::fire(const AircraftState& truth, const GimbalCommand& com
   if (params_.fixed_forward) {
     shot.gimbal.elevation_rad = params_.fixed_elevation_rad;
   } else {
-    shot.gimbal.azimuth_rad = std::clamp(command.azimuth_rad, -params_.azimuth_limit_rad, params_.azimuth_limit_rad);
-    shot.gimbal.elevation_rad = std::clamp(command.elevation_rad, params_.elevation_min_rad, params_.elevation_max_rad);
+    shot.gimbal.azimuth_rad = std::clamp(command.azimuth_rad, -params_.reach.azimuth_limit_rad, params_.reach.azimuth_limit_rad);
+    shot.gimbal.elevation_rad = std::clamp(command.elevation_rad, params_.reach.elevation_min_rad, params_.reach.elevation_max_rad);
   }
   shot.origin_ned_m = truth.position_ned_m;
   shot.direction_ned = geometry::beam_direction_ned(shot.gimbal, truth.roll_rad, truth.pitch_rad, truth.yaw_rad);
@@ -48,14 +48,14 @@ LaserShot LaserRanger::fire(const AircraftState& truth, const GimbalCommand& com
   // random numbers of the next.
   const double noise = params_.range_sigma_m * geometry::standard_normal(rng_);
   const bool drop = geometry::uniform01(rng_) < params_.dropout_probability;
-  const std::optional<double> range = world.raycast(shot.origin_ned_m, shot.direction_ned, params_.range_max_m);
+  const std::optional<double> range = world.raycast(shot.origin_ned_m, shot.direction_ned, params_.reach.range_m);
   if (range) {
     shot.true_range_m = *range;
     if (drop) {
       shot.dropout = true;
     } else {
       const double measured = std::max(*range + noise, 0.0);
-      if (measured <= params_.range_max_m) {
+      if (measured <= params_.reach.range_m) {
         shot.hit = true;
         shot.range_m = measured;
       }

@@ -156,7 +156,7 @@ void apply_sim_overrides(io::Scenario& sc, const FlyOptions& o, const CLI::App& 
     s.laser.fixed_forward = o.laser_fixed_forward;
     if (o.laser_fixed_forward) s.laser.rate_hz = 10.0;
     if (o.laser_hz) s.laser.rate_hz = *o.laser_hz;
-    if (o.laser_range_m) s.laser.range_max_m = *o.laser_range_m;
+    if (o.laser_range_m) s.laser.reach.range_m = *o.laser_range_m;
     if (std::string why = validate(s.laser); !why.empty()) {
       const bool rate = why.find("rate_hz") != std::string::npos;
       throw BadInput{fmt::format("{}: {}", rate ? "--laser-hz" : "--laser-range", why)};

@@ -174,7 +174,7 @@ reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, cons
 
 ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const LaserReturn& laser,
                                     double altitude_cmd_m) {
-  const double range = laser.hit ? laser.range_m : scheduler_.params().laser_range_m;
+  const double range = laser.hit ? laser.range_m : scheduler_.params().laser.range_m;
   reactive::ScanPoint point;
   point.origin_ned_m = pose.position_ned_m;
   point.position_ned_m =
@@ -322,7 +322,7 @@ ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& positio
           std::min(escape_point_margin_m_,
                    std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, kFreeFloorM));
   const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
-  const double horizon_m = scheduler_.params().laser_range_m;
+  const double horizon_m = scheduler_.params().laser.range_m;
   auto run = [&](double turn_rad, double length_m) {
     double s = kFreeSampleM;
     for (; s <= length_m; s += kFreeSampleM)
@@ -357,7 +357,7 @@ ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& positio
 
 bool ReactiveGuidance::fly_free_way(const Vec2& position, double course_rad, const FreeWay& way) {
   const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
-  const double horizon_m = scheduler_.params().laser_range_m;
+  const double horizon_m = scheduler_.params().laser.range_m;
   avoidance_waypoints_.clear();
   avoidance_waypoints_.push_back({position.x(), position.y(), 0.0});
   double heading = course_rad;
@@ -525,7 +525,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // A street: replanned at first sight, up to the laser's range away, while there is room to
     // turn; the triangles would only see it from 1.25 triangle_length.
     if (fresh_hit && plan &&
-        mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser_range_m) <=
+        mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser.range_m) <=
             0.5 * p_.avoidance.triangle_width_m &&
         street_blocked(position, last_hit_, altitude_m) && replan(ReactiveDecision::ReplanCause::kStreet)) {
       gather();

@@ -32,7 +32,7 @@ nlohmann::json flight_summary_json(const sim::FlightResult& result, const io::Fl
   summary["popups"] = popups;
   const aircraft::LaserParams& l = sc.laser;
   summary["laser"] = sc.laser_enabled ? json{{"rate_hz", l.rate_hz},
-                                             {"range_m", l.range_max_m},
+                                             {"range_m", l.reach.range_m},
                                              {"fixed_forward", l.fixed_forward},
                                              {"range_sigma_m", l.range_sigma_m},
                                              {"dropout_probability", l.dropout_probability}}

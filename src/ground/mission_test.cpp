@@ -206,7 +206,7 @@ TEST(FlightSummary, HowTheMissionWasMadeReadyBesideTheFlightsOwnSummary) {
   aircraft.laser_enabled = true;
   aircraft.reactive.avoidance.turn_radius_m = 0.0;  // the mission's
   const nlohmann::json with_laser = ground::flight_summary_json(flown, info, aircraft, setup);
-  EXPECT_EQ(with_laser["laser"]["range_m"], aircraft.laser.range_max_m);
+  EXPECT_EQ(with_laser["laser"]["range_m"], aircraft.laser.reach.range_m);
   EXPECT_EQ(with_laser["reactive"]["turn_radius_m"], 60.0);
   aircraft.reactive.avoidance.turn_radius_m = 45.0;
   EXPECT_EQ(ground::flight_summary_json(flown, info, aircraft, setup)["reactive"]["turn_radius_m"], 45.0);

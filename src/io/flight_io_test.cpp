@@ -560,12 +560,12 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.popups_on_path[0].height_m, 70.0);
   EXPECT_TRUE(sc.sim.laser_enabled);
   EXPECT_EQ(sc.sim.laser.rate_hz, 10.0);
-  EXPECT_EQ(sc.sim.laser.range_max_m, 300.0);
+  EXPECT_EQ(sc.sim.laser.reach.range_m, 300.0);
   EXPECT_TRUE(sc.sim.laser.fixed_forward);
   EXPECT_NEAR(sc.sim.laser.fixed_elevation_rad, geometry::deg_to_rad(-9.5), 1e-12);
-  EXPECT_NEAR(sc.sim.laser.azimuth_limit_rad, geometry::deg_to_rad(45.0), 1e-12);
-  EXPECT_NEAR(sc.sim.laser.elevation_min_rad, geometry::deg_to_rad(-30.0), 1e-12);
-  EXPECT_NEAR(sc.sim.laser.elevation_max_rad, geometry::deg_to_rad(10.0), 1e-12);
+  EXPECT_NEAR(sc.sim.laser.reach.azimuth_limit_rad, geometry::deg_to_rad(45.0), 1e-12);
+  EXPECT_NEAR(sc.sim.laser.reach.elevation_min_rad, geometry::deg_to_rad(-30.0), 1e-12);
+  EXPECT_NEAR(sc.sim.laser.reach.elevation_max_rad, geometry::deg_to_rad(10.0), 1e-12);
   EXPECT_EQ(sc.sim.laser.range_sigma_m, 0.5);
   EXPECT_EQ(sc.sim.laser.dropout_probability, 0.1);
   EXPECT_TRUE(sc.sim.reactive.avoid);

@@ -827,12 +827,12 @@ void read_laser(const Section& top, Scenario& sc) {
   sc.sim.laser_enabled = true;
   s.boolean("enabled", &sc.sim.laser_enabled);
   s.number("rate_hz", &p.rate_hz, open_closed(0.0, 1000.0));
-  s.number("range_m", &p.range_max_m, open_closed(0.0, 10000.0));
+  s.number("range_m", &p.reach.range_m, open_closed(0.0, 10000.0));
   s.boolean("fixed_forward", &p.fixed_forward);
   s.degrees("fixed_elevation_deg", &p.fixed_elevation_rad, closed(-90.0, 90.0));
-  s.degrees("azimuth_limit_deg", &p.azimuth_limit_rad, closed(0.0, 180.0));
-  s.degrees("elevation_min_deg", &p.elevation_min_rad, closed(-90.0, 0.0));
-  s.degrees("elevation_max_deg", &p.elevation_max_rad, closed(0.0, 90.0));
+  s.degrees("azimuth_limit_deg", &p.reach.azimuth_limit_rad, closed(0.0, 180.0));
+  s.degrees("elevation_min_deg", &p.reach.elevation_min_rad, closed(-90.0, 0.0));
+  s.degrees("elevation_max_deg", &p.reach.elevation_max_rad, closed(0.0, 90.0));
   s.number("range_sigma_m", &p.range_sigma_m, closed(0.0, 100.0));
   s.number("dropout_probability", &p.dropout_probability, Bounds{0.0, 1.0, false, true});
 }

@@ -34,8 +34,8 @@ ScanAim ScanScheduler::aim_at(const Vec3& target, const AircraftPose& pose, Scan
   aim.target_ned_m = target;
   aim.side = side;
   const GimbalAngles g = geometry::gimbal_angles_to(target, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
-  aim.gimbal.azimuth_rad = std::clamp(g.azimuth_rad, -params_.azimuth_limit_rad, params_.azimuth_limit_rad);
-  aim.gimbal.elevation_rad = std::clamp(g.elevation_rad, params_.elevation_min_rad, params_.elevation_max_rad);
+  aim.gimbal.azimuth_rad = std::clamp(g.azimuth_rad, -params_.laser.azimuth_limit_rad, params_.laser.azimuth_limit_rad);
+  aim.gimbal.elevation_rad = std::clamp(g.elevation_rad, params_.laser.elevation_min_rad, params_.laser.elevation_max_rad);
   aim.clamped = aim.gimbal.azimuth_rad != g.azimuth_rad || aim.gimbal.elevation_rad != g.elevation_rad;
   return aim;
 }
@@ -43,7 +43,7 @@ ScanAim ScanScheduler::aim_at(const Vec3& target, const AircraftPose& pose, Scan
 double ScanScheduler::look_ahead_m(int k) const {
   const int steps = std::max(params_.look_ahead_steps, 1);
   const double frac = steps > 1 ? static_cast<double>(k) / (steps - 1) : 0.0;
-  return params_.look_ahead_min_m + frac * (params_.laser_range_m - params_.look_ahead_min_m);
+  return params_.look_ahead_min_m + frac * (params_.laser.range_m - params_.look_ahead_min_m);
 }
 
 ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead) {
@@ -115,7 +115,7 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
       // ahead was never seen): skipped, the points within reach are looked at instead.
       const Vec3 on{path_ahead[step].x(), path_ahead[step].y(), pose.position_ned_m.z()};
       const GimbalAngles g = geometry::gimbal_angles_to(on, pose.position_ned_m, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
-      if (std::abs(g.azimuth_rad) > params_.azimuth_limit_rad) continue;
+      if (std::abs(g.azimuth_rad) > params_.laser.azimuth_limit_rad) continue;
       target = on;
     } else {
       target = predicted(step);

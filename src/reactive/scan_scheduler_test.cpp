@@ -64,7 +64,7 @@ TEST(ScanScheduler, AlongThePathGivenItLooksWhereThePathGoesNotWhereTheTurnPoint
   EXPECT_NEAR(s.look_ahead_m(0), 60.0, 1e-9);
   EXPECT_NEAR(s.look_ahead_m(s.params().look_ahead_steps - 1), 400.0, 1e-9);
   const int beyond = s.params().look_ahead_steps - 2;  // (100, 232): 67 deg to the right
-  ASSERT_GT(std::atan2(path[beyond].y(), path[beyond].x()), s.params().azimuth_limit_rad);
+  ASSERT_GT(std::atan2(path[beyond].y(), path[beyond].x()), s.params().laser.azimuth_limit_rad);
   for (int k = 0; k < beyond; ++k) {
     const ScanAim aim = s.next(level_north(), memory, 0, path.data());
     EXPECT_EQ(aim.purpose, ScanAim::Purpose::kTrajectory);

@@ -78,7 +78,7 @@ TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTower
     ASSERT_NE(a.way_from_sight, PopupOutcome::SightWay::kNotJudged);
     ASSERT_NE(a.way_from_sight, PopupOutcome::SightWay::kNeverSeen) << fraction;
     EXPECT_GT(a.first_sight_m, 0.0);
-    EXPECT_LE(a.first_sight_m, plan.sim.laser.range_max_m);
+    EXPECT_LE(a.first_sight_m, plan.sim.laser.reach.range_m);
     EXPECT_LE(a.first_sight_t_s, a.flight_time_s);
     exists += a.way_from_sight == PopupOutcome::SightWay::kExists && !b.collided ? 1 : 0;
   }

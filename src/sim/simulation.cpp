@@ -177,10 +177,7 @@ std::string Simulation::init() {
   if (params_.laser_enabled) {
     laser_ = std::make_unique<aircraft::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
     flight::ReactiveParams reactive = params_.reactive;
-    reactive.scan.laser_range_m = params_.laser.range_max_m;
-    reactive.scan.azimuth_limit_rad = params_.laser.azimuth_limit_rad;
-    reactive.scan.elevation_min_rad = params_.laser.elevation_min_rad;
-    reactive.scan.elevation_max_rad = params_.laser.elevation_max_rad;
+    reactive.scan.laser = params_.laser.reach;  // the hardware's reach, as the flight software's parameter
     if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = mission_.flight.turn_radius_m;
     if (reactive.map_clearance_m < 0.0) reactive.map_clearance_m = mission_.flight.clearance_m;
     autopilot_->enable_reactive(reactive, geometry::derive_seed(params_.seed, kScanStream), map_);
@@ -262,7 +259,7 @@ bool Simulation::step() {
     LaserRecord rec;
     rec.t_s = truth.time_s;
     rec.origin_ned_m = fired.origin_ned_m;
-    rec.end_ned_m = fired.origin_ned_m + (fired.hit ? fired.range_m : params_.laser.range_max_m) * fired.direction_ned;
+    rec.end_ned_m = fired.origin_ned_m + (fired.hit ? fired.range_m : params_.laser.reach.range_m) * fired.direction_ned;
     rec.hit = fired.hit;
     rec.dropout = fired.dropout;
     rec.dimension_scan = aim.purpose == reactive::ScanAim::Purpose::kDimension;

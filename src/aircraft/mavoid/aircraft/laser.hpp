@@ -18,16 +18,13 @@
 namespace mavoid::aircraft {
 
 struct LaserParams {
-  double range_max_m = 400.0;
+  geometry::LaserReach reach;         // range and gimbal stops
   double rate_hz = 3.0;
   bool fixed_forward = false;          // the hardware's mode: one fixed direction in the body
   // Where the fixed beam points, above the body x axis: mounted to look along the flight path,
   // it sits the cruise angle of attack below the nose (the Aerosonde trims at about -10 deg of
   // this at 20 m/s). The paper gives no mounting angle; 0 is along the nose.
   double fixed_elevation_rad = 0.0;
-  double azimuth_limit_rad = geometry::deg_to_rad(60.0);
-  double elevation_min_rad = geometry::deg_to_rad(-45.0);
-  double elevation_max_rad = geometry::deg_to_rad(20.0);
   double range_sigma_m = 0.3;          // white range noise (not stated in the paper: chosen)
   double dropout_probability = 0.02;   // a shot that returns nothing although something is there
 };

@@ -16,6 +16,17 @@ struct GimbalAngles {
   double elevation_rad = 0.0;
 };
 
+// What the laser ranger can reach: its range and the gimbal's stops. One description of the
+// hardware, which the simulated laser (aircraft::LaserParams) fires within and the flight
+// software's scan (reactive::ScanParams) aims within, as a real autopilot takes its
+// rangefinder's limits as parameters.
+struct LaserReach {
+  double range_m = 400.0;
+  double azimuth_limit_rad = deg_to_rad(60.0);   // either side of the nose
+  double elevation_min_rad = deg_to_rad(-45.0);
+  double elevation_max_rad = deg_to_rad(20.0);
+};
+
 // The point in body axes (x forward, y right, z down) of an aircraft at position with attitude.
 Vec3 ned_to_body(const Vec3& point_ned, const Vec3& position_ned, double roll_rad, double pitch_rad, double yaw_rad);
 

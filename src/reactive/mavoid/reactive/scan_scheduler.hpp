@@ -16,6 +16,7 @@
 #include "mavoid/geometry/random.hpp"
 #include "mavoid/reactive/point_memory.hpp"
 #include "mavoid/reactive/scan_geometry.hpp"
+#include "mavoid/geometry/gimbal.hpp"
 #include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::reactive {
@@ -23,7 +24,7 @@ namespace mavoid::reactive {
 struct ScanParams {
   double triangle_width_m = 35.0;       // §IV.B's triangle_width (Fig. 10: 35 m)
   double look_ahead_min_m = 60.0;       // nearest trajectory-scan point
-  double laser_range_m = 400.0;         // farthest
+  geometry::LaserReach laser;           // its range is the farthest scan point; aimed within its stops
   int look_ahead_steps = 6;             // points per sweep along the predicted trajectory
   double behind_margin_m = 10.0;        // points this far behind the aircraft are forgotten
   double revisit_radius_m = 5.0;        // a point this close to a missed beam counts as scanned
@@ -33,9 +34,6 @@ struct ScanParams {
   // next leg, where the aircraft will fly, not along eq. 7's continuation of the current turn
   // (or straight on into the building at the street's end). false: eq. 7 only, as printed.
   bool follow_path = true;
-  double azimuth_limit_rad = geometry::deg_to_rad(60.0);
-  double elevation_min_rad = geometry::deg_to_rad(-45.0);
-  double elevation_max_rad = geometry::deg_to_rad(20.0);
 };
 
 // The aircraft as its own navigation estimates it.
