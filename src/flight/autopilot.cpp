@@ -324,7 +324,10 @@ double Autopilot::desired_course_for_avoidance(const FollowCommand& fc, const Ve
 
 void Autopilot::enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map) {
   map_ = map;
-  reactive_.emplace(params, seed, map);
+  ReactiveParams p = params;
+  if (p.avoidance.turn_radius_m == 0.0) p.avoidance.turn_radius_m = flight_.turn_radius_m;
+  if (p.map_clearance_m < 0.0) p.map_clearance_m = flight_.clearance_m;
+  reactive_.emplace(p, seed, map);
 }
 
 reactive::AircraftPose Autopilot::pose() const {

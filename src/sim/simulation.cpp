@@ -178,8 +178,6 @@ std::string Simulation::init() {
     laser_ = std::make_unique<aircraft::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
     flight::ReactiveParams reactive = params_.reactive;
     reactive.scan.laser = params_.laser.reach;  // the hardware's reach, as the flight software's parameter
-    if (reactive.avoidance.turn_radius_m == 0.0) reactive.avoidance.turn_radius_m = mission_.flight.turn_radius_m;
-    if (reactive.map_clearance_m < 0.0) reactive.map_clearance_m = mission_.flight.clearance_m;
     autopilot_->enable_reactive(reactive, geometry::derive_seed(params_.seed, kScanStream), map_);
   }
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())

@@ -218,7 +218,8 @@ class Autopilot {
   // laser_aim() says where to point the beam for the next shot, update() stores each fresh
   // return and runs the avoidance decision, and an obstacle on the mission path is flown round
   // on the chosen triangle side before the mission resumes. map: the a priori world the mission
-  // was planned in, whose obstacles are known (may be null).
+  // was planned in, whose obstacles are known (may be null). A triangle turn radius of 0 and a
+  // negative map clearance in params are the mission's loaded now (load_mission first).
   void enable_reactive(const ReactiveParams& params, std::uint64_t seed, const world::World* map);
   [[nodiscard]] bool scanning() const { return reactive_.has_value(); }
   reactive::ScanAim laser_aim();

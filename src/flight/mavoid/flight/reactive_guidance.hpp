@@ -82,7 +82,7 @@ struct ReactiveParams {
   double below_margin_m = 10.0;          // a return this far below the commanded altitude is flown over
   double resume_margin_m = -1.0;         // negative: triangle_width / 2
   // A side is clear of the map when it keeps this far from its buildings (negative: the
-  // mission's clearance in a simulation, else 5 m, the planner's default).
+  // mission's clearance, given by Autopilot::enable_reactive; else 5 m, the planner's default).
   double map_clearance_m = -1.0;
   // The last resort (see above); false: the least bad side is flown, as the paper would.
   bool escape = true;
