@@ -121,28 +121,20 @@ std::string Simulation::init() {
       return fail(SimStatus::kBadInput, "constant-height mission: the first waypoint is not above the terrain");
   }
 
-  // The model, and the autopilot's gains designed for it.
+  // The model, and the autopilot's gains: given, or designed for the model flown.
   const double airspeed = params_.autopilot.airspeed_mps;
   flight::AutopilotGains gains;
   if (params_.model == aircraft::ModelKind::kSixDof) {
-    const aircraft::TrimResult trim = aircraft::compute_trim(params_.airframe, {airspeed, 0.0, 0.0});
-    if (!trim.ok)
-      return fail(SimStatus::kTrimFailed,
-                  fmt::format("no trim for airframe '{}' at {} m/s: {}", params_.airframe.name, airspeed, trim.message));
-    const aircraft::TransferFunctions tf = aircraft::transfer_functions(params_.airframe, trim);
-    // The gains divide by the control effectiveness of aileron, elevator and throttle.
-    for (const auto& [name, value] : {std::pair{"a_phi2 (roll per aileron)", tf.a_phi2},
-                                      std::pair{"a_theta3 (pitch per elevator)", tf.a_theta3},
-                                      std::pair{"a_V2 (airspeed per throttle)", tf.a_v2}}) {
-      if (!std::isfinite(value) || std::abs(value) < 1e-9)
-        return fail(SimStatus::kBadInput,
-                    fmt::format("airframe '{}': {} is {} at trim: the autopilot cannot be designed for it",
-                                params_.airframe.name, name, value));
+    if (params_.gains) {
+      gains = *params_.gains;
+    } else {
+      const tuning::GainsDesign design = tuning::design_gains_for(params_.autopilot, params_.airframe);
+      if (!design.ok()) return fail(design.trimmed ? SimStatus::kBadInput : SimStatus::kTrimFailed, design.error);
+      gains = design.gains;
     }
-    gains = tuning::design_gains(params_.autopilot, tf, trim.surfaces, trim.pitch_rad, params_.airframe);
     model_ = std::make_unique<aircraft::RigidBodyModel>(params_.airframe);
   } else {
-    gains = tuning::design_gains(params_.autopilot, params_.guidance);
+    gains = params_.gains ? *params_.gains : tuning::design_gains(params_.autopilot, params_.guidance);
     model_ = std::make_unique<aircraft::GuidanceModel>(params_.guidance);
   }
   autopilot_ = std::make_unique<flight::Autopilot>(params_.autopilot, gains);

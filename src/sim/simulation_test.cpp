@@ -387,6 +387,39 @@ TEST(Simulation, AnAirframeWithoutRollControlIsRejected) {
   EXPECT_NE(r.message.find("a_phi2"), std::string::npos) << r.message;
 }
 
+// Gains are the flight computer's parameters: the ones the simulator would design, given, fly
+// the same flight; designed for the nominal Aerosonde and flown on one a fifth heavier, they fly
+// a flight of their own (not the heavier one's redesign), and still the whole mission.
+TEST(Simulation, GivenGainsAreFlownAsGivenEvenOnAnotherAirframe) {
+  const world::World w = world::generate_city(paper_city(3));
+  const auto mission = plan_mission(w, 3);
+  ASSERT_TRUE(mission.has_value());
+  SimParams designed;
+  designed.seed = 3;
+  const tuning::GainsDesign nominal = tuning::design_gains_for(designed.autopilot, designed.airframe);
+  ASSERT_TRUE(nominal.ok()) << nominal.error;
+  SimParams given = designed;
+  given.gains = nominal.gains;
+  const FlightResult a = fly(w, *mission, designed);
+  const FlightResult b = fly(w, *mission, given);
+  ASSERT_EQ(a.telemetry.size(), b.telemetry.size());
+  for (std::size_t i = 0; i < a.telemetry.size(); ++i)
+    ASSERT_EQ(a.telemetry[i].position_ned_m, b.telemetry[i].position_ned_m) << "row " << i;
+
+  SimParams heavy = designed;
+  heavy.airframe.mass_kg *= 1.2;
+  SimParams heavy_nominal_gains = heavy;
+  heavy_nominal_gains.gains = nominal.gains;
+  const FlightResult redesigned = fly(w, *mission, heavy);
+  const FlightResult mismatched = fly(w, *mission, heavy_nominal_gains);
+  expect_clean_flight(mismatched, "heavy Aerosonde on the nominal gains");
+  ASSERT_FALSE(redesigned.telemetry.empty());
+  bool differs = redesigned.telemetry.size() != mismatched.telemetry.size();
+  for (std::size_t i = 0; !differs && i < redesigned.telemetry.size(); ++i)
+    differs = redesigned.telemetry[i].position_ned_m != mismatched.telemetry[i].position_ned_m;
+  EXPECT_TRUE(differs) << "the given gains were redesigned for the airframe flown";
+}
+
 TEST(Simulation, BadParametersAreRejectedWithTheField) {
   const world::World w = world::generate_city(paper_city(1));
   Mission m;

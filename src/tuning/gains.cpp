@@ -1,5 +1,7 @@
 #include "mavoid/tuning/gains.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,6 +121,30 @@ AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& gp) 
   g.ki_course = wn_course * wn_course * p.airspeed_mps / geometry::kGravityMps2;
   g.trim.throttle = 0.5;
   return g;
+}
+
+GainsDesign design_gains_for(const AutopilotParams& p, const Airframe& airframe) {
+  GainsDesign out;
+  const double airspeed = p.airspeed_mps;
+  const aircraft::TrimResult trim = aircraft::compute_trim(airframe, {airspeed, 0.0, 0.0});
+  if (!trim.ok) {
+    out.error = fmt::format("no trim for airframe '{}' at {} m/s: {}", airframe.name, airspeed, trim.message);
+    return out;
+  }
+  out.trimmed = true;
+  const TransferFunctions tf = aircraft::transfer_functions(airframe, trim);
+  // The gains divide by the control effectiveness of aileron, elevator and throttle.
+  for (const auto& [name, value] : {std::pair{"a_phi2 (roll per aileron)", tf.a_phi2},
+                                    std::pair{"a_theta3 (pitch per elevator)", tf.a_theta3},
+                                    std::pair{"a_V2 (airspeed per throttle)", tf.a_v2}}) {
+    if (!std::isfinite(value) || std::abs(value) < 1e-9) {
+      out.error = fmt::format("airframe '{}': {} is {} at trim: the autopilot cannot be designed for it", airframe.name, name,
+                              value);
+      return out;
+    }
+  }
+  out.gains = design_gains(p, tf, trim.surfaces, trim.pitch_rad, airframe);
+  return out;
 }
 
 }  // namespace mavoid::tuning

@@ -65,6 +65,10 @@ struct SimParams {
   aircraft::WindParams wind;
   aircraft::SensorParams sensors;
   flight::AutopilotParams autopilot;
+  // The flight computer's loop gains, as a real one takes them: given (designed elsewhere, say
+  // for a nominal airframe while another is flown), or, when empty, designed by the ground's
+  // tool for the model flown (tuning::design_gains_for, tuning::design_gains).
+  std::optional<flight::AutopilotGains> gains;
   // The laser ranger and the aircraft's reactive planner (paper §IV); off unless enabled. The
   // scan's laser range and gimbal limits are the laser's. reactive.avoidance.turn_radius_m of 0
   // takes the mission's turn radius.

@@ -4,6 +4,8 @@
 // the steepest bank and tightest turn the autopilot holds on it. They run on the ground, before
 // flight; the flight software (src/flight) takes their results as parameters and never sees the
 // model they came from.
+#include <string>
+
 #include "mavoid/aircraft/airframe.hpp"
 #include "mavoid/aircraft/guidance_model.hpp"
 #include "mavoid/aircraft/rigid_body.hpp"
@@ -33,5 +35,16 @@ AutopilotGains design_gains(const AutopilotParams& p, const TransferFunctions& t
                             const ControlSurfaces& trim, double trim_pitch_rad,
                             const Airframe& airframe);
 AutopilotGains design_gains(const AutopilotParams& p, const GuidanceParams& g);
+
+// The whole design for an airframe at the autopilot's airspeed: its trim, its transfer
+// functions, then design_gains. error says why there are none: no trim (trimmed false), or a
+// control with no effect at trim, which the gains would divide by.
+struct GainsDesign {
+  AutopilotGains gains;
+  bool trimmed = false;
+  std::string error;
+  [[nodiscard]] bool ok() const { return error.empty(); }
+};
+GainsDesign design_gains_for(const AutopilotParams& p, const Airframe& airframe);
 
 }  // namespace mavoid::tuning
