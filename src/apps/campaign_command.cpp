@@ -272,17 +272,6 @@ int run_city_campaign(const CityCampaignOptions& o) {
       if (flight.planned && flight.status != sim::SimStatus::kOk)
         throw BadInput{fmt::format("a flight could not start: {}", flight.message)};
 
-    std::string runs =
-        "airframe,airspeed_mps,autopilot,city,city_seed,wind_n_mps,wind_e_mps,planned,turn_radius_m,clearance_m,"
-        "trial_max_cross_track_m,trial_max_altitude_error_m,collided,obstacle,"
-        "completed,tracking_held,max_altitude_error_m,max_cross_track_m,max_navigation_error_m,min_clearance_m,flight_time_s\n";
-    for (const sim::CityOutcome& f : outcomes)
-      runs += fmt::format("{},{:.1f},{},{},{},{:.3f},{:.3f},{},{:.1f},{:.1f},{:.3f},{:.3f},{},\"{}\",{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f}\n",
-                          f.airframe, f.airspeed_mps, sim::to_string(f.autopilot), f.c.index, f.c.city_seed, f.c.wind_ned_mps.x(),
-                          f.c.wind_ned_mps.y(), f.planned ? 1 : 0, f.turn_radius_m, f.clearance_m, f.trial_max_cross_track_m,
-                          f.trial_max_altitude_error_m, f.collided ? 1 : 0, f.obstacle,
-                          f.completed ? 1 : 0, f.tracking_held ? 1 : 0, f.max_altitude_error_m, f.max_cross_track_m,
-                          f.max_navigation_error_m, f.min_clearance_m, f.flight_time_s);
 
     // Per aircraft and autopilot: the largest error of each flight, summarised over the flights.
     nlohmann::ordered_json groups = nlohmann::ordered_json::array();
@@ -291,24 +280,13 @@ int run_city_campaign(const CityCampaignOptions& o) {
         "altitude error, m: median / p95 / max | cross-track, m: median / p95 / max |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t a = 0; a < aircraft.size(); ++a) {
       for (std::size_t k = 0; k < autopilots.size(); ++k) {
-        std::vector<double> alt, xt, radius, clearance;
-        std::size_t flights = 0, unplanned = 0, collisions = 0, held = 0;
-        for (std::size_t i = 0; i < tasks.size(); ++i) {
-          if (tasks[i].aircraft != a || tasks[i].autopilot != k) continue;
-          const sim::CityOutcome& f = outcomes[i];
-          if (!f.planned) {
-            ++unplanned;
-            continue;
-          }
-          ++flights;
-          collisions += f.collided ? 1 : 0;
-          held += f.tracking_held ? 1 : 0;
-          alt.push_back(f.max_altitude_error_m);
-          xt.push_back(f.max_cross_track_m);
-          radius.push_back(f.turn_radius_m);
-          clearance.push_back(f.clearance_m);
-        }
-        for (std::vector<double>* v : {&alt, &xt, &radius, &clearance}) std::sort(v->begin(), v->end());
+        std::vector<const sim::CityOutcome*> group;
+        for (std::size_t i = 0; i < tasks.size(); ++i)
+          if (tasks[i].aircraft == a && tasks[i].autopilot == k) group.push_back(&outcomes[i]);
+        const sim::CityFlightsSummary g = sim::summarize_city_flights(group);
+        const std::vector<double>&alt = g.max_altitude_error_m, &xt = g.max_cross_track_m, &radius = g.turn_radius_m,
+                                   &clearance = g.clearance_m;
+        const std::size_t flights = g.flights, unplanned = g.unplanned, collisions = g.collisions, held = g.tracking_held;
         const std::string name = fmt::format("{} at {:.0f} m/s", aircraft[a].airframe.name, aircraft[a].airspeed_mps);
         const std::string radius_text = radius.empty() || radius.front() == radius.back()
                                             ? fmt::format("{:.0f}", radius.empty() ? 0.0 : radius.front())
@@ -340,7 +318,7 @@ int run_city_campaign(const CityCampaignOptions& o) {
     doc["threads"] = threads;
     doc["wall_time_s"] = wall_s;
     doc["groups"] = groups;
-    out.write("runs.csv", runs);
+    out.write("runs.csv", io::city_runs_csv(outcomes));
     out.write("summary.json", doc.dump(2) + "\n");
     out.write("table.md", table);
     out.commit();

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "mavoid/io/campaign_records.hpp"
 #include "mavoid/io/flight_records.hpp"
 #include "mavoid/report/flight_pictures.hpp"
 #include "mavoid/report/rate_plot.hpp"
@@ -157,14 +158,6 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
         },
         [&](std::size_t city, const char* what) { unplanned[city] = what; });
 
-    std::string runs =
-        "city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,obstacle,completed,"
-        "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,escapes,flight_time_s\n";
-    for (const sim::PopupOutcome& f : outcomes)
-      runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},\"{}\",{},{:.1f},{:.1f},{},{:.2f},{},{},{},{},{:.1f}\n", f.city,
-                          f.street_width_m, f.fraction, f.width_m, f.tower_ne_m.x(), f.tower_ne_m.y(), sim::to_string(f.condition),
-                          f.flown ? 1 : 0, f.collided ? 1 : 0, f.hit_tower ? 1 : 0, f.obstacle, f.completed ? 1 : 0,
-                          f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.escapes, f.flight_time_s);
 
     // A tower "has a way round" when the oracle, knowing it, found a path: the target
     // set. Per condition: collisions over all towers flown, and over those with a way round.
@@ -254,7 +247,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     doc["threads"] = threads;
     doc["wall_time_s"] = wall_s;
     doc["groups"] = groups;
-    out.write("runs.csv", runs);
+    out.write("runs.csv", io::popup_runs_csv(outcomes));
     out.write("summary.json", doc.dump(2) + "\n");
     out.write("table.md", table);
     out.write("collisions.md", remakes.empty() ? std::string("No collision of replan or oracle where a way round exists.\n")

@@ -76,3 +76,30 @@ TEST(CampaignRecords, RatesCsvAndJsonAgree) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CampaignRecords, CityAndPopupRunsQuoteObstacleNamesAsCsvDoes) {
+  sim::CityOutcome city;
+  city.airframe = "aerosonde";
+  city.airspeed_mps = 20.0;
+  city.planned = true;
+  city.collided = true;
+  city.obstacle = "building \"B7\", east";
+  const std::vector<std::string> c = lines(io::city_runs_csv({city}));
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].rfind("airframe,airspeed_mps,autopilot,", 0), 0u);
+  EXPECT_NE(c[1].find(",1,\"building \"\"B7\"\", east\","), std::string::npos) << c[1];
+
+  sim::PopupOutcome popup;
+  popup.condition = sim::PopupCondition::kReplan;
+  popup.flown = true;
+  popup.obstacle = "popup 1";
+  const std::vector<std::string> t = lines(io::popup_runs_csv({popup, popup}));
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[0].rfind("city,street_width_m,fraction,", 0), 0u);
+  EXPECT_NE(t[1].find(",replan,1,0,0,\"popup 1\","), std::string::npos) << t[1];
+  EXPECT_EQ(t[1], t[2]);
+}
+
+}  // namespace

@@ -1,5 +1,7 @@
 #include "mavoid/sim/city_campaign.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -128,6 +130,26 @@ CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const 
   out.max_navigation_error_m = r.summary.max_navigation_error_m;
   out.min_clearance_m = r.summary.min_clearance_m;
   out.flight_time_s = r.summary.flight_time_s;
+  return out;
+}
+
+CityFlightsSummary summarize_city_flights(const std::vector<const CityOutcome*>& flights) {
+  CityFlightsSummary out;
+  for (const CityOutcome* f : flights) {
+    if (!f->planned) {
+      ++out.unplanned;
+      continue;
+    }
+    ++out.flights;
+    out.collisions += f->collided ? 1 : 0;
+    out.tracking_held += f->tracking_held ? 1 : 0;
+    out.max_altitude_error_m.push_back(f->max_altitude_error_m);
+    out.max_cross_track_m.push_back(f->max_cross_track_m);
+    out.turn_radius_m.push_back(f->turn_radius_m);
+    out.clearance_m.push_back(f->clearance_m);
+  }
+  for (std::vector<double>* v : {&out.max_altitude_error_m, &out.max_cross_track_m, &out.turn_radius_m, &out.clearance_m})
+    std::sort(v->begin(), v->end());
   return out;
 }
 

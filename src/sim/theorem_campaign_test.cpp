@@ -2,6 +2,7 @@
 // and the finding itself over many placements.
 #include <gtest/gtest.h>
 
+#include "mavoid/sim/city_campaign.hpp"
 #include "mavoid/sim/theorem_campaign.hpp"
 
 namespace mavoid::sim {
@@ -187,6 +188,36 @@ TEST(TheoremRates, CountPlannedFlightsPerConditionAndRatioAndThoseBegunBeyondThe
   EXPECT_EQ(rates[3].all.runs, 0u);
   EXPECT_EQ(rates[3].all.rate(), 0.0);
   EXPECT_EQ(rates[3].all.interval().high, 1.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CityFlightsSummary, CountsThePlannedFlightsAndSortsTheirValues) {
+  std::vector<sim::CityOutcome> flights(4);
+  const double alt[] = {3.0, 1.0, 9.0, 2.0};
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    flights[i].planned = i != 2;  // the third found no path: its 9 m is not counted
+    flights[i].max_altitude_error_m = alt[i];
+    flights[i].max_cross_track_m = 10.0 - alt[i];
+    flights[i].turn_radius_m = 50.0 + static_cast<double>(i);
+    flights[i].clearance_m = 5.0;
+    flights[i].collided = i == 3;
+    flights[i].tracking_held = i != 0;
+  }
+  std::vector<const sim::CityOutcome*> group;
+  for (const sim::CityOutcome& f : flights) group.push_back(&f);
+  const sim::CityFlightsSummary s = sim::summarize_city_flights(group);
+  EXPECT_EQ(s.flights, 3u);
+  EXPECT_EQ(s.unplanned, 1u);
+  EXPECT_EQ(s.collisions, 1u);
+  EXPECT_EQ(s.tracking_held, 2u);
+  EXPECT_EQ(s.max_altitude_error_m, (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(s.max_cross_track_m, (std::vector<double>{7.0, 8.0, 9.0}));
+  EXPECT_EQ(s.turn_radius_m, (std::vector<double>{50.0, 51.0, 53.0}));
+  EXPECT_EQ(sim::nearest_rank_quantile(s.max_altitude_error_m, 0.5), 2.0);
+  EXPECT_EQ(sim::summarize_city_flights({}).flights, 0u);
 }
 
 }  // namespace

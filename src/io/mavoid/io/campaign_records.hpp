@@ -1,11 +1,14 @@
 #pragma once
-// The Theorem V.1 campaign's records as files: one row per flight (runs.csv) and its collision
-// rates per condition and ratio (rates.csv, and the "rates" array of rates.json).
+// The campaigns' records as files: the Theorem V.1 campaign's flights (runs.csv) and collision
+// rates per condition and ratio (rates.csv, the "rates" of rates.json); the city and pop-up
+// campaigns' flights (runs.csv).
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "mavoid/sim/city_campaign.hpp"
+#include "mavoid/sim/popup_campaign.hpp"
 #include "mavoid/sim/theorem_campaign.hpp"
 
 namespace mavoid::io {
@@ -29,5 +32,18 @@ std::string theorem_rates_csv(const std::vector<sim::TheoremRate>& rates);
 //   "flights_beyond_length", "collisions_beyond_length", "rate_beyond_length",
 //   "ci95_beyond_length": [low, high]}, ...]
 nlohmann::ordered_json theorem_rates_json(const std::vector<sim::TheoremRate>& rates);
+
+// The city campaign's runs.csv: a row per aircraft, autopilot and city, with the header
+//   airframe,airspeed_mps,autopilot,city,city_seed,wind_n_mps,wind_e_mps,planned,turn_radius_m,
+//   clearance_m,trial_max_cross_track_m,trial_max_altitude_error_m,collided,obstacle,completed,
+//   tracking_held,max_altitude_error_m,max_cross_track_m,max_navigation_error_m,
+//   min_clearance_m,flight_time_s
+std::string city_runs_csv(const std::vector<sim::CityOutcome>& outcomes);
+
+// The pop-up campaign's runs.csv: a row per tower and condition, with the header
+//   city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,
+//   obstacle,completed,first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,
+//   avoidances,replans,replans_failed,escapes,flight_time_s
+std::string popup_runs_csv(const std::vector<sim::PopupOutcome>& outcomes);
 
 }  // namespace mavoid::io

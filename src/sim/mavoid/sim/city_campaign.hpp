@@ -80,4 +80,15 @@ struct CityOutcome {
 CityOutcome run_city_case(const CityCampaignParams& p, const CityCase& c, const CityAircraft& aircraft,
                           CityAutopilot autopilot);
 
+// One aircraft and autopilot's flights, each flight by its largest error: counts, and the
+// planned-with and error values of the flights planned, sorted (for nearest-rank quantiles).
+struct CityFlightsSummary {
+  std::size_t flights = 0;        // planned and flown
+  std::size_t unplanned = 0;      // no path found: not flown
+  std::size_t collisions = 0;
+  std::size_t tracking_held = 0;
+  std::vector<double> turn_radius_m, clearance_m, max_altitude_error_m, max_cross_track_m;
+};
+CityFlightsSummary summarize_city_flights(const std::vector<const CityOutcome*>& flights);
+
 }  // namespace mavoid::sim
