@@ -159,71 +159,51 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
         [&](std::size_t city, const char* what) { unplanned[city] = what; });
 
 
-    // A tower "has a way round" when the oracle, knowing it, found a path: the target
-    // set. Per condition: collisions over all towers flown, and over those with a way round.
-    auto oracle_found = [&](std::size_t i) {
-      const std::size_t base = i - i % conditions.size();
-      for (std::size_t j = 0; j < conditions.size(); ++j)
-        if (conditions[j] == PopupCondition::kOracle) return outcomes[base + j].flown;
-      return true;  // no oracle asked: every tower counts
-    };
+    // Per condition: collisions over all towers flown, and over those with a way round.
     nlohmann::ordered_json groups = nlohmann::ordered_json::array();
     std::string table =
         "| condition | towers flown | collisions | with the tower | with a building | collisions where a way round exists "
         "(95 % Wilson) | ... and from where the tower was first seen | first detection, m: median | replans: found / none "
         "| last resort taken |\n|---|---|---|---|---|---|---|---|---|---|\n";
     std::string remakes;
-    for (std::size_t c = 0; c < conditions.size(); ++c) {
-      std::size_t flown = 0, collisions = 0, tower = 0, round = 0, round_collisions = 0, replans = 0, failed = 0;
-      std::size_t sight_collisions = 0;  // ... of round_collisions, with a way round from first sight
-      std::size_t escapes = 0;
-      std::vector<double> detection;
-      for (std::size_t i = c; i < outcomes.size(); i += conditions.size()) {
-        const sim::PopupOutcome& f = outcomes[i];
-        if (!f.flown) continue;
-        ++flown;
-        collisions += f.collided ? 1 : 0;
-        tower += f.hit_tower ? 1 : 0;
-        replans += f.replans;
-        failed += f.replans_failed;
-        escapes += f.escapes;
-        if (f.first_detection_m >= 0.0) detection.push_back(f.first_detection_m);
-        if (oracle_found(i)) {
-          ++round;
-          round_collisions += f.collided ? 1 : 0;
+    for (const sim::PopupConditionSummary& g : sim::summarize_popup_conditions(outcomes, conditions)) {
+      if (g.condition != PopupCondition::kPaper && g.condition != PopupCondition::kScan)
+        for (const std::size_t i : g.collided_with_a_way_round) {
+          const sim::PopupOutcome& f = outcomes[i];
           const bool from_sight = f.way_from_sight == sim::PopupOutcome::SightWay::kExists;
-          sight_collisions += f.collided && from_sight ? 1 : 0;
-          if (f.collided && conditions[c] != PopupCondition::kPaper && conditions[c] != PopupCondition::kScan)
-            remakes += fmt::format("- {} (city {}, street {:.0f} m, tower {:g} m at {:g}, first seen {}): hit {}; a way round "
-                                   "from there: {}\n  `{}`\n",
-                                   sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction,
-                                   f.first_sight_m >= 0.0 ? fmt::format("{:.0f} m off", f.first_sight_m) : std::string("never"),
-                                   f.obstacle,
-                                   from_sight ? "exists"
-                                   : f.way_from_sight == sim::PopupOutcome::SightWay::kNone ? "none found"
-                                   : f.way_from_sight == sim::PopupOutcome::SightWay::kNeverSeen ? "never seen"
-                                                                                                 : "not judged",
-                                   remake_command(o, f));
+          remakes += fmt::format("- {} (city {}, street {:.0f} m, tower {:g} m at {:g}, first seen {}): hit {}; a way round "
+                                 "from there: {}\n  `{}`\n",
+                                 sim::to_string(f.condition), f.city, f.street_width_m, f.width_m, f.fraction,
+                                 f.first_sight_m >= 0.0 ? fmt::format("{:.0f} m off", f.first_sight_m) : std::string("never"),
+                                 f.obstacle,
+                                 from_sight ? "exists"
+                                 : f.way_from_sight == sim::PopupOutcome::SightWay::kNone ? "none found"
+                                 : f.way_from_sight == sim::PopupOutcome::SightWay::kNeverSeen ? "never seen"
+                                                                                               : "not judged",
+                                 remake_command(o, f));
         }
-      }
-      const sim::RateInterval ci = sim::wilson_interval(round_collisions, round);
+      const sim::RateCount& round = g.where_a_way_round_exists;
+      const sim::RateInterval ci = round.interval();
       const double low = ci.low, high = ci.high;
-      const double rate = round > 0 ? 100.0 * static_cast<double>(round_collisions) / static_cast<double>(round) : 0.0;
+      const double rate =
+          round.runs > 0 ? 100.0 * static_cast<double>(round.events) / static_cast<double>(round.runs) : 0.0;  // percent
+      const double detection_median_m = sim::median(g.first_detection_m);
       table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} |\n",
-                           sim::to_string(conditions[c]), flown, collisions, tower, collisions - tower, round_collisions, round, rate,
-                           100.0 * low, 100.0 * high, sight_collisions, sim::median(detection), replans, failed, escapes);
-      groups.push_back({{"condition", sim::to_string(conditions[c])},
-                        {"flown", flown},
-                        {"collisions", collisions},
-                        {"collisions_with_tower", tower},
-                        {"towers_with_a_way_round", round},
-                        {"collisions_where_a_way_round_exists", round_collisions},
-                        {"rate_where_a_way_round_exists", {{"value", round > 0 ? rate / 100.0 : 0.0}, {"wilson95", {low, high}}}},
-                        {"collisions_with_a_way_round_from_first_sight", sight_collisions},
-                        {"first_detection_median_m", std::isfinite(sim::median(detection)) ? sim::median(detection) : -1.0},
-                        {"replans", replans},
-                        {"replans_failed", failed},
-                        {"escapes", escapes}});
+                           sim::to_string(g.condition), g.flown, g.collisions, g.collisions_with_tower,
+                           g.collisions - g.collisions_with_tower, round.events, round.runs, rate, 100.0 * low, 100.0 * high,
+                           g.collisions_with_a_way_from_first_sight, detection_median_m, g.replans, g.replans_failed, g.escapes);
+      groups.push_back({{"condition", sim::to_string(g.condition)},
+                        {"flown", g.flown},
+                        {"collisions", g.collisions},
+                        {"collisions_with_tower", g.collisions_with_tower},
+                        {"towers_with_a_way_round", round.runs},
+                        {"collisions_where_a_way_round_exists", round.events},
+                        {"rate_where_a_way_round_exists", {{"value", round.runs > 0 ? rate / 100.0 : 0.0}, {"wilson95", {low, high}}}},
+                        {"collisions_with_a_way_round_from_first_sight", g.collisions_with_a_way_from_first_sight},
+                        {"first_detection_median_m", std::isfinite(detection_median_m) ? detection_median_m : -1.0},
+                        {"replans", g.replans},
+                        {"replans_failed", g.replans_failed},
+                        {"escapes", g.escapes}});
     }
     std::size_t no_city = 0;
     for (const std::string& m : unplanned) no_city += m.empty() ? 0 : 1;

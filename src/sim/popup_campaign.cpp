@@ -260,4 +260,39 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   return out;
 }
 
+std::vector<PopupConditionSummary> summarize_popup_conditions(const std::vector<PopupOutcome>& outcomes,
+                                                              const std::vector<PopupCondition>& conditions) {
+  std::vector<PopupConditionSummary> out;
+  const std::size_t n = conditions.size();
+  if (n == 0) return out;
+  auto oracle_found = [&](std::size_t i) {
+    const std::size_t base = i - i % n;
+    for (std::size_t j = 0; j < n; ++j)
+      if (conditions[j] == PopupCondition::kOracle && base + j < outcomes.size()) return outcomes[base + j].flown;
+    return true;  // no oracle asked: every tower counts
+  };
+  for (std::size_t c = 0; c < n; ++c) {
+    PopupConditionSummary s;
+    s.condition = conditions[c];
+    for (std::size_t i = c; i < outcomes.size(); i += n) {
+      const PopupOutcome& f = outcomes[i];
+      if (!f.flown) continue;
+      ++s.flown;
+      s.collisions += f.collided ? 1 : 0;
+      s.collisions_with_tower += f.hit_tower ? 1 : 0;
+      s.replans += f.replans;
+      s.replans_failed += f.replans_failed;
+      s.escapes += f.escapes;
+      if (f.first_detection_m >= 0.0) s.first_detection_m.push_back(f.first_detection_m);
+      if (!oracle_found(i)) continue;
+      ++s.where_a_way_round_exists.runs;
+      s.where_a_way_round_exists.events += f.collided ? 1 : 0;
+      s.collisions_with_a_way_from_first_sight += f.collided && f.way_from_sight == PopupOutcome::SightWay::kExists ? 1 : 0;
+      if (f.collided) s.collided_with_a_way_round.push_back(i);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace mavoid::sim

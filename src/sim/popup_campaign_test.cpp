@@ -100,3 +100,57 @@ TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTower
 
 }  // namespace
 }  // namespace mavoid::sim
+
+namespace {
+
+using namespace mavoid;
+
+// A tower flown under three conditions by hand: who flew, collided, and whether the oracle
+// found a way round, which decides the towers counted in the rate.
+sim::PopupOutcome popup_flight(sim::PopupCondition c, bool flown, bool collided, double detection_m = -1.0) {
+  sim::PopupOutcome o;
+  o.condition = c;
+  o.flown = flown;
+  o.collided = collided;
+  o.hit_tower = collided;
+  o.first_detection_m = detection_m;
+  o.replans = collided ? 1 : 0;
+  return o;
+}
+
+TEST(PopupConditionSummary, TheRateCountsOnlyTowersTheOracleFoundAWayRound) {
+  using C = sim::PopupCondition;
+  const std::vector<C> conditions{C::kPaper, C::kReplan, C::kOracle};
+  const std::vector<sim::PopupOutcome> outcomes{
+      // tower 0: a way round exists; paper collides, replan does not
+      popup_flight(C::kPaper, true, true, 120.0), popup_flight(C::kReplan, true, false, 150.0), popup_flight(C::kOracle, true, false),
+      // tower 1: the oracle found none; both collide, and neither counts in the rate
+      popup_flight(C::kPaper, true, true), popup_flight(C::kReplan, true, true, 90.0), popup_flight(C::kOracle, false, false),
+      // tower 2: a way round; replan collides
+      popup_flight(C::kPaper, false, false), popup_flight(C::kReplan, true, true, 60.0), popup_flight(C::kOracle, true, false)};
+  const std::vector<sim::PopupConditionSummary> s = sim::summarize_popup_conditions(outcomes, conditions);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].condition, C::kPaper);
+  EXPECT_EQ(s[0].flown, 2u);
+  EXPECT_EQ(s[0].collisions, 2u);
+  EXPECT_EQ(s[0].where_a_way_round_exists.runs, 1u);
+  EXPECT_EQ(s[0].where_a_way_round_exists.events, 1u);
+  EXPECT_EQ(s[1].flown, 3u);
+  EXPECT_EQ(s[1].collisions, 2u);
+  EXPECT_EQ(s[1].where_a_way_round_exists.runs, 2u);
+  EXPECT_EQ(s[1].where_a_way_round_exists.events, 1u);
+  EXPECT_EQ(s[1].collided_with_a_way_round, (std::vector<std::size_t>{7}));
+  EXPECT_EQ(s[1].first_detection_m, (std::vector<double>{150.0, 90.0, 60.0}));
+  EXPECT_EQ(s[1].replans, 2u);
+  EXPECT_EQ(s[2].flown, 2u);
+  EXPECT_EQ(s[2].where_a_way_round_exists.runs, 2u);
+  // Without an oracle every tower flown counts.
+  const std::vector<sim::PopupOutcome> no_oracle{popup_flight(C::kPaper, true, true), popup_flight(C::kPaper, true, false)};
+  const std::vector<sim::PopupConditionSummary> p = sim::summarize_popup_conditions(no_oracle, {C::kPaper});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].where_a_way_round_exists.runs, 2u);
+  EXPECT_EQ(p[0].where_a_way_round_exists.events, 1u);
+  EXPECT_TRUE(sim::summarize_popup_conditions(outcomes, {}).empty());
+}
+
+}  // namespace

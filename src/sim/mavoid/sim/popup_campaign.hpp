@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mavoid/sim/simulation.hpp"
+#include "mavoid/sim/statistics.hpp"
 #include "mavoid/world/city.hpp"
 
 namespace mavoid::sim {
@@ -110,5 +111,22 @@ PopupBox popup_tower(const PopupCityPlan& plan, double fraction, double width_m,
 // Flies one tower under one condition. result: when given, the whole flight (for pictures).
 PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& plan, double fraction, double width_m,
                             PopupCondition condition, FlightResult* result = nullptr);
+
+// Per condition, over the towers flown. A tower "has a way round" when the oracle, knowing
+// it, found a path (the target set; every tower when no oracle was flown).
+// outcomes: one per tower and condition, the conditions in the order given within each tower.
+struct PopupConditionSummary {
+  PopupCondition condition = PopupCondition::kPaper;
+  std::size_t flown = 0;
+  std::size_t collisions = 0;
+  std::size_t collisions_with_tower = 0;
+  RateCount where_a_way_round_exists;            // towers with a way round, and collisions there
+  std::size_t collisions_with_a_way_from_first_sight = 0;  // of those, a way round from where it was first seen
+  std::vector<double> first_detection_m;         // of the flights that detected the tower
+  std::size_t replans = 0, replans_failed = 0, escapes = 0;
+  std::vector<std::size_t> collided_with_a_way_round;  // indices into outcomes, in order
+};
+std::vector<PopupConditionSummary> summarize_popup_conditions(const std::vector<PopupOutcome>& outcomes,
+                                                              const std::vector<PopupCondition>& conditions);
 
 }  // namespace mavoid::sim
