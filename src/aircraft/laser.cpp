@@ -14,14 +14,14 @@ std::string validate(const LaserParams& p) {
   };
   const double half_pi = geometry::kPi / 2.0;
   if (!(std::isfinite(p.reach.range_m) && p.reach.range_m > 0.0 && p.reach.range_m <= 10000.0))
-    return bad("reach.range_m", p.reach.range_m, "(0, 10000]");
+    return bad("range_m", p.reach.range_m, "(0, 10000]");
   if (!(std::isfinite(p.rate_hz) && p.rate_hz > 0.0 && p.rate_hz <= 1000.0)) return bad("rate_hz", p.rate_hz, "(0, 1000]");
   if (!(std::isfinite(p.reach.azimuth_limit_rad) && p.reach.azimuth_limit_rad >= 0.0 && p.reach.azimuth_limit_rad <= geometry::kPi))
-    return bad("reach.azimuth_limit_rad", p.reach.azimuth_limit_rad, "[0, pi]");
+    return bad("azimuth_limit_rad", p.reach.azimuth_limit_rad, "[0, pi]");
   if (!(std::isfinite(p.reach.elevation_min_rad) && p.reach.elevation_min_rad >= -half_pi && p.reach.elevation_min_rad <= 0.0))
-    return bad("reach.elevation_min_rad", p.reach.elevation_min_rad, "[-pi/2, 0]");
+    return bad("elevation_min_rad", p.reach.elevation_min_rad, "[-pi/2, 0]");
   if (!(std::isfinite(p.reach.elevation_max_rad) && p.reach.elevation_max_rad >= 0.0 && p.reach.elevation_max_rad <= half_pi))
-    return bad("reach.elevation_max_rad", p.reach.elevation_max_rad, "[0, pi/2]");
+    return bad("elevation_max_rad", p.reach.elevation_max_rad, "[0, pi/2]");
   if (!(std::isfinite(p.fixed_elevation_rad) && std::abs(p.fixed_elevation_rad) <= half_pi))
     return bad("fixed_elevation_rad", p.fixed_elevation_rad, "[-pi/2, pi/2]");
   if (!(std::isfinite(p.range_sigma_m) && p.range_sigma_m >= 0.0 && p.range_sigma_m <= 100.0))

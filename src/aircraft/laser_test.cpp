@@ -151,13 +151,13 @@ TEST(Laser, ValidationNamesTheField) {
   EXPECT_EQ(validate(LaserParams{}), "");
   LaserParams p;
   p.reach.range_m = -1;
-  EXPECT_NE(validate(p).find("laser.reach.range_m"), std::string::npos);
+  EXPECT_NE(validate(p).find("laser.range_m"), std::string::npos);
   p = {};
   p.dropout_probability = 1.0;
   EXPECT_NE(validate(p).find("laser.dropout_probability"), std::string::npos);
   p = {};
   p.reach.elevation_max_rad = -0.1;
-  EXPECT_NE(validate(p).find("laser.reach.elevation_max_rad"), std::string::npos);
+  EXPECT_NE(validate(p).find("laser.elevation_max_rad"), std::string::npos);
 }
 
 }  // namespace

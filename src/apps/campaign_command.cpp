@@ -40,6 +40,8 @@ std::vector<TheoremCondition> parse_conditions(const std::string& text) {
     else if (item == "exact-paper") out.push_back(TheoremCondition::kExactPaper);
     else if (item == "exact-oracle") out.push_back(TheoremCondition::kExactOracle);
     else throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: exact, wind-noise, exact-paper, exact-oracle", text, item)};
+    if (std::count(out.begin(), out.end(), out.back()) > 1)
+      throw BadInput{fmt::format("--conditions '{}': '{}' is named twice", text, item)};
   }
   if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of exact, wind-noise", text)};
   return out;
@@ -208,6 +210,8 @@ std::vector<sim::CityAutopilot> parse_autopilots(const std::string& text) {
     if (item == "holding") out.push_back(sim::CityAutopilot::kHolding);
     else if (item == "book") out.push_back(sim::CityAutopilot::kBook);
     else throw BadInput{fmt::format("--autopilots '{}': '{}' is not one of: holding, book", text, item)};
+    if (std::count(out.begin(), out.end(), out.back()) > 1)
+      throw BadInput{fmt::format("--autopilots '{}': '{}' is named twice", text, item)};
   }
   if (out.empty()) throw BadInput{fmt::format("--autopilots '{}': name at least one of holding, book", text)};
   return out;

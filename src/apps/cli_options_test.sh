@@ -93,6 +93,23 @@ rm -rf ok
 accepted plan "${quick[@]}" --clearance 1e-320
 checked=$((checked + 2))
 
+# Text options that name things: a name given twice, and an empty origin, are refused, each
+# naming the option (a repeated condition once counted every flight twice on the picture).
+named() {
+  checked=$((checked + 1))
+  local option=$1 err
+  shift
+  err=$("$mavoid" "$@" --out out 2>&1 >/dev/null)
+  [ $? -eq 2 ] || fail "$*: accepted"
+  [[ "$err" == *"$option"* ]] || fail "$*: the message does not name $option: $err"
+  [ ! -e out ] || { fail "$*: an output folder was made"; rm -rf out; }
+}
+named --conditions campaign --placements 1 --ratios 1 --conditions exact,exact --no-progress
+named --conditions popup-campaign --cities 1 --conditions replan,oracle,replan --no-progress
+named --autopilots city-campaign --cities 1 --autopilots book,book --no-progress
+named --origin plan "${quick[@]}" --origin ""
+named --origin "${fly[@]}" --origin ""
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures of $checked checks failed" >&2
   exit 1

@@ -39,7 +39,10 @@ void add_world_options(CLI::App& app, WorldOptions& o) {
   CLI::Option* buildings =
       app.add_option("--buildings", o.buildings_file, "building footprints read by GDAL/OGR (GeoJSON, GeoPackage, OSM)");
   world_file->excludes(dem)->excludes(buildings);
-  app.add_option("--origin", o.origin, "WGS-84 origin of the local frame, LAT,LON[,ALT] in degrees and metres");
+  app.add_option("--origin", o.origin, "WGS-84 origin of the local frame, LAT,LON[,ALT] in degrees and metres")
+      ->check(CLI::Validator(
+          [](const std::string& text) { return text.empty() ? std::string("expected LAT,LON[,ALT], not an empty value") : std::string(); },
+          "LAT,LON[,ALT]"));
   app.add_option("--dem-spacing", o.dem_spacing_m,
                  "plan over a grid of posts this many metres apart that bounds the DEM from above (faster, never "
                  "optimistic; the simulator still flies the DEM itself); 0 plans over the DEM");

@@ -56,6 +56,8 @@ std::vector<PopupCondition> parse_popup_conditions(const std::string& text) {
         found = true;
       }
     if (!found) throw BadInput{fmt::format("--conditions '{}': '{}' is not one of: paper, scan, replan, oracle", text, item)};
+    if (std::count(out.begin(), out.end(), out.back()) > 1)
+      throw BadInput{fmt::format("--conditions '{}': '{}' is named twice", text, item)};
   }
   if (out.empty()) throw BadInput{fmt::format("--conditions '{}': name at least one of paper, scan, replan, oracle", text)};
   return out;

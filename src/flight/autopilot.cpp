@@ -9,6 +9,40 @@
 
 namespace mavoid::flight {
 
+std::string validate(const AutopilotGains& g) {
+  for (const auto& [name, value] : {
+       std::pair{"kp_roll", g.kp_roll},
+       std::pair{"kd_roll", g.kd_roll},
+       std::pair{"ki_roll", g.ki_roll},
+       std::pair{"kp_course", g.kp_course},
+       std::pair{"ki_course", g.ki_course},
+       std::pair{"kp_pitch", g.kp_pitch},
+       std::pair{"kd_pitch", g.kd_pitch},
+       std::pair{"pitch_dc_gain", g.pitch_dc_gain},
+       std::pair{"kp_altitude", g.kp_altitude},
+       std::pair{"ki_altitude", g.ki_altitude},
+       std::pair{"kd_altitude", g.kd_altitude},
+       std::pair{"kp_throttle", g.kp_throttle},
+       std::pair{"ki_throttle", g.ki_throttle},
+       std::pair{"k_yaw_damper", g.k_yaw_damper},
+       std::pair{"rudder_limit_rad", g.rudder_limit_rad},
+       std::pair{"trim_pitch_rad", g.trim_pitch_rad},
+       std::pair{"alpha_per_load_rad", g.alpha_per_load_rad},
+       std::pair{"elevator_limit_rad", g.elevator_limit_rad},
+       std::pair{"aileron_limit_rad", g.aileron_limit_rad},
+       std::pair{"elevator_min_rad", g.elevator_min_rad},
+       std::pair{"elevator_max_rad", g.elevator_max_rad},
+       std::pair{"trim.elevator_rad", g.trim.elevator_rad},
+       std::pair{"trim.aileron_rad", g.trim.aileron_rad},
+       std::pair{"trim.rudder_rad", g.trim.rudder_rad},
+       std::pair{"trim.throttle", g.trim.throttle}})
+    if (!std::isfinite(value)) return fmt::format("gains.{} = {} is not a finite number", name, value);
+  for (const auto& [name, value] : {std::pair{"rudder_limit_rad", g.rudder_limit_rad}, std::pair{"elevator_limit_rad", g.elevator_limit_rad},
+                                    std::pair{"aileron_limit_rad", g.aileron_limit_rad}})
+    if (value < 0.0) return fmt::format("gains.{} = {} must not be negative", name, value);
+  return {};
+}
+
 std::string validate(const AutopilotParams& p) {
   auto check = [](const char* field, double v, double lo, double hi, bool open_lo) -> std::string {
     const bool ok = std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi;

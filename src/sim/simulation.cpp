@@ -73,6 +73,8 @@ std::string validate(const SimParams& p) {
   if (std::string m = validate(p.wind); !m.empty()) return m;
   if (std::string m = validate(p.sensors); !m.empty()) return m;
   if (std::string m = validate(p.autopilot); !m.empty()) return m;
+  if (p.gains)
+    if (std::string m = flight::validate(*p.gains); !m.empty()) return "sim." + m;
   if (p.laser_enabled) {
     if (std::string m = validate(p.laser); !m.empty()) return m;
     flight::ReactiveParams reactive = p.reactive;
@@ -484,8 +486,9 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
       detail += fmt::format("; a replan was tried first and found none ({})", to_string(d.replan_status));
   }
   const std::size_t record = recorder_ ? result_.decisions.size() : kNoRecord;
+  const double decided_t_s = d.t_s;  // `d` is the flight computer's, which an observer may command
   for (FlightObserver* o : observers_) o->on_decision(rec);
-  emit({d.t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg, std::move(detail), record});
+  emit({decided_t_s, EventKind::kAvoidance, s.position_ned_m, autopilot_->status().leg, std::move(detail), record});
 }
 
 void Simulation::record_telemetry(const aircraft::AircraftState& s) {

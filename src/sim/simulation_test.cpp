@@ -418,6 +418,15 @@ TEST(Simulation, GivenGainsAreFlownAsGivenEvenOnAnotherAirframe) {
   for (std::size_t i = 0; !differs && i < redesigned.telemetry.size(); ++i)
     differs = redesigned.telemetry[i].position_ned_m != mismatched.telemetry[i].position_ned_m;
   EXPECT_TRUE(differs) << "the given gains were redesigned for the airframe flown";
+
+  SimParams broken = given;
+  broken.gains->kp_roll = std::nan("");
+  EXPECT_NE(validate(broken).find("sim.gains.kp_roll"), std::string::npos) << validate(broken);
+  const FlightResult refused = fly(w, *mission, broken);
+  EXPECT_EQ(refused.status, SimStatus::kBadInput);
+  broken.gains = nominal.gains;
+  broken.gains->aileron_limit_rad = -0.1;
+  EXPECT_NE(validate(broken).find("sim.gains.aileron_limit_rad"), std::string::npos) << validate(broken);
 }
 
 TEST(Simulation, BadParametersAreRejectedWithTheField) {

@@ -116,6 +116,10 @@ struct AutopilotGains {
   double elevator_min_rad = 0, elevator_max_rad = 0;
 };
 
+// Empty, or the first gain that is not a finite number ("gains.<field> = value ..."); the
+// limits must also be non-negative.
+std::string validate(const AutopilotGains& gains);
+
 // The flight computer's modes, as a ground station commands them (MAVLink's AUTO, LOITER and
 // RTL; ArduPlane and PX4 fly the same three this way).
 //  - kAuto: the mission, from the item flown towards. Paused (pause()), it circles where it was
@@ -164,7 +168,8 @@ struct AutopilotStatus {
 // The reactive planner's latest decision and what it was made from, as the flight computer
 // reports it: the decision, the stored points it considered, the triangle sides weighed (an
 // earlier decision's when this one ran no six steps), the last replan (the prisms it planned
-// round, its waypoints and rejoin), and the counts so far. Valid until the next update().
+// round, its waypoints and rejoin), and the counts so far. Valid until the next update() or
+// enable_reactive().
 struct DecisionReport {
   std::uint32_t decisions = 0;    // decisions made so far; the latest is `decision`
   std::uint32_t replans_run = 0;  // replans tried so far, found or not

@@ -54,8 +54,8 @@ std::string validate(const FlightConstraints& c);
 // The mission's target with "0 = the start's" resolved from where the mission starts: a
 // constant-altitude mission's altitude_m from the start's altitude, a constant-height
 // mission's height_agl_m from the start's height above ground. A target given, and the other
-// modes, are kept. The one reading of that 0, for the planner, a path given by hand and the
-// tracking trial.
+// modes, are kept. The one reading of that 0, for the planner and a path given by hand (the
+// tracking trial flies every mode level, so it takes both from the start).
 inline FlightConstraints with_start_targets(FlightConstraints c, double start_altitude_m, double start_height_agl_m) {
   if (c.mode == AltitudeMode::kConstantAltitude && c.altitude_m == 0.0) c.altitude_m = start_altitude_m;
   if (c.mode == AltitudeMode::kConstantHeight && c.height_agl_m == 0.0) c.height_agl_m = start_height_agl_m;

@@ -291,8 +291,8 @@ class Simulation {
   // Observers are told of what happens from then on: subscribed before init, of the start's
   // event and first telemetry row too. Not owned; each must outlive its subscription. Not to
   // be called from within an observer's callback. An event's `record` indexes
-  // FlightResult::laser or decisions once the step is over (the record is kept after the
-  // event is told).
+  // FlightResult::laser or decisions once the step is over: FlightResult's own recorder is told
+  // first, so a decision is kept before its event is told, a laser shot only later in the step.
   void subscribe(FlightObserver* observer);
   void unsubscribe(FlightObserver* observer);
 
