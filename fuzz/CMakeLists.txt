@@ -10,3 +10,7 @@ endforeach()
 add_executable(fuzz_cli fuzz_cli.cpp)
 target_link_libraries(fuzz_cli PRIVATE mavoid_apps)
 target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+
+add_executable(fuzz_mavlink fuzz_mavlink.cpp)
+target_link_libraries(fuzz_mavlink PRIVATE mavoid_link)
+target_link_options(fuzz_mavlink PRIVATE -fsanitize=fuzzer)

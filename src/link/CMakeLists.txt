@@ -5,3 +5,18 @@ target_compile_options(mavoid_link PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_link)
 mavoid_test(link_test frame_test.cpp)
+
+# The codec checked byte for byte against node-mavlink, an independent implementation (LGPL,
+# test only; scripts/install-node-test-deps.sh puts it in node/node_modules).
+if(MAVOID_TESTS)
+  add_executable(mavlink_vectors mavlink_vectors.cpp)
+  target_link_libraries(mavlink_vectors PRIVATE mavoid_link nlohmann_json::nlohmann_json)
+  target_compile_options(mavlink_vectors PRIVATE ${MAVOID_WARNINGS})
+  find_program(MAVOID_NODE node)
+  if(MAVOID_NODE)
+    add_test(NAME link_crosscheck_node
+             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/crosscheck.mjs $<TARGET_FILE:mavlink_vectors>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/dialect/mavoid.xml)
+    set_tests_properties(link_crosscheck_node PROPERTIES LABELS "unit;node" TIMEOUT 120)
+  endif()
+endif()
