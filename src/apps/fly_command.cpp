@@ -18,7 +18,7 @@
 #include "mavoid/ground/mission.hpp"
 #include "mavoid/ground/world_sources.hpp"
 #include "mavoid/io/flight_records.hpp"
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/io/scenario.hpp"
 #include "mavoid/io/world_json.hpp"
@@ -357,7 +357,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     OutputFolder out(o.plan.out_dir, inputs, o.plan.force);
     out.write("world.json", io::world_to_json(w, lw.generator));
     const world::GeoOrigin origin = w.origin() ? *w.origin() : ground::kDefaultOrigin;
-    const io::LocalFrame frame(origin);
+    const world::LocalFrame frame(origin);
 
     // The mission: given waypoints, or a plan from start to goal.
     sim::Mission mission;

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mavoid/io/atomic_file.hpp"
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/io/world_json.hpp"
 #include "mavoid/report/plan_svg.hpp"
@@ -195,7 +195,7 @@ int run_plan(const PlanOptions& o) {
     const double first_path_s = timed.first_path_s;
 
     const world::GeoOrigin origin = w.origin() ? *w.origin() : ground::kDefaultOrigin;
-    const io::LocalFrame frame(origin);
+    const world::LocalFrame frame(origin);
     nlohmann::json extra;
     extra["planning_time_s"] = planning_s;
     extra["time_to_first_path_s"] = first_path_s >= 0.0 ? nlohmann::json(first_path_s) : nlohmann::json(nullptr);

@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/sim/simulation.hpp"
 #include "mavoid/ground/world_sources.hpp"
@@ -76,20 +76,20 @@ std::unique_ptr<RawRaster> read_raw(const std::string& path) {
 }
 
 // The raster's coordinates of a local point, through latitude and longitude.
-bool raster_xy(const RawRaster& r, const io::LocalFrame* frame, const Vec2& ne, double& x, double& y) {
+bool raster_xy(const RawRaster& r, const world::LocalFrame* frame, const Vec2& ne, double& x, double& y) {
   if (!r.from_wgs84) {
     x = ne.y();
     y = ne.x();
     return true;
   }
-  const io::Geodetic g = frame->to_geodetic(Vec3(ne.x(), ne.y(), 0.0));
+  const world::Geodetic g = frame->to_geodetic(Vec3(ne.x(), ne.y(), 0.0));
   x = g.lon_deg;
   y = g.lat_deg;
   return r.from_wgs84->Transform(1, &x, &y) != 0;
 }
 
 // Bilinear height between the four posts (pixel centres) round a point, when all are valid.
-std::optional<double> raw_height(const RawRaster& r, const io::LocalFrame* frame, const Vec2& ne) {
+std::optional<double> raw_height(const RawRaster& r, const world::LocalFrame* frame, const Vec2& ne) {
   double x = 0, y = 0;
   if (!raster_xy(r, frame, ne, x, y)) return std::nullopt;
   const double u = (x - r.gt[0]) / r.gt[1] - 0.5, v = (y - r.gt[3]) / r.gt[5] - 0.5;
@@ -102,7 +102,7 @@ std::optional<double> raw_height(const RawRaster& r, const io::LocalFrame* frame
 }
 
 // The height of any of the tiles at the point (adjacent tiles: at most one has all four posts).
-std::optional<double> raw_height(const std::vector<std::unique_ptr<RawRaster>>& tiles, const io::LocalFrame* frame,
+std::optional<double> raw_height(const std::vector<std::unique_ptr<RawRaster>>& tiles, const world::LocalFrame* frame,
                                  const Vec2& ne) {
   for (const auto& t : tiles)
     if (auto h = raw_height(*t, frame, ne)) return h;
@@ -144,7 +144,7 @@ TEST_P(RealTerrain, EveryPostIsItsOwnValueAndThePlannerNeverSeesItLower) {
   ASSERT_TRUE(lw.planning.has_value());
   const world::Terrain& truth = lw.world->terrain();
   const world::Terrain& planning = lw.planning->terrain();
-  std::optional<io::LocalFrame> frame;
+  std::optional<world::LocalFrame> frame;
   if (lw.world->origin()) frame.emplace(*lw.world->origin());
   const double origin_alt = lw.world->origin() ? lw.world->origin()->alt_m : 0.0;
   const Box2 ext = truth.extent();
@@ -186,7 +186,7 @@ TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectl
   std::vector<std::unique_ptr<RawRaster>> tiles;
   for (const std::string& f : k.files) tiles.push_back(read_raw(data(f)));
   const world::GeoOrigin origin = w.origin() ? *w.origin() : ground::kDefaultOrigin;
-  const io::LocalFrame frame(origin);
+  const world::LocalFrame frame(origin);
   const bool geo = static_cast<bool>(tiles.front()->to_wgs84);
   const double origin_alt = geo ? origin.alt_m : 0.0;
 
@@ -235,7 +235,7 @@ TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectl
   // latitude and longitude is the planned height (or more, where a leg was raised); each leg,
   // flown straight from one latitude and longitude to the next, keeps the clearance.
   const nlohmann::json amsl = nlohmann::json::parse(files.plan_amsl);
-  std::vector<io::Geodetic> items;
+  std::vector<world::Geodetic> items;
   for (const nlohmann::json& item : amsl["mission"]["items"]) {
     EXPECT_EQ(item["frame"], 0);
     items.push_back({item["params"][4].get<double>(), item["params"][5].get<double>(), item["Altitude"].get<double>()});
@@ -250,7 +250,7 @@ TEST_P(RealTerrain, ConstantHeightFlightAndItsExportsAgainstTheRasterReadDirectl
     if (i + 1 == items.size()) break;
     for (int s = 0; s <= 400; ++s) {
       const double f = s / 400.0;
-      const io::Geodetic g{items[i].lat_deg + f * (items[i + 1].lat_deg - items[i].lat_deg),
+      const world::Geodetic g{items[i].lat_deg + f * (items[i + 1].lat_deg - items[i].lat_deg),
                            items[i].lon_deg + f * (items[i + 1].lon_deg - items[i].lon_deg),
                            items[i].alt_m + f * (items[i + 1].alt_m - items[i].alt_m)};
       const Vec3 q = frame.to_ned(g);
@@ -301,7 +301,7 @@ TEST(RealTerrainSpike, ANarrowSpikeBetweenPostsIsClearedOrReported) {
   std::filesystem::remove(path);
   ASSERT_TRUE(lw.error.empty()) << lw.error;
   const world::World& w = *lw.world;
-  const io::LocalFrame frame(*w.origin());
+  const world::LocalFrame frame(*w.origin());
   const Vec2 spike = frame.to_north_east(46.0 + (n - 20 - 0.5) * cell, 8.0 + 20.5 * cell);
   EXPECT_NEAR(w.terrain().height_at(spike), 548.0, 0.01);
 

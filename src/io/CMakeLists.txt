@@ -1,17 +1,14 @@
 find_package(yaml-cpp REQUIRED)  # Debian 12: libyaml-cpp-dev 0.7, imported target yaml-cpp
 
 add_library(mavoid_io
-  gdal_support.cpp geodetic.cpp dem.cpp footprints.cpp          # GDAL/OGR and GeographicLib
+  gdal_support.cpp dem.cpp footprints.cpp                       # GDAL/OGR
   world_json.cpp atomic_file.cpp output_folder.cpp input_file.cpp  # files written and read
   path_export.cpp                                              # path.json, QGroundControl .plan, KML
   scenario.cpp                                                 # scenario and airframe files (YAML)
   flight_records.cpp                                           # a flight's telemetry, events, summary
   campaign_records.cpp)                                        # the Theorem V.1 campaign's runs and rates
 target_include_directories(mavoid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Debian 12 ships GeographicLib with a find module only, no imported target.
-target_include_directories(mavoid_io SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(mavoid_io PUBLIC mavoid_planning mavoid_sim nlohmann_json::nlohmann_json
-                      ${GeographicLib_LIBRARIES} PRIVATE GDAL::GDAL fmt::fmt yaml-cpp)
+target_link_libraries(mavoid_io PUBLIC mavoid_planning mavoid_sim nlohmann_json::nlohmann_json PRIVATE GDAL::GDAL fmt::fmt yaml-cpp)
 target_compile_options(mavoid_io PRIVATE ${MAVOID_WARNINGS})
 
 # gdal_io_test writes its own small rasters through GDAL, and reads the real data that

@@ -20,7 +20,7 @@
 #include <utility>
 
 #include "gdal_support.hpp"
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 
 namespace mavoid::io {
 namespace {
@@ -459,7 +459,7 @@ PlacementResult place_raster(const OGRSpatialReference& raster_srs, const Raster
     out.error = fmt::format("{}: no transformation between its CRS and WGS 84", names);
     return out;
   }
-  const LocalFrame frame(origin);
+  const world::LocalFrame frame(origin);
   // Exact local positions of posts (batched through PROJ).
   std::vector<double> xs, ys;
   std::vector<int> ok;
@@ -485,7 +485,7 @@ PlacementResult place_raster(const OGRSpatialReference& raster_srs, const Raster
     ys.resize(ne.size());
     ok.assign(ne.size(), 0);
     for (std::size_t i = 0; i < ne.size(); ++i) {
-      const Geodetic geo = frame.to_geodetic(Vec3(ne[i].x(), ne[i].y(), 0.0));
+      const world::Geodetic geo = frame.to_geodetic(Vec3(ne[i].x(), ne[i].y(), 0.0));
       xs[i] = geo.lon_deg;
       ys[i] = geo.lat_deg;
     }

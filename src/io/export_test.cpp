@@ -393,7 +393,7 @@ TEST(PathJson, HoldsResultParametersAndExtra) {
 }
 
 TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
-  const io::LocalFrame frame(kProvo);
+  const world::LocalFrame frame(kProvo);
   const planning::PlanResult r = turning_plan();
   std::vector<Vec3> wps = r.waypoints;
   wps.insert(wps.begin() + 1, geometry::ned_from(100, 0, 80));
@@ -443,7 +443,7 @@ TEST(QgcPlan, ItemsMatchWaypointsAndGeodesy) {
 // A constant-height mission: terrain-frame items at the planned height over the ground, and
 // an AMSL copy whose straight legs keep the clearance over the same ground.
 TEST(QgcPlan, ConstantHeightMissionsGoOutInTheTerrainFrameAndAsDenseAmslLegs) {
-  const io::LocalFrame frame(kProvo);
+  const world::LocalFrame frame(kProvo);
   world::HeightGrid g;
   g.rows = g.cols = 21;
   g.spacing_north_m = g.spacing_east_m = 50.0;
@@ -490,7 +490,7 @@ TEST(QgcPlan, ConstantHeightMissionsGoOutInTheTerrainFrameAndAsDenseAmslLegs) {
 }
 
 TEST(Kml, LineStringAndPlacemarks) {
-  const io::LocalFrame frame(kProvo);
+  const world::LocalFrame frame(kProvo);
   const planning::PlanResult r = turning_plan();
   io::KmlOptions o;
   o.name = "Provo <test> & co";

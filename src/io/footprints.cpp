@@ -20,7 +20,7 @@
 #include <utility>
 
 #include "mavoid/geometry/polygon.hpp"
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 
 #include "gdal_support.hpp"
 
@@ -388,7 +388,7 @@ FootprintLoadResult load_footprints(const std::string& path,
     result.warnings.push_back(fmt::format("{}: GDAL: {}", path, w));
   }
 
-  std::optional<LocalFrame> frame;
+  std::optional<world::LocalFrame> frame;
   if (any_geographic) {
     if (!origin) {
       geometry::Box2 lon_lat;

@@ -44,7 +44,7 @@ void add_flight(ojson& o, const planning::FlightConstraints& c) {
 }
 
 // Coordinates for KML: lon,lat,alt with 1e-9 deg (0.1 mm) and millimetre resolution.
-std::string kml_coord(const Geodetic& g, double alt_m) {
+std::string kml_coord(const world::Geodetic& g, double alt_m) {
   return fmt::format("{:.9f},{:.9f},{:.3f}", g.lon_deg, g.lat_deg, alt_m);
 }
 
@@ -205,16 +205,16 @@ PathRead read_path_json(const std::string& path) {
   return parse_path_json(text, path);
 }
 
-std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const QgcPlanOptions& o) {
+std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const world::LocalFrame& frame, const QgcPlanOptions& o) {
   try {
     const bool terrain_frame = o.altitudes == QgcPlanOptions::Altitudes::kTerrain;
     if (waypoints.empty() || (terrain_frame && o.terrain == nullptr)) return {};
     ojson items = ojson::array();
     const Vec3 launch(waypoints.front().x(), waypoints.front().y(), -o.home_alt_m);
-    const Geodetic h = frame.to_geodetic(launch);
+    const world::Geodetic h = frame.to_geodetic(launch);
     ojson home = ojson::array({h.lat_deg, h.lon_deg, h.alt_m});
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
-      const Geodetic g = frame.to_geodetic(waypoints[i]);
+      const world::Geodetic g = frame.to_geodetic(waypoints[i]);
       const double alt_m =
           terrain_frame ? geometry::altitude_of(waypoints[i]) - o.terrain->height_at(geometry::horizontal(waypoints[i])) : g.alt_m;
       ojson item;
@@ -253,11 +253,11 @@ std::string qgc_plan_json(const std::vector<Vec3>& waypoints, const LocalFrame& 
   }
 }
 
-std::string path_kml(const std::vector<Vec3>& waypoints, const LocalFrame& frame, const KmlOptions& o) {
+std::string path_kml(const std::vector<Vec3>& waypoints, const world::LocalFrame& frame, const KmlOptions& o) {
   try {
     const bool relative = o.altitude == KmlOptions::Altitude::kRelativeToGround;
     const char* mode = relative ? "relativeToGround" : "absolute";
-    auto alt_of = [&](const Vec3& ned, const Geodetic& g) {
+    auto alt_of = [&](const Vec3& ned, const world::Geodetic& g) {
       if (!relative) return g.alt_m;
       const double ground = o.terrain != nullptr ? o.terrain->height_at(geometry::horizontal(ned)) : 0.0;
       return geometry::altitude_of(ned) - ground;
@@ -265,7 +265,7 @@ std::string path_kml(const std::vector<Vec3>& waypoints, const LocalFrame& frame
     std::string coords;
     std::string marks;
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
-      const Geodetic g = frame.to_geodetic(waypoints[i]);
+      const world::Geodetic g = frame.to_geodetic(waypoints[i]);
       const std::string c = kml_coord(g, alt_of(waypoints[i], g));
       coords += (i == 0 ? "" : " ") + c;
       marks += fmt::format(
@@ -298,7 +298,7 @@ std::string path_kml(const std::vector<Vec3>& waypoints, const LocalFrame& frame
 }
 
 MissionFiles mission_files(const std::vector<Vec3>& waypoints, const planning::FlightConstraints& flight,
-                           const world::Terrain& terrain, const LocalFrame& frame, QgcPlanOptions qgc) {
+                           const world::Terrain& terrain, const world::LocalFrame& frame, QgcPlanOptions qgc) {
   MissionFiles out;
   if (waypoints.empty()) return out;
   qgc.home_alt_m = terrain.height_at(geometry::horizontal(waypoints.front()));

@@ -31,7 +31,7 @@ struct DemLoadResult {
 //
 // A georeferenced raster (with a CRS) keeps its own grid and values: nothing is warped or
 // resampled, so the surface between posts is the raster's own bilinear one and at each post
-// it is the post's value. The posts are placed in the local frame (io::LocalFrame: the
+// it is the post's value. The posts are placed in the local frame (world::LocalFrame: the
 // azimuthal equidistant projection about the origin) by a GridPlacement lattice within 1 mm
 // of the exact transform. The origin defaults to the centre of the posts kept (after any crop) at sea level. Heights
 // become local altitudes, value - origin.alt_m, taking the raster's vertical datum to be mean

@@ -2,11 +2,11 @@
 // Planned paths out to files: our own JSON record of a plan, QGroundControl's mission plan
 // and Google Earth's KML.
 //
-// The geodetic exports need a io::LocalFrame. When the world has no origin the `mavoid` CLI
+// The geodetic exports need a world::LocalFrame. When the world has no origin the `mavoid` CLI
 // passes a default one (it says which in its output), so such files put the city at an
 // arbitrary but fixed place on the globe.
 //
-// Altitudes: the local frame's zero is GeoOrigin::alt_m above mean sea level (io::LocalFrame),
+// Altitudes: the local frame's zero is GeoOrigin::alt_m above mean sea level (world::LocalFrame),
 // which is what QGroundControl's "Absolute" (MAV_FRAME_GLOBAL) and KML's "absolute" hold, so
 // heights go out unchanged.
 #include <string>
@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 #include "mavoid/planning/rrt.hpp"
 
 namespace mavoid::io {
@@ -79,7 +79,7 @@ struct QgcPlanOptions {
 // options.altitudes. Home (plannedHomePosition) is the launch point below the first waypoint at
 // options.home_alt_m. vehicleType is MAV_TYPE_FIXED_WING (1). Never throws; an empty waypoint
 // list, or kTerrain without a terrain, gives an empty string.
-std::string qgc_plan_json(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
+std::string qgc_plan_json(const std::vector<geometry::Vec3>& waypoints_ned, const world::LocalFrame& frame,
                           const QgcPlanOptions& options = {});
 
 // KML 2.2 (OGC 07-147r2): a LineString through the waypoints and a Placemark per waypoint.
@@ -96,7 +96,7 @@ struct KmlOptions {
 
 // Google Earth interpolates relativeToGround lines along the ground, so between waypoints
 // such a line follows the terrain rather than the straight leg flown. Never throws.
-std::string path_kml(const std::vector<geometry::Vec3>& waypoints_ned, const LocalFrame& frame,
+std::string path_kml(const std::vector<geometry::Vec3>& waypoints_ned, const world::LocalFrame& frame,
                      const KmlOptions& options = {});
 
 // What a planned mission goes out as, for a real autopilot and for a map.
@@ -113,7 +113,7 @@ struct MissionFiles {
   std::size_t amsl_legs_lifted = 0;
 };
 MissionFiles mission_files(const std::vector<geometry::Vec3>& waypoints_ned, const planning::FlightConstraints& flight,
-                           const world::Terrain& terrain, const LocalFrame& frame, QgcPlanOptions qgc = {});
+                           const world::Terrain& terrain, const world::LocalFrame& frame, QgcPlanOptions qgc = {});
 
 // Escapes &, <, >, " and ' for XML text and attributes, and replaces control characters that
 // XML 1.0 forbids with '?'.

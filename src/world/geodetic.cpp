@@ -1,10 +1,10 @@
-#include "mavoid/io/geodetic.hpp"
+#include "mavoid/world/geodetic.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
 
-namespace mavoid::io {
+namespace mavoid::world {
 
-LocalFrame::LocalFrame(const world::GeoOrigin& origin)
+LocalFrame::LocalFrame(const GeoOrigin& origin)
     : origin_(origin), projection_(GeographicLib::Geodesic::WGS84()) {}
 
 Vec2 LocalFrame::to_north_east(double lat_deg, double lon_deg) const {
@@ -26,4 +26,4 @@ Geodetic LocalFrame::to_geodetic(const Vec3& ned) const {
   return g;
 }
 
-}  // namespace mavoid::io
+}  // namespace mavoid::world

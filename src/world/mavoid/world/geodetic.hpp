@@ -6,7 +6,7 @@
 #include "mavoid/geometry/vec.hpp"
 #include "mavoid/world/world.hpp"
 
-namespace mavoid::io {
+namespace mavoid::world {
 
 using geometry::Vec2;
 using geometry::Vec3;
@@ -27,17 +27,17 @@ struct Geodetic {
 // not in the altitudes. There is no tangent plane whose ground falls away with distance.
 class LocalFrame {
  public:
-  explicit LocalFrame(const world::GeoOrigin& origin);
+  explicit LocalFrame(const GeoOrigin& origin);
 
-  [[nodiscard]] const world::GeoOrigin& origin() const { return origin_; }
+  [[nodiscard]] const GeoOrigin& origin() const { return origin_; }
   [[nodiscard]] Vec3 to_ned(double lat_deg, double lon_deg, double alt_m) const;
   [[nodiscard]] Vec3 to_ned(const Geodetic& g) const { return to_ned(g.lat_deg, g.lon_deg, g.alt_m); }
   [[nodiscard]] Vec2 to_north_east(double lat_deg, double lon_deg) const;
   [[nodiscard]] Geodetic to_geodetic(const Vec3& ned) const;
 
  private:
-  world::GeoOrigin origin_;
+  GeoOrigin origin_;
   GeographicLib::AzimuthalEquidistant projection_;
 };
 
-}  // namespace mavoid::io
+}  // namespace mavoid::world
