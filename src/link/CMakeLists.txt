@@ -20,3 +20,11 @@ if(MAVOID_TESTS)
     set_tests_properties(link_crosscheck_node PROPERTIES LABELS "unit;node" TIMEOUT 120)
   endif()
 endif()
+
+# The simulated aircraft as a MAVLink vehicle: the codec on the simulation's interface.
+add_library(mavoid_link_vehicle vehicle_link.cpp)
+target_link_libraries(mavoid_link_vehicle PUBLIC mavoid_link mavoid_sim)
+target_compile_options(mavoid_link_vehicle PRIVATE ${MAVOID_WARNINGS})
+
+set(MAVOID_TEST_LIBS mavoid_link_vehicle mavoid_fixtures)
+mavoid_test(link_vehicle_test vehicle_link_test.cpp)

@@ -216,6 +216,11 @@ class Autopilot {
   // The mission flown now: as loaded, or as replanned in flight; its kappa-trajectory, and the
   // piece of it flown (trajectory().size() once past the last waypoint).
   [[nodiscard]] const std::vector<Vec3>& mission_waypoints() const { return mission_waypoints_; }
+  // The mission as loaded (its first waypoint the start, as MAVLink's home item), the
+  // constraints it is flown with, and where kReturn goes (unset before a mission or set_home).
+  [[nodiscard]] const std::vector<Vec3>& loaded_mission() const { return loaded_mission_; }
+  [[nodiscard]] const planning::FlightConstraints& flight_constraints() const { return flight_; }
+  [[nodiscard]] const std::optional<Vec3>& home() const { return home_ned_m_; }
   [[nodiscard]] const std::vector<ManagedPiece>& trajectory() const { return manager_.pieces(); }
   [[nodiscard]] std::size_t trajectory_piece() const { return manager_.index(); }
 

@@ -1,0 +1,378 @@
+// The simulated aircraft behind VehicleLink, driven by a ground station made of the link's own
+// protocol ends, through frames only: telemetry streams at their rates with positions in
+// WGS-84 that match the flight computer's estimate; a mission uploaded and downloaded again;
+// commands taken and refused with the right results; a pop-up put in by command is seen by the
+// laser and avoided, with the decisions and the sides weighed on the link; and what a ground
+// station must not be able to do (a huge MISSION_COUNT, frames for another system, a queue
+// nobody reads) costs nothing lasting.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "mavoid/link/mav_enums.hpp"
+#include "mavoid/link/vehicle_link.hpp"
+
+namespace mavoid::link {
+namespace {
+
+using geometry::ned_from;
+using geometry::Vec2;
+using geometry::Vec3;
+
+constexpr Peer kGround{255, 190};
+
+world::World open_field() {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-800, -800});
+  bounds.horizontal.extend(Vec2{2500, 2500});
+  return world::World(bounds, world::Terrain::flat(), {});
+}
+
+sim::SimParams live_params() {
+  sim::SimParams p;
+  p.model = aircraft::ModelKind::kGuidance;
+  p.seed = 5;
+  p.autopilot.airspeed_mps = 20.0;
+  p.laser_enabled = true;
+  p.reactive.avoidance = {90.0, 35.0, 30.0};
+  p.end_with_mission = false;
+  p.max_time_s = 400.0;
+  return p;
+}
+
+sim::Mission north_to(double north_m) {
+  sim::Mission m;
+  m.waypoints = {ned_from(0, 0, 40), ned_from(north_m, 0, 40)};
+  m.flight.turn_radius_m = 40.0;
+  return m;
+}
+
+// A ground station's view of the link: frames both ways through the codec, a wall clock.
+struct Bench {
+  world::World field = open_field();
+  world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
+  sim::Simulation sim{field, north_to(2000), live_params()};
+  std::optional<VehicleLink> link;
+  double now_s = 0.0;
+  std::uint8_t sequence = 0;
+  std::vector<Message> heard;        // everything the vehicle sent, decoded
+  std::vector<FrameHeader> headers;
+  std::vector<std::string> texts;   // every STATUSTEXT, kept when heard is cleared
+
+  explicit Bench(VehicleLinkParams params = {}) {
+    EXPECT_EQ(sim.init(), "");
+    link.emplace(sim, frame, params);
+  }
+  void drain() {
+    FrameParser parser;
+    for (const EncodedFrame& f : link->outgoing()) {
+      parser.feed_datagram(f.view(), [&](const Frame& fr) {
+        headers.push_back(fr.header);
+        heard.push_back(*decode(fr));
+        if (const auto* t = std::get_if<Statustext>(&heard.back())) {
+          // A long text comes in chunks of one id: joined again here.
+          const std::string text(t->text.data(), t->text.size());
+          const std::string piece = text.substr(0, text.find('\0'));
+          if (t->id != 0 && t->chunk_seq > 0 && !texts.empty()) texts.back() += piece;
+          else texts.push_back(piece);
+        }
+      });
+    }
+    EXPECT_EQ(parser.counts().bad_checksum, 0u);
+    link->outgoing().clear();
+  }
+  void send(const Message& m) {
+    const EncodedFrame f = encode_frame(m, FrameHeader{sequence++, kGround.system_id, kGround.component_id});
+    FrameParser parser;
+    parser.feed_datagram(f.view(), [&](const Frame& fr) { link->receive(fr, now_s); });
+    drain();
+  }
+  // Steps the simulation for seconds of simulated time, ticking the link each step with the
+  // wall clock running at real time.
+  void fly(double seconds) {
+    const int steps = static_cast<int>(std::lround(seconds / 0.01));
+    for (int i = 0; i < steps && sim.step(); ++i) {
+      now_s += 0.01;
+      link->tick(now_s);
+      drain();
+    }
+  }
+  template <class M>
+  std::vector<M> all() const {
+    std::vector<M> out;
+    for (const Message& m : heard)
+      if (const auto* x = std::get_if<M>(&m)) out.push_back(*x);
+    return out;
+  }
+  template <class M>
+  std::optional<M> last() const {
+    const auto v = all<M>();
+    if (v.empty()) return std::nullopt;
+    return v.back();
+  }
+  std::uint8_t command(std::uint16_t cmd, std::array<float, 7> p = {}) {
+    CommandLong c;
+    c.command = cmd;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.param1 = p[0], c.param2 = p[1], c.param3 = p[2], c.param4 = p[3], c.param5 = p[4], c.param6 = p[5], c.param7 = p[6];
+    heard.clear();
+    send(c);
+    const auto ack = last<CommandAck>();
+    EXPECT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->command, cmd);
+    EXPECT_EQ(ack->target_system, kGround.system_id);
+    return ack ? ack->result : 255;
+  }
+};
+
+TEST(VehicleLink, StreamsTelemetryAtItsRatesWithTheEstimateInWgs84) {
+  Bench b;
+  b.fly(10.0);
+  std::map<std::uint32_t, int> count;
+  for (const Message& m : b.heard) ++count[message_id(m)];
+  // 10 s of wall clock: 1 Hz heartbeat and status, 10 Hz position and attitude, 4 Hz HUD, 2 Hz GPS.
+  EXPECT_NEAR(count[Heartbeat::kId], 10, 1);
+  EXPECT_NEAR(count[MavoidVehicle::kId], 10, 1);
+  EXPECT_NEAR(count[SysStatus::kId], 10, 1);
+  EXPECT_NEAR(count[GlobalPositionInt::kId], 100, 2);
+  EXPECT_NEAR(count[Attitude::kId], 100, 2);
+  EXPECT_NEAR(count[VfrHud::kId], 40, 2);
+  EXPECT_NEAR(count[GpsRawInt::kId], 20, 2);
+  EXPECT_GT(count[DistanceSensor::kId], 10);  // one per laser shot
+  const Heartbeat hb = *b.last<Heartbeat>();
+  EXPECT_EQ(hb.type, mav::kTypeFixedWing);
+  EXPECT_EQ(hb.mavlink_version, 3);
+  for (const FrameHeader& h : b.headers) EXPECT_EQ(h.system_id, 1);
+
+  // The position is what the flight computer believes, in WGS-84, and 40 m above home.
+  b.link->tick(b.now_s + 1.0);
+  b.heard.clear();
+  b.drain();
+  const auto pos = b.last<GlobalPositionInt>();
+  ASSERT_TRUE(pos.has_value());
+  const flight::NavigationEstimate& e = b.sim.autopilot().estimate();
+  const world::Geodetic g = b.frame.to_geodetic(e.position_ned_m);
+  EXPECT_NEAR(pos->lat * 1e-7, g.lat_deg, 2e-7);
+  EXPECT_NEAR(pos->lon * 1e-7, g.lon_deg, 2e-7);
+  EXPECT_NEAR(pos->relative_alt * 1e-3, e.altitude_m(), 0.01);
+  EXPECT_NEAR(pos->alt * 1e-3, 488.0 + e.altitude_m(), 0.01);
+  EXPECT_NEAR(pos->vx * 0.01, e.velocity_ned_mps.x(), 0.01);
+  EXPECT_GT(e.position_ned_m.x(), 100.0);  // it flew north
+}
+
+std::vector<MissionItemInt> items_at(const world::LocalFrame& frame, const std::vector<Vec3>& ned) {
+  std::vector<MissionItemInt> items;
+  for (const Vec3& p : ned) {
+    const world::Geodetic g = frame.to_geodetic(p);
+    MissionItemInt it;
+    it.x = static_cast<std::int32_t>(std::lround(g.lat_deg * 1e7));
+    it.y = static_cast<std::int32_t>(std::lround(g.lon_deg * 1e7));
+    it.z = static_cast<float>(-p.z());  // relative to home, which is at the origin's height
+    it.command = mav::kCmdNavWaypoint;
+    it.frame = mav::kFrameGlobalRelativeAltInt;
+    it.autocontinue = 1;
+    items.push_back(it);
+  }
+  return items;
+}
+
+// Runs one of the link's protocol ends as the ground station until it is done.
+template <class End, class Step>
+void converse(Bench& b, End& end, Step on_message) {
+  for (int i = 0; i < 500; ++i) {
+    std::vector<Message> replies;
+    for (const Message& m : b.heard) on_message(m, replies);
+    b.heard.clear();
+    for (const Message& m : replies) b.send(m);
+    end.tick(b.now_s, replies);
+    if (replies.empty() && b.heard.empty()) {
+      b.now_s += 0.1;
+      b.link->tick(b.now_s);
+      b.drain();
+    }
+    if constexpr (std::is_same_v<End, MissionSender>) {
+      if (end.state() != MissionSender::State::kSending) return;
+    } else {
+      if (end.state() != MissionReceiver::State::kReceiving) return;
+    }
+  }
+}
+
+TEST(VehicleLink, AMissionUploadedIsFlownAndDownloadsAsSent) {
+  Bench b;
+  b.fly(5.0);
+  const std::vector<Vec3> wanted{ned_from(400, 600, 40), ned_from(900, 1200, 55), ned_from(1500, 1300, 60)};
+  MissionSender upload;
+  std::vector<Message> first;
+  b.heard.clear();
+  upload.start(items_at(b.frame, wanted), mav::kMissionTypeMission, Peer{1, 1}, b.now_s, first);
+  for (const Message& m : first) b.send(m);
+  converse(b, upload, [&](const Message& m, std::vector<Message>& out) {
+    if (const auto* r = std::get_if<MissionRequestInt>(&m)) upload.on_request(r->seq, r->mission_type, Peer{1, 1}, b.now_s, out);
+    if (const auto* a = std::get_if<MissionAck>(&m)) upload.on_ack(*a, Peer{1, 1});
+  });
+  ASSERT_EQ(upload.state(), MissionSender::State::kDone) << upload.failure();
+  EXPECT_EQ(b.link->counts().missions_loaded, 1u);
+  // The flight computer flies it from where the aircraft is: waypoint 0 is the aircraft, then the items.
+  const auto& loaded = b.sim.autopilot().loaded_mission();
+  ASSERT_EQ(loaded.size(), wanted.size() + 1);
+  for (std::size_t i = 0; i < wanted.size(); ++i) EXPECT_LT((loaded[i + 1] - wanted[i]).norm(), 0.02) << i;
+  EXPECT_LT((loaded[0] - b.sim.autopilot().estimate().position_ned_m).norm(), 1.0);
+
+  // Downloaded again, the items are those sent.
+  MissionReceiver download;
+  MissionRequestList list;
+  list.target_system = 1;
+  b.heard.clear();
+  b.send(list);
+  converse(b, download, [&](const Message& m, std::vector<Message>& out) {
+    if (const auto* c = std::get_if<MissionCount>(&m)) download.on_count(*c, Peer{1, 1}, b.now_s, out);
+    if (const auto* it = std::get_if<MissionItemInt>(&m)) download.on_item(*it, Peer{1, 1}, b.now_s, out);
+  });
+  ASSERT_EQ(download.state(), MissionReceiver::State::kComplete) << download.failure();
+  const auto sent = items_at(b.frame, wanted);
+  ASSERT_EQ(download.items().size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    EXPECT_NEAR(download.items()[i].x, sent[i].x, 1) << i;
+    EXPECT_NEAR(download.items()[i].y, sent[i].y, 1) << i;
+    EXPECT_NEAR(download.items()[i].z, sent[i].z, 0.01) << i;
+  }
+
+  // Flown: MISSION_ITEM_REACHED for item 0, then MISSION_CURRENT 1.
+  b.heard.clear();
+  b.fly(60.0);
+  const auto reached = b.all<MissionItemReached>();
+  ASSERT_FALSE(reached.empty());
+  EXPECT_EQ(reached.front().seq, 0);
+  EXPECT_GE(b.last<MissionCurrent>()->seq, 1);
+}
+
+TEST(VehicleLink, UnsupportedItemsAndFramesAreRefusedAndTheMissionKept) {
+  Bench b;
+  b.fly(2.0);
+  const auto before = b.sim.autopilot().loaded_mission();
+  auto items = items_at(b.frame, {ned_from(300, 300, 40), ned_from(600, 300, 40)});
+  items[1].frame = 1;  // MAV_FRAME_LOCAL_NED
+  MissionSender upload;
+  std::vector<Message> first;
+  upload.start(items, mav::kMissionTypeMission, Peer{1, 1}, b.now_s, first);
+  b.heard.clear();
+  for (const Message& m : first) b.send(m);
+  converse(b, upload, [&](const Message& m, std::vector<Message>& out) {
+    if (const auto* r = std::get_if<MissionRequestInt>(&m)) upload.on_request(r->seq, r->mission_type, Peer{1, 1}, b.now_s, out);
+    if (const auto* a = std::get_if<MissionAck>(&m)) upload.on_ack(*a, Peer{1, 1});
+  });
+  EXPECT_EQ(upload.state(), MissionSender::State::kFailed);
+  EXPECT_EQ(upload.result(), mav::kMissionUnsupportedFrame);
+  EXPECT_EQ(b.sim.autopilot().loaded_mission(), before);
+  ASSERT_FALSE(b.texts.empty());
+  EXPECT_NE(b.texts.back().find("mission refused: item 1: frame 1"), std::string::npos) << b.texts.back();
+}
+
+TEST(VehicleLink, CommandsAreTakenOrRefusedWithTheirResults) {
+  Bench b;
+  b.fly(20.0);
+  EXPECT_EQ(b.command(mav::kCmdDoSetMode, {0, 1}), mav::kResultAccepted);
+  EXPECT_EQ(b.sim.autopilot().status().mode, flight::FlightMode::kLoiter);
+  b.fly(2.0);
+  EXPECT_EQ(b.last<Heartbeat>()->custom_mode, 1u);
+  EXPECT_EQ(b.command(mav::kCmdMissionStart), mav::kResultAccepted);
+  EXPECT_EQ(b.sim.autopilot().status().mode, flight::FlightMode::kAuto);
+  EXPECT_EQ(b.command(mav::kCmdDoPauseContinue, {0}), mav::kResultAccepted);
+  EXPECT_TRUE(b.sim.autopilot().status().paused);
+  EXPECT_EQ(b.command(mav::kCmdDoPauseContinue, {1}), mav::kResultAccepted);
+  EXPECT_FALSE(b.sim.autopilot().status().paused);
+  EXPECT_EQ(b.command(mav::kCmdNavReturnToLaunch), mav::kResultAccepted) << (b.texts.empty() ? "" : b.texts.back());
+  EXPECT_EQ(b.sim.autopilot().status().mode, flight::FlightMode::kReturn);
+  // Refused: a mode that does not exist (with the reason as text), disarming in the air, an
+  // unknown command.
+  EXPECT_EQ(b.command(mav::kCmdDoSetMode, {0, 7}), mav::kResultDenied);
+  ASSERT_TRUE(b.last<Statustext>().has_value());
+  EXPECT_EQ(b.command(mav::kCmdComponentArmDisarm, {0}), mav::kResultDenied);
+  EXPECT_TRUE(b.sim.autopilot().status().armed);
+  EXPECT_EQ(b.command(12345), mav::kResultUnsupported);
+  EXPECT_EQ(b.command(mav::kCmdRequestMessage, {static_cast<float>(HomePosition::kId)}), mav::kResultAccepted);
+  EXPECT_TRUE(b.last<HomePosition>().has_value());
+  EXPECT_EQ(b.link->counts().commands_refused, 3u);
+}
+
+TEST(VehicleLink, APopUpPutInByCommandIsSeenAndAvoidedOnTheLink) {
+  Bench b;
+  b.fly(5.0);
+  // A tower 250 m ahead on the path north.
+  const double north = b.sim.autopilot().estimate().position_ned_m.x() + 250.0;
+  EXPECT_EQ(b.command(kMavCmdMavoidAddPopup, {static_cast<float>(north), 0, 20, 20, 90}), mav::kResultAccepted);
+  EXPECT_EQ(b.command(kMavCmdMavoidAddPopup, {static_cast<float>(north), 0, -3, 20, 90}), mav::kResultDenied);
+  b.heard.clear();
+  b.fly(40.0);
+  EXPECT_FALSE(b.sim.result().summary.collided);
+  const auto decisions = b.all<MavoidDecision>();
+  ASSERT_FALSE(decisions.empty());
+  EXPECT_EQ(decisions.front().kind, static_cast<std::uint8_t>(MavoidDecisionKind::kAvoid));
+  const auto sides = b.all<MavoidSide>();
+  std::size_t of_first = 0, chosen = 0;
+  for (const MavoidSide& s : sides) {
+    if (s.decision != decisions.front().decision) continue;
+    ++of_first;
+    chosen += (s.flags & kSideChosen) != 0;
+  }
+  EXPECT_EQ(of_first, decisions.front().sides);
+  EXPECT_EQ(chosen, 1u);
+  EXPECT_NE(decisions.front().chosen, kNoSideChosen);
+  // The points the laser stored, near the tower.
+  const auto points = b.all<MavoidLaserPoint>();
+  ASSERT_FALSE(points.empty());
+  EXPECT_NEAR(points.front().x, north, 20.0);
+}
+
+TEST(VehicleLink, AbuseCostsNothingLasting) {
+  VehicleLinkParams params;
+  params.max_queued_frames = 64;
+  Bench b(params);
+  b.fly(1.0);
+  MissionCount huge;
+  huge.count = 65535;
+  huge.target_system = 1;
+  b.heard.clear();
+  b.send(huge);
+  ASSERT_TRUE(b.last<MissionAck>().has_value());
+  EXPECT_EQ(b.last<MissionAck>()->type, mav::kMissionNoSpace);
+  // A count in range, then silence: the link gives up on its own.
+  MissionCount some;
+  some.count = 20;
+  some.target_system = 1;
+  b.send(some);
+  b.fly(20.0);
+  EXPECT_EQ(b.last<MissionAck>()->type, mav::kMissionOperationCancelled);
+  // Frames for another system are not acted on.
+  CommandLong rtl;
+  rtl.command = mav::kCmdNavReturnToLaunch;
+  rtl.target_system = 9;
+  b.heard.clear();
+  b.send(rtl);
+  EXPECT_FALSE(b.last<CommandAck>().has_value());
+  EXPECT_EQ(b.sim.autopilot().status().mode, flight::FlightMode::kAuto);
+  EXPECT_EQ(b.link->counts().frames_for_others, 1u);
+  // Nobody reads the queue: it stops at its bound and counts what it dropped.
+  for (int i = 0; i < 3000 && b.sim.step(); ++i) {
+    b.now_s += 0.01;
+    b.link->tick(b.now_s);
+  }
+  EXPECT_LE(b.link->outgoing().size(), 64u);
+  EXPECT_GT(b.link->counts().frames_dropped, 0u);
+}
+
+TEST(VehicleLink, ValidateNamesTheField) {
+  VehicleLinkParams p;
+  EXPECT_EQ(validate(p), "");
+  p.position_period_s = 0.0;
+  EXPECT_NE(validate(p).find("position_period_s"), std::string::npos);
+  p = {};
+  p.system_id = 0;
+  EXPECT_NE(validate(p).find("system_id"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mavoid::link
