@@ -1,8 +1,8 @@
 # The command-line edge: option parsing and file output over the layers below.
-add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp campaign_command.cpp
+add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp udp_link.cpp campaign_command.cpp
   popup_campaign_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_apps PUBLIC mavoid_ground mavoid_report CLI11::CLI11 PRIVATE fmt::fmt)
+target_link_libraries(mavoid_apps PUBLIC mavoid_ground mavoid_report mavoid_link_vehicle CLI11::CLI11 PRIVATE fmt::fmt)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid main.cpp)
@@ -28,6 +28,15 @@ if(MAVOID_TESTS)
   add_test(NAME cli.popup_campaign COMMAND ${CMAKE_COMMAND} -DMAVOID=$<TARGET_FILE:mavoid>
            -DOUT=${CMAKE_BINARY_DIR}/cli-popup-campaign-test -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_popup_campaign_test.cmake)
   set_tests_properties(cli.popup_campaign PROPERTIES LABELS cli TIMEOUT 180)
+  # node-mavlink as an independent ground station flying `mavoid sim` over UDP on loopback
+  # (src/link/node, installed by scripts/install-node-test-deps.sh).
+  find_program(MAVOID_NODE node)
+  if(MAVOID_NODE)
+    add_test(NAME cli.sim_ground_station
+             COMMAND ${MAVOID_NODE} ${CMAKE_SOURCE_DIR}/src/link/node/ground_station.mjs $<TARGET_FILE:mavoid>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-sim-ground-station)
+    set_tests_properties(cli.sim_ground_station PROPERTIES LABELS "cli;node" TIMEOUT 150)
+  endif()
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 180)

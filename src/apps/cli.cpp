@@ -13,6 +13,10 @@ std::unique_ptr<Cli> make_cli() {
   cli->fly_cmd = app.add_subcommand(
       "fly", "fly a path in the simulator: 6-DOF or guidance model, wind, sensors, autopilot (paper §II, §VI.A)");
   add_fly_options(*cli->fly_cmd, cli->fly);
+  cli->sim_cmd = app.add_subcommand(
+      "sim", "the same flight live: the simulated aircraft as a MAVLink vehicle on UDP, for QGroundControl or mavoid's "
+             "cockpit to watch and command (paper §II)");
+  add_sim_options(*cli->sim_cmd, cli->sim);
   cli->campaign_cmd = app.add_subcommand(
       "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
   add_campaign_options(*cli->campaign_cmd, cli->campaign);

@@ -17,11 +17,13 @@ struct Cli {
   CLI::App app{"mavoid: obstacle avoidance for small fixed-wing aircraft (Saunders et al. 2005)"};
   PlanOptions plan;
   FlyOptions fly;
+  SimOptions sim;
   CampaignOptions campaign;
   CityCampaignOptions city_campaign;
   PopupCampaignOptions popup_campaign;
   CLI::App* plan_cmd = nullptr;
   CLI::App* fly_cmd = nullptr;
+  CLI::App* sim_cmd = nullptr;
   CLI::App* campaign_cmd = nullptr;
   CLI::App* city_campaign_cmd = nullptr;
   CLI::App* popup_campaign_cmd = nullptr;

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "udp_link.hpp"
+#include "mavoid/link/vehicle_link.hpp"
 #include "mavoid/aircraft/wind.hpp"
 #include "mavoid/ground/flight_summary.hpp"
 #include "mavoid/ground/mission.hpp"
@@ -236,6 +238,83 @@ sim::FlightResult run_simulation(const world::World& truth, const world::World& 
   return simulation.take_result();
 }
 
+// The flight live: the simulated aircraft on a MAVLink link (link::VehicleLink over UDP), the
+// simulation stepped to keep up with the wall clock times `speed`, the link ticked and read
+// every 5 ms between steps. It ends at the flight's end (after 5 s more on the link, for the
+// last messages to reach the ground), or at duration_s of wall time.
+sim::FlightResult run_live_simulation(const world::World& truth, const world::World& map, const sim::Mission& m,
+                                      sim::SimParams p, const world::LocalFrame& frame, const LiveOptions& live,
+                                      bool end_with_mission, bool quiet) {
+  p.end_with_mission = end_with_mission;
+  sim::Simulation simulation(truth, m, p, &map);
+  if (!simulation.init().empty()) return simulation.take_result();
+  std::string error;
+  const UdpEndpoint endpoint = *parse_udp_endpoint(live.mavlink, error);
+  std::optional<UdpLink> udp;
+  try {
+    udp.emplace(endpoint);
+  } catch (const std::runtime_error& e) {
+    throw BadInput{fmt::format("--mavlink {}", e.what())};
+  }
+  link::VehicleLinkParams lp;
+  lp.system_id = static_cast<std::uint8_t>(live.system_id);
+  lp.laser_range_m = std::min(p.laser.reach.range_m, 654.0);
+  lp.home_ground_m = map.terrain().height_at(geometry::horizontal(m.waypoints.front()));
+  if (std::string why = link::validate(lp); !why.empty()) throw BadInput{why};
+  link::VehicleLink vehicle(simulation, frame, lp);
+  link::FrameParser parser;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (!quiet)
+    std::cerr << fmt::format("mavoid sim: vehicle {} on {}, {} x real time{}; Ctrl-C stops it and writes nothing\n",
+                             live.system_id, live.mavlink, live.speed,
+                             live.duration_s ? fmt::format(", for {:.0f} s", *live.duration_s) : std::string());
+  constexpr double kLingerS = 5.0;         // on the link after the flight's end
+  constexpr std::size_t kDatagramBytes = 1024;
+  constexpr auto kTick = std::chrono::milliseconds(5);
+  std::optional<double> ended_s;
+  std::vector<std::uint8_t> datagram;
+  datagram.reserve(kDatagramBytes + link::kMaxFrameBytes);
+  for (std::uint64_t tick = 1;; ++tick) {
+    const double now_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (live.duration_s && now_s >= *live.duration_s) break;
+    udp->receive([&](std::span<const std::uint8_t> d) {
+      parser.feed_datagram(d, [&](const link::Frame& f) { vehicle.receive(f, now_s); });
+    });
+    if (!simulation.done()) {
+      // Catch up with the wall clock, but never for more than a second of simulated time at
+      // once, so that the link is read and fed even when the CPU cannot keep up.
+      const double until_s = std::min(now_s * live.speed, simulation.time_s() + 1.0);
+      while (!simulation.done() && simulation.time_s() < until_s) simulation.step();
+    } else if (!ended_s) {
+      ended_s = now_s;
+    } else if (now_s - *ended_s > kLingerS) {
+      break;
+    }
+    vehicle.tick(now_s);
+    for (const link::EncodedFrame& f : vehicle.outgoing()) {
+      if (datagram.size() + f.size > kDatagramBytes) {
+        udp->send(datagram);
+        datagram.clear();
+      }
+      datagram.insert(datagram.end(), f.bytes.begin(), f.bytes.begin() + static_cast<std::ptrdiff_t>(f.size));
+    }
+    if (!datagram.empty()) udp->send(datagram);
+    datagram.clear();
+    vehicle.outgoing().clear();
+    std::this_thread::sleep_until(t0 + tick * kTick);
+  }
+  simulation.stop(live.duration_s ? "duration" : "stopped");
+  if (!quiet) {
+    const link::VehicleLinkCounts& c = vehicle.counts();
+    std::cerr << fmt::format("mavoid sim: link: {} frames in ({} bad checksums, {} unknown), {} out ({} dropped); "
+                             "{} commands ({} refused), {} missions loaded ({} refused)\n",
+                             c.frames_in, parser.counts().bad_checksum, parser.counts().unknown_message, c.frames_out,
+                             c.frames_dropped, c.commands, c.commands_refused, c.missions_loaded, c.missions_refused);
+  }
+  return simulation.take_result();
+}
+
 // The aircraft's tracking trial (sim::fly_tracking_trial) for a course this long.
 sim::TrackingTrial run_tracking_trial(const io::Scenario& sc, const planning::FlightConstraints& flight, double course_m) {
   sim::TrackingTrialParams p;
@@ -289,8 +368,12 @@ void add_fly_options(CLI::App& app, FlyOptions& o) {
   app.add_flag("--real-time", o.real_time, "pace the simulation by the wall clock instead of running as fast as possible");
 }
 
-int run_fly(const FlyOptions& o, const CLI::App& cmd) {
-  return run_command("fly", [&]() -> int {
+namespace {
+
+// mavoid fly (live null) and mavoid sim: one flow, the flight batch or live.
+int run_flight(const FlyOptions& o, const CLI::App& cmd, const LiveOptions* live) {
+  const std::string who = live ? "mavoid sim" : "mavoid fly";
+  return run_command(live ? "sim" : "fly", [&]() -> int {
     // The scenario: a file, or the paper's city planned corner to corner.
     io::Scenario sc;
     if (!o.scenario_file.empty()) {
@@ -344,11 +427,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     check_planning_grid(lw, sc.flight.mode);
     const world::World& w = *lw.world;
     if (!o.plan.quiet)
-      for (const std::string& n : lw.notes) std::cerr << "mavoid fly: note: " << n << "\n";
+      for (const std::string& n : lw.notes) std::cerr << who << ": note: " << n << "\n";
     if (sc.sim.model == aircraft::ModelKind::kGuidance && given(cmd, "--airframe") && !o.plan.quiet)
-      std::cerr << "mavoid fly: note: --airframe is not used by the guidance model (aircraft.guidance sets its responses)\n";
+      std::cerr << who << ": note: --airframe is not used by the guidance model (aircraft.guidance sets its responses)\n";
     if (sc.sim.model == aircraft::ModelKind::kSixDof && sc.sim.airframe.name == "zagi" && !o.plan.quiet)
-      std::cerr << "mavoid fly: note: the Zagi as published has almost no directional stability and no rudder;"
+      std::cerr << who << ": note: the Zagi as published has almost no directional stability and no rudder;"
                    " it cannot hold a banked turn; ultrastick25e is the small airframe that can (docs/flight-simulation.md)\n";
 
     std::vector<std::string> inputs = lw.inputs;
@@ -370,7 +453,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       const ground::GivenPathCheck check = ground::check_given_path(lw.planning_world(), mission);
       if (!check.cannot_fly.empty()) throw BadInput{fmt::format("the path cannot be flown: {}", check.cannot_fly)};
       if (!check.breaks_rules.empty() && !o.plan.quiet)
-        std::cerr << "mavoid fly: note: the given path breaks the planner's rules here (flying it anyway): " << check.breaks_rules
+        std::cerr << who << ": note: the given path breaks the planner's rules here (flying it anyway): " << check.breaks_rules
                   << "\n";
     } else {
       const ground::Endpoints ends = ground::plan_endpoints(sc, lw.generator);
@@ -393,11 +476,11 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       trial = fit.trial;
       f = fit.flight;
       if (fit.radius_raised && !o.plan.quiet)
-        std::cerr << fmt::format("mavoid fly: note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
+        std::cerr << who << fmt::format(": note: planning with a {:.0f} m turn radius, the tightest the aircraft holds "
                                  "downwind in this wind (asked {:.0f} m; --as-asked plans with it)\n",
                                  f.turn_radius_m, asked_radius_m);
       if (fit.clearance_raised && !o.plan.quiet)
-        std::cerr << fmt::format("mavoid fly: note: planning with a {:.1f} m clearance: in its tracking trial the aircraft "
+        std::cerr << who << fmt::format(": note: planning with a {:.1f} m clearance: in its tracking trial the aircraft "
                                  "strayed up to {:.1f} m from the path and {:.1f} m from the altitude (asked {:.1f} m; "
                                  "--as-asked plans with it)\n",
                                  f.clearance_m, trial->max_cross_track_m, trial->max_altitude_error_m, asked_clearance_m);
@@ -411,7 +494,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
       extra["scenario"] = sc.name;
       out.write("path.json", io::path_json(*plan, sc.planner, extra));
       report::SvgOptions svg;
-      svg.title = fmt::format("mavoid fly: plan {}", planning::to_string(plan->status));
+      svg.title = fmt::format("{}: plan {}", who, planning::to_string(plan->status));
       out.write("plan.svg", report::render_plan_svg(w, *plan, plan->flight, svg));
       if (!plan->found()) {
         const bool written = out.commit(io::RunOutcome::kFailed);
@@ -432,7 +515,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     if (!trial) trial = run_tracking_trial(sc, mission.flight, planning::path_length_m(mission.waypoints));
     const std::vector<std::string> beyond = ground::plan_beyond_aircraft(sc.sim, mission, w, *trial);
     if (!o.plan.quiet)
-      for (const std::string& b : beyond) std::cerr << "mavoid fly: warning: " << b << "\n";
+      for (const std::string& b : beyond) std::cerr << who << ": warning: " << b << "\n";
     {
       const io::MissionFiles files = io::mission_files(mission.waypoints, mission.flight, w.terrain(), frame);
       out.write("path.plan", files.plan);
@@ -442,7 +525,9 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     const auto wall0 = std::chrono::steady_clock::now();
     for (const sim::PopupBox& b : ground::popups_on_path(mission.waypoints, sc.popups_on_path)) sc.popups.push_back(b);
     const world::World truth = sc.popups.empty() ? w : sim::with_popups(w, sc.popups);
-    const sim::FlightResult result = run_simulation(truth, w, mission, sc.sim, sc.real_time, o.plan.quiet);
+    const sim::FlightResult result =
+        live ? run_live_simulation(truth, w, mission, sc.sim, frame, *live, live->end_with_mission, o.plan.quiet)
+             : run_simulation(truth, w, mission, sc.sim, sc.real_time, o.plan.quiet);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (result.status != sim::SimStatus::kOk) throw BadInput{result.message};
 
@@ -460,7 +545,7 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     out.write("events.jsonl", io::events_jsonl(result));
     out.write("summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     report::GroundTrackOptions track;
-    track.title = fmt::format("mavoid fly: {}", sc.name);
+    track.title = fmt::format("{}: {}", who, sc.name);
     if (mission.flight.mode == planning::AltitudeMode::kConstantAltitude) {
       track.flight_altitude_m = geometry::altitude_of(mission.waypoints.front());
       track.clearance_m = mission.flight.clearance_m;
@@ -469,12 +554,12 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     track.popups = sc.popups;
     out.write("ground_track.svg", report::render_ground_track_svg(w, result, mission.waypoints, track));
     report::AltitudeProfileOptions profile;
-    profile.title = fmt::format("mavoid fly: {} (altitude)", sc.name);
+    profile.title = fmt::format("{}: {} (altitude)", who, sc.name);
     profile.info = info;
     profile.popups = sc.popups;
     out.write("altitude_profile.svg", report::render_altitude_profile_svg(w, result, mission.waypoints, profile));
     report::ReportPage page;
-    page.title = fmt::format("mavoid fly: {}", sc.name);
+    page.title = fmt::format("{}: {}", who, sc.name);
     page.pictures = {"ground_track.svg", "altitude_profile.svg", plan ? "plan.svg" : ""};
     page.data_files = {"summary.json", "telemetry.csv", "events.jsonl", "path.plan", "world.json"};
     if (plan) page.data_files.push_back("path.json");
@@ -509,6 +594,40 @@ int run_fly(const FlyOptions& o, const CLI::App& cmd) {
     }
     return 0;
   });
+}
+
+}  // namespace
+
+int run_fly(const FlyOptions& o, const CLI::App& cmd) { return run_flight(o, cmd, nullptr); }
+
+int run_sim(const SimOptions& o, const CLI::App& cmd) {
+  std::string error;
+  if (!parse_udp_endpoint(o.live.mavlink, error)) {
+    std::cerr << "mavoid sim: --mavlink " << error << "\n";
+    return 2;
+  }
+  if (o.fly.real_time) {
+    std::cerr << "mavoid sim: --real-time: a live flight is always paced by the wall clock (--speed sets how fast)\n";
+    return 2;
+  }
+  return run_flight(o.fly, cmd, &o.live);
+}
+
+void add_sim_options(CLI::App& app, SimOptions& o) {
+  add_fly_options(app, o.fly);
+  o.fly.plan.out_dir = "out/sim";
+  app.add_option("--mavlink", o.live.mavlink,
+                 "the MAVLink endpoint: udpout:HOST:PORT sends to a ground station listening there (QGroundControl: "
+                 "udpout:127.0.0.1:14550), udpin:HOST:PORT listens for one")
+      ->capture_default_str();
+  app.add_option("--speed", o.live.speed, "simulated seconds per wall-clock second")
+      ->check(CLI::Range(0.01, 1000.0))->capture_default_str();
+  app.add_option("--duration", o.live.duration_s, "stop after this many wall-clock seconds (default: at the flight's end)")
+      ->check(CLI::Range(0.1, 1e6));
+  app.add_option("--sysid", o.live.system_id, "the vehicle's MAVLink system id")->check(CLI::Range(1, 254))->capture_default_str();
+  app.add_flag("--end-with-mission", o.live.end_with_mission,
+               "end the flight when the mission is flown (default: circle past its end until stopped, commanded or "
+               "--max-time)");
 }
 
 }  // namespace mavoid::apps

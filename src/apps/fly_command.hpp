@@ -40,9 +40,28 @@ struct FlyOptions {
 
 void add_fly_options(CLI::App& app, FlyOptions& o);
 
+// `mavoid sim`: the same flight, live: the simulated aircraft as a MAVLink vehicle on UDP,
+// paced by the wall clock (times --speed), commanded by whatever ground station is on the
+// link (QGroundControl, mavoid cockpit, a script); the flight's records go to --out at its end.
+struct LiveOptions {
+  std::string mavlink = "udpout:127.0.0.1:14550";  // --mavlink, as MAVProxy spells endpoints
+  double speed = 1.0;                              // --speed: simulated seconds per wall second
+  std::optional<double> duration_s;                // --duration: wall-clock seconds, then stop
+  int system_id = 1;                               // --sysid
+  bool end_with_mission = false;                   // --end-with-mission
+};
+struct SimOptions {
+  FlyOptions fly;
+  LiveOptions live;
+};
+void add_sim_options(CLI::App& app, SimOptions& o);
+
 // Exit codes: 0 the flight ran (its outcome, collision or not, is in summary.json); 1 no path
 // was found to fly; 2 bad input (options or files), or an aircraft that cannot be trimmed.
 // cmd is the parsed subcommand: options given on the command line override the scenario's.
 int run_fly(const FlyOptions& o, const CLI::App& cmd);
+// Exit codes as run_fly's; the flight ends at a collision, --max-time, --duration, or 5 s
+// after a mission flown with --end-with-mission. Ctrl-C stops it and writes nothing.
+int run_sim(const SimOptions& o, const CLI::App& cmd);
 
 }  // namespace mavoid::apps

@@ -652,6 +652,10 @@ void Simulation::judge_tracking() {
   summary.tracking_held = out.empty();
 }
 
+void Simulation::stop(const std::string& reason) {
+  if (!done_ && model_) finish(reason, EventKind::kTimeout);
+}
+
 FlightResult Simulation::take_result() { return std::move(result_); }
 
 FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,

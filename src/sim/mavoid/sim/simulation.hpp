@@ -272,6 +272,9 @@ class Simulation {
   // One fixed step; false once the flight has ended (finished, collision, timeout).
   bool step();
   [[nodiscard]] bool done() const { return done_; }
+  // Ends a flight that is still going (a live run stopped by its operator or its wall-clock
+  // bound) as a timeout would: the summary is made final, its end_reason is `reason`.
+  void stop(const std::string& reason = "stopped");
   [[nodiscard]] double time_s() const;
   // The simulated time the flight may take at most (valid after init).
   [[nodiscard]] double max_time_s() const { return max_time_s_; }
