@@ -232,7 +232,7 @@ std::string Autopilot::set_current_item(std::size_t item) {
   return fly_mission_from(item);
 }
 
-void Autopilot::start_circle() {
+Autopilot::CircleChoice Autopilot::choose_circle() const {
   const NavigationEstimate& e = nav_.estimate();
   const Vec2 p = e.position_ned_m.head<2>();
   const double radius = flight_.turn_radius_m;
@@ -262,14 +262,23 @@ void Autopilot::start_circle() {
     return !map_->arc_obstruction(whole, world::AltitudeSpan::within(altitude, altitude), flight_.clearance_m, false)
                 .has_value();
   };
-  circle_ = circle_for(1);
-  status_.circle_clear = clear(circle_);
-  if (!status_.circle_clear && clear(circle_for(-1))) {
-    circle_ = circle_for(-1);
-    status_.circle_clear = true;
-  }
-  circle_altitude_m_ = altitude;
+  CircleChoice choice{circle_for(1), false, altitude};
+  choice.clear = clear(choice.circle);
+  if (!choice.clear && clear(circle_for(-1))) choice = {circle_for(-1), true, altitude};
+  return choice;
+}
+
+void Autopilot::start_circle(const CircleChoice& choice) {
+  circle_ = choice.circle;
+  status_.circle_clear = choice.clear;
+  circle_altitude_m_ = choice.altitude_m;
   if (reactive_) reactive_->drop_avoidance();  // its side was round the path left
+}
+
+std::string Autopilot::no_clear_circle() const {
+  return fmt::format("no circle at the {:.0f} m turn radius through the aircraft keeps clear of the map and the "
+                     "obstacles found here; it flies on as it was (ask again further on)",
+                     flight_.turn_radius_m);
 }
 
 std::string Autopilot::set_mode(FlightMode mode) {
@@ -281,11 +290,14 @@ std::string Autopilot::set_mode(FlightMode mode) {
       const std::size_t item = std::clamp<std::size_t>(status_.mission_item, 1, loaded_mission_.size() - 1);
       return fly_mission_from(item);
     }
-    case FlightMode::kLoiter:
+    case FlightMode::kLoiter: {
+      const CircleChoice circle = choose_circle();
+      if (!circle.clear) return no_clear_circle();
       status_.mode = FlightMode::kLoiter;
       status_.paused = false;
-      start_circle();
+      start_circle(circle);
       return {};
+    }
     case FlightMode::kReturn: {
       if (!home_ned_m_) return "no home set";
       // Items of the way home count as the mission's item to go back to, which they keep.
@@ -300,8 +312,10 @@ std::string Autopilot::pause() {
   if (status_.mode != FlightMode::kAuto) return fmt::format("pause is for the auto mode, not {}", to_string(status_.mode));
   if (!in_flight()) return "the aircraft's position is not known yet";
   if (status_.paused) return {};
+  const CircleChoice circle = choose_circle();
+  if (!circle.clear) return no_clear_circle();
   status_.paused = true;
-  start_circle();
+  start_circle(circle);
   return {};
 }
 

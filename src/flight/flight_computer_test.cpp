@@ -269,6 +269,28 @@ TEST(FlightComputer, LoiterTurnsToTheSideWhoseCircleIsClearOfTheMap) {
   EXPECT_LT(c.roll_cmd_rad, -0.1) << "left: the right-hand circle meets the block";
 }
 
+TEST(FlightComputer, LoiterAndPauseAreRefusedInAStreetNoCircleFits) {
+  // A street 30 m wide between blocks on both sides, narrower than any circle at the turn
+  // radius: neither circle keeps clear, so neither loiter nor pause is flown into a wall.
+  const world::World map = map_with({block(-500, 1500, 15, 300), block(-500, 1500, -300, -15)});
+  Autopilot ap(AutopilotParams{}, hand_gains());
+  ap.set_map(&map);
+  ASSERT_EQ(ap.arm(true), "");
+  const auto log = recorded_flight_north(20.0);
+  ASSERT_EQ(ap.load_mission({{0, 0, -kAlt}, {3000, 0, -kAlt}}, constraints()), "");
+  play(ap, log, 0, 500);
+  const std::string refused = ap.set_mode(FlightMode::kLoiter);
+  EXPECT_NE(refused.find("no circle"), std::string::npos) << refused;
+  EXPECT_EQ(ap.status().mode, FlightMode::kAuto);
+  EXPECT_FALSE(ap.status().circling);
+  EXPECT_NE(ap.pause(), "");
+  EXPECT_FALSE(ap.status().paused);
+  // Out of the street, over open ground, both are taken.
+  ap.set_map(nullptr);
+  EXPECT_EQ(ap.pause(), "");
+  EXPECT_EQ(ap.set_mode(FlightMode::kLoiter), "");
+}
+
 TEST(FlightComputer, ReturnFliesHomeStraightWhenItCanElseTurnsOrGoesRoundTheMap) {
   const auto log = recorded_flight_north(30.0, 200.0);
   {

@@ -259,8 +259,16 @@ class Autopilot {
     return status_.mode == FlightMode::kLoiter || (status_.mode == FlightMode::kAuto && status_.paused);
   }
   // The circle at the turn radius through the aircraft's position, on its course, turning to
-  // the side clear of the map (right when both are, or neither).
-  void start_circle();
+  // the side clear of the map and of the laser's stored hits (right when both are); clear false
+  // when neither is: loiter and pause are refused then, rather than flown into a wall.
+  struct CircleChoice {
+    FollowPath circle;
+    bool clear = false;
+    double altitude_m = 0.0;
+  };
+  [[nodiscard]] CircleChoice choose_circle() const;
+  void start_circle(const CircleChoice& choice);
+  [[nodiscard]] std::string no_clear_circle() const;
   // Flies waypoints[first_item..] of the loaded mission from where the aircraft is.
   std::string fly_mission_from(std::size_t first_item);
   // Flies waypoints (whose first is replaced by the aircraft's position) from here on its
