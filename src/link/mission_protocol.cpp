@@ -6,6 +6,24 @@
 
 namespace mavoid::link {
 
+MissionAck mission_ack(Peer to, std::uint8_t result, std::uint8_t mission_type) {
+  MissionAck ack;
+  ack.target_system = to.system_id;
+  ack.target_component = to.component_id;
+  ack.type = result;
+  ack.mission_type = mission_type;
+  return ack;
+}
+
+MissionCount mission_count(Peer to, std::size_t count, std::uint8_t mission_type) {
+  MissionCount c;
+  c.count = static_cast<std::uint16_t>(count);
+  c.target_system = to.system_id;
+  c.target_component = to.component_id;
+  c.mission_type = mission_type;
+  return c;
+}
+
 void MissionReceiver::request(std::uint16_t seq, double now_s, std::vector<Message>& out) {
   MissionRequestInt r;
   r.seq = seq;
@@ -17,12 +35,7 @@ void MissionReceiver::request(std::uint16_t seq, double now_s, std::vector<Messa
 }
 
 void MissionReceiver::fail(std::string why, std::uint8_t result, std::vector<Message>& out) {
-  MissionAck ack;
-  ack.target_system = peer_.system_id;
-  ack.target_component = peer_.component_id;
-  ack.type = result;
-  ack.mission_type = mission_type_;
-  out.emplace_back(ack);
+  out.emplace_back(mission_ack(peer_, result, mission_type_));
   state_ = State::kFailed;
   failure_ = std::move(why);
   items_.clear();
@@ -93,11 +106,7 @@ void MissionReceiver::tick(double now_s, std::vector<Message>& out) {
 
 void MissionReceiver::finish(std::uint8_t result, std::vector<Message>& out) {
   if (state_ != State::kComplete) return;
-  MissionAck ack;
-  ack.target_system = peer_.system_id;
-  ack.target_component = peer_.component_id;
-  ack.type = result;
-  ack.mission_type = mission_type_;
+  const MissionAck ack = mission_ack(peer_, result, mission_type_);
   out.emplace_back(ack);
   if (count_ > 0) answered_ = Answered{peer_, static_cast<std::uint16_t>(count_ - 1), ack};
   state_ = State::kIdle;
@@ -118,12 +127,7 @@ void MissionSender::start(std::vector<MissionItemInt> items, std::uint8_t missio
   retries_left_ = p_.retries;
   failure_.clear();
   state_ = State::kSending;
-  MissionCount count;
-  count.count = static_cast<std::uint16_t>(items_.size());
-  count.target_system = to.system_id;
-  count.target_component = to.component_id;
-  count.mission_type = mission_type;
-  out.emplace_back(count);
+  out.emplace_back(mission_count(to, items_.size(), mission_type));
   last_sent_s_ = now_s;
 }
 
@@ -131,12 +135,7 @@ void MissionSender::on_request(std::uint16_t seq, std::uint8_t mission_type, Pee
                                std::vector<Message>& out) {
   if (state_ != State::kSending || !(from == peer_) || mission_type != mission_type_) return;
   if (seq >= items_.size()) {
-    MissionAck ack;
-    ack.target_system = peer_.system_id;
-    ack.target_component = peer_.component_id;
-    ack.type = mav::kMissionInvalidSequence;
-    ack.mission_type = mission_type_;
-    out.emplace_back(ack);
+    out.emplace_back(mission_ack(peer_, mav::kMissionInvalidSequence, mission_type_));
     state_ = State::kFailed;
     failure_ = "the receiver asked for item " + std::to_string(seq) + " of " + std::to_string(items_.size());
     return;
@@ -170,12 +169,7 @@ void MissionSender::tick(double now_s, std::vector<Message>& out) {
   if (requested_) {
     out.emplace_back(items_[last_seq_]);
   } else {
-    MissionCount count;
-    count.count = static_cast<std::uint16_t>(items_.size());
-    count.target_system = peer_.system_id;
-    count.target_component = peer_.component_id;
-    count.mission_type = mission_type_;
-    out.emplace_back(count);
+    out.emplace_back(mission_count(peer_, items_.size(), mission_type_));
   }
   last_sent_s_ = now_s;
 }

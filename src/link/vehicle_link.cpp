@@ -587,12 +587,7 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
           if (m.mission_type == mav::kMissionTypeMission) {
             receiver_.on_count(m, from, now_s, scratch_);
           } else {
-            MissionAck ack;
-            ack.target_system = from.system_id;
-            ack.target_component = from.component_id;
-            ack.type = mav::kMissionUnsupported;
-            ack.mission_type = m.mission_type;
-            scratch_.emplace_back(ack);
+            scratch_.emplace_back(mission_ack(from, mav::kMissionUnsupported, m.mission_type));
           }
         } else if constexpr (std::is_same_v<M, MissionItemInt>) {
           receiver_.on_item(m, from, now_s, scratch_);
@@ -601,11 +596,7 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
             sender_.start(mission_items(), m.mission_type, from, now_s, scratch_);
           } else {
             // No fence and no rally points: an empty list of that type, as ground stations expect.
-            MissionCount none;
-            none.target_system = from.system_id;
-            none.target_component = from.component_id;
-            none.mission_type = m.mission_type;
-            scratch_.emplace_back(none);
+            scratch_.emplace_back(mission_count(from, 0, m.mission_type));
           }
         } else if constexpr (std::is_same_v<M, MissionRequestInt> || std::is_same_v<M, MissionRequest>) {
           sender_.on_request(m.seq, m.mission_type, from, now_s, scratch_);
@@ -618,12 +609,7 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
           status_ = sim_.autopilot().status();
           send_mission_current();
         } else if constexpr (std::is_same_v<M, MissionClearAll>) {
-          MissionAck ack;
-          ack.target_system = from.system_id;
-          ack.target_component = from.component_id;
-          ack.type = mav::kMissionDenied;
-          ack.mission_type = m.mission_type;
-          scratch_.emplace_back(ack);
+          scratch_.emplace_back(mission_ack(from, mav::kMissionDenied, m.mission_type));
           send_all(scratch_);
           send_text(mav::kSeverityWarning, "clearing the mission in flight is refused; upload another");
         } else if constexpr (std::is_same_v<M, CommandLong>) {

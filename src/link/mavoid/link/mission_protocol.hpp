@@ -28,6 +28,10 @@ struct Peer {
   bool operator==(const Peer&) const = default;
 };
 
+// The protocol's two small messages, addressed to `to`.
+MissionAck mission_ack(Peer to, std::uint8_t result, std::uint8_t mission_type);
+MissionCount mission_count(Peer to, std::size_t count, std::uint8_t mission_type);
+
 class MissionReceiver {
  public:
   enum class State { kIdle, kReceiving, kComplete, kFailed };
