@@ -1,5 +1,5 @@
 # The link: MAVLink 2 frames and messages as pure bytes to structs (no sockets, no clocks).
-add_library(mavoid_link frame.cpp messages.cpp mission_protocol.cpp)
+add_library(mavoid_link frame.cpp messages.cpp mission_protocol.cpp ground_link.cpp)
 target_include_directories(mavoid_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(mavoid_link PRIVATE ${MAVOID_WARNINGS})
 
@@ -27,4 +27,4 @@ target_link_libraries(mavoid_link_vehicle PUBLIC mavoid_link mavoid_sim)
 target_compile_options(mavoid_link_vehicle PRIVATE ${MAVOID_WARNINGS})
 
 set(MAVOID_TEST_LIBS mavoid_link_vehicle mavoid_fixtures)
-mavoid_test(link_vehicle_test vehicle_link_test.cpp)
+mavoid_test(link_vehicle_test vehicle_link_test.cpp ground_link_test.cpp)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "mavoid/geometry/vec.hpp"
@@ -484,7 +485,20 @@ VehicleLink::Stream* VehicleLink::stream_for(std::uint32_t id) {
 }
 
 void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 7>& param, Peer from, bool is_int,
-                                 std::int32_t x, std::int32_t y) {
+                                 std::int32_t x, std::int32_t y, std::uint8_t confirmation) {
+  const auto same_bits = [](const std::array<float, 7>& a, const std::array<float, 7>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0;  // NaN equal to itself
+  };
+  if (confirmation > 0 && last_command_ && last_command_->from == from && last_command_->command == command &&
+      same_bits(last_command_->param, param)) {
+    CommandAck again;
+    again.command = command;
+    again.result = last_command_->result;
+    again.target_system = from.system_id;
+    again.target_component = from.component_id;
+    send(again);
+    return;
+  }
   ++counts_.commands;
   flight::Autopilot& fc = sim_.flight_computer();
   std::uint8_t result = mav::kResultUnsupported;
@@ -570,6 +584,7 @@ void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 
     default: break;
   }
   if (result != mav::kResultAccepted) ++counts_.commands_refused;
+  last_command_ = LastCommand{from, command, param, result};
   CommandAck ack;
   ack.command = command;
   ack.result = result;
@@ -614,11 +629,11 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
           send_text(mav::kSeverityWarning, "clearing the mission in flight is refused; upload another");
         } else if constexpr (std::is_same_v<M, CommandLong>) {
           handle_command(m.command, {m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7}, from,
-                         false, 0, 0);
+                         false, 0, 0, m.confirmation);
         } else if constexpr (std::is_same_v<M, CommandInt>) {
           handle_command(m.command, {m.param1, m.param2, m.param3, m.param4, static_cast<float>(m.x * 1e-7),
                                      static_cast<float>(m.y * 1e-7), m.z},
-                         from, true, m.x, m.y);
+                         from, true, m.x, m.y, 0);
         } else if constexpr (std::is_same_v<M, SetMode>) {
           if (const auto mode = mode_of(static_cast<double>(m.custom_mode))) {
             const std::string refusal = sim_.flight_computer().set_mode(*mode);

@@ -101,7 +101,7 @@ class VehicleLink final : public sim::FlightObserver {
   void send_mission_current();
   void handle(const Message& message, Peer from, double now_s);
   void handle_command(std::uint16_t command, const std::array<float, 7>& param, Peer from, bool is_int,
-                      std::int32_t x, std::int32_t y);
+                      std::int32_t x, std::int32_t y, std::uint8_t confirmation);
   void load_uploaded(double now_s);
   std::uint8_t command_result(const std::string& refusal, const std::string& what);
   [[nodiscard]] std::vector<MissionItemInt> mission_items() const;
@@ -132,6 +132,15 @@ class VehicleLink final : public sim::FlightObserver {
   std::size_t reported_item_ = 0;   // status_.mission_item last told (MISSION_CURRENT)
   std::uint32_t reported_version_ = 0;
   bool collided_ = false;
+  // The last command taken: a ground station's retry of it (confirmation > 0, same command and
+  // parameters, from the same system) is answered again, not run again (two pop-ups, say).
+  struct LastCommand {
+    Peer from;
+    std::uint16_t command = 0;
+    std::array<float, 7> param{};
+    std::uint8_t result = 0;
+  };
+  std::optional<LastCommand> last_command_;
 };
 
 }  // namespace mavoid::link
