@@ -6,6 +6,7 @@ add_library(mavoid_io
   path_export.cpp                                              # path.json, QGroundControl .plan, KML
   scenario.cpp                                                 # scenario and airframe files (YAML)
   flight_records.cpp                                           # a flight's telemetry, events, summary
+  tlog.cpp                                                     # MAVLink telemetry logs (.tlog)
   campaign_records.cpp)                                        # the Theorem V.1 campaign's runs and rates
 target_include_directories(mavoid_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mavoid_io PUBLIC mavoid_planning mavoid_sim nlohmann_json::nlohmann_json PRIVATE GDAL::GDAL fmt::fmt yaml-cpp)
@@ -14,7 +15,7 @@ target_compile_options(mavoid_io PRIVATE ${MAVOID_WARNINGS})
 # gdal_io_test writes its own small rasters through GDAL, and reads the real data that
 # scripts/fetch-test-data.sh puts in test-data/ (MAVOID_TEST_DATA overrides the folder).
 set(MAVOID_TEST_LIBS mavoid_io mavoid_fixtures GDAL::GDAL fmt::fmt)
-mavoid_test(io_test gdal_io_test.cpp export_test.cpp input_file_test.cpp campaign_records_test.cpp)
+mavoid_test(io_test gdal_io_test.cpp export_test.cpp input_file_test.cpp campaign_records_test.cpp tlog_test.cpp)
 if(TARGET io_test)
   target_compile_definitions(io_test PRIVATE MAVOID_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/test-data")
 endif()
