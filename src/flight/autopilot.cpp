@@ -94,6 +94,20 @@ double turn_radius_needed_m(double airspeed_mps, double wind_speed_mps, double b
 Autopilot::Autopilot(const AutopilotParams& params, const AutopilotGains& gains)
     : p_(params), g_(gains), follower_(params.follower) {}
 
+std::string Autopilot::set_gains(const AutopilotGains& gains) {
+  if (std::string why = validate(gains); !why.empty()) return why;
+  g_ = gains;
+  return {};
+}
+
+std::string Autopilot::set_airspeed(double airspeed_mps) {
+  AutopilotParams changed = p_;
+  changed.airspeed_mps = airspeed_mps;
+  if (std::string why = validate(changed); !why.empty()) return why;
+  p_ = changed;
+  return {};
+}
+
 const char* to_string(FlightMode mode) {
   switch (mode) {
     case FlightMode::kAuto: return "auto";

@@ -56,7 +56,64 @@ std::uint8_t decision_kind(flight::ReactiveDecision::Kind kind) {
 template <class M>
 constexpr bool kHasTarget = requires(const M& m) { m.target_system; };
 
+// Each parameter: how it is read from the flight computer and, when settable, written.
+struct ParamAccess {
+  ParamInfo info;
+  double (*get)(const flight::Autopilot&, const VehicleLinkParams&);
+  double flight::AutopilotGains::*gain;  // settable gains; null for the others
+};
+
+#define MAVOID_GAIN(NAME, FIELD, WHAT) \
+  ParamAccess{{NAME, true, WHAT}, [](const flight::Autopilot& a, const VehicleLinkParams&) { return a.gains().FIELD; }, \
+              &flight::AutopilotGains::FIELD}
+
+const std::vector<ParamAccess>& param_table() {
+  static const std::vector<ParamAccess> table{
+      ParamAccess{{"AIRSPEED_MPS", true, "commanded airspeed, m/s"},
+                  [](const flight::Autopilot& a, const VehicleLinkParams&) { return a.params().airspeed_mps; }, nullptr},
+      MAVOID_GAIN("KP_ROLL", kp_roll, "roll loop, aileron per rad"),
+      MAVOID_GAIN("KD_ROLL", kd_roll, "roll loop, aileron per rad/s"),
+      MAVOID_GAIN("KI_ROLL", ki_roll, "roll loop, integral"),
+      MAVOID_GAIN("KP_COURSE", kp_course, "course loop, roll per rad"),
+      MAVOID_GAIN("KI_COURSE", ki_course, "course loop, integral"),
+      MAVOID_GAIN("KP_PITCH", kp_pitch, "pitch loop, elevator per rad"),
+      MAVOID_GAIN("KD_PITCH", kd_pitch, "pitch loop, elevator per rad/s"),
+      MAVOID_GAIN("KP_ALTITUDE", kp_altitude, "altitude loop, pitch per m"),
+      MAVOID_GAIN("KI_ALTITUDE", ki_altitude, "altitude loop, integral"),
+      MAVOID_GAIN("KD_ALTITUDE", kd_altitude, "altitude loop, pitch per rad of flight-path error"),
+      MAVOID_GAIN("KP_THROTTLE", kp_throttle, "airspeed loop, throttle per m/s"),
+      MAVOID_GAIN("KI_THROTTLE", ki_throttle, "airspeed loop, integral"),
+      MAVOID_GAIN("K_YAW_DAMPER", k_yaw_damper, "rudder per rad/s of yaw rate"),
+      ParamAccess{{"ROLL_LIMIT_RAD", false, "bank limit"},
+                  [](const flight::Autopilot& a, const VehicleLinkParams&) { return a.params().roll_limit_rad; }, nullptr},
+      ParamAccess{{"TURN_RADIUS_M", false, "the mission's turn radius"},
+                  [](const flight::Autopilot& a, const VehicleLinkParams&) { return a.flight_constraints().turn_radius_m; },
+                  nullptr},
+      ParamAccess{{"CLEARANCE_M", false, "the mission's clearance of the map"},
+                  [](const flight::Autopilot& a, const VehicleLinkParams&) { return a.flight_constraints().clearance_m; },
+                  nullptr},
+      ParamAccess{{"LASER_RANGE_M", false, "the laser ranger's reach"},
+                  [](const flight::Autopilot&, const VehicleLinkParams& p) { return p.laser_range_m; }, nullptr},
+      ParamAccess{{"SYSID_THISMAV", false, "this vehicle's MAVLink system id"},
+                  [](const flight::Autopilot&, const VehicleLinkParams& p) { return static_cast<double>(p.system_id); },
+                  nullptr},
+  };
+  return table;
+}
+#undef MAVOID_GAIN
+
+constexpr std::uint8_t kParamTypeReal32 = 9;  // MAV_PARAM_TYPE_REAL32
+
 }  // namespace
+
+const std::vector<ParamInfo>& vehicle_params() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> out;
+    for (const ParamAccess& a : param_table()) out.push_back(a.info);
+    return out;
+  }();
+  return infos;
+}
 
 std::string validate(const VehicleLinkParams& p) {
   auto period = [](const char* name, double v) -> std::string {
@@ -464,6 +521,46 @@ void VehicleLink::load_uploaded(double /*now_s*/) {
   }
 }
 
+std::optional<std::size_t> VehicleLink::param_index(const std::array<char, 16>& id) const {
+  const std::string name(id.data(), std::find(id.begin(), id.end(), '\0'));
+  const auto& table = param_table();
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (name == table[i].info.name) return i;
+  return std::nullopt;
+}
+
+void VehicleLink::send_param(std::size_t index) {
+  const auto& table = param_table();
+  ParamValue v;
+  const std::string name = table[index].info.name;
+  std::copy(name.begin(), name.end(), v.param_id.begin());
+  v.param_value = static_cast<float>(table[index].get(sim_.autopilot(), p_));
+  v.param_type = kParamTypeReal32;
+  v.param_count = static_cast<std::uint16_t>(table.size());
+  v.param_index = static_cast<std::uint16_t>(index);
+  send(v);
+}
+
+void VehicleLink::handle_param_set(const ParamSet& set) {
+  const auto index = param_index(set.param_id);
+  if (!index) return;  // an unknown name: no PARAM_VALUE, as the protocol asks
+  const ParamAccess& a = param_table()[*index];
+  std::string refusal;
+  if (!a.info.settable) {
+    refusal = "is read only";
+  } else if (!std::isfinite(set.param_value)) {
+    refusal = "must be a finite number";
+  } else if (a.gain != nullptr) {
+    flight::AutopilotGains gains = sim_.autopilot().gains();
+    gains.*(a.gain) = set.param_value;
+    refusal = sim_.flight_computer().set_gains(gains);
+  } else {
+    refusal = sim_.flight_computer().set_airspeed(set.param_value);
+  }
+  if (!refusal.empty()) send_text(mav::kSeverityWarning, std::string(a.info.name) + " not set: " + refusal);
+  send_param(*index);  // the value now, changed or not: how the protocol says taken or refused
+}
+
 std::uint8_t VehicleLink::command_result(const std::string& refusal, const std::string& what) {
   if (refusal.empty()) return mav::kResultAccepted;
   send_text(mav::kSeverityWarning, what + " refused: " + refusal);
@@ -642,6 +739,16 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
             send_text(mav::kSeverityWarning, "set mode refused: custom mode is none of 0 auto, 1 loiter, 2 return");
           }
           status_ = sim_.autopilot().status();
+        } else if constexpr (std::is_same_v<M, ParamRequestList>) {
+          for (std::size_t i = 0; i < param_table().size(); ++i) send_param(i);
+        } else if constexpr (std::is_same_v<M, ParamRequestRead>) {
+          if (m.param_index >= 0 && static_cast<std::size_t>(m.param_index) < param_table().size()) {
+            send_param(static_cast<std::size_t>(m.param_index));
+          } else if (m.param_index == -1) {
+            if (const auto index = param_index(m.param_id)) send_param(*index);
+          }
+        } else if constexpr (std::is_same_v<M, ParamSet>) {
+          handle_param_set(m);
         } else if constexpr (std::is_same_v<M, Timesync>) {
           if (m.tc1 == 0) {
             Timesync reply;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "mavoid/link/mav_enums.hpp"
@@ -120,10 +121,13 @@ struct Bench {
     heard.clear();
     send(c);
     const auto ack = last<CommandAck>();
-    EXPECT_TRUE(ack.has_value());
+    if (!ack) {
+      ADD_FAILURE() << "no COMMAND_ACK for command " << cmd;
+      return 255;
+    }
     EXPECT_EQ(ack->command, cmd);
     EXPECT_EQ(ack->target_system, kGround.system_id);
-    return ack ? ack->result : 255;
+    return ack->result;
   }
 };
 
@@ -362,6 +366,76 @@ TEST(VehicleLink, AbuseCostsNothingLasting) {
   }
   EXPECT_LE(b.link->outgoing().size(), 64u);
   EXPECT_GT(b.link->counts().frames_dropped, 0u);
+}
+
+std::array<char, 16> param_id(const std::string& name) {
+  std::array<char, 16> id{};
+  std::copy(name.begin(), name.end(), id.begin());
+  return id;
+}
+
+std::string name_of(const ParamValue& v) { return std::string(v.param_id.data(), std::find(v.param_id.begin(), v.param_id.end(), '\0')); }
+
+TEST(VehicleLink, ParametersAreListedReadAndSetOrRefused) {
+  Bench b;
+  b.fly(1.0);
+  b.heard.clear();
+  ParamRequestList list;
+  list.target_system = 1;
+  b.send(list);
+  const auto values = b.all<ParamValue>();
+  ASSERT_EQ(values.size(), vehicle_params().size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    EXPECT_EQ(values[i].param_index, i);
+    EXPECT_EQ(values[i].param_count, values.size());
+    EXPECT_EQ(name_of(values[i]), vehicle_params()[i].name);
+    EXPECT_LE(name_of(values[i]).size(), 16u);
+  }
+  // Read by name and by index.
+  ParamRequestRead read;
+  read.target_system = 1;
+  read.param_index = -1;
+  read.param_id = param_id("KP_ROLL");
+  b.heard.clear();
+  b.send(read);
+  ASSERT_TRUE(b.last<ParamValue>().has_value());
+  EXPECT_FLOAT_EQ(b.last<ParamValue>()->param_value, static_cast<float>(b.sim.autopilot().gains().kp_roll));
+  read.param_index = 0;
+  b.heard.clear();
+  b.send(read);
+  EXPECT_EQ(name_of(*b.last<ParamValue>()), "AIRSPEED_MPS");
+
+  auto set = [&](const std::string& name, float value) -> std::optional<ParamValue> {
+    ParamSet s;
+    s.target_system = 1;
+    s.param_id = param_id(name);
+    s.param_value = value;
+    s.param_type = 9;
+    b.heard.clear();
+    b.send(s);
+    return b.last<ParamValue>();
+  };
+  // A gain and the airspeed set in flight, echoed with the new value.
+  auto v = set("KP_ROLL", 0.75f);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_FLOAT_EQ(v->param_value, 0.75f);
+  EXPECT_DOUBLE_EQ(b.sim.autopilot().gains().kp_roll, 0.75);
+  v = set("AIRSPEED_MPS", 22.0f);
+  EXPECT_FLOAT_EQ(v->param_value, 22.0f);
+  EXPECT_DOUBLE_EQ(b.sim.autopilot().params().airspeed_mps, 22.0);
+  // Refused: out of range, not a number, read only; each echoed unchanged, with the reason.
+  v = set("AIRSPEED_MPS", 200.0f);
+  EXPECT_FLOAT_EQ(v->param_value, 22.0f);
+  EXPECT_NE(b.texts.back().find("AIRSPEED_MPS not set"), std::string::npos) << b.texts.back();
+  v = set("KP_ROLL", std::numeric_limits<float>::quiet_NaN());
+  EXPECT_FLOAT_EQ(v->param_value, 0.75f);
+  v = set("TURN_RADIUS_M", 10.0f);
+  EXPECT_FLOAT_EQ(v->param_value, 40.0f);
+  EXPECT_NE(b.texts.back().find("read only"), std::string::npos);
+  // An unknown name: no answer.
+  EXPECT_FALSE(set("NO_SUCH_PARAM", 1.0f).has_value());
+  b.fly(5.0);
+  EXPECT_NEAR(b.sim.autopilot().estimate().airspeed_mps, 22.0, 1.0) << "flies the new airspeed";
 }
 
 TEST(VehicleLink, ValidateNamesTheField) {

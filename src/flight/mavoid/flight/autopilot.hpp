@@ -210,6 +210,12 @@ class Autopilot {
   // the circles of loiter and pause and the way home are checked against it.
   // enable_reactive sets it too.
   void set_map(const world::World* map) { map_ = map; }
+  // What a ground station changes in flight through MAVLink's parameter protocol: the loop
+  // gains and the commanded airspeed, each validated as at start; a refusal changes nothing.
+  std::string set_gains(const AutopilotGains& gains);
+  std::string set_airspeed(double airspeed_mps);
+  [[nodiscard]] const AutopilotGains& gains() const { return g_; }
+  [[nodiscard]] const AutopilotParams& params() const { return p_; }
   ActuatorCommands update(const SensorReadings& sensors, double dt_s);
   [[nodiscard]] const AutopilotStatus& status() const { return status_; }
   [[nodiscard]] const NavigationEstimate& estimate() const { return nav_.estimate(); }

@@ -48,6 +48,15 @@ struct VehicleLinkParams {
 // Empty, or which field is out of its range.
 std::string validate(const VehicleLinkParams& params);
 
+// The flight computer's parameters as the parameter protocol names them (16 characters at
+// most): the loop gains and the commanded airspeed can be set in flight; the rest are read only.
+struct ParamInfo {
+  const char* name;
+  bool settable;
+  const char* what;
+};
+const std::vector<ParamInfo>& vehicle_params();
+
 struct VehicleLinkCounts {
   std::uint64_t frames_in = 0;
   std::uint64_t frames_for_others = 0;  // addressed to another system: ignored
@@ -103,6 +112,10 @@ class VehicleLink final : public sim::FlightObserver {
   void handle_command(std::uint16_t command, const std::array<float, 7>& param, Peer from, bool is_int,
                       std::int32_t x, std::int32_t y, std::uint8_t confirmation);
   void load_uploaded(double now_s);
+  // The parameter protocol: the flight computer's parameters by name, index and value.
+  void send_param(std::size_t index);
+  void handle_param_set(const ParamSet& set);
+  [[nodiscard]] std::optional<std::size_t> param_index(const std::array<char, 16>& id) const;
   std::uint8_t command_result(const std::string& refusal, const std::string& what);
   [[nodiscard]] std::vector<MissionItemInt> mission_items() const;
   [[nodiscard]] double home_altitude_amsl_m() const;
