@@ -1,5 +1,5 @@
 // libFuzzer target: the MAVLink parser and decoders take any bytes, in any chunks, without
-// crashing, holding more than their fixed buffer, or losing a frame's meaning: every frame
+// crashing, holding more than one frame's start, or losing a frame's meaning: every frame
 // delivered decodes, and its message encoded again gives the same payload (padded to the
 // message's length and truncated as a MAVLink 2 sender does) in one frame. The first
 // byte picks the chunk size the rest is fed in (0: as one UDP datagram). Seeds in
@@ -34,8 +34,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     for (std::size_t at = 0; at < bytes.size(); at += chunk) {
       parser.feed(bytes.subspan(at, std::min(chunk, bytes.size() - at)), check);
-      if (parser.pending_bytes() > 2 * kMaxFrameBytes) __builtin_trap();
+      if (parser.pending_bytes() >= kMaxFrameBytes) __builtin_trap();  // at most one frame's start waits
     }
+    parser.end_of_datagram(check);
+    if (parser.pending_bytes() != 0) __builtin_trap();
   }
   return 0;
 }

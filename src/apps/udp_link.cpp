@@ -76,10 +76,11 @@ UdpLink::~UdpLink() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::size_t UdpLink::receive(const std::function<void(std::span<const std::uint8_t>)>& on_datagram) {
+std::size_t UdpLink::receive(const std::function<void(std::span<const std::uint8_t>)>& on_datagram,
+                             std::size_t max_datagrams) {
   std::array<std::uint8_t, 65536> buffer;
   std::size_t count = 0;
-  for (;;) {
+  while (count < max_datagrams) {
     sockaddr_in from{};
     socklen_t from_len = sizeof from;
     const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&from), &from_len);

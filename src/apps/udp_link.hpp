@@ -31,8 +31,10 @@ class UdpLink {
   ~UdpLink();
   UdpLink(const UdpLink&) = delete;
   UdpLink& operator=(const UdpLink&) = delete;
-  // Every datagram waiting, each handed over whole; returns how many.
-  std::size_t receive(const std::function<void(std::span<const std::uint8_t>)>& on_datagram);
+  // The datagrams waiting, each handed over whole, at most max_datagrams of them (a flood
+  // waits for the next call, so that the caller's loop goes on); returns how many.
+  std::size_t receive(const std::function<void(std::span<const std::uint8_t>)>& on_datagram,
+                      std::size_t max_datagrams = 64);
   // One datagram to the peer; false when there is none yet (udpin before anyone spoke) or the
   // kernel refused it (a full buffer, a peer that went away): UDP drops, the link goes on.
   bool send(std::span<const std::uint8_t> datagram);

@@ -328,13 +328,23 @@ TEST(Parser, EveryFrameSurvivesRandomJunkAroundIt) {
   }
 }
 
-TEST(Parser, NeverHoldsMoreThanTwoFrames) {
-  std::mt19937_64 rng(7);
-  FrameParser parser;
-  for (int i = 0; i < 20000; ++i) {
-    std::uint8_t byte = static_cast<std::uint8_t>(rng());
-    parser.feed(std::span(&byte, 1), [](const Frame&) {});
-    ASSERT_LE(parser.pending_bytes(), 2 * kMaxFrameBytes);
+TEST(Parser, HoldsLessThanOneFrameBetweenFeedsAndNothingAfterADatagram) {
+  // Whatever comes in, what waits is the start of at most one frame; a datagram's end leaves
+  // nothing waiting.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    FrameParser parser;
+    for (int i = 0; i < 2000; ++i) {
+      std::vector<std::uint8_t> chunk(1 + rng() % 64);
+      for (auto& b : chunk) {
+        const std::uint64_t r = rng();
+        b = r % 3 == 0 ? kMagicV2 : r % 5 == 0 ? kMagicV1 : static_cast<std::uint8_t>(r >> 8);
+      }
+      parser.feed(chunk, [](const Frame&) {});
+      ASSERT_LT(parser.pending_bytes(), kMaxFrameBytes) << "seed " << seed;
+    }
+    parser.end_of_datagram([](const Frame&) {});
+    EXPECT_EQ(parser.pending_bytes(), 0u);
   }
 }
 

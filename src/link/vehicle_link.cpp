@@ -5,6 +5,8 @@
 #include <cstring>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 #include "mavoid/geometry/vec.hpp"
 #include "mavoid/link/mav_enums.hpp"
 
@@ -55,6 +57,17 @@ std::uint8_t decision_kind(flight::ReactiveDecision::Kind kind) {
 
 template <class M>
 constexpr bool kHasTarget = requires(const M& m) { m.target_system; };
+template <class M>
+constexpr bool kHasTargetComponent = requires(const M& m) { m.target_component; };
+
+constexpr double kMaxAltitudeOffsetM = 10000.0;  // from the origin's height, for items and home
+
+// A command's parameter that must be a whole number in [0, max]: none for NaN, infinities,
+// negatives and fractions (a float outside an integer's range is undefined to convert).
+std::optional<std::uint32_t> whole_number(float v, std::uint32_t max) {
+  if (!std::isfinite(v) || v < 0.0f || v > static_cast<float>(max) || std::floor(v) != v) return std::nullopt;
+  return static_cast<std::uint32_t>(v);
+}
 
 // Each parameter: how it is read from the flight computer and, when settable, written.
 struct ParamAccess {
@@ -142,12 +155,14 @@ VehicleLink::VehicleLink(sim::Simulation& sim, const world::LocalFrame& frame, c
       p_(params),
       receiver_(params.mission),
       sender_(params.mission),
-      heartbeat_stream_{params.heartbeat_period_s},
-      position_stream_{params.position_period_s},
-      hud_stream_{params.hud_period_s},
-      gps_stream_{params.gps_period_s},
-      status_stream_{params.status_period_s},
-      home_stream_{params.home_period_s} {
+      streams_{{Heartbeat::kId, params.heartbeat_period_s, params.heartbeat_period_s},
+               {GlobalPositionInt::kId, params.position_period_s, params.position_period_s},
+               {Attitude::kId, params.position_period_s, params.position_period_s},
+               {VfrHud::kId, params.hud_period_s, params.hud_period_s},
+               {GpsRawInt::kId, params.gps_period_s, params.gps_period_s},
+               {SysStatus::kId, params.status_period_s, params.status_period_s},
+               {MissionCurrent::kId, params.status_period_s, params.status_period_s},
+               {HomePosition::kId, params.home_period_s, params.home_period_s}} {
   out_.reserve(256);
   estimate_ = sim_.autopilot().estimate();
   status_ = sim_.autopilot().status();
@@ -177,10 +192,13 @@ void VehicleLink::send_all(std::vector<Message>& messages) {
 }
 
 void VehicleLink::send_text(std::uint8_t severity, const std::string& text) {
-  // Longer than one STATUSTEXT: chunks of 50 with one id (the MAVLink 2 extension fields).
-  const std::size_t chunks = std::max<std::size_t>(1, (text.size() + 49) / 50);
-  const std::uint16_t id = chunks > 1 ? ++text_id_ : 0;
-  if (text_id_ == 0) text_id_ = 1;
+  // Longer than one STATUSTEXT: chunks of 50 with one id (the MAVLink 2 extension fields),
+  // the last one shorter, so that it ends with a NUL (an empty one when the text fills its
+  // chunks exactly): that is how a receiver knows the text is whole.
+  const bool chunked = text.size() > 50;
+  const std::size_t chunks = chunked ? text.size() / 50 + 1 : 1;
+  if (chunked && ++text_id_ == 0) text_id_ = 1;  // 0 means "one chunk"
+  const std::uint16_t id = chunked ? text_id_ : 0;
   for (std::size_t c = 0; c < chunks && c < 256; ++c) {
     Statustext st;
     st.severity = severity;
@@ -215,7 +233,7 @@ void VehicleLink::send_heartbeat() {
   send(v);
 }
 
-void VehicleLink::send_position() {
+void VehicleLink::send_global_position() {
   const world::Geodetic g = frame_.to_geodetic(estimate_.position_ned_m);
   GlobalPositionInt pos;
   pos.time_boot_ms = time_boot_ms();
@@ -228,8 +246,11 @@ void VehicleLink::send_position() {
   pos.vz = clamp_i16(estimate_.velocity_ned_mps.z() * 100.0);
   pos.hdg = centidegrees_0_36000(estimate_.yaw_rad);
   send(pos);
+}
+
+void VehicleLink::send_attitude() {
   Attitude att;
-  att.time_boot_ms = pos.time_boot_ms;
+  att.time_boot_ms = time_boot_ms();
   att.roll = static_cast<float>(estimate_.roll_rad);
   att.pitch = static_cast<float>(estimate_.pitch_rad);
   att.yaw = static_cast<float>(geometry::wrap_pi(estimate_.yaw_rad));
@@ -281,13 +302,14 @@ void VehicleLink::send_status() {
   s.current_battery = -1;
   s.battery_remaining = -1;
   send(s);
-  send_mission_current();
 }
 
 void VehicleLink::send_mission_current() {
   MissionCurrent mc;
   mc.seq = static_cast<std::uint16_t>(status_.mission_item > 0 ? status_.mission_item - 1 : 0);
-  mc.total = static_cast<std::uint16_t>(status_.mission_items > 0 ? status_.mission_items - 1 : 0);
+  // UINT16_MAX: no mission (0 would say the field is not supported).
+  mc.total = status_.mission_items > 1 ? static_cast<std::uint16_t>(std::min<std::size_t>(status_.mission_items - 1, 65534))
+                                       : std::uint16_t{65535};
   mc.mission_state = status_.finished ? 5 : status_.paused ? 4 : 3;  // MISSION_STATE: complete, paused, active
   send(mc);
   reported_item_ = status_.mission_item;
@@ -310,20 +332,30 @@ void VehicleLink::send_home() {
 }
 
 void VehicleLink::tick(double now_s) {
-  auto due = [&](Stream& s) {
-    if (now_s < s.next_s) return false;
+  for (Stream& s : streams_) {
+    if (s.period_s <= 0.0 || now_s < s.next_s) continue;
     s.next_s = std::max(s.next_s + s.period_s, now_s);  // no burst after a stall
-    return true;
-  };
-  if (due(heartbeat_stream_)) send_heartbeat();
-  if (stepped_ && due(position_stream_)) send_position();
-  if (stepped_ && due(hud_stream_)) send_hud();
-  if (stepped_ && due(gps_stream_)) send_gps();
-  if (due(status_stream_)) send_status();
-  if (due(home_stream_)) send_home();
+    send_message(s.message_id);
+  }
   receiver_.tick(now_s, scratch_);
   sender_.tick(now_s, scratch_);
   send_all(scratch_);
+}
+
+bool VehicleLink::send_message(std::uint32_t id) {
+  // What the flight computer has not reported yet is not sent (no position before a step).
+  switch (id) {
+    case Heartbeat::kId:
+    case MavoidVehicle::kId: send_heartbeat(); return true;
+    case GlobalPositionInt::kId: if (stepped_) send_global_position(); return true;
+    case Attitude::kId: if (stepped_) send_attitude(); return true;
+    case VfrHud::kId: if (stepped_) send_hud(); return true;
+    case GpsRawInt::kId: if (stepped_) send_gps(); return true;
+    case SysStatus::kId: send_status(); return true;
+    case MissionCurrent::kId: send_mission_current(); return true;
+    case HomePosition::kId: send_home(); return true;
+    default: return false;
+  }
 }
 
 void VehicleLink::on_step(const sim::StepView& view) {
@@ -343,6 +375,14 @@ void VehicleLink::on_step(const sim::StepView& view) {
     }
     send_mission_current();
   }
+  // Past the last waypoint the item does not advance: its arrival is the mission's end.
+  if (status_.finished && !finished_reported_ && status_.mission_items >= 2) {
+    MissionItemReached reached;
+    reached.seq = static_cast<std::uint16_t>(status_.mission_items - 2);
+    send(reached);
+    send_mission_current();
+  }
+  finished_reported_ = status_.finished;
 }
 
 void VehicleLink::on_event(const sim::Event& event) {
@@ -376,11 +416,17 @@ void VehicleLink::on_laser(const sim::LaserRecord& shot) {
   d.type = mav::kDistanceSensorLaser;
   d.orientation = mav::kSensorRotationCustom;
   d.signal_quality = shot.hit && !shot.dropout ? 100 : 1;  // 1: no return
-  // The gimballed beam's direction in the local NED frame, as the rotation of the x axis onto it.
-  const double yaw = std::atan2(beam.y(), beam.x());
-  const double pitch = std::atan2(-beam.z(), beam.head<2>().norm());
+  // The gimballed beam's direction in the body frame (as common.xml asks), from the attitude the
+  // flight computer estimates: the rotation of the body x axis onto the beam, yaw then pitch.
+  const Eigen::Matrix3d body_to_ned =
+      (Eigen::AngleAxisd(estimate_.yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(estimate_.pitch_rad, Vec3::UnitY()) *
+       Eigen::AngleAxisd(estimate_.roll_rad, Vec3::UnitX()))
+          .toRotationMatrix();
+  const Vec3 in_body = body_to_ned.transpose() * beam;
+  const double yaw = std::atan2(in_body.y(), in_body.x());
+  const double pitch = std::atan2(-in_body.z(), in_body.head<2>().norm());
   d.quaternion = {static_cast<float>(std::cos(yaw / 2) * std::cos(pitch / 2)),
-                  static_cast<float>(std::sin(yaw / 2) * std::sin(pitch / 2)),
+                  static_cast<float>(-std::sin(yaw / 2) * std::sin(pitch / 2)),
                   static_cast<float>(std::cos(yaw / 2) * std::sin(pitch / 2)),
                   static_cast<float>(std::sin(yaw / 2) * std::cos(pitch / 2))};
   send(d);
@@ -491,6 +537,11 @@ void VehicleLink::load_uploaded(double /*now_s*/) {
       refusal = "item " + std::to_string(item.seq) + ": latitude, longitude or altitude out of range";
       break;
     }
+    if (std::abs(alt_amsl_m - frame_.origin().alt_m) > kMaxAltitudeOffsetM) {
+      result = mav::kMissionInvalid;
+      refusal = "item " + std::to_string(item.seq) + ": altitude more than 10 km from the origin's";
+      break;
+    }
     const Vec3 ned = frame_.to_ned(lat, lon, alt_amsl_m);
     if (ned.head<2>().norm() > 1e6) {
       result = mav::kMissionInvalid;
@@ -568,26 +619,20 @@ std::uint8_t VehicleLink::command_result(const std::string& refusal, const std::
 }
 
 VehicleLink::Stream* VehicleLink::stream_for(std::uint32_t id) {
-  switch (id) {
-    case Heartbeat::kId: return &heartbeat_stream_;
-    case GlobalPositionInt::kId:
-    case Attitude::kId: return &position_stream_;
-    case VfrHud::kId: return &hud_stream_;
-    case GpsRawInt::kId: return &gps_stream_;
-    case SysStatus::kId:
-    case MissionCurrent::kId: return &status_stream_;
-    case HomePosition::kId: return &home_stream_;
-    default: return nullptr;
-  }
+  for (Stream& st : streams_)
+    if (st.message_id == id) return &st;
+  return nullptr;
 }
 
 void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 7>& param, Peer from, bool is_int,
-                                 std::int32_t x, std::int32_t y, std::uint8_t confirmation) {
+                                 std::int32_t x, std::int32_t y, std::uint8_t frame, std::uint8_t confirmation,
+                                 double now_s) {
   const auto same_bits = [](const std::array<float, 7>& a, const std::array<float, 7>& b) {
     return std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0;  // NaN equal to itself
   };
+  constexpr double kRetryWindowS = 5.0;
   if (confirmation > 0 && last_command_ && last_command_->from == from && last_command_->command == command &&
-      same_bits(last_command_->param, param)) {
+      same_bits(last_command_->param, param) && now_s - last_command_->taken_s <= kRetryWindowS) {
     CommandAck again;
     again.command = command;
     again.result = last_command_->result;
@@ -605,7 +650,9 @@ void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 
       break;
     case mav::kCmdMissionStart: {
       std::string refusal = fc.status().mode == flight::FlightMode::kAuto ? "" : fc.set_mode(flight::FlightMode::kAuto);
-      if (refusal.empty() && param[0] >= 1.0f) refusal = fc.set_current_item(static_cast<std::size_t>(param[0]) + 1);
+      const auto first = whole_number(param[0], 65535);
+      if (!first) refusal = "first item " + std::to_string(param[0]) + " is not an item number";
+      if (refusal.empty() && *first >= 1) refusal = fc.set_current_item(*first + 1);
       result = command_result(refusal, "mission start");
       break;
     }
@@ -625,40 +672,38 @@ void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 
       Vec3 home = estimate_.position_ned_m;
       if (param[0] != 1.0f) {
         const double lat = is_int ? x * 1e-7 : param[4], lon = is_int ? y * 1e-7 : param[5];
-        if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0 && std::isfinite(param[6]))) {
+        // COMMAND_INT says its frame; COMMAND_LONG's altitude is AMSL, as the command defines it.
+        const bool relative = is_int && (frame == mav::kFrameGlobalRelativeAlt || frame == mav::kFrameGlobalRelativeAltInt);
+        const double alt_amsl_m = relative ? home_altitude_amsl_m() + param[6] : param[6];
+        if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0 && std::isfinite(alt_amsl_m) &&
+              std::abs(alt_amsl_m - frame_.origin().alt_m) <= kMaxAltitudeOffsetM)) {
           result = command_result("latitude, longitude or altitude out of range", "set home");
           break;
         }
-        home = frame_.to_ned(lat, lon, param[6]);
+        home = frame_.to_ned(lat, lon, alt_amsl_m);
       }
       result = command_result(fc.set_home(home), "set home");
       if (result == mav::kResultAccepted) send_home();
       break;
     }
     case mav::kCmdRequestMessage: {
-      const auto id = static_cast<std::uint32_t>(param[0]);
-      result = mav::kResultAccepted;
-      if (id == Heartbeat::kId || id == MavoidVehicle::kId) send_heartbeat();
-      else if (id == HomePosition::kId) send_home();
-      else if (id == SysStatus::kId) send_status();
-      else if (id == MissionCurrent::kId) send_mission_current();
-      else if (id == GlobalPositionInt::kId || id == Attitude::kId) send_position();
-      else if (id == VfrHud::kId) send_hud();
-      else if (id == GpsRawInt::kId) send_gps();
-      else result = mav::kResultUnsupported;
+      const auto id = whole_number(param[0], 0xFFFFFF);
+      result = id && send_message(*id) ? mav::kResultAccepted : mav::kResultUnsupported;
       break;
     }
     case mav::kCmdSetMessageInterval: {
-      Stream* s = stream_for(static_cast<std::uint32_t>(param[0]));
+      const auto id = whole_number(param[0], 0xFFFFFF);
+      Stream* st = id ? stream_for(*id) : nullptr;
       const double interval_us = param[1];
-      if (s == nullptr) {
+      if (st == nullptr) {
         result = mav::kResultUnsupported;
-      } else if (interval_us > 0.0 && interval_us <= 3.6e9) {
-        s->period_s = std::max(0.02, interval_us * 1e-6);  // at most 50 Hz per stream
-        s->next_s = 0.0;
+      } else if (interval_us == 0.0 || interval_us == -1.0 || (interval_us > 0.0 && interval_us <= 3.6e9)) {
+        // 0: the default rate; -1: off; else the interval, at most 50 Hz.
+        st->period_s = interval_us == 0.0 ? st->default_period_s : interval_us < 0.0 ? 0.0 : std::max(0.02, interval_us * 1e-6);
+        st->next_s = 0.0;
         result = mav::kResultAccepted;
       } else {
-        result = command_result("interval must be in (0, 3600 s]; disabling a stream is not supported", "message interval");
+        result = command_result("interval must be -1 (off), 0 (default) or in (0, 3600 s] as microseconds", "message interval");
       }
       break;
     }
@@ -681,7 +726,7 @@ void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 
     default: break;
   }
   if (result != mav::kResultAccepted) ++counts_.commands_refused;
-  last_command_ = LastCommand{from, command, param, result};
+  last_command_ = LastCommand{from, command, param, result, now_s};
   CommandAck ack;
   ack.command = command;
   ack.result = result;
@@ -703,6 +748,29 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
           }
         } else if constexpr (std::is_same_v<M, MissionItemInt>) {
           receiver_.on_item(m, from, now_s, scratch_);
+        } else if constexpr (std::is_same_v<M, MissionItem>) {
+          // The older float form, answered to a MISSION_REQUEST_INT by some ground stations:
+          // taken as the integer one (degrees times 1e7 in the global frames).
+          MissionItemInt as_int;
+          as_int.param1 = m.param1, as_int.param2 = m.param2, as_int.param3 = m.param3, as_int.param4 = m.param4;
+          const bool global = m.frame == mav::kFrameGlobal || m.frame == mav::kFrameGlobalRelativeAlt;
+          const double scale = global ? 1e7 : 1.0;
+          const double x_scaled = static_cast<double>(m.x) * scale, y_scaled = static_cast<double>(m.y) * scale;
+          if (!(std::abs(x_scaled) < 2.1e9 && std::abs(y_scaled) < 2.1e9)) return;  // not a position: ignored, re-asked
+          as_int.x = static_cast<std::int32_t>(std::lround(x_scaled));
+          as_int.y = static_cast<std::int32_t>(std::lround(y_scaled));
+          as_int.z = m.z;
+          as_int.seq = m.seq;
+          as_int.command = m.command;
+          as_int.target_system = m.target_system;
+          as_int.target_component = m.target_component;
+          as_int.frame = global ? static_cast<std::uint8_t>(m.frame == mav::kFrameGlobal ? mav::kFrameGlobalInt
+                                                                                          : mav::kFrameGlobalRelativeAltInt)
+                                : m.frame;
+          as_int.current = m.current;
+          as_int.autocontinue = m.autocontinue;
+          as_int.mission_type = m.mission_type;
+          receiver_.on_item(as_int, from, now_s, scratch_);
         } else if constexpr (std::is_same_v<M, MissionRequestList>) {
           if (m.mission_type == mav::kMissionTypeMission) {
             sender_.start(mission_items(), m.mission_type, from, now_s, scratch_);
@@ -726,11 +794,11 @@ void VehicleLink::handle(const Message& message, Peer from, double now_s) {
           send_text(mav::kSeverityWarning, "clearing the mission in flight is refused; upload another");
         } else if constexpr (std::is_same_v<M, CommandLong>) {
           handle_command(m.command, {m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7}, from,
-                         false, 0, 0, m.confirmation);
+                         false, 0, 0, 0, m.confirmation, now_s);
         } else if constexpr (std::is_same_v<M, CommandInt>) {
           handle_command(m.command, {m.param1, m.param2, m.param3, m.param4, static_cast<float>(m.x * 1e-7),
                                      static_cast<float>(m.y * 1e-7), m.z},
-                         from, true, m.x, m.y, 0);
+                         from, true, m.x, m.y, m.frame, 0, now_s);
         } else if constexpr (std::is_same_v<M, SetMode>) {
           if (const auto mode = mode_of(static_cast<double>(m.custom_mode))) {
             const std::string refusal = sim_.flight_computer().set_mode(*mode);
@@ -772,11 +840,12 @@ void VehicleLink::receive(const Frame& frame, double now_s) {
   const Peer from{frame.header.system_id, frame.header.component_id};
   const bool for_others = std::visit(
       [&](const auto& m) {
-        if constexpr (kHasTarget<std::decay_t<decltype(m)>>) {
-          return m.target_system != 0 && m.target_system != p_.system_id;
-        } else {
-          return false;
-        }
+        using M = std::decay_t<decltype(m)>;
+        bool others = false;
+        if constexpr (kHasTarget<M>) others = m.target_system != 0 && m.target_system != p_.system_id;
+        if constexpr (kHasTargetComponent<M>)
+          others = others || (m.target_component != 0 && m.target_component != p_.component_id);
+        return others;
       },
       *message);
   if (for_others) {

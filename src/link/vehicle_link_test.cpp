@@ -10,6 +10,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
+
+#include <Eigen/Geometry>
 
 #include "mavoid/link/mav_enums.hpp"
 #include "mavoid/link/vehicle_link.hpp"
@@ -436,6 +439,115 @@ TEST(VehicleLink, ParametersAreListedReadAndSetOrRefused) {
   EXPECT_FALSE(set("NO_SUCH_PARAM", 1.0f).has_value());
   b.fly(5.0);
   EXPECT_NEAR(b.sim.autopilot().estimate().airspeed_mps, 22.0, 1.0) << "flies the new airspeed";
+}
+
+TEST(VehicleLink, HostileCommandParametersAreAnsweredNeverRun) {
+  // Every command the vehicle knows, with NaN, infinities, negatives, fractions and huge
+  // values in every parameter (the sanitizer build catches an undefined conversion): each gets
+  // exactly one COMMAND_ACK and the flight goes on.
+  Bench b;
+  b.fly(2.0);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> bad{nan, inf, -inf, -5.0f, 0.5f, 1e30f, -1e30f, 4294967296.0f};
+  std::mt19937_64 rng(3);
+  const std::vector<std::uint16_t> commands{mav::kCmdComponentArmDisarm, mav::kCmdMissionStart, mav::kCmdDoSetMode,
+                                            mav::kCmdNavReturnToLaunch, mav::kCmdNavLoiterUnlim, mav::kCmdDoPauseContinue,
+                                            mav::kCmdDoSetHome, mav::kCmdRequestMessage, mav::kCmdSetMessageInterval,
+                                            kMavCmdMavoidAddPopup};
+  for (int round = 0; round < 200; ++round) {
+    const std::uint16_t cmd = commands[rng() % commands.size()];
+    std::array<float, 7> p{};
+    for (float& v : p) v = bad[rng() % bad.size()];
+    if (cmd == mav::kCmdComponentArmDisarm) p[0] = 1.0f;  // disarming in the air is its own test
+    b.command(cmd, p);
+    EXPECT_EQ(b.all<CommandAck>().size(), 1u) << "command " << cmd;
+  }
+  b.fly(2.0);
+  EXPECT_FALSE(b.sim.done());
+  EXPECT_TRUE(std::isfinite(b.sim.autopilot().estimate().position_ned_m.norm()));
+}
+
+TEST(VehicleLink, MessageIntervalsSetDefaultAndOff) {
+  Bench b;
+  b.fly(1.0);
+  auto count_in = [&](double seconds) {
+    b.heard.clear();
+    b.fly(seconds);
+    return b.all<Attitude>().size();
+  };
+  EXPECT_EQ(b.command(mav::kCmdSetMessageInterval, {static_cast<float>(Attitude::kId), 500000}), mav::kResultAccepted);
+  EXPECT_NEAR(static_cast<double>(count_in(4.0)), 8.0, 1.0);  // 2 Hz
+  EXPECT_GE(b.all<GlobalPositionInt>().size(), 38u) << "the position keeps its own 10 Hz";
+  EXPECT_EQ(b.command(mav::kCmdSetMessageInterval, {static_cast<float>(Attitude::kId), -1}), mav::kResultAccepted);
+  EXPECT_EQ(count_in(2.0), 0u);
+  EXPECT_EQ(b.command(mav::kCmdSetMessageInterval, {static_cast<float>(Attitude::kId), 0}), mav::kResultAccepted);
+  EXPECT_NEAR(static_cast<double>(count_in(2.0)), 20.0, 2.0);
+  EXPECT_EQ(b.command(mav::kCmdSetMessageInterval, {77777, 100000}), mav::kResultUnsupported);
+}
+
+TEST(VehicleLink, DistanceSensorQuaternionPointsAlongTheBeamInTheBodyFrame) {
+  Bench b;
+  b.fly(6.0);
+  // The last shot as the simulator recorded it, and as the link sent it.
+  const sim::LaserRecord& shot = b.sim.result().laser.back();
+  const auto d = b.last<DistanceSensor>();
+  ASSERT_TRUE(d.has_value());
+  ASSERT_EQ(d->time_boot_ms, static_cast<std::uint32_t>(shot.t_s * 1000.0));
+  const Eigen::Quaterniond q(d->quaternion[0], d->quaternion[1], d->quaternion[2], d->quaternion[3]);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-5);
+  const flight::NavigationEstimate& e = b.sim.autopilot().estimate();
+  const Eigen::Matrix3d body_to_ned = (Eigen::AngleAxisd(e.yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(e.pitch_rad, Vec3::UnitY()) *
+                                       Eigen::AngleAxisd(e.roll_rad, Vec3::UnitX()))
+                                          .toRotationMatrix();
+  const Vec3 beam_ned = body_to_ned * (q.toRotationMatrix() * Vec3::UnitX());
+  const Vec3 truth = (shot.end_ned_m - shot.origin_ned_m).normalized();
+  // The attitude estimate is the flight computer's, a step after the shot: within a few degrees.
+  EXPECT_GT(beam_ned.dot(truth), std::cos(geometry::deg_to_rad(3.0))) << beam_ned.transpose() << " vs " << truth.transpose();
+}
+
+TEST(VehicleLink, TheLastItemIsReportedReachedAndFloatItemsAreTaken) {
+  Bench b;
+  b.fly(2.0);
+  // Uploaded in the older float form: one item 300 m ahead.
+  const Vec3 ahead = b.sim.autopilot().estimate().position_ned_m + Vec3(300, 0, 0);
+  const world::Geodetic g = b.frame.to_geodetic(Vec3(ahead.x(), ahead.y(), -40));
+  MissionCount count;
+  count.count = 1;
+  count.target_system = 1;
+  b.heard.clear();
+  b.send(count);
+  ASSERT_TRUE(b.last<MissionRequestInt>().has_value());
+  MissionItem item;
+  item.x = static_cast<float>(g.lat_deg);
+  item.y = static_cast<float>(g.lon_deg);
+  item.z = 40.0f;
+  item.command = mav::kCmdNavWaypoint;
+  item.frame = mav::kFrameGlobalRelativeAlt;
+  item.target_system = 1;
+  item.autocontinue = 1;
+  b.send(item);
+  ASSERT_TRUE(b.last<MissionAck>().has_value());
+  EXPECT_EQ(b.last<MissionAck>()->type, mav::kMissionAccepted);
+  // float latitude is good to about a metre here
+  EXPECT_LT((b.sim.autopilot().loaded_mission().back() - Vec3(ahead.x(), ahead.y(), -40)).head<2>().norm(), 3.0);
+  b.heard.clear();
+  b.fly(30.0);
+  const auto reached = b.all<MissionItemReached>();
+  ASSERT_FALSE(reached.empty());
+  EXPECT_EQ(reached.back().seq, 0) << "the last (only) item, at the mission's end";
+}
+
+TEST(VehicleLink, MessagesForAnotherComponentAreNotActedOn) {
+  Bench b;
+  b.fly(1.0);
+  CommandLong rtl;
+  rtl.command = mav::kCmdNavReturnToLaunch;
+  rtl.target_system = 1;
+  rtl.target_component = 100;  // a camera of system 1
+  b.heard.clear();
+  b.send(rtl);
+  EXPECT_FALSE(b.last<CommandAck>().has_value());
+  EXPECT_EQ(b.sim.autopilot().status().mode, flight::FlightMode::kAuto);
 }
 
 TEST(VehicleLink, ValidateNamesTheField) {

@@ -94,6 +94,7 @@ class FrameParser {
     flushing_ = true;
     while (const Frame* frame = next()) on_frame(*frame);
     flushing_ = false;
+    quiet_bytes_ = 0;  // what the next datagram holds is new
   }
   template <class OnFrame>
   void feed_datagram(std::span<const std::uint8_t> bytes, OnFrame&& on_frame) {

@@ -94,23 +94,29 @@ class VehicleLink final : public sim::FlightObserver {
   void on_decision(const sim::DecisionRecord& decision) override;
 
  private:
+  // One telemetry stream: its message, its period (0: off) and when it is due.
   struct Stream {
-    double period_s;
+    std::uint32_t message_id = 0;
+    double default_period_s = 1.0;
+    double period_s = 1.0;
     double next_s = 0.0;
   };
   void send(const Message& message);
   void send_all(std::vector<Message>& messages);
   void send_text(std::uint8_t severity, const std::string& text);
   void send_heartbeat();
-  void send_position();
+  void send_global_position();
+  void send_attitude();
   void send_hud();
   void send_gps();
   void send_status();
   void send_home();
   void send_mission_current();
+  // Sends the message of a stream (or REQUEST_MESSAGE's) now; false for one it does not send.
+  bool send_message(std::uint32_t message_id);
   void handle(const Message& message, Peer from, double now_s);
   void handle_command(std::uint16_t command, const std::array<float, 7>& param, Peer from, bool is_int,
-                      std::int32_t x, std::int32_t y, std::uint8_t confirmation);
+                      std::int32_t x, std::int32_t y, std::uint8_t frame, std::uint8_t confirmation, double now_s);
   void load_uploaded(double now_s);
   // The parameter protocol: the flight computer's parameters by name, index and value.
   void send_param(std::size_t index);
@@ -135,13 +141,14 @@ class VehicleLink final : public sim::FlightObserver {
   MissionReceiver receiver_;
   MissionSender sender_;
   std::vector<Message> scratch_;
-  Stream heartbeat_stream_, position_stream_, hud_stream_, gps_stream_, status_stream_, home_stream_;
+  std::vector<Stream> streams_;
   // The latest step as the flight computer saw it.
   flight::NavigationEstimate estimate_;
   flight::AutopilotStatus status_;
   vehicle::GpsFix gps_fix_;
   double throttle_ = 0.0;
   bool stepped_ = false;
+  bool finished_reported_ = false;  // the last item's MISSION_ITEM_REACHED sent
   std::size_t reported_item_ = 0;   // status_.mission_item last told (MISSION_CURRENT)
   std::uint32_t reported_version_ = 0;
   bool collided_ = false;
@@ -152,6 +159,7 @@ class VehicleLink final : public sim::FlightObserver {
     std::uint16_t command = 0;
     std::array<float, 7> param{};
     std::uint8_t result = 0;
+    double taken_s = 0.0;  // a retry comes within a few seconds; later, the same command is run again
   };
   std::optional<LastCommand> last_command_;
 };
