@@ -1,0 +1,363 @@
+#include "mavoid/ground/cockpit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include "mavoid/link/mav_enums.hpp"
+#include "mavoid/planning/kappa.hpp"
+
+namespace mavoid::ground {
+
+using geometry::Vec2;
+using geometry::Vec3;
+using nlohmann::json;
+namespace mav = link::mav;
+
+std::string validate(const CockpitParams& p) {
+  if (std::string why = link::validate(p.link); !why.empty()) return why;
+  if (std::string why = planning::validate(p.planner); !why.empty()) return why;
+  if (p.max_track_points < 10 || p.max_laser_points < 10) return "cockpit: max_track_points and max_laser_points must be at least 10";
+  return {};
+}
+
+namespace {
+
+// The page's fields, checked one by one: a number in [lo, hi], or the message that says which
+// field and what is allowed.
+struct Fields {
+  const json& body;
+  std::string error;
+  std::optional<double> number(const char* key, double lo, double hi, bool required) {
+    if (!body.contains(key)) {
+      if (required && error.empty()) error = fmt::format("'{}' is missing (a number in [{}, {}])", key, lo, hi);
+      return std::nullopt;
+    }
+    const json& v = body.at(key);
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi) {
+      if (error.empty()) error = fmt::format("'{}' must be a number in [{}, {}]", key, lo, hi);
+      return std::nullopt;
+    }
+    return v.get<double>();
+  }
+  std::optional<Vec2> point(const char* key, const geometry::Box2& within, bool required) {
+    if (!body.contains(key)) {
+      if (required && error.empty()) error = fmt::format("'{}' is missing ([north, east] in metres)", key);
+      return std::nullopt;
+    }
+    const json& v = body.at(key);
+    const bool ok = v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number() &&
+                    std::isfinite(v[0].get<double>()) && std::isfinite(v[1].get<double>());
+    if (!ok) {
+      if (error.empty()) error = fmt::format("'{}' must be [north, east], two numbers in metres", key);
+      return std::nullopt;
+    }
+    const Vec2 p{v[0].get<double>(), v[1].get<double>()};
+    if (!within.contains(p)) {
+      if (error.empty())
+        error = fmt::format("'{}' [{:.0f}, {:.0f}] is outside the map (north [{:.0f}, {:.0f}], east [{:.0f}, {:.0f}])", key,
+                            p.x(), p.y(), within.min.x(), within.max.x(), within.min.y(), within.max.y());
+      return std::nullopt;
+    }
+    return p;
+  }
+  // Fields other than these are refused: a misspelt one would otherwise be silently ignored.
+  bool only(std::initializer_list<const char*> keys) {
+    for (const auto& [k, v] : body.items()) {
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
+        if (error.empty()) error = fmt::format("'{}' is not a field of this request", k);
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+json fail(const std::string& why) { return {{"ok", false}, {"error", why}}; }
+
+json vec3_json(const Vec3& ned) { return json::array({ned.x(), ned.y(), -ned.z()}); }  // north, east, altitude up
+
+const char* mode_name(std::uint32_t custom_mode) {
+  switch (custom_mode) {
+    case 0: return "auto";
+    case 1: return "loiter";
+    case 2: return "return";
+    default: return "other";
+  }
+}
+
+}  // namespace
+
+Cockpit::Cockpit(const world::World& map, const world::LocalFrame& frame, const CockpitParams& params)
+    : map_(map), frame_(frame), p_(params), link_(params.link) {
+  link_.on_message = [this](const link::Message& m) { on_message(m); };
+}
+
+void Cockpit::emit(json event) {
+  if (on_event) on_event(event);
+}
+
+double Cockpit::home_alt_amsl_m() const {
+  const auto& home = link_.vehicle().home;
+  return home ? home->altitude * 1e-3 : frame_.origin().alt_m;
+}
+
+std::optional<Vec3> Cockpit::vehicle_ned() const {
+  const auto& pos = link_.vehicle().position;
+  if (!pos) return std::nullopt;
+  return frame_.to_ned(pos->lat * 1e-7, pos->lon * 1e-7, pos->alt * 1e-3);
+}
+
+void Cockpit::receive(const link::Frame& frame, double now_s) {
+  now_s_ = now_s;
+  link_.receive(frame, now_s);
+}
+
+void Cockpit::tick(double now_s) {
+  now_s_ = now_s;
+  link_.tick(now_s);
+  for (const link::CommandOutcome& o : link_.take_command_outcomes()) {
+    emit({{"type", "command"}, {"command", o.command},
+          {"result", o.result ? json(*o.result) : json(nullptr)},
+          {"accepted", o.result && *o.result == mav::kResultAccepted}});
+  }
+  const auto transfer = link_.transfer();
+  if (transfer != last_transfer_ && (transfer == link::GroundLink::Transfer::kDone || transfer == link::GroundLink::Transfer::kFailed)) {
+    json e{{"type", "mission"}, {"ok", transfer == link::GroundLink::Transfer::kDone}, {"error", link_.transfer_failure()}};
+    if (!link_.downloaded().empty()) {
+      json items = json::array();
+      for (const link::MissionItemInt& it : link_.downloaded()) {
+        const double alt_amsl = it.frame == mav::kFrameGlobalInt || it.frame == mav::kFrameGlobal ? it.z : home_alt_amsl_m() + it.z;
+        items.push_back(vec3_json(frame_.to_ned(it.x * 1e-7, it.y * 1e-7, alt_amsl)));
+      }
+      e["downloaded"] = items;
+    }
+    emit(e);
+  }
+  last_transfer_ = transfer;
+}
+
+void Cockpit::on_message(const link::Message& message) {
+  std::visit(
+      [&](const auto& m) {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, link::GlobalPositionInt>) {
+          if (const auto p = vehicle_ned()) {
+            track_.push_back(*p);
+            if (track_.size() > p_.max_track_points) track_.pop_front();
+          }
+        } else if constexpr (std::is_same_v<M, link::MavoidLaserPoint>) {
+          const Vec3 p(m.x, m.y, m.z);
+          points_.push_back(p);
+          if (points_.size() > p_.max_laser_points) points_.pop_front();
+          emit({{"type", "point"}, {"at", vec3_json(p)}, {"stored", m.stored}});
+        } else if constexpr (std::is_same_v<M, link::DistanceSensor>) {
+          const auto from = vehicle_ned();
+          const auto& att = link_.vehicle().attitude;
+          if (!from || !att) return;
+          // The quaternion turns the body x axis onto the beam; the attitude, the body into NED.
+          const Eigen::Quaterniond q(m.quaternion[0], m.quaternion[1], m.quaternion[2], m.quaternion[3]);
+          if (!(std::abs(q.norm() - 1.0) < 1e-3)) return;
+          const Eigen::Matrix3d body_to_ned = (Eigen::AngleAxisd(att->yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(att->pitch, Vec3::UnitY()) *
+                                               Eigen::AngleAxisd(att->roll, Vec3::UnitX()))
+                                                  .toRotationMatrix();
+          const Vec3 direction = body_to_ned * (q.normalized().toRotationMatrix() * Vec3::UnitX());
+          const bool hit = m.signal_quality != 1 && m.current_distance < m.max_distance;
+          const double range_m = (hit ? m.current_distance : m.max_distance) * 0.01;
+          emit({{"type", "beam"}, {"from", vec3_json(*from)}, {"to", vec3_json(*from + range_m * direction)}, {"hit", hit}});
+        } else if constexpr (std::is_same_v<M, link::MavoidDecision>) {
+          static constexpr const char* kKinds[] = {"avoid", "switch", "resume", "untrackable", "blocked", "replan", "escape"};
+          decision_ = {{"type", "decision"}, {"decision", m.decision}, {"kind", m.kind < 7 ? kKinds[m.kind] : "other"},
+                       {"at", json::array({m.x, m.y})}, {"course_rad", m.course}, {"desired_course_rad", m.desired_course},
+                       {"points_considered", m.points_considered}, {"sides_weighed", m.sides},
+                       {"chosen", m.chosen == link::kNoSideChosen ? json(nullptr) : json(m.chosen)},
+                       {"side_map_clear", m.side_map_clear != 0}, {"sides", json::array()}};
+          if (m.sides == 0) {
+            last_decision_ = decision_;
+            emit(decision_);
+          }
+        } else if constexpr (std::is_same_v<M, link::MavoidSide>) {
+          if (decision_.is_null() || decision_["decision"] != m.decision) return;
+          json& sides = decision_["sides"];
+          if (sides.size() >= p_.max_sides) return;
+          sides.push_back({{"apex", json::array({m.apex_x, m.apex_y})}, {"end", json::array({m.end_x, m.end_y})},
+                           {"track", json::array({m.track_x, m.track_y})}, {"cost_m", m.cost}, {"side", m.side},
+                           {"crossed", (m.flags & link::kSideCrossed) != 0}, {"trackable", (m.flags & link::kSideTrackable) != 0},
+                           {"chosen", (m.flags & link::kSideChosen) != 0}});
+          if (sides.size() == decision_["sides_weighed"].get<std::size_t>()) {
+            last_decision_ = decision_;
+            emit(decision_);
+          }
+        } else if constexpr (std::is_same_v<M, link::Statustext>) {
+          if (!link_.vehicle().texts.empty())
+            emit({{"type", "text"}, {"severity", m.severity}, {"id", m.id}, {"text", link_.vehicle().texts.back()}});
+        }
+      },
+      message);
+}
+
+json Cockpit::state(double now_s) const {
+  const link::VehicleView& v = link_.vehicle();
+  const auto age = link_.link_age_s(now_s);
+  json s{{"t", now_s},
+         {"link", {{"heard", v.id.has_value()}, {"lost", link_.link_lost(now_s)}, {"age_s", age ? json(*age) : json(nullptr)},
+                   {"frames_from_others", link_.frames_from_others()}}}};
+  if (!v.id) {
+    s["vehicle"] = nullptr;
+    return s;
+  }
+  json veh{{"system_id", v.id->system_id}, {"mavoid", v.mavoid.has_value()}, {"simulated", v.mavoid && v.mavoid->simulated != 0}};
+  if (v.heartbeat) {
+    veh["mode"] = mode_name(v.heartbeat->custom_mode);
+    veh["armed"] = (v.heartbeat->base_mode & mav::kModeFlagSafetyArmed) != 0;
+    veh["system_status"] = v.heartbeat->system_status;
+  }
+  if (const auto p = vehicle_ned()) {
+    veh["position"] = vec3_json(*p);
+    veh["lat_lon"] = json::array({v.position->lat * 1e-7, v.position->lon * 1e-7});
+    veh["altitude_amsl_m"] = v.position->alt * 1e-3;
+    veh["relative_altitude_m"] = v.position->relative_alt * 1e-3;
+    veh["velocity_ned_mps"] = json::array({v.position->vx * 0.01, v.position->vy * 0.01, v.position->vz * 0.01});
+  }
+  if (v.attitude) veh["attitude_rad"] = {{"roll", v.attitude->roll}, {"pitch", v.attitude->pitch}, {"yaw", v.attitude->yaw}};
+  if (v.hud)
+    veh["hud"] = {{"airspeed_mps", v.hud->airspeed}, {"groundspeed_mps", v.hud->groundspeed}, {"heading_deg", v.hud->heading},
+                  {"climb_mps", v.hud->climb}, {"throttle_pct", v.hud->throttle}};
+  if (v.mission_current)
+    veh["mission"] = {{"item", v.mission_current->seq},
+                      {"items", v.mission_current->total == 65535 ? json(nullptr) : json(v.mission_current->total)}};
+  if (v.home) veh["home"] = vec3_json(frame_.to_ned(v.home->latitude * 1e-7, v.home->longitude * 1e-7, v.home->altitude * 1e-3));
+  s["vehicle"] = veh;
+  return s;
+}
+
+json Cockpit::history() const {
+  json track = json::array(), points = json::array(), plan = json::array(), trajectory = json::array();
+  for (const Vec3& p : track_) track.push_back(vec3_json(p));
+  for (const Vec3& p : points_) points.push_back(vec3_json(p));
+  for (const Vec3& p : plan_) plan.push_back(vec3_json(p));
+  for (const Vec2& p : plan_trajectory_) trajectory.push_back(json::array({p.x(), p.y()}));
+  return {{"track", track}, {"points", points}, {"plan", plan}, {"trajectory", trajectory},
+          {"decision", last_decision_.is_null() ? json(nullptr) : last_decision_}};
+}
+
+json Cockpit::command(std::uint16_t cmd, const std::array<float, 7>& params, double now_s, const char* what) {
+  if (std::string why = link_.send_command(cmd, params, now_s); !why.empty()) return fail(std::string(what) + ": " + why);
+  return {{"ok", true}, {"sent", what}, {"command", cmd}};
+}
+
+json Cockpit::make_plan(const json& body) {
+  Fields f{body, {}};
+  if (!f.only({"op", "start", "goal", "altitude_m"})) return fail(f.error);
+  const geometry::Box2& area = map_.bounds().horizontal;
+  std::optional<Vec2> start = f.point("start", area, false);
+  const std::optional<Vec2> goal = f.point("goal", area, true);
+  const std::optional<double> altitude = f.number("altitude_m", map_.bounds().min_alt_m, map_.bounds().max_alt_m, false);
+  if (!f.error.empty()) return fail(f.error);
+  const auto here = vehicle_ned();
+  if (!start) {
+    if (!here) return fail("'start' is missing, and no vehicle position is known to start from");
+    start = here->head<2>();
+  }
+  const double alt_m = altitude ? *altitude : here ? -here->z() : p_.planner.flight.altitude_m;
+  planning::PlannerParams params = p_.planner;
+  if (here && !body.contains("start")) {
+    // From the aircraft: its course is the path's first heading.
+    const auto& pos = *link_.vehicle().position;
+    if (std::hypot(pos.vx, pos.vy) > 100.0) params.flight.start_heading_rad = std::atan2(pos.vy, pos.vx);
+  }
+  geometry::Rng rng(p_.planner_seed);
+  const planning::PlanResult r =
+      planning::plan_path(map_, Vec3(start->x(), start->y(), -alt_m), Vec3(goal->x(), goal->y(), -alt_m), params, rng);
+  json out{{"ok", r.found()}, {"status", planning::to_string(r.status)}, {"message", r.message}};
+  if (!r.found()) {
+    out["error"] = r.message.empty() ? planning::to_string(r.status) : r.message;
+    return out;
+  }
+  plan_ = r.waypoints;
+  plan_trajectory_.clear();
+  for (const planning::FlownPiece& piece : planning::flown_path(r.waypoints, r.flight.turn_radius_m, r.flight.kappa)) {
+    const int samples = piece.is_arc ? std::max(2, static_cast<int>(piece.length_m() / 5.0)) : 1;
+    for (int i = 0; i < samples; ++i) {
+      const double s = static_cast<double>(i) / samples;
+      plan_trajectory_.push_back(piece.is_arc ? piece.arc.at(s) : piece.segment.at(s));
+    }
+  }
+  if (!r.waypoints.empty()) plan_trajectory_.push_back(r.waypoints.back().head<2>());
+  json waypoints = json::array(), trajectory = json::array();
+  for (const Vec3& p : plan_) waypoints.push_back(vec3_json(p));
+  for (const Vec2& p : plan_trajectory_) trajectory.push_back(json::array({p.x(), p.y()}));
+  out["waypoints"] = waypoints;
+  out["trajectory"] = trajectory;
+  out["length_m"] = r.length_m;
+  out["iterations"] = r.iterations;
+  emit({{"type", "plan"}, {"waypoints", waypoints}, {"trajectory", trajectory}});
+  return out;
+}
+
+json Cockpit::request(const json& body, double now_s) {
+  now_s_ = now_s;
+  if (!body.is_object() || !body.contains("op") || !body.at("op").is_string())
+    return fail("a request is a JSON object with an 'op': plan, upload, download, start, pause, resume, loiter, auto, home or popup");
+  const std::string op = body.at("op").get<std::string>();
+  Fields f{body, {}};
+  if (op == "plan") return make_plan(body);
+  if (op == "popup") {
+    if (!f.only({"op", "at", "ahead_m", "size_m", "height_m"})) return fail(f.error);
+    const auto at = f.point("at", map_.bounds().horizontal, false);
+    const auto ahead = f.number("ahead_m", 20.0, 2000.0, false);
+    const double size = f.number("size_m", 1.0, 500.0, false).value_or(20.0);
+    const double height = f.number("height_m", 1.0, 2000.0, false).value_or(80.0);
+    if (!f.error.empty()) return fail(f.error);
+    if (at.has_value() == ahead.has_value()) return fail("give one of 'at' ([north, east]) and 'ahead_m' (metres ahead of the aircraft)");
+    Vec2 centre = at.value_or(Vec2::Zero());
+    if (ahead) {
+      const auto here = vehicle_ned();
+      const auto& pos = link_.vehicle().position;
+      if (!here || !pos) return fail("no vehicle position is known to put the pop-up ahead of");
+      const double course = std::hypot(pos->vx, pos->vy) > 100.0 ? std::atan2(pos->vy, pos->vx) : pos->hdg * 0.01 * M_PI / 180.0;
+      centre = here->head<2>() + *ahead * geometry::unit_from_heading(course);
+    }
+    json out = command(link::kMavCmdMavoidAddPopup,
+                       {static_cast<float>(centre.x()), static_cast<float>(centre.y()), static_cast<float>(size),
+                        static_cast<float>(size), static_cast<float>(height), 0, 0},
+                       now_s, "pop-up");
+    if (out["ok"]) out["at"] = json::array({centre.x(), centre.y()});
+    return out;
+  }
+  if (!f.only({"op"})) return fail(f.error);
+  if (op == "upload") {
+    if (plan_.size() < 2) return fail("no plan to upload: plan one first");
+    // Item 0 is the first waypoint after the start (the vehicle flies from where it is).
+    std::vector<link::MissionItemInt> items;
+    const double home_alt = home_alt_amsl_m();
+    for (std::size_t i = 1; i < plan_.size(); ++i) {
+      const world::Geodetic g = frame_.to_geodetic(plan_[i]);
+      link::MissionItemInt it;
+      it.x = static_cast<std::int32_t>(std::lround(g.lat_deg * 1e7));
+      it.y = static_cast<std::int32_t>(std::lround(g.lon_deg * 1e7));
+      it.z = static_cast<float>(g.alt_m - home_alt);
+      it.command = mav::kCmdNavWaypoint;
+      it.frame = mav::kFrameGlobalRelativeAltInt;
+      it.autocontinue = 1;
+      items.push_back(it);
+    }
+    if (std::string why = link_.upload_mission(items, now_s); !why.empty()) return fail("upload: " + why);
+    return {{"ok", true}, {"sent", "upload"}, {"items", items.size()}};
+  }
+  if (op == "download") {
+    if (std::string why = link_.download_mission(now_s); !why.empty()) return fail("download: " + why);
+    return {{"ok", true}, {"sent", "download"}};
+  }
+  if (op == "start") return command(mav::kCmdMissionStart, {0, 0, 0, 0, 0, 0, 0}, now_s, "start");
+  if (op == "pause") return command(mav::kCmdDoPauseContinue, {0, 0, 0, 0, 0, 0, 0}, now_s, "pause");
+  if (op == "resume") return command(mav::kCmdDoPauseContinue, {1, 0, 0, 0, 0, 0, 0}, now_s, "resume");
+  if (op == "loiter") return command(mav::kCmdDoSetMode, {1, 1, 0, 0, 0, 0, 0}, now_s, "loiter");
+  if (op == "auto") return command(mav::kCmdDoSetMode, {1, 0, 0, 0, 0, 0, 0}, now_s, "auto");
+  if (op == "home") return command(mav::kCmdNavReturnToLaunch, {0, 0, 0, 0, 0, 0, 0}, now_s, "home");
+  return fail("'op' " + op + " is none of plan, upload, download, start, pause, resume, loiter, auto, home, popup");
+}
+
+}  // namespace mavoid::ground

@@ -1,0 +1,197 @@
+// The cockpit's logic against the simulated vehicle in one process, frames through the codec
+// both ways: the page's state follows the vehicle; a plan made for the page is uploaded and
+// flown; the page's commands reach the vehicle; a pop-up dropped ahead of the aircraft is seen
+// (points, beams and a decision with its sides come to the page); bad requests are refused
+// naming the field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mavoid/ground/cockpit.hpp"
+#include "mavoid/link/vehicle_link.hpp"
+
+namespace mavoid::ground {
+namespace {
+
+using geometry::ned_from;
+using geometry::Vec2;
+using geometry::Vec3;
+using nlohmann::json;
+
+world::World open_field() {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-1000, -1000});
+  bounds.horizontal.extend(Vec2{3000, 3000});
+  return world::World(bounds, world::Terrain::flat(), {});
+}
+
+struct Station {
+  world::World field = open_field();
+  world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
+  sim::Simulation sim{field,
+                      [] {
+                        sim::Mission m;
+                        m.waypoints = {ned_from(0, 0, 40), ned_from(2500, 0, 40)};
+                        m.flight.turn_radius_m = 40.0;
+                        return m;
+                      }(),
+                      [] {
+                        sim::SimParams p;
+                        p.model = aircraft::ModelKind::kGuidance;
+                        p.seed = 4;
+                        p.laser_enabled = true;
+                        p.reactive.avoidance = {90.0, 35.0, 30.0};
+                        p.end_with_mission = false;
+                        p.max_time_s = 600.0;
+                        return p;
+                      }(),
+                      &field};
+  std::optional<link::VehicleLink> vehicle;
+  std::optional<Cockpit> cockpit;
+  std::vector<json> events;
+  double now_s = 0.0;
+
+  Station() {
+    EXPECT_EQ(sim.init(), "");
+    vehicle.emplace(sim, frame, link::VehicleLinkParams{});
+    CockpitParams params;
+    params.planner.flight.turn_radius_m = 40.0;
+    params.planner.flight.altitude_m = 40.0;
+    params.planner.max_iterations = 20000;
+    cockpit.emplace(field, frame, params);
+    cockpit->on_event = [this](const json& e) { events.push_back(e); };
+  }
+  void run(double seconds) {
+    const int steps = static_cast<int>(std::lround(seconds / 0.01));
+    for (int i = 0; i < steps && sim.step(); ++i) {
+      now_s += 0.01;
+      vehicle->tick(now_s);
+      cockpit->tick(now_s);
+      link::FrameParser a, b;
+      for (const auto& f : vehicle->outgoing()) a.feed_datagram(f.view(), [&](const link::Frame& fr) { cockpit->receive(fr, now_s); });
+      vehicle->outgoing().clear();
+      for (const auto& f : cockpit->outgoing()) b.feed_datagram(f.view(), [&](const link::Frame& fr) { vehicle->receive(fr, now_s); });
+      cockpit->outgoing().clear();
+    }
+  }
+  json ask(const json& body) { return cockpit->request(body, now_s); }
+  std::vector<json> of(const std::string& type) const {
+    std::vector<json> out;
+    for (const json& e : events)
+      if (e["type"] == type) out.push_back(e);
+    return out;
+  }
+};
+
+TEST(Cockpit, TheStateFollowsTheVehicleInTheLocalFrame) {
+  Station s;
+  json st = s.cockpit->state(0.0);
+  EXPECT_TRUE(st["vehicle"].is_null());
+  EXPECT_TRUE(st["link"]["lost"]);
+  s.run(5.0);
+  st = s.cockpit->state(s.now_s);
+  EXPECT_FALSE(st["link"]["lost"]);
+  ASSERT_FALSE(st["vehicle"].is_null());
+  EXPECT_EQ(st["vehicle"]["mode"], "auto");
+  EXPECT_TRUE(st["vehicle"]["mavoid"]);
+  const Vec3 truth = s.sim.autopilot().estimate().position_ned_m;
+  EXPECT_NEAR(st["vehicle"]["position"][0].get<double>(), truth.x(), 3.0);  // 10 Hz: a step or so behind
+  EXPECT_NEAR(st["vehicle"]["position"][2].get<double>(), -truth.z(), 0.5);
+  EXPECT_GE(s.cockpit->history()["track"].size(), 45u);
+  // The link seen lost when nothing comes.
+  EXPECT_TRUE(s.cockpit->state(s.now_s + 10.0)["link"]["lost"]);
+}
+
+TEST(Cockpit, APlanMadeForThePageIsUploadedAndFlown) {
+  Station s;
+  s.run(3.0);
+  const json plan = s.ask({{"op", "plan"}, {"goal", {1800, 1500}}});
+  ASSERT_TRUE(plan["ok"]) << plan.dump();
+  ASSERT_GE(plan["waypoints"].size(), 2u);
+  EXPECT_GE(plan["trajectory"].size(), plan["waypoints"].size());
+  EXPECT_EQ(s.of("plan").size(), 1u);
+  ASSERT_TRUE(s.ask({{"op", "upload"}})["ok"]);
+  s.run(3.0);
+  const auto missions = s.of("mission");
+  ASSERT_EQ(missions.size(), 1u);
+  EXPECT_TRUE(missions[0]["ok"]) << missions[0].dump();
+  EXPECT_EQ(s.sim.autopilot().loaded_mission().size(), plan["waypoints"].size());
+  s.run(150.0);
+  const Vec3 at = s.sim.autopilot().estimate().position_ned_m;
+  EXPECT_LT((at.head<2>() - Vec2(1800, 1500)).norm(), 200.0) << "it flew the plan to its goal and circles there";
+  // Downloaded, the mission is the plan's waypoints after the start.
+  ASSERT_TRUE(s.ask({{"op", "download"}})["ok"]);
+  s.run(3.0);
+  const json down = s.of("mission").back();
+  ASSERT_TRUE(down.contains("downloaded"));
+  EXPECT_EQ(down["downloaded"].size(), plan["waypoints"].size() - 1);
+  EXPECT_NEAR(down["downloaded"].back()[0].get<double>(), plan["waypoints"].back()[0].get<double>(), 0.5);
+}
+
+TEST(Cockpit, ThePagesCommandsReachTheVehicle) {
+  Station s;
+  s.run(20.0);
+  ASSERT_TRUE(s.ask({{"op", "loiter"}})["ok"]);
+  s.run(1.5);
+  EXPECT_EQ(s.sim.autopilot().status().mode, flight::FlightMode::kLoiter);
+  EXPECT_EQ(s.cockpit->state(s.now_s)["vehicle"]["mode"], "loiter");
+  ASSERT_TRUE(s.ask({{"op", "start"}})["ok"]);
+  s.run(1.0);
+  EXPECT_EQ(s.sim.autopilot().status().mode, flight::FlightMode::kAuto);
+  ASSERT_TRUE(s.ask({{"op", "pause"}})["ok"]);
+  s.run(1.0);
+  EXPECT_TRUE(s.sim.autopilot().status().paused);
+  ASSERT_TRUE(s.ask({{"op", "resume"}})["ok"]);
+  s.run(1.0);
+  ASSERT_TRUE(s.ask({{"op", "home"}})["ok"]);
+  s.run(1.0);
+  EXPECT_EQ(s.sim.autopilot().status().mode, flight::FlightMode::kReturn);
+  const auto outcomes = s.of("command");
+  ASSERT_EQ(outcomes.size(), 5u);
+  for (const json& o : outcomes) EXPECT_TRUE(o["accepted"]) << o.dump();
+}
+
+TEST(Cockpit, APopUpDroppedAheadIsSeenAndAvoidedOnThePage) {
+  Station s;
+  s.run(5.0);
+  const json r = s.ask({{"op", "popup"}, {"ahead_m", 250}, {"size_m", 20}, {"height_m", 90}});
+  ASSERT_TRUE(r["ok"]) << r.dump();
+  s.run(40.0);
+  EXPECT_FALSE(s.sim.result().summary.collided);
+  EXPECT_EQ(s.sim.result().summary.avoidances >= 1, true);
+  const auto decisions = s.of("decision");
+  ASSERT_FALSE(decisions.empty());
+  EXPECT_EQ(decisions.front()["kind"], "avoid");
+  EXPECT_EQ(decisions.front()["sides"].size(), decisions.front()["sides_weighed"].get<std::size_t>());
+  EXPECT_FALSE(s.of("point").empty());
+  EXPECT_FALSE(s.of("beam").empty());
+  // A beam that hit ends near the tower.
+  bool near_tower = false;
+  for (const json& b : s.of("beam"))
+    if (b["hit"] && (Vec2(b["to"][0], b["to"][1]) - Vec2(r["at"][0], r["at"][1])).norm() < 25.0) near_tower = true;
+  EXPECT_TRUE(near_tower);
+}
+
+TEST(Cockpit, BadRequestsAreRefusedNamingTheField) {
+  Station s;
+  s.run(2.0);
+  for (const auto& [body, expect] : std::vector<std::pair<json, std::string>>{
+           {json::array({1, 2}), "'op'"},
+           {{{"op", "fly"}}, "'op' fly"},
+           {{{"op", "plan"}}, "'goal' is missing"},
+           {{{"op", "plan"}, {"goal", {1e9, 0}}}, "outside the map"},
+           {{{"op", "plan"}, {"goal", "north"}}, "'goal' must be"},
+           {{{"op", "plan"}, {"goal", {100, 100}}, {"speed", 3}}, "'speed' is not a field"},
+           {{{"op", "popup"}, {"ahead_m", -5}}, "'ahead_m' must be a number in [20, 2000]"},
+           {{{"op", "popup"}, {"ahead_m", 100}, {"at", {10, 10}}}, "one of 'at'"},
+           {{{"op", "popup"}, {"ahead_m", 100}, {"height_m", std::nan("")}}, "'height_m'"},
+           {{{"op", "upload"}}, "no plan"},
+           {{{"op", "start"}, {"now", true}}, "'now' is not a field"}}) {
+    const json r = s.ask(body);
+    EXPECT_FALSE(r["ok"]) << body.dump();
+    EXPECT_NE(r["error"].get<std::string>().find(expect), std::string::npos) << body.dump() << " -> " << r.dump();
+  }
+}
+
+}  // namespace
+}  // namespace mavoid::ground
