@@ -10,10 +10,12 @@ packages=(
   libeigen3-dev
   libgdal-dev gdal-bin libgeographiclib-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libyaml-cpp-dev
+  libcpp-httplib-dev                  # the cockpit's HTTP server
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
 )
 
-# The test-data fetch script needs npm and python3; use the machine's own when it has them.
+# The test-data fetch, the cockpit page's three.js and the tests' node-mavlink need npm (and
+# node), the fetch python3; use the machine's own when it has them.
 command -v npm > /dev/null || packages+=(npm)
 command -v python3 > /dev/null || packages+=(python3)
 

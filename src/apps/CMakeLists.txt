@@ -1,8 +1,28 @@
 # The command-line edge: option parsing and file output over the layers below.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # Debian 12: libcpp-httplib-dev 0.11, the cockpit's server
+
 add_library(mavoid_apps cli.cpp cli_support.cpp plan_command.cpp fly_command.cpp udp_link.cpp campaign_command.cpp
-  popup_campaign_command.cpp)
+  popup_campaign_command.cpp cockpit_command.cpp)
 target_include_directories(mavoid_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mavoid_apps PUBLIC mavoid_ground mavoid_report mavoid_link_vehicle CLI11::CLI11 PRIVATE fmt::fmt)
+target_link_libraries(mavoid_apps PUBLIC mavoid_ground mavoid_report mavoid_link_vehicle CLI11::CLI11 PRIVATE fmt::fmt
+                      PkgConfig::HTTPLIB)
+
+# The cockpit's page, beside the program (build/share/mavoid/cockpit): our files, and three.js
+# from the npm package that scripts/install-web-deps.sh puts in cockpit/web/node_modules (the
+# page draws its 2-D map without it).
+set(MAVOID_COCKPIT_ASSETS ${CMAKE_BINARY_DIR}/share/mavoid/cockpit)
+set(MAVOID_COCKPIT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/web/app.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/web/style.css)
+set(MAVOID_THREE ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/web/node_modules/three/build/three.module.min.js)
+add_custom_command(OUTPUT ${MAVOID_COCKPIT_ASSETS}/index.html
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${MAVOID_COCKPIT_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -E copy ${MAVOID_COCKPIT_SOURCES} ${MAVOID_COCKPIT_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${MAVOID_THREE} -DDST=${MAVOID_COCKPIT_ASSETS}/three.module.min.js
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/copy_if_present.cmake
+  DEPENDS ${MAVOID_COCKPIT_SOURCES}
+  COMMENT "The cockpit's page")
+add_custom_target(mavoid_cockpit_assets ALL DEPENDS ${MAVOID_COCKPIT_ASSETS}/index.html)
 target_compile_options(mavoid_apps PRIVATE ${MAVOID_WARNINGS})
 
 add_executable(mavoid main.cpp)

@@ -17,6 +17,10 @@ std::unique_ptr<Cli> make_cli() {
       "sim", "the same flight live: the simulated aircraft as a MAVLink vehicle on UDP, for QGroundControl or mavoid's "
              "cockpit to watch and command (paper §II)");
   add_sim_options(*cli->sim_cmd, cli->sim);
+  cli->cockpit_cmd = app.add_subcommand(
+      "cockpit", "the Virtual Cockpit: a ground station in the browser on a MAVLink link to mavoid sim or an autopilot "
+                 "(paper §II)");
+  add_cockpit_options(*cli->cockpit_cmd, cli->cockpit);
   cli->campaign_cmd = app.add_subcommand(
       "campaign", "Theorem V.1 by experiment: collision rate against triangle_length / r_t, on every core (paper §V)");
   add_campaign_options(*cli->campaign_cmd, cli->campaign);

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "campaign_command.hpp"
+#include "cockpit_command.hpp"
 #include "popup_campaign_command.hpp"
 #include "fly_command.hpp"
 #include "plan_command.hpp"
@@ -18,12 +19,14 @@ struct Cli {
   PlanOptions plan;
   FlyOptions fly;
   SimOptions sim;
+  CockpitOptions cockpit;
   CampaignOptions campaign;
   CityCampaignOptions city_campaign;
   PopupCampaignOptions popup_campaign;
   CLI::App* plan_cmd = nullptr;
   CLI::App* fly_cmd = nullptr;
   CLI::App* sim_cmd = nullptr;
+  CLI::App* cockpit_cmd = nullptr;
   CLI::App* campaign_cmd = nullptr;
   CLI::App* city_campaign_cmd = nullptr;
   CLI::App* popup_campaign_cmd = nullptr;

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   if (*cli->plan_cmd) return mavoid::apps::run_plan(cli->plan);
   if (*cli->fly_cmd) return mavoid::apps::run_fly(cli->fly, *cli->fly_cmd);
   if (*cli->sim_cmd) return mavoid::apps::run_sim(cli->sim, *cli->sim_cmd);
+  if (*cli->cockpit_cmd) return mavoid::apps::run_cockpit(cli->cockpit, *cli->cockpit_cmd);
   if (*cli->campaign_cmd) return mavoid::apps::run_campaign(cli->campaign);
   if (*cli->city_campaign_cmd) return mavoid::apps::run_city_campaign(cli->city_campaign);
   if (*cli->popup_campaign_cmd) return mavoid::apps::run_popup_campaign(cli->popup_campaign);

@@ -97,6 +97,8 @@ const Frame* FrameParser::next() {
     frame_.payload_bytes = static_cast<std::uint8_t>(payload_bytes);
     frame_.payload.fill(0);
     std::memcpy(frame_.payload.data(), buffer_.data() + header_bytes, payload_bytes);
+    std::memcpy(frame_.bytes.data(), buffer_.data(), total);
+    frame_.size = static_cast<std::uint16_t>(total);
     ++counts_.frames;
     quiet_bytes_ = 0;  // a good frame: whatever began before it was a false start
     drop(total, false);

@@ -36,7 +36,11 @@ struct Frame {
   std::uint32_t message_id = 0;
   std::uint8_t payload_bytes = 0;
   std::array<std::uint8_t, kMaxPayloadBytes> payload{};
+  // The frame's bytes as they came, signature and all (what a .tlog records).
+  std::array<std::uint8_t, kMaxFrameBytes> bytes{};
+  std::uint16_t size = 0;
   [[nodiscard]] bool is_signed() const { return (incompat_flags & kIncompatSigned) != 0; }
+  [[nodiscard]] std::span<const std::uint8_t> view() const { return {bytes.data(), size}; }
 };
 
 // Bytes of one frame, with no heap.
