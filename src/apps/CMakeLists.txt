@@ -56,6 +56,11 @@ if(MAVOID_TESTS)
              COMMAND ${MAVOID_NODE} ${CMAKE_SOURCE_DIR}/src/link/node/ground_station.mjs $<TARGET_FILE:mavoid>
                      ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-sim-ground-station)
     set_tests_properties(cli.sim_ground_station PROPERTIES LABELS "cli;node" TIMEOUT 150)
+    # mavoid cockpit flying mavoid sim, through the cockpit's HTTP side as its page uses it.
+    add_test(NAME cli.cockpit_live
+             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_live.mjs $<TARGET_FILE:mavoid>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-live)
+    set_tests_properties(cli.cockpit_live PROPERTIES LABELS "cli;node" TIMEOUT 200)
   endif()
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
