@@ -11,6 +11,7 @@ packages=(
   libgdal-dev gdal-bin libgeographiclib-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libyaml-cpp-dev
   libcpp-httplib-dev                  # the cockpit's HTTP server
+  chromium                            # the cockpit page's browser test (headless)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
 )
 

@@ -61,6 +61,11 @@ if(MAVOID_TESTS)
              COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_live.mjs $<TARGET_FILE:mavoid>
                      ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-live)
     set_tests_properties(cli.cockpit_live PROPERTIES LABELS "cli;node" TIMEOUT 200)
+    # The page in headless Chromium (Debian's), driven by playwright-core (src/apps/cockpit/test).
+    add_test(NAME cli.cockpit_browser
+             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_browser.mjs $<TARGET_FILE:mavoid>
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-browser)
+    set_tests_properties(cli.cockpit_browser PROPERTIES LABELS "cli;node;browser" TIMEOUT 200)
   endif()
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})

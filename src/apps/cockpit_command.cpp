@@ -316,6 +316,7 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
     };
     std::size_t replayed = 0;
     double next_state_s = 0.0;
+    std::uint64_t last_positions = 0;
     for (std::uint64_t tick = 1; !g_stop; ++tick) {
       const double t = now_s();
       if (o.duration_s && t >= *o.duration_s) break;
@@ -343,9 +344,16 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
           if (tlog) tlog->write(wall_us(), f.view());
         }
         cockpit.outgoing().clear();
-        if (t >= next_state_s) {
-          next_state_s = t + 0.1;  // the page's 10 Hz
-          hub.publish(sse("state", cockpit.state(t).dump()));
+        // The state goes out as soon as a new position came (the vehicle's 10 Hz), so that the
+        // page lags the link by one tick, and at least once a second, so that the link's age
+        // shows when it is lost. sent_ms: the wall clock (ms since the epoch) as it left, for the
+        // page to measure its delay.
+        if (cockpit.positions_heard() != last_positions || t >= next_state_s) {
+          last_positions = cockpit.positions_heard();
+          next_state_s = t + 1.0;
+          json st = cockpit.state(t);
+          st["sent_ms"] = static_cast<double>(wall_us() / 1000);
+          hub.publish(sse("state", st.dump()));
         }
       }
       std::this_thread::sleep_until(t0 + tick * std::chrono::milliseconds(5));

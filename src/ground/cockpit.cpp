@@ -144,6 +144,7 @@ void Cockpit::on_message(const link::Message& message) {
       [&](const auto& m) {
         using M = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<M, link::GlobalPositionInt>) {
+          ++positions_heard_;
           if (const auto p = vehicle_ned()) {
             track_.push_back(*p);
             if (track_.size() > p_.max_track_points) track_.pop_front();

@@ -5,7 +5,7 @@
 // east, altitude up, metres.
 
 const state = { world: null, vehicle: null, link: null, track: [], points: [], plan: [], trajectory: [],
-                decision: null, beams: [], goal: null, start: null, events: 0, lastEventMs: 0 };
+                decision: null, beams: [], popups: [], goal: null, start: null, events: 0, lastEventMs: 0 };
 window.cockpit = state;  // for tests and the curious
 
 // --- the 2-D map ---------------------------------------------------------------------------
@@ -52,6 +52,13 @@ function draw2d() {
                s.chosen ? 3 : 1.5);
     }
   }
+  // Pop-ups dropped from this page: in no map, so drawn from what was asked.
+  ctx.setLineDash([4, 3]); ctx.strokeStyle = '#ad1457'; ctx.lineWidth = 1.5;
+  for (const p of state.popups) {
+    const [x, y] = px(p.at[0] + p.size_m / 2, p.at[1] - p.size_m / 2);
+    ctx.strokeRect(x, y, p.size_m * view.scale, p.size_m * view.scale);
+  }
+  ctx.setLineDash([]);
   for (const [p, colour] of [[state.goal, '#2e7d32'], [state.start, '#6a1b9a']]) {
     if (!p) continue;
     const [x, y] = px(p[0], p[1]);
@@ -164,8 +171,12 @@ function instruments() {
   if (v.mission) $('item').textContent = v.mission.items === null ? 'no mission' : `${v.mission.item} of ${v.mission.items}`;
 }
 function say(text, bad) { const a = $('answer'); a.textContent = text; a.className = bad ? 'bad' : ''; }
-function addText(text) {
-  const li = document.createElement('li'); li.textContent = text; $('texts').prepend(li);
+function addText(text, id) {
+  // A long text comes in chunks with one id: the entry grows instead of repeating.
+  const first = $('texts').firstChild;
+  if (id && first && first.dataset.id === String(id)) { first.textContent = text; return; }
+  const li = document.createElement('li'); li.textContent = text; if (id) li.dataset.id = String(id);
+  $('texts').prepend(li);
   while ($('texts').children.length > 100) $('texts').lastChild.remove();
 }
 
@@ -177,8 +188,10 @@ function listen() {
   const source = new EventSource('/api/events');
   const on = (type, f) => source.addEventListener(type, (ev) => { state.events++; state.lastEventMs = Date.now(); f(JSON.parse(ev.data)); });
   on('history', history);
+  state.delays_ms = [];
   on('state', (s) => {
     state.link = s.link; state.vehicle = s.vehicle; state.lastStateT = s.t;
+    if (s.sent_ms) { state.delays_ms.push(Date.now() - s.sent_ms); if (state.delays_ms.length > 1000) state.delays_ms.shift(); }
     if (s.vehicle && s.vehicle.position) {
       const last = state.track[state.track.length - 1];
       const p = s.vehicle.position;
@@ -188,11 +201,11 @@ function listen() {
     instruments();
   });
   on('point', (e) => { state.points.push(e.at); if (state.points.length > 2000) state.points.shift(); });
-  on('beam', (e) => { state.beams.push(e); if (state.beams.length > 30) state.beams.shift(); });
+  on('beam', (e) => { state.beams.push(e); if (state.beams.length > 12) state.beams.shift(); });
   on('decision', (d) => { state.decision = d; addText(`decision ${d.decision}: ${d.kind}, ${d.sides.length} sides weighed`); });
-  on('text', (t) => addText(t.text));
+  on('text', (t) => addText(t.text, t.id));
   on('plan', (p) => { state.plan = p.waypoints; state.trajectory = p.trajectory; });
-  on('mission', (m) => say(m.ok ? 'mission transfer done' : `mission transfer failed: ${m.error}`, !m.ok));
+  on('mission', (m) => { state.lastMission = m; say(m.ok ? 'mission transfer done' : `mission transfer failed: ${m.error}`, !m.ok); });
   on('command', (c) => say(`command ${c.command}: ${c.accepted ? 'accepted' : c.result === null ? 'no answer' : `refused (${c.result})`}`, !c.accepted));
 }
 
@@ -212,7 +225,10 @@ $('plan').onclick = async () => {
   if (r.ok) { state.plan = r.waypoints; state.trajectory = r.trajectory; say(`plan: ${r.waypoints.length} waypoints, ${r.length_m.toFixed(0)} m`); }
 };
 for (const op of ['upload', 'start', 'pause', 'resume', 'loiter', 'home']) $(op).onclick = () => send({ op });
-$('popup').onclick = () => send({ op: 'popup', ahead_m: 250, size_m: 20, height_m: 120 });
+$('popup').onclick = async () => {
+  const r = await send({ op: 'popup', ahead_m: 250, size_m: 20, height_m: 120 });
+  if (r.ok) state.popups.push({ at: r.at, size_m: 20 });
+};
 
 function frame() { draw2d(); draw3d(); requestAnimationFrame(frame); }
 

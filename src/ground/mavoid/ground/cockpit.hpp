@@ -61,6 +61,8 @@ class Cockpit {
   [[nodiscard]] nlohmann::json history() const;
 
   [[nodiscard]] const link::GroundLink& link() const { return link_; }
+  // GLOBAL_POSITION_INTs heard so far: a new one is what the page's state waits for.
+  [[nodiscard]] std::uint64_t positions_heard() const { return positions_heard_; }
   [[nodiscard]] const std::vector<geometry::Vec3>& planned_path() const { return plan_; }
 
  private:
@@ -83,6 +85,7 @@ class Cockpit {
   nlohmann::json last_decision_;
   link::GroundLink::Transfer last_transfer_ = link::GroundLink::Transfer::kIdle;
   double now_s_ = 0.0;
+  std::uint64_t positions_heard_ = 0;
 };
 
 }  // namespace mavoid::ground
