@@ -25,5 +25,5 @@ set(MAVOID_TEST_LIBS mavoid_ground mavoid_fixtures fmt::fmt)
 mavoid_test(ground_test world_sources_test.cpp mission_test.cpp)
 
 # cockpit_test: the cockpit's logic against the simulated vehicle, frames both ways.
-set(MAVOID_TEST_LIBS mavoid_ground mavoid_link_vehicle fmt::fmt)
+set(MAVOID_TEST_LIBS mavoid_ground mavoid_link_vehicle mavoid_fixtures fmt::fmt)
 mavoid_test(cockpit_test cockpit_test.cpp)

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "mavoid/fixtures/live_flight.hpp"
 #include "mavoid/ground/cockpit.hpp"
 #include "mavoid/link/vehicle_link.hpp"
 
@@ -18,34 +19,10 @@ using geometry::Vec2;
 using geometry::Vec3;
 using nlohmann::json;
 
-world::World open_field() {
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-1000, -1000});
-  bounds.horizontal.extend(Vec2{3000, 3000});
-  return world::World(bounds, world::Terrain::flat(), {});
-}
-
 struct Station {
-  world::World field = open_field();
+  world::World field = fixtures::open_field(-1000, 3000);
   world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
-  sim::Simulation sim{field,
-                      [] {
-                        sim::Mission m;
-                        m.waypoints = {ned_from(0, 0, 40), ned_from(2500, 0, 40)};
-                        m.flight.turn_radius_m = 40.0;
-                        return m;
-                      }(),
-                      [] {
-                        sim::SimParams p;
-                        p.model = aircraft::ModelKind::kGuidance;
-                        p.seed = 4;
-                        p.laser_enabled = true;
-                        p.reactive.avoidance = {90.0, 35.0, 30.0};
-                        p.end_with_mission = false;
-                        p.max_time_s = 600.0;
-                        return p;
-                      }(),
-                      &field};
+  sim::Simulation sim{field, fixtures::north_mission(2500), fixtures::live_params(4), &field};
   std::optional<link::VehicleLink> vehicle;
   std::optional<Cockpit> cockpit;
   std::vector<json> events;

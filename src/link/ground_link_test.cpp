@@ -7,6 +7,8 @@
 
 #include <random>
 
+#include "link_test_support.hpp"
+#include "mavoid/fixtures/live_flight.hpp"
 #include "mavoid/link/ground_link.hpp"
 #include "mavoid/link/mav_enums.hpp"
 #include "mavoid/link/vehicle_link.hpp"
@@ -18,34 +20,10 @@ using geometry::ned_from;
 using geometry::Vec2;
 using geometry::Vec3;
 
-world::World open_field() {
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-800, -800});
-  bounds.horizontal.extend(Vec2{2500, 2500});
-  return world::World(bounds, world::Terrain::flat(), {});
-}
-
-sim::SimParams live_params() {
-  sim::SimParams p;
-  p.model = aircraft::ModelKind::kGuidance;
-  p.seed = 9;
-  p.autopilot.airspeed_mps = 20.0;
-  p.laser_enabled = true;
-  p.end_with_mission = false;
-  p.max_time_s = 400.0;
-  return p;
-}
-
 struct Pair {
-  world::World field = open_field();
+  world::World field = fixtures::open_field(-800, 2500);
   world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
-  sim::Mission mission = [] {
-    sim::Mission m;
-    m.waypoints = {ned_from(0, 0, 40), ned_from(2000, 0, 40)};
-    m.flight.turn_radius_m = 40.0;
-    return m;
-  }();
-  sim::Simulation sim{field, mission, live_params()};
+  sim::Simulation sim{field, fixtures::north_mission(2000), fixtures::live_params(9)};
   std::optional<VehicleLink> vehicle;
   GroundLink ground;
   double now_s = 0.0;
@@ -105,22 +83,6 @@ TEST(GroundLink, FindsTheVehicleFollowsItAndSeesTheLinkLostAndBack) {
   p.vehicle_silent = false;
   p.run(1.5);
   EXPECT_FALSE(p.ground.link_lost(p.now_s));
-}
-
-std::vector<MissionItemInt> items_at(const world::LocalFrame& frame, const std::vector<Vec3>& ned) {
-  std::vector<MissionItemInt> items;
-  for (const Vec3& q : ned) {
-    const world::Geodetic g = frame.to_geodetic(q);
-    MissionItemInt it;
-    it.x = static_cast<std::int32_t>(std::lround(g.lat_deg * 1e7));
-    it.y = static_cast<std::int32_t>(std::lround(g.lon_deg * 1e7));
-    it.z = static_cast<float>(-q.z());
-    it.command = mav::kCmdNavWaypoint;
-    it.frame = mav::kFrameGlobalRelativeAltInt;
-    it.autocontinue = 1;
-    items.push_back(it);
-  }
-  return items;
 }
 
 TEST(GroundLink, AMissionGoesUpAndComesDownOverALossyLink) {

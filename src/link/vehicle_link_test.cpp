@@ -14,6 +14,8 @@
 
 #include <Eigen/Geometry>
 
+#include "link_test_support.hpp"
+#include "mavoid/fixtures/live_flight.hpp"
 #include "mavoid/link/mav_enums.hpp"
 #include "mavoid/link/vehicle_link.hpp"
 
@@ -26,37 +28,11 @@ using geometry::Vec3;
 
 constexpr Peer kGround{255, 190};
 
-world::World open_field() {
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-800, -800});
-  bounds.horizontal.extend(Vec2{2500, 2500});
-  return world::World(bounds, world::Terrain::flat(), {});
-}
-
-sim::SimParams live_params() {
-  sim::SimParams p;
-  p.model = aircraft::ModelKind::kGuidance;
-  p.seed = 5;
-  p.autopilot.airspeed_mps = 20.0;
-  p.laser_enabled = true;
-  p.reactive.avoidance = {90.0, 35.0, 30.0};
-  p.end_with_mission = false;
-  p.max_time_s = 400.0;
-  return p;
-}
-
-sim::Mission north_to(double north_m) {
-  sim::Mission m;
-  m.waypoints = {ned_from(0, 0, 40), ned_from(north_m, 0, 40)};
-  m.flight.turn_radius_m = 40.0;
-  return m;
-}
-
 // A ground station's view of the link: frames both ways through the codec, a wall clock.
 struct Bench {
-  world::World field = open_field();
+  world::World field = fixtures::open_field(-800, 2500);
   world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
-  sim::Simulation sim{field, north_to(2000), live_params()};
+  sim::Simulation sim{field, fixtures::north_mission(2000), fixtures::live_params(5)};
   std::optional<VehicleLink> link;
   double now_s = 0.0;
   std::uint8_t sequence = 0;
@@ -167,22 +143,6 @@ TEST(VehicleLink, StreamsTelemetryAtItsRatesWithTheEstimateInWgs84) {
   EXPECT_NEAR(pos->alt * 1e-3, 488.0 + e.altitude_m(), 0.01);
   EXPECT_NEAR(pos->vx * 0.01, e.velocity_ned_mps.x(), 0.01);
   EXPECT_GT(e.position_ned_m.x(), 100.0);  // it flew north
-}
-
-std::vector<MissionItemInt> items_at(const world::LocalFrame& frame, const std::vector<Vec3>& ned) {
-  std::vector<MissionItemInt> items;
-  for (const Vec3& p : ned) {
-    const world::Geodetic g = frame.to_geodetic(p);
-    MissionItemInt it;
-    it.x = static_cast<std::int32_t>(std::lround(g.lat_deg * 1e7));
-    it.y = static_cast<std::int32_t>(std::lround(g.lon_deg * 1e7));
-    it.z = static_cast<float>(-p.z());  // relative to home, which is at the origin's height
-    it.command = mav::kCmdNavWaypoint;
-    it.frame = mav::kFrameGlobalRelativeAltInt;
-    it.autocontinue = 1;
-    items.push_back(it);
-  }
-  return items;
 }
 
 // Runs one of the link's protocol ends as the ground station until it is done.

@@ -5,12 +5,10 @@
 // avoided by the aircraft (checked in the simulator's own events, not only on the page).
 // Usage: node cockpit_browser.mjs MAVOID SOURCE_DIR WORK_DIR
 import { createRequire } from 'node:module';
-import { spawn } from 'node:child_process';
-import dgram from 'node:dgram';
-import net from 'node:net';
 import { existsSync, readFileSync, rmSync, mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { checker, freePort, run, sleep } from './harness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, 'package.json'));
@@ -29,33 +27,14 @@ if (!browserPath) {
 }
 rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
-const failures = [];
-const check = (ok, what) => { if (!ok) { failures.push(what); console.error('FAIL', what); } };
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const { failures, check } = checker();
 
-async function freePort(kind) {
-  if (kind === 'udp') {
-    const s = dgram.createSocket('udp4');
-    await new Promise((r) => s.bind(0, '127.0.0.1', r));
-    const p = s.address().port; s.close(); return p;
-  }
-  const s = net.createServer();
-  await new Promise((r) => s.listen(0, '127.0.0.1', r));
-  const p = s.address().port; await new Promise((r) => s.close(r)); return p;
-}
-function run(args) {
-  const p = spawn(mavoid, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  let out = '';
-  p.stdout.on('data', (d) => { out += d; });
-  p.stderr.on('data', (d) => { out += d; });
-  return { p, exited: new Promise((resolve) => p.on('exit', (code) => resolve({ code, out }))) };
-}
 const udpPort = await freePort('udp'), httpPort = await freePort('tcp');
 const scenario = path.join(sourceDir, 'scenarios/fig10.yaml');
-const cockpit = run(['cockpit', '--scenario', scenario, '--mavlink', `udpin:127.0.0.1:${udpPort}`, '--http', `127.0.0.1:${httpPort}`,
+const cockpit = run(mavoid, ['cockpit', '--scenario', scenario, '--mavlink', `udpin:127.0.0.1:${udpPort}`, '--http', `127.0.0.1:${httpPort}`,
   '--tlog', path.join(work, 'link.tlog'), '--duration', '50', '--quiet']);
 await sleep(800);
-const sim = run(['sim', '--scenario', scenario, '--mavlink', `udpout:127.0.0.1:${udpPort}`, '--speed', '2', '--duration', '45',
+const sim = run(mavoid, ['sim', '--scenario', scenario, '--mavlink', `udpout:127.0.0.1:${udpPort}`, '--speed', '2', '--duration', '45',
   '--out', path.join(work, 'sim'), '--force', '--quiet']);
 const hardStop = setTimeout(() => { check(false, 'the test took more than 150 s'); cockpit.p.kill('SIGKILL'); sim.p.kill('SIGKILL'); }, 150000);
 

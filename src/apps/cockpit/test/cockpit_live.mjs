@@ -5,47 +5,25 @@
 // while it goes on working; 50 event streams at once, some cut mid-stream; the .tlog in place
 // at the end. Bounded: every wait has a timeout, both programs a --duration.
 // Usage: node cockpit_live.mjs MAVOID SOURCE_DIR WORK_DIR
-import { spawn } from 'node:child_process';
-import dgram from 'node:dgram';
-import net from 'node:net';
 import { existsSync, readFileSync, rmSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
+import { checker, freePort, run, sleep } from './harness.mjs';
 
 const [mavoid, sourceDir, work] = process.argv.slice(2);
 rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
-const failures = [];
-const check = (ok, what) => { if (!ok) { failures.push(what); console.error('FAIL', what); } };
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const { failures, check } = checker();
 
-async function freePort(kind) {
-  if (kind === 'udp') {
-    const s = dgram.createSocket('udp4');
-    await new Promise((r) => s.bind(0, '127.0.0.1', r));
-    const p = s.address().port; s.close(); return p;
-  }
-  const s = net.createServer();
-  await new Promise((r) => s.listen(0, '127.0.0.1', r));
-  const p = s.address().port; await new Promise((r) => s.close(r)); return p;
-}
 const udpPort = await freePort('udp'), httpPort = await freePort('tcp');
 const base = `http://127.0.0.1:${httpPort}`;
 const scenario = path.join(sourceDir, 'scenarios/fig10.yaml');
 const tlog = path.join(work, 'link.tlog');
 
-function run(args, name) {
-  const p = spawn(mavoid, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  let out = '';
-  p.stdout.on('data', (d) => { out += d; });
-  p.stderr.on('data', (d) => { out += d; });
-  const exited = new Promise((resolve) => p.on('exit', (code) => resolve({ code, out })));
-  return { p, exited, name };
-}
-const cockpit = run(['cockpit', '--scenario', scenario, '--mavlink', `udpin:127.0.0.1:${udpPort}`, '--http', `127.0.0.1:${httpPort}`,
-  '--tlog', tlog, '--duration', '45'], 'cockpit');
+const cockpit = run(mavoid, ['cockpit', '--scenario', scenario, '--mavlink', `udpin:127.0.0.1:${udpPort}`, '--http', `127.0.0.1:${httpPort}`,
+  '--tlog', tlog, '--duration', '45']);
 await sleep(800);
-const sim = run(['sim', '--scenario', scenario, '--mavlink', `udpout:127.0.0.1:${udpPort}`, '--speed', '2', '--duration', '40',
-  '--out', path.join(work, 'sim'), '--force'], 'sim');
+const sim = run(mavoid, ['sim', '--scenario', scenario, '--mavlink', `udpout:127.0.0.1:${udpPort}`, '--speed', '2', '--duration', '40',
+  '--out', path.join(work, 'sim'), '--force']);
 const hardStop = setTimeout(() => { check(false, 'the test took more than 150 s'); cockpit.p.kill('SIGKILL'); sim.p.kill('SIGKILL'); }, 150000);
 
 // A page's event stream: each event parsed and handed over.
