@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 minutes=${MAVOID_FUZZ_MINUTES:-5}
-targets=(world_json dem footprints scenario cli mavlink)
+targets=(world_json dem footprints scenario cli mavlink vehicle_link)
 scripts/install-deps.sh
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_FUZZ=ON \
   -DMAVOID_TESTS=OFF -DMAVOID_BENCH=OFF > /dev/null

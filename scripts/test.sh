@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Every test: the unit, property and real-data tests, the CLI tests and the MAVLink codec's check
-# against node-mavlink on a Release build; the unit tests again under AddressSanitizer +
-# UndefinedBehaviorSanitizer; each file parser's, the command line's and the MAVLink parser's
-# libFuzzer target for a short run (scripts/fuzz-long.sh runs them for minutes); and the quick
-# planner and simulation benchmarks, to show they still run.
+# Every test: the unit, property and real-data tests, the CLI tests, the MAVLink codec's check
+# against node-mavlink and the live tests of mavoid sim and mavoid cockpit (node-mavlink on both
+# ends, the page in headless Chromium) on a Release build; the unit tests again under
+# AddressSanitizer + UndefinedBehaviorSanitizer; each file parser's, the command line's, the
+# MAVLink parser's and the simulated vehicle's libFuzzer target for a short run
+# (scripts/fuzz-long.sh runs them for minutes); and the quick planner and simulation benchmarks,
+# to show they still run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -25,8 +27,8 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 echo "== libFuzzer targets (${MAVOID_FUZZ_SECONDS:-20} s each)"
 CC=clang CXX=clang++ quietly cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAVOID_FUZZ=ON \
   -DMAVOID_TESTS=OFF -DMAVOID_BENCH=OFF
-quietly cmake --build build-fuzz -j "$jobs" --target fuzz_world_json fuzz_dem fuzz_footprints fuzz_scenario fuzz_cli fuzz_mavlink
-for target in world_json dem footprints scenario cli mavlink; do
+quietly cmake --build build-fuzz -j "$jobs" --target fuzz_world_json fuzz_dem fuzz_footprints fuzz_scenario fuzz_cli fuzz_mavlink fuzz_vehicle_link
+for target in world_json dem footprints scenario cli mavlink vehicle_link; do
   work=$(mktemp -d)
   cp fuzz/corpus/"$target"/* "$work"/
   build-fuzz/bin/fuzz_"$target" -max_total_time="${MAVOID_FUZZ_SECONDS:-20}" -rss_limit_mb=4096 -timeout=10 \
