@@ -65,9 +65,10 @@ struct Fields {
   }
   // Fields other than these are refused: a misspelt one would otherwise be silently ignored.
   bool only(std::initializer_list<const char*> keys) {
-    for (const auto& [k, v] : body.items()) {
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
-        if (error.empty()) error = fmt::format("'{}' is not a field of this request", k);
+    for (const auto& item : body.items()) {
+      const std::string& key = item.key();
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return key == a; })) {
+        if (error.empty()) error = fmt::format("'{}' is not a field of this request", key);
         return false;
       }
     }
