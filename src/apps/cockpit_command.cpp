@@ -199,7 +199,11 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
     if (!lw.error.empty()) throw BadInput{lw.error};
     const world::World& w = *lw.world;
     const world::LocalFrame frame(w.origin() ? *w.origin() : ground::kDefaultOrigin);
-    const std::string world_text = io::world_to_json(w, lw.generator);
+    // The world the page draws, with the origin the cockpit converts positions about (the
+    // default one when the world has none), so that the page and a vehicle can place it.
+    json world_json = json::parse(io::world_to_json(w, lw.generator));
+    world_json["origin"] = {{"lat_deg", frame.origin().lat_deg}, {"lon_deg", frame.origin().lon_deg}, {"alt_m", frame.origin().alt_m}};
+    const std::string world_text = world_json.dump();
 
     std::optional<UdpLink> udp;
     if (endpoint) {

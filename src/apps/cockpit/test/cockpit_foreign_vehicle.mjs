@@ -57,12 +57,13 @@ socket.on('message', (buf) => {
     i += 12 + len;
   }
 });
-// Where it flies: north from Fig. 10's start at 40 m, reporting at 10 Hz.
-const origin = { lat: 40.246, lon: -111.649, alt: 1400 };  // placeholder until the world is read
+// Where it flies: north from Fig. 10's start at 40 m, reporting at 10 Hz, over the origin the
+// cockpit converts about (its world says which).
 let north = 40, mode = 0;
 const mission = { expected: 0, items: [] };
 const world = await (await fetch(`${base}/api/world`)).json();
-if (world.origin) Object.assign(origin, { lat: world.origin.lat_deg, lon: world.origin.lon_deg, alt: world.origin.alt_m });
+if (!world.origin) { console.error('cockpit_foreign_vehicle: the cockpit\'s world has no origin'); process.exit(1); }
+const origin = { lat: world.origin.lat_deg, lon: world.origin.lon_deg, alt: world.origin.alt_m };
 // A sphere's degrees: metres off the cockpit's ellipsoidal frame by 0.3 %, well inside the checks.
 const latOf = (n) => origin.lat + n / 111320, lonOf = (e) => origin.lon + e / (111320 * Math.cos(origin.lat * Math.PI / 180));
 const tick = setInterval(() => {
