@@ -203,6 +203,13 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
     // default one when the world has none), so that the page and a vehicle can place it.
     json world_json = json::parse(io::world_to_json(w, lw.generator));
     world_json["origin"] = {{"lat_deg", frame.origin().lat_deg}, {"lon_deg", frame.origin().lon_deg}, {"alt_m", frame.origin().alt_m}};
+    // The page draws the terrain from a sampled view; the raster's posts (millions for a real
+    // DEM) and its placement lattice would only make every page load slow.
+    if (json& terrain = world_json["terrain"]; terrain.is_object()) {
+      terrain.erase("heights_m");
+      if (terrain.contains("placement")) terrain["placement"].erase("nodes_uv");
+    }
+    world_json["terrain_view"] = ground::terrain_view(w);
     const std::string world_text = world_json.dump();
 
     std::optional<UdpLink> udp;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "mavoid/link/mav_enums.hpp"
+#include "mavoid/planning/constraints.hpp"
 #include "mavoid/planning/kappa.hpp"
 
 namespace mavoid::ground {
@@ -21,6 +22,29 @@ std::string validate(const CockpitParams& p) {
   if (std::string why = planning::validate(p.planner); !why.empty()) return why;
   if (p.max_track_points < 10 || p.max_laser_points < 10) return "cockpit: max_track_points and max_laser_points must be at least 10";
   return {};
+}
+
+json terrain_view(const world::World& map, std::size_t max_posts_per_side) {
+  const world::Terrain& terrain = map.terrain();
+  if (terrain.is_flat()) return {{"type", "none"}, {"height_m", terrain.flat_height_m()}};
+  max_posts_per_side = std::clamp<std::size_t>(max_posts_per_side, 2, 4097);
+  const geometry::Box2& area = map.bounds().horizontal;
+  const Vec2 size = area.max - area.min;
+  const world::HeightGrid& g = terrain.grid();
+  const double raster_step_m = std::min(std::abs(g.spacing_north_m), std::abs(g.spacing_east_m));
+  const double step_m = std::max(size.maxCoeff() / static_cast<double>(max_posts_per_side - 1), raster_step_m);
+  const auto posts = [&](double length_m) { return static_cast<std::size_t>(std::floor(length_m / step_m + 1e-9)) + 1; };
+  const std::size_t rows = posts(size.x()), cols = posts(size.y());
+  std::vector<double> heights;
+  heights.reserve(rows * cols);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < cols; ++c) {
+      const Vec2 at{area.min.x() + static_cast<double>(r) * step_m, area.min.y() + static_cast<double>(c) * step_m};
+      heights.push_back(std::round(terrain.height_at(at) * 100.0) / 100.0);  // centimetres are enough to draw
+    }
+  return {{"type", "grid"}, {"north_min_m", area.min.x()}, {"east_min_m", area.min.y()}, {"step_m", step_m}, {"rows", rows},
+          {"cols", cols}, {"heights_m", std::move(heights)}, {"min_m", terrain.min_height_in(area)},
+          {"max_m", terrain.max_height_in(area)}};
 }
 
 namespace {
@@ -176,6 +200,8 @@ void Cockpit::on_message(const link::Message& message) {
                        {"points_considered", m.points_considered}, {"sides_weighed", m.sides},
                        {"chosen", m.chosen == link::kNoSideChosen ? json(nullptr) : json(m.chosen)},
                        {"side_map_clear", m.side_map_clear != 0}, {"sides", json::array()}};
+          // The decision is two-dimensional; the page draws it at the altitude flown then.
+          if (const auto here = vehicle_ned()) decision_["alt_m"] = -here->z();
           if (m.sides == 0) {
             last_decision_ = decision_;
             emit(decision_);
@@ -252,11 +278,28 @@ json Cockpit::command(std::uint16_t cmd, const std::array<float, 7>& params, dou
 
 json Cockpit::make_plan(const json& body) {
   Fields f{body, {}};
-  if (!f.only({"op", "start", "goal", "altitude_m"})) return fail(f.error);
+  if (!f.only({"op", "start", "goal", "via", "altitude_m"})) return fail(f.error);
   const geometry::Box2& area = map_.bounds().horizontal;
   std::optional<Vec2> start = f.point("start", area, false);
   const std::optional<Vec2> goal = f.point("goal", area, true);
   const std::optional<double> altitude = f.number("altitude_m", map_.bounds().min_alt_m, map_.bounds().max_alt_m, false);
+  // Waypoints clicked on the page, flown through in order before the goal: each leg planned
+  // in turn, leaving each waypoint on the course the leg before arrived on.
+  std::vector<Vec2> via;
+  if (body.contains("via")) {
+    const json& v = body.at("via");
+    if (!v.is_array() || v.size() > kMaxVia) {
+      if (f.error.empty()) f.error = fmt::format("'via' must be a list of at most {} points [north, east]", kMaxVia);
+    } else {
+      for (std::size_t i = 0; i < v.size() && f.error.empty(); ++i) {
+        const std::string key = fmt::format("via[{}]", i);
+        const json one{{key, v[i]}};
+        Fields each{one, {}};
+        if (const auto p = each.point(key.c_str(), area, true)) via.push_back(*p);
+        f.error = each.error;
+      }
+    }
+  }
   if (!f.error.empty()) return fail(f.error);
   const auto here = vehicle_ned();
   if (!start) {
@@ -270,14 +313,40 @@ json Cockpit::make_plan(const json& body) {
     const auto& pos = *link_.vehicle().position;
     if (std::hypot(pos.vx, pos.vy) > 100.0) params.flight.start_heading_rad = std::atan2(pos.vy, pos.vx);
   }
+  std::vector<Vec2> stops = via;
+  stops.push_back(*goal);
   geometry::Rng rng(p_.planner_seed);
-  const planning::PlanResult r =
-      planning::plan_path(map_, Vec3(start->x(), start->y(), -alt_m), Vec3(goal->x(), goal->y(), -alt_m), params, rng);
-  json out{{"ok", r.found()}, {"status", planning::to_string(r.status)}, {"message", r.message}};
-  if (!r.found()) {
-    out["error"] = r.message.empty() ? planning::to_string(r.status) : r.message;
-    return out;
+  planning::PlanResult r;
+  Vec3 from(start->x(), start->y(), -alt_m);
+  for (std::size_t leg = 0; leg < stops.size(); ++leg) {
+    planning::PlanResult piece = planning::plan_path(map_, from, Vec3(stops[leg].x(), stops[leg].y(), -alt_m), params, rng);
+    if (!piece.found()) {
+      json out{{"ok", false}, {"status", planning::to_string(piece.status)}, {"message", piece.message}};
+      const std::string why = piece.message.empty() ? planning::to_string(piece.status) : piece.message;
+      out["error"] = stops.size() == 1 ? why
+                     : leg + 1 < stops.size() ? fmt::format("leg {} (to waypoint {} [{:.0f}, {:.0f}]): {}", leg + 1, leg + 1,
+                                                            stops[leg].x(), stops[leg].y(), why)
+                                              : fmt::format("leg {} (to the goal): {}", leg + 1, why);
+      return out;
+    }
+    if (leg == 0) {
+      r = std::move(piece);
+    } else {
+      r.waypoints.insert(r.waypoints.end(), piece.waypoints.begin() + 1, piece.waypoints.end());
+      r.length_m += piece.length_m;
+      r.iterations += piece.iterations;
+    }
+    const std::size_t n = r.waypoints.size();
+    from = r.waypoints.back();
+    const Vec2 arrival = (r.waypoints[n - 1] - r.waypoints[n - 2]).head<2>();
+    params.flight.start_heading_rad = std::atan2(arrival.y(), arrival.x());
   }
+  if (stops.size() > 1) {
+    // Each leg kept the rules on its own; the joins are checked as one path.
+    if (const auto v = planning::PathRules(map_, r.flight).check(r.waypoints))
+      return fail("the legs joined at the waypoints break a rule: " + v->message);
+  }
+  json out{{"ok", true}, {"status", planning::to_string(r.status)}, {"message", r.message}};
   plan_ = r.waypoints;
   plan_trajectory_.clear();
   for (const planning::FlownPiece& piece : planning::flown_path(r.waypoints, r.flight.turn_radius_m, r.flight.kappa)) {

@@ -7,9 +7,12 @@
 
 #include <cmath>
 
+#include "mavoid/fixtures/hand_made.hpp"
 #include "mavoid/fixtures/live_flight.hpp"
 #include "mavoid/ground/cockpit.hpp"
 #include "mavoid/link/vehicle_link.hpp"
+#include "mavoid/planning/constraints.hpp"
+#include "mavoid/world/city.hpp"
 
 namespace mavoid::ground {
 namespace {
@@ -149,6 +152,69 @@ TEST(Cockpit, APopUpDroppedAheadIsSeenAndAvoidedOnThePage) {
   EXPECT_TRUE(near_tower);
 }
 
+TEST(TerrainView, PostsLieOnTheSurfaceAndStayWithinTheBudget) {
+  const world::World w = fixtures::grid_world();
+  for (const std::size_t budget : {2u, 7u, 33u, 257u}) {
+    const json v = terrain_view(w, budget);
+    ASSERT_EQ(v["type"], "grid");
+    const std::size_t rows = v["rows"], cols = v["cols"];
+    const double step = v["step_m"];
+    EXPECT_LE(std::max(rows, cols), budget);
+    EXPECT_GE(step, 50.0) << "never finer than the raster's 50 m posts";
+    ASSERT_EQ(v["heights_m"].size(), rows * cols);
+    // The posts reach the bounds' far sides to within one step.
+    const geometry::Box2& area = w.bounds().horizontal;
+    EXPECT_GT(v["north_min_m"].get<double>() + static_cast<double>(rows - 1) * step, area.max.x() - step - 1e-9);
+    EXPECT_GT(v["east_min_m"].get<double>() + static_cast<double>(cols - 1) * step, area.max.y() - step - 1e-9);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < cols; ++c) {
+        const Vec2 at{v["north_min_m"].get<double>() + static_cast<double>(r) * step,
+                      v["east_min_m"].get<double>() + static_cast<double>(c) * step};
+        const double h = v["heights_m"][r * cols + c];
+        EXPECT_NEAR(h, w.terrain().height_at(at), 0.006);
+        EXPECT_GE(h, v["min_m"].get<double>() - 0.006);
+        EXPECT_LE(h, v["max_m"].get<double>() + 0.006);
+      }
+  }
+  EXPECT_EQ(terrain_view(fixtures::open_field(-100, 100))["type"], "none");
+}
+
+// A plan through waypoints clicked on the page: each one is on the path, in order, the path
+// keeps the planner's rules through the joins, and it goes round the blocks between them.
+TEST(Cockpit, APlanGoesThroughThePagesWaypointsInOrder) {
+  world::CityParams cp;
+  cp.blocks_per_side = 5;
+  const world::World city = world::generate_city(cp);
+  const world::LocalFrame frame{world::GeoOrigin{47.397742, 8.545594, 488.0}};
+  CockpitParams params;
+  params.planner.flight.turn_radius_m = 30.0;
+  params.planner.flight.altitude_m = 30.0;
+  params.planner.max_iterations = 20000;
+  const double pitch = world::city_pitch_m(cp);
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    params.planner_seed = seed;
+    Cockpit cockpit(city, frame, params);
+    const std::vector<Vec2> via{{5 * pitch, 0}, {5 * pitch, 5 * pitch}, {0, 5 * pitch}};
+    json ask{{"op", "plan"}, {"start", {0, 0}}, {"goal", {2.5 * pitch, 2.5 * pitch}}, {"altitude_m", 30}, {"via", json::array()}};
+    for (const Vec2& p : via) ask["via"].push_back({p.x(), p.y()});
+    // The goal is a street crossing in the middle: (2.5 pitch) is a block centre, so move it.
+    ask["goal"] = {2 * pitch, 3 * pitch};
+    const json r = cockpit.request(ask, 0.0);
+    ASSERT_TRUE(r["ok"]) << "seed " << seed << ": " << r.dump();
+    std::vector<Vec3> path;
+    for (const json& p : r["waypoints"]) path.push_back(geometry::ned_from(p[0], p[1], p[2]));
+    std::size_t next = 0;
+    for (const Vec3& p : path)
+      if (next < via.size() && (p.head<2>() - via[next]).norm() < 1e-6) ++next;
+    EXPECT_EQ(next, via.size()) << "seed " << seed << ": every waypoint, in order";
+    EXPECT_NEAR(path.back().x(), 2 * pitch, 1e-6);
+    planning::FlightConstraints flight = params.planner.flight;
+    flight.altitude_m = 30.0;
+    EXPECT_FALSE(planning::PathRules(city, flight).check(path).has_value()) << "seed " << seed;
+    EXPECT_EQ(cockpit.planned_path().size(), path.size());
+  }
+}
+
 TEST(Cockpit, BadRequestsAreRefusedNamingTheField) {
   Station s;
   s.run(2.0);
@@ -159,6 +225,10 @@ TEST(Cockpit, BadRequestsAreRefusedNamingTheField) {
            {{{"op", "plan"}, {"goal", {1e9, 0}}}, "outside the map"},
            {{{"op", "plan"}, {"goal", "north"}}, "'goal' must be"},
            {{{"op", "plan"}, {"goal", {100, 100}}, {"speed", 3}}, "'speed' is not a field"},
+           {{{"op", "plan"}, {"goal", {100, 100}}, {"via", 3}}, "'via' must be a list of at most 50"},
+           {{{"op", "plan"}, {"goal", {100, 100}}, {"via", {{10, 10}, {1e9, 0}}}}, "'via[1]' [1000000000, 0] is outside the map"},
+           {{{"op", "plan"}, {"goal", {100, 100}}, {"via", {{10, 10}, "x"}}}, "'via[1]' must be [north, east]"},
+           {{{"op", "plan"}, {"goal", {100, 100}}, {"via", json(std::vector<std::vector<int>>(51, {10, 10}))}}, "at most 50"},
            {{{"op", "popup"}, {"ahead_m", -5}}, "'ahead_m' must be a number in [20, 2000]"},
            {{{"op", "popup"}, {"ahead_m", 100}, {"at", {10, 10}}}, "one of 'at'"},
            {{{"op", "popup"}, {"ahead_m", 100}, {"height_m", std::nan("")}}, "'height_m'"},

@@ -5,7 +5,7 @@
 // east, altitude up, metres.
 
 const state = { world: null, vehicle: null, link: null, track: [], points: [], plan: [], trajectory: [],
-                decision: null, beams: [], popups: [], goal: null, start: null, events: 0, lastEventMs: 0 };
+                decision: null, beams: [], popups: [], goal: null, start: null, via: [], events: 0, lastEventMs: 0 };
 window.cockpit = state;  // for tests and the curious
 
 // --- the 2-D map ---------------------------------------------------------------------------
@@ -30,9 +30,49 @@ function polyline(points, style, width = 1.5) {
   ctx.stroke();
 }
 
+// The terrain's colour at a height: green lowlands to brown heights over the world's range.
+function tint(h, view) {
+  const f = view.max_m > view.min_m ? (h - view.min_m) / (view.max_m - view.min_m) : 0;
+  return [110 + 90 * f, 150 + 20 * f - 40 * f * f, 100 + 30 * f];
+}
+// Shading of a post from the sun in the north-west at 45 degrees (the cartographers' usual one).
+function shade(view, r, c) {
+  const H = (rr, cc) => view.heights_m[Math.min(view.rows - 1, Math.max(0, rr)) * view.cols + Math.min(view.cols - 1, Math.max(0, cc))];
+  const dn = (H(r + 1, c) - H(r - 1, c)) / (2 * view.step_m), de = (H(r, c + 1) - H(r, c - 1)) / (2 * view.step_m);
+  const normal = [-dn, -de, 1], len = Math.hypot(...normal);
+  const sun = [Math.SQRT1_2 * Math.SQRT1_2, -Math.SQRT1_2 * Math.SQRT1_2, Math.SQRT1_2];  // north-west, 45 deg up
+  return Math.max(0, (normal[0] * sun[0] + normal[1] * sun[1] + normal[2] * sun[2]) / len);
+}
+// The terrain drawn once into an image of one pixel per post, scaled onto the map after.
+let terrainImage = null;
+function makeTerrainImage() {
+  const view = state.world.terrain_view;
+  if (!view || view.type !== 'grid') return;
+  const img = document.createElement('canvas');
+  img.width = view.cols; img.height = view.rows;
+  const g = img.getContext('2d'), data = g.createImageData(view.cols, view.rows);
+  for (let r = 0; r < view.rows; ++r)
+    for (let c = 0; c < view.cols; ++c) {
+      const [red, green, blue] = tint(view.heights_m[r * view.cols + c], view);
+      const light = 0.55 + 0.6 * shade(view, r, c);
+      const i = ((view.rows - 1 - r) * view.cols + c) * 4;  // image rows run south from the north edge
+      data.data[i] = Math.min(255, red * light); data.data[i + 1] = Math.min(255, green * light);
+      data.data[i + 2] = Math.min(255, blue * light); data.data[i + 3] = 255;
+    }
+  g.putImageData(data, 0, 0);
+  terrainImage = img;
+}
+
 function draw2d() {
   ctx.fillStyle = '#fbfbf8'; ctx.fillRect(0, 0, canvas.width, canvas.height);
   if (!state.world) return;
+  const tv = state.world.terrain_view;
+  if (terrainImage) {
+    // Each pixel of the image is centred on its post.
+    const [x0, y0] = px(tv.north_min_m + (tv.rows - 0.5) * tv.step_m, tv.east_min_m - 0.5 * tv.step_m);
+    ctx.imageSmoothingEnabled = true;
+    ctx.drawImage(terrainImage, x0, y0, tv.cols * tv.step_m * view.scale, tv.rows * tv.step_m * view.scale);
+  }
   for (const b of state.world.buildings) {
     const top = b.top_alt_m;
     ctx.fillStyle = `hsl(30, 8%, ${Math.max(35, 80 - top / 4)}%)`;
@@ -59,6 +99,12 @@ function draw2d() {
     ctx.strokeRect(x, y, p.size_m * view.scale, p.size_m * view.scale);
   }
   ctx.setLineDash([]);
+  state.via.forEach((p, i) => {
+    const [x, y] = px(p[0], p[1]);
+    ctx.fillStyle = '#6a1b9a'; ctx.beginPath(); ctx.arc(x, y, 8, 0, 2 * Math.PI); ctx.fill();
+    ctx.fillStyle = '#fff'; ctx.font = '11px system-ui'; ctx.textAlign = 'center'; ctx.fillText(String(i + 1), x, y + 4);
+  });
+  ctx.textAlign = 'start';
   for (const [p, colour] of [[state.goal, '#2e7d32'], [state.start, '#6a1b9a']]) {
     if (!p) continue;
     const [x, y] = px(p[0], p[1]);
@@ -78,7 +124,12 @@ function draw2d() {
 canvas.addEventListener('click', (ev) => {
   const r = canvas.getBoundingClientRect();
   const p = ne(ev.clientX - r.left, ev.clientY - r.top);
-  if (ev.shiftKey) state.start = p; else state.goal = p;
+  const mode = ev.shiftKey ? 'start' : $('clickmode').value;
+  if (mode === 'start') state.start = p;
+  else if (mode === 'waypoint') {
+    if (state.via.length >= 50) { say('at most 50 waypoints before the goal', true); return; }
+    state.via.push(p);
+  } else state.goal = p;
   draw2d();
 });
 
@@ -99,11 +150,36 @@ async function init3d() {
     // three.js is y up: x east, y altitude, z south.
     const at = (n, e, alt) => new THREE.Vector3(e, alt, -n);
     const b = state.world.bounds;
-    const ground = new THREE.Mesh(new THREE.PlaneGeometry(b.east_max_m - b.east_min_m, b.north_max_m - b.north_min_m),
-                                  new THREE.MeshLambertMaterial({ color: 0xb9c8a8 }));
-    ground.rotation.x = -Math.PI / 2;
-    ground.position.copy(at((b.north_min_m + b.north_max_m) / 2, (b.east_min_m + b.east_max_m) / 2, 0));
-    scene.add(ground);
+    const tv = state.world.terrain_view;
+    if (tv && tv.type === 'grid') {
+      // The terrain's posts as a mesh, tinted by height as in the 2-D view.
+      const positions = new Float32Array(tv.rows * tv.cols * 3), colours = new Float32Array(tv.rows * tv.cols * 3);
+      for (let r = 0; r < tv.rows; ++r)
+        for (let c = 0; c < tv.cols; ++c) {
+          const k = r * tv.cols + c, h = tv.heights_m[k];
+          const p = at(tv.north_min_m + r * tv.step_m, tv.east_min_m + c * tv.step_m, h);
+          positions.set([p.x, p.y, p.z], 3 * k);
+          colours.set(tint(h, tv).map((v) => v / 255), 3 * k);
+        }
+      const index = [];
+      for (let r = 0; r + 1 < tv.rows; ++r)
+        for (let c = 0; c + 1 < tv.cols; ++c) {
+          const k = r * tv.cols + c;
+          index.push(k, k + 1, k + tv.cols, k + 1, k + tv.cols + 1, k + tv.cols);
+        }
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+      geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+      geometry.setIndex(index);
+      geometry.computeVertexNormals();
+      scene.add(new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide })));
+    } else {
+      const ground = new THREE.Mesh(new THREE.PlaneGeometry(b.east_max_m - b.east_min_m, b.north_max_m - b.north_min_m),
+                                    new THREE.MeshLambertMaterial({ color: 0xb9c8a8 }));
+      ground.rotation.x = -Math.PI / 2;
+      ground.position.copy(at((b.north_min_m + b.north_max_m) / 2, (b.east_min_m + b.east_max_m) / 2, tv ? tv.height_m || 0 : 0));
+      scene.add(ground);
+    }
     const material = new THREE.MeshLambertMaterial({ color: 0x9e9a93 });
     for (const bd of state.world.buildings) {
       const shape = new THREE.Shape(bd.footprint.map((p) => new THREE.Vector2(p[1], p[0])));
@@ -116,9 +192,15 @@ async function init3d() {
     aircraft.geometry.rotateX(-Math.PI / 2);  // nose along -z: north
     scene.add(aircraft);
     const lineOf = (colour) => { const l = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: colour })); scene.add(l); return l; };
+    const segmentsOf = () => {
+      const l = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ vertexColors: true }));
+      scene.add(l); return l;
+    };
     three = { THREE, renderer, scene, camera, aircraft, at, track: lineOf(0xd84315), plan: lineOf(0x1565c0),
-              points: new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color: 0xad1457, size: 4 })) };
+              points: new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ color: 0xad1457, size: 4 })),
+              beams: segmentsOf(), sides: segmentsOf(), popups: new THREE.Group(), popupsDrawn: 0 };
     scene.add(three.points);
+    scene.add(three.popups);
     camera.position.copy(at(b.north_min_m - 300, (b.east_min_m + b.east_max_m) / 2, 600));
     camera.lookAt(at((b.north_min_m + b.north_max_m) / 2, (b.east_min_m + b.east_max_m) / 2, 0));
     document.body.dataset.webgl = 'ok';
@@ -144,6 +226,28 @@ function draw3d() {
   set(three.track, state.track);
   set(three.plan, state.trajectory, state.plan.length ? state.plan[0][2] : 0);
   set(three.points, state.points);
+  // Lines with a colour per vertex: the last beams, and the sides weighed at the last decision.
+  const segments = (obj, list) => {
+    const pos = [], col = [];
+    for (const [a, b, colour] of list) {
+      const c = new three.THREE.Color(colour);
+      for (const p of [a, b]) { const v = at(p[0], p[1], p[2]); pos.push(v.x, v.y, v.z); col.push(c.r, c.g, c.b); }
+    }
+    obj.geometry.setAttribute('position', new three.THREE.Float32BufferAttribute(pos, 3));
+    obj.geometry.setAttribute('color', new three.THREE.Float32BufferAttribute(col, 3));
+  };
+  segments(three.beams, state.beams.map((bm) => [bm.from, bm.to, bm.hit ? 0xd81b60 : 0x999999]));
+  const d = state.decision, alt = d && d.alt_m !== undefined ? d.alt_m : (v && v.position ? v.position[2] : 0);
+  segments(three.sides, d ? d.sides.map((sd) => [[sd.apex[0], sd.apex[1], alt], [sd.end[0], sd.end[1], alt],
+    sd.chosen ? 0x2e7d32 : sd.crossed ? 0x777777 : sd.trackable ? 0xf9a825 : 0x9e9e9e]) : []);
+  // Pop-ups dropped from this page, as orange wire boxes from the ground to their tops.
+  for (; three.popupsDrawn < state.popups.length; ++three.popupsDrawn) {
+    const pp = state.popups[three.popupsDrawn], ground = groundAt(pp.at[0], pp.at[1]);
+    const box = new three.THREE.LineSegments(new three.THREE.EdgesGeometry(new three.THREE.BoxGeometry(pp.size_m, pp.height_m, pp.size_m)),
+                                             new three.THREE.LineBasicMaterial({ color: 0xad1457 }));
+    box.position.copy(at(pp.at[0], pp.at[1], ground + pp.height_m / 2));
+    three.popups.add(box);
+  }
   renderer.render(scene, camera);
 }
 
@@ -221,20 +325,32 @@ $('plan').onclick = async () => {
   if (!state.goal) { say('click the map to set a goal first', true); return; }
   const body = { op: 'plan', goal: state.goal };
   if (state.start) body.start = state.start;
+  if (state.via.length) body.via = state.via;
   const r = await send(body);
   if (r.ok) { state.plan = r.waypoints; state.trajectory = r.trajectory; say(`plan: ${r.waypoints.length} waypoints, ${r.length_m.toFixed(0)} m`); }
 };
 for (const op of ['upload', 'start', 'pause', 'resume', 'loiter', 'home']) $(op).onclick = () => send({ op });
 $('popup').onclick = async () => {
   const r = await send({ op: 'popup', ahead_m: 250, size_m: 20, height_m: 120 });
-  if (r.ok) state.popups.push({ at: r.at, size_m: 20 });
+  if (r.ok) state.popups.push({ at: r.at, size_m: 20, height_m: 120 });
 };
+$('clear').onclick = () => { state.via = []; state.start = null; say('waypoints and start cleared'); };
+
+// The terrain's height under a point, from the view's nearest post (for drawing only).
+function groundAt(n, e) {
+  const tv = state.world.terrain_view;
+  if (!tv || tv.type !== 'grid') return tv && tv.height_m ? tv.height_m : 0;
+  const r = Math.min(tv.rows - 1, Math.max(0, Math.round((n - tv.north_min_m) / tv.step_m)));
+  const c = Math.min(tv.cols - 1, Math.max(0, Math.round((e - tv.east_min_m) / tv.step_m)));
+  return tv.heights_m[r * tv.cols + c];
+}
 
 function frame() { draw2d(); draw3d(); requestAnimationFrame(frame); }
 
 (async () => {
   state.world = await (await fetch('/api/world')).json();
   fitView();
+  makeTerrainImage();
   await init3d();
   listen();
   requestAnimationFrame(frame);
