@@ -11,7 +11,8 @@ shift || true
 [ -x build/bin/mavoid ] || scripts/build.sh
 build/bin/mavoid cockpit --scenario "$scenario" --mavlink udpin:127.0.0.1:14550 --http 127.0.0.1:8080 &
 cockpit=$!
-trap 'kill -INT $cockpit $sim 2>/dev/null; wait' INT TERM EXIT
+# TERM, not INT: a script's background jobs ignore SIGINT. Each stops cleanly on the first one.
+trap 'kill -TERM $cockpit $sim 2>/dev/null; wait' INT TERM EXIT
 sleep 1
 build/bin/mavoid sim --scenario "$scenario" --anytime --max-iterations 20000 --time-limit 10 \
   --mavlink udpout:127.0.0.1:14550 --out out/live "$@" &

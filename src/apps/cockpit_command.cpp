@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <csignal>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +23,7 @@
 #include "mavoid/ground/cockpit.hpp"
 #include "mavoid/io/scenario.hpp"
 #include "mavoid/io/tlog.hpp"
+#include "mavoid/io/output_folder.hpp"
 #include "mavoid/io/world_json.hpp"
 
 namespace mavoid::apps {
@@ -34,7 +34,6 @@ using nlohmann::json;
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop = true; }
 
 // Events for the pages: a ring of the latest, each numbered; every page's stream keeps its own
 // place in it. A page that falls more than the ring behind is told to start again from the
@@ -309,11 +308,8 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
       throw BadInput{fmt::format("--http {}: cannot listen there (in use, or not an address of this machine)", o.http)};
     std::thread http_thread([&] { server.listen_after_bind(); });
 
-    struct sigaction stop {};
-    stop.sa_handler = on_stop_signal;
-    sigemptyset(&stop.sa_mask);
-    ::sigaction(SIGINT, &stop, nullptr);
-    ::sigaction(SIGTERM, &stop, nullptr);
+    // Ctrl-C ends the loop below, so that the .tlog is closed under its own name.
+    io::stop_on_first_interrupt(&g_stop);
     if (!o.quiet)
       std::cerr << fmt::format("mavoid cockpit: open http://{}:{}/ ; {}; Ctrl-C stops it\n", http.host, http.port,
                                replay ? fmt::format("replaying {} ({} frames)", o.replay, replay->records.size())

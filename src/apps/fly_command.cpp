@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "mavoid/ground/mission.hpp"
 #include "mavoid/ground/world_sources.hpp"
 #include "mavoid/io/flight_records.hpp"
+#include "mavoid/io/output_folder.hpp"
 #include "mavoid/world/geodetic.hpp"
 #include "mavoid/io/path_export.hpp"
 #include "mavoid/io/scenario.hpp"
@@ -266,7 +268,8 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   if (!quiet)
-    std::cerr << fmt::format("mavoid sim: vehicle {} on {}, {} x real time{}; Ctrl-C stops it and writes nothing\n",
+    std::cerr << fmt::format("mavoid sim: vehicle {} on {}, {} x real time{}; Ctrl-C ends the flight and writes it "
+                             "(twice: writes nothing)\n",
                              live.system_id, live.mavlink, live.speed,
                              live.duration_s ? fmt::format(", for {:.0f} s", *live.duration_s) : std::string());
   constexpr double kLingerS = 5.0;         // on the link after the flight's end
@@ -275,9 +278,13 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
   std::optional<double> ended_s;
   std::vector<std::uint8_t> datagram;
   datagram.reserve(kDatagramBytes + link::kMaxFrameBytes);
+  // The first Ctrl-C ends the flight here and its record is written as for --duration.
+  std::atomic<bool> interrupted{false};
+  io::stop_on_first_interrupt(&interrupted);
   for (std::uint64_t tick = 1;; ++tick) {
     const double now_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (live.duration_s && now_s >= *live.duration_s) break;
+    if (interrupted) break;
     udp->receive([&](std::span<const std::uint8_t> d) {
       parser.feed_datagram(d, [&](const link::Frame& f) { vehicle.receive(f, now_s); });
     });
@@ -304,7 +311,8 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
     vehicle.outgoing().clear();
     std::this_thread::sleep_until(t0 + tick * kTick);
   }
-  simulation.stop(live.duration_s ? "duration" : "stopped");
+  io::stop_on_first_interrupt(nullptr);
+  simulation.stop(interrupted ? "interrupted" : live.duration_s ? "duration" : "stopped");
   if (!quiet) {
     const link::VehicleLinkCounts& c = vehicle.counts();
     std::cerr << fmt::format("mavoid sim: link: {} frames in ({} bad checksums, {} unknown), {} out ({} dropped); "

@@ -405,6 +405,18 @@ bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* 
   return true;
 }
 
+namespace {
+std::atomic<std::atomic<bool>*>& stop_request() {
+  static std::atomic<std::atomic<bool>*> flag{nullptr};
+  return flag;
+}
+}  // namespace
+
+void stop_on_first_interrupt(std::atomic<bool>* flag) {
+  install_interrupt_cleanup();
+  stop_request().store(flag);
+}
+
 void install_interrupt_cleanup() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -419,7 +431,11 @@ void install_interrupt_cleanup() {
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
     std::thread([set] {
       int sig = 0;
-      while (sigwait(&set, &sig) != 0) {
+      for (;;) {
+        if (sigwait(&set, &sig) != 0) continue;
+        std::atomic<bool>* const flag = stop_request().exchange(nullptr);
+        if (flag == nullptr) break;
+        flag->store(true);  // the command stops on its own; the next signal ends the process
       }
       // Held until the process ends: no write or commit starts after the folders are gone.
       registry_mutex().lock();

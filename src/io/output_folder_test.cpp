@@ -5,8 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -361,6 +365,38 @@ TEST(OutputFolder, Fnv1a64MatchesThePublishedTestVectors) {
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
   EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
   EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ULL);
+}
+
+}  // namespace
+}  // namespace mavoid::io
+
+namespace mavoid::io {
+namespace {
+
+// A live command (the cockpit, mavoid sim on a link) is handed the first Ctrl-C and stops on
+// its own, closing its records; the second still ends the process by the signal, as for every
+// other command. In a child started afresh ("threadsafe"), with its own signal thread.
+TEST(InterruptDeathTest, TheFirstSignalIsHandedToTheCommandAndTheSecondEndsTheProcess) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    EXPECT_EXIT(
+        {
+          // At its default, as for a user's foreground run (a script's background job, which
+          // may run these tests, starts with SIGINT ignored, and an ignored signal stays so).
+          ::signal(sig, SIG_DFL);
+          std::atomic<bool> stop{false};
+          stop_on_first_interrupt(&stop);
+          ::kill(::getpid(), sig);
+          for (int i = 0; i < 400 && !stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          if (!stop) ::_exit(3);  // the flag was never set
+          std::fputs("handed over\n", stderr);
+          ::kill(::getpid(), sig);
+          std::this_thread::sleep_for(std::chrono::seconds(5));
+          ::_exit(4);  // the second signal did not end the process
+        },
+        ::testing::KilledBySignal(sig), "handed over")
+        << "signal " << sig;
+  }
 }
 
 }  // namespace

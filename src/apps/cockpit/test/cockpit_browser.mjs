@@ -4,27 +4,12 @@
 // goal clicked on the map is planned, uploaded and taken, and a pop-up dropped from the page is
 // avoided by the aircraft (checked in the simulator's own events, not only on the page).
 // Usage: node cockpit_browser.mjs MAVOID SOURCE_DIR WORK_DIR
-import { createRequire } from 'node:module';
 import { existsSync, readFileSync, rmSync, mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { checker, freePort, run, sleep } from './harness.mjs';
+import { clickMap, colours2d, colours3d, launchChromium } from './browser.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const require = createRequire(path.join(here, 'package.json'));
 const [mavoid, sourceDir, work] = process.argv.slice(2);
-let chromium;
-try {
-  ({ chromium } = require('playwright-core'));
-} catch {
-  console.error(`cockpit_browser: playwright-core is not installed in ${here}; run scripts/install-node-test-deps.sh`);
-  process.exit(1);
-}
-const browserPath = ['/usr/bin/chromium', '/usr/lib/chromium/chromium'].find((p) => existsSync(p));
-if (!browserPath) {
-  console.error('cockpit_browser: no /usr/bin/chromium (Debian package chromium; scripts/install-deps.sh installs it)');
-  process.exit(1);
-}
 rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
 const { failures, check } = checker();
@@ -41,11 +26,7 @@ const hardStop = setTimeout(() => { check(false, 'the test took more than 150 s'
 let browser;
 const report = {};
 try {
-  browser = await chromium.launch({
-    executablePath: browserPath, headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-           '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
+  browser = await launchChromium('cockpit_browser');
   const page = await browser.newPage({ viewport: { width: 1200, height: 1150 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
@@ -70,38 +51,17 @@ try {
   check(/m\/s/.test(await page.textContent('#airspeed')), 'the airspeed instrument');
 
   // The 2-D map drawn (many colours on the canvas), the 3-D view drawn by WebGL.
-  const colours2d = await page.evaluate(() => {
-    const c = document.getElementById('map'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    const seen = new Set();
-    for (let i = 0; i < d.length; i += 4 * 7) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-    return seen.size;
-  });
-  check(colours2d > 5, `the 2-D map has ${colours2d} colours`);
+  const c2 = await colours2d(page);
+  check(c2 > 5, `the 2-D map has ${c2} colours`);
   check(await page.evaluate(() => document.body.dataset.webgl) === 'ok', 'three.js drew the 3-D view with WebGL');
-  const colours3d = await page.evaluate(() => {
-    const gl = document.querySelector('#view3d canvas');
-    if (!gl) return 0;
-    const c = document.createElement('canvas'); c.width = gl.width; c.height = gl.height;
-    const x = c.getContext('2d'); x.drawImage(gl, 0, 0);
-    const d = x.getImageData(0, 0, c.width, c.height).data, seen = new Set();
-    for (let i = 0; i < d.length; i += 4 * 11) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-    return seen.size;
-  });
-  check(colours3d > 5, `the 3-D view has ${colours3d} colours`);
+  const c3 = await colours3d(page);
+  check(c3 > 5, `the 3-D view has ${c3} colours`);
   await page.locator('#map').screenshot({ path: path.join(work, 'cockpit-2d.png') });
   await page.locator('#view3d').screenshot({ path: path.join(work, 'cockpit-3d.png') });
 
   // A goal clicked on the map, planned, uploaded.
-  const box = await page.locator('#map').boundingBox();
   const goal = await page.evaluate(() => [window.cockpit.vehicle.position[0] + 500, window.cockpit.vehicle.position[1] + 200]);
-  const xy = await page.evaluate(([n, e]) => {
-    const b = window.cockpit.world.bounds, c = document.getElementById('map');
-    const scale = Math.min(c.width / (b.east_max_m - b.east_min_m), c.height / (b.north_max_m - b.north_min_m)) * 0.96;
-    const e0 = b.east_min_m - (c.width / scale - (b.east_max_m - b.east_min_m)) / 2;
-    const n0 = b.north_max_m + (c.height / scale - (b.north_max_m - b.north_min_m)) / 2;
-    return [(e - e0) * scale, (n0 - n) * scale];
-  }, goal);
-  await page.mouse.click(box.x + xy[0], box.y + xy[1]);
+  await clickMap(page, goal[0], goal[1]);
   await page.click('#plan');
   await page.waitForFunction(() => /plan: \d+ waypoints/.test(document.getElementById('answer').textContent), null, { timeout: 10000 });
   await page.click('#upload');

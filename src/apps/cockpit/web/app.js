@@ -22,6 +22,7 @@ function fitView() {
 }
 const px = (n, e) => [(e - view.e0) * view.scale, (view.n0 - n) * view.scale];
 const ne = (x, y) => [view.n0 - y / view.scale, x / view.scale + view.e0];
+window.cockpitView = { px, ne };  // the map's transform, for tests
 
 function polyline(points, style, width = 1.5) {
   if (points.length < 2) return;
@@ -33,7 +34,7 @@ function polyline(points, style, width = 1.5) {
 // The terrain's colour at a height: green lowlands to brown heights over the world's range.
 function tint(h, view) {
   const f = view.max_m > view.min_m ? (h - view.min_m) / (view.max_m - view.min_m) : 0;
-  return [110 + 90 * f, 150 + 20 * f - 40 * f * f, 100 + 30 * f];
+  return [110 + 90 * f, 150 + 20 * f - 40 * f * f, 100 - 20 * f];
 }
 // Shading of a post from the sun in the north-west at 45 degrees (the cartographers' usual one).
 function shade(view, r, c) {
@@ -173,6 +174,7 @@ async function init3d() {
       geometry.setIndex(index);
       geometry.computeVertexNormals();
       scene.add(new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide })));
+      document.body.dataset.terrainPosts = String(tv.rows * tv.cols);
     } else {
       const ground = new THREE.Mesh(new THREE.PlaneGeometry(b.east_max_m - b.east_min_m, b.north_max_m - b.north_min_m),
                                     new THREE.MeshLambertMaterial({ color: 0xb9c8a8 }));

@@ -16,6 +16,7 @@
 // A run that fails (commit with kFailed) does not replace an earlier output: the earlier output
 // stays as it was. SIGINT, SIGTERM and SIGHUP remove the staging folders of the process before
 // it ends by the signal; a later run removes the staging folders of processes that are gone.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -96,5 +97,11 @@ class OutputFolder {
 // first thing in main, before any thread starts, so that every thread inherits the mask.
 // Idempotent; OutputFolder::open calls it too.
 void install_interrupt_cleanup();
+
+// Hands the first SIGINT, SIGTERM or SIGHUP to a command that stops cleanly on its own (the
+// cockpit's server, a live simulation: they end their loop, close their records and write
+// what they have): *flag is set and the process goes on. A second signal cleans up and ends
+// the process as above. nullptr takes the hand-off back. The flag must outlive the hand-off.
+void stop_on_first_interrupt(std::atomic<bool>* flag);
 
 }  // namespace mavoid::io
