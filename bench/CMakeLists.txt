@@ -27,3 +27,8 @@ target_compile_options(mavoid_bench_sim PRIVATE ${MAVOID_WARNINGS})
 add_executable(mavoid_bench_replan replan_bench.cpp)
 target_link_libraries(mavoid_bench_replan PRIVATE mavoid_sim benchmark::benchmark)
 target_compile_options(mavoid_bench_replan PRIVATE ${MAVOID_WARNINGS})
+
+# The MAVLink codec's throughput; src/link/node/codec_bench.mjs runs it beside node-mavlink.
+add_executable(mavoid_bench_link link_bench.cpp)
+target_link_libraries(mavoid_bench_link PRIVATE mavoid_link benchmark::benchmark)
+target_compile_options(mavoid_bench_link PRIVATE ${MAVOID_WARNINGS})

@@ -276,6 +276,11 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
   constexpr std::size_t kDatagramBytes = 1024;
   constexpr auto kTick = std::chrono::milliseconds(5);
   std::optional<double> ended_s;
+  // The pace: how much of the wall clock stepping takes, and how late a tick (the link read,
+  // the simulation caught up, telemetry sent) ever ran against its 5 ms schedule.
+  double stepping_s = 0.0, worst_late_s = 0.0;
+  const double flown_from_s = simulation.time_s();
+  std::uint64_t ticks_late = 0, ticks = 0;
   std::vector<std::uint8_t> datagram;
   datagram.reserve(kDatagramBytes + link::kMaxFrameBytes);
   // The first Ctrl-C ends the flight here and its record is written as for --duration.
@@ -285,6 +290,10 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
     const double now_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (live.duration_s && now_s >= *live.duration_s) break;
     if (interrupted) break;
+    const double late_s = now_s - std::chrono::duration<double>((tick - 1) * kTick).count();
+    worst_late_s = std::max(worst_late_s, late_s);
+    ++ticks;
+    if (late_s > 0.02) ++ticks_late;
     udp->receive([&](std::span<const std::uint8_t> d) {
       parser.feed_datagram(d, [&](const link::Frame& f) { vehicle.receive(f, now_s); });
     });
@@ -292,7 +301,9 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
       // Catch up with the wall clock, but never for more than a second of simulated time at
       // once, so that the link is read and fed even when the CPU cannot keep up.
       const double until_s = std::min(now_s * live.speed, simulation.time_s() + 1.0);
+      const auto stepping_from = Clock::now();
       while (!simulation.done() && simulation.time_s() < until_s) simulation.step();
+      stepping_s += std::chrono::duration<double>(Clock::now() - stepping_from).count();
     } else if (!ended_s) {
       ended_s = now_s;
     } else if (now_s - *ended_s > kLingerS) {
@@ -319,6 +330,11 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
                              "{} commands ({} refused), {} missions loaded ({} refused)\n",
                              c.frames_in, parser.counts().bad_checksum, parser.counts().unknown_message, c.frames_out,
                              c.frames_dropped, c.commands, c.commands_refused, c.missions_loaded, c.missions_refused);
+    const double flown_s = simulation.time_s() - flown_from_s;
+    std::cerr << fmt::format("mavoid sim: pace: {:.1f} s flown at {} x real time; stepping took {:.1f} ms of the wall clock "
+                             "({:.0f} x real time spare); {} of {} ticks more than 20 ms late, the latest {:.1f} ms\n",
+                             flown_s, live.speed, 1000.0 * stepping_s, stepping_s > 0.0 ? flown_s / stepping_s : 0.0, ticks_late, ticks,
+                             1000.0 * worst_late_s);
   }
   return simulation.take_result();
 }

@@ -25,6 +25,9 @@ endif()
 add_library(mavoid_link_vehicle vehicle_link.cpp)
 target_link_libraries(mavoid_link_vehicle PUBLIC mavoid_link mavoid_sim)
 target_compile_options(mavoid_link_vehicle PRIVATE ${MAVOID_WARNINGS})
+# AUTOPILOT_VERSION says which mavoid flies.
+target_compile_definitions(mavoid_link_vehicle PRIVATE MAVOID_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
+                           MAVOID_VERSION_MINOR=${PROJECT_VERSION_MINOR} MAVOID_VERSION_PATCH=${PROJECT_VERSION_PATCH})
 
 set(MAVOID_TEST_LIBS mavoid_link_vehicle mavoid_fixtures)
 mavoid_test(link_vehicle_test vehicle_link_test.cpp ground_link_test.cpp)

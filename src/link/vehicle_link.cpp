@@ -233,6 +233,20 @@ void VehicleLink::send_heartbeat() {
   send(v);
 }
 
+void VehicleLink::send_autopilot_version() {
+  AutopilotVersion v;
+  // What this vehicle does: missions as MISSION_ITEM_INT and as MISSION_ITEM, parameters as
+  // floats, COMMAND_INT, MAVLink 2 (MAV_PROTOCOL_CAPABILITY bits 1, 2, 4, 8, 8192).
+  v.capabilities = 1u | 2u | 4u | 8u | 8192u;
+  // Version as the spec packs it: major, minor, patch, then 255 for a release.
+  v.flight_sw_version = (static_cast<std::uint32_t>(MAVOID_VERSION_MAJOR) << 24) |
+                        (static_cast<std::uint32_t>(MAVOID_VERSION_MINOR) << 16) |
+                        (static_cast<std::uint32_t>(MAVOID_VERSION_PATCH) << 8) | 255u;
+  // A stable id per system id: "mavoid" in ASCII, then the system id.
+  v.uid = (0x6d61766f6964ULL << 8) | p_.system_id;
+  send(v);
+}
+
 void VehicleLink::send_global_position() {
   const world::Geodetic g = frame_.to_geodetic(estimate_.position_ned_m);
   GlobalPositionInt pos;
@@ -354,6 +368,7 @@ bool VehicleLink::send_message(std::uint32_t id) {
     case SysStatus::kId: send_status(); return true;
     case MissionCurrent::kId: send_mission_current(); return true;
     case HomePosition::kId: send_home(); return true;
+    case AutopilotVersion::kId: send_autopilot_version(); return true;
     default: return false;
   }
 }
@@ -691,6 +706,10 @@ void VehicleLink::handle_command(std::uint16_t command, const std::array<float, 
       result = id && send_message(*id) ? mav::kResultAccepted : mav::kResultUnsupported;
       break;
     }
+    case mav::kCmdRequestAutopilotCapabilities:  // the older way QGroundControl and MAVProxy still ask
+      send_autopilot_version();
+      result = mav::kResultAccepted;
+      break;
     case mav::kCmdSetMessageInterval: {
       const auto id = whole_number(param[0], 0xFFFFFF);
       Stream* st = id ? stream_for(*id) : nullptr;

@@ -262,6 +262,19 @@ TEST(VehicleLink, CommandsAreTakenOrRefusedWithTheirResults) {
   EXPECT_EQ(b.command(12345), mav::kResultUnsupported);
   EXPECT_EQ(b.command(mav::kCmdRequestMessage, {static_cast<float>(HomePosition::kId)}), mav::kResultAccepted);
   EXPECT_TRUE(b.last<HomePosition>().has_value());
+  // AUTOPILOT_VERSION, asked either way (QGroundControl asks it first): MAVLink 2, missions as
+  // MISSION_ITEM_INT, a release version, a uid that carries the system id.
+  for (const auto& [cmd, param] : {std::pair{mav::kCmdRequestAutopilotCapabilities, 1.0f},
+                                   std::pair{mav::kCmdRequestMessage, static_cast<float>(AutopilotVersion::kId)}}) {
+    b.heard.clear();
+    EXPECT_EQ(b.command(cmd, {param}), mav::kResultAccepted);
+    const auto v = b.last<AutopilotVersion>();
+    ASSERT_TRUE(v.has_value()) << cmd;
+    EXPECT_NE(v->capabilities & 8192u, 0u);
+    EXPECT_NE(v->capabilities & 4u, 0u);
+    EXPECT_EQ(v->flight_sw_version & 0xffu, 255u);
+    EXPECT_EQ(v->uid & 0xffu, 1u);
+  }
   EXPECT_EQ(b.link->counts().commands_refused, 3u);
 }
 

@@ -26,14 +26,14 @@ try {
   console.error(`crosscheck: node-mavlink is not installed in ${here}; run scripts/install-node-test-deps.sh`);
   process.exit(1);
 }
-const { MavLinkProtocolV2, x25crc, minimal, common } = mavlink;
+const { MavLinkProtocolV2, x25crc, minimal, common, standard } = mavlink;
 const { loadDialect } = await import('./dialect.mjs');
 
 const failures = [];
 const fail = (what) => { if (failures.length < 50) console.error('MISMATCH', what); failures.push(what); };
 
 const dialect = loadDialect(dialectXml);
-const registry = { ...minimal.REGISTRY, ...common.REGISTRY, ...dialect.REGISTRY };
+const registry = { ...minimal.REGISTRY, ...standard.REGISTRY, ...common.REGISTRY, ...dialect.REGISTRY };
 
 // --- the C++ side ---------------------------------------------------------------------------
 function tool(mode, lines) {

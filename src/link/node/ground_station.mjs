@@ -15,10 +15,10 @@ import { fileURLToPath } from 'node:url';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, 'package.json'));
 const [mavoid, sourceDir, outDir] = process.argv.slice(2);
-const { MavLinkProtocolV2, x25crc, minimal, common } = require('node-mavlink');
+const { MavLinkProtocolV2, x25crc, minimal, standard, common } = require('node-mavlink');
 const { loadDialect } = await import('./dialect.mjs');
 const dialect = loadDialect(path.join(sourceDir, 'src/link/dialect/mavoid.xml'));
-const registry = { ...minimal.REGISTRY, ...common.REGISTRY, ...dialect.REGISTRY };
+const registry = { ...minimal.REGISTRY, ...standard.REGISTRY, ...common.REGISTRY, ...dialect.REGISTRY };
 
 const failures = [];
 const check = (ok, what) => { if (!ok) { failures.push(what); console.error('FAIL', what); } };
@@ -166,6 +166,15 @@ try {
   check(await command(300, [0, 0], 'mission start') === 0, 'MISSION_START accepted');
   check(await command(52500, [0, 0, -1, 20, 50], 'a bad pop-up') === 2, 'a pop-up with a negative width is denied');
   check(await command(4242, [], 'an unknown command') === 3, 'an unknown command is unsupported');
+  // AUTOPILOT_VERSION, asked both ways (QGroundControl asks it first), decoded by node-mavlink.
+  for (const [cmd, params] of [[520, [1]], [512, [148]]]) {
+    const since = Date.now();
+    check(await command(cmd, params, `AUTOPILOT_VERSION by ${cmd}`) === 0, `${cmd} for AUTOPILOT_VERSION accepted`);
+    const v = await waitFor((e) => e.t >= since && e.name === 'AUTOPILOT_VERSION', 3000, `AUTOPILOT_VERSION after ${cmd}`);
+    const caps = v ? BigInt(v.msg.capabilities) : 0n;
+    check((caps & 8192n) !== 0n && (caps & 4n) !== 0n, `capabilities MAVLink 2 and MISSION_INT: ${caps}`);
+    check(v && (v.msg.flightSwVersion & 0xff) === 255 && (BigInt(v.msg.uid) & 0xffn) === 1n, 'a release version and the system id in the uid');
+  }
 
   // 6. Garbage, a damaged frame and a truncated one: the link goes on answering.
   socket.send(Buffer.from([0xfd, 0x09, 0x00, 0x00, 0x01, 0xff, 0xbe, 0x00, 0x00]), vehicle.port, vehicle.address);
@@ -175,7 +184,7 @@ try {
   socket.send(Buffer.from(Array.from({ length: 300 }, (_, k) => (k * 37) & 255)), vehicle.port, vehicle.address);
   check(await command(512, [0], 'request HEARTBEAT') === 0, 'the link answers after garbage');
   const stillAuto = heard.filter((e) => e.name === 'HEARTBEAT').pop();
-  check(stillAuto && stillAuto.msg.customMode === 0, 'the damaged RTL was not acted on');
+  check(stillAuto && stillAuto.msg.customMode === 0, `the damaged RTL was not acted on (mode ${stillAuto && stillAuto.msg.customMode})`);
   check(badFrames === 0, `every frame from the vehicle checked: ${badFrames} bad`);
 } catch (e) {
   check(false, `error: ${e.stack}`);

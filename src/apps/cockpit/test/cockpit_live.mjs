@@ -7,7 +7,7 @@
 // Usage: node cockpit_live.mjs MAVOID SOURCE_DIR WORK_DIR
 import { existsSync, readFileSync, rmSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { checker, freePort, run, sleep } from './harness.mjs';
+import { checker, freePort, run, sleep, stream as sharedStream } from './harness.mjs';
 
 const [mavoid, sourceDir, work] = process.argv.slice(2);
 rmSync(work, { recursive: true, force: true });
@@ -26,30 +26,7 @@ const sim = run(mavoid, ['sim', '--scenario', scenario, '--mavlink', `udpout:127
   '--out', path.join(work, 'sim'), '--force']);
 const hardStop = setTimeout(() => { check(false, 'the test took more than 150 s'); cockpit.p.kill('SIGKILL'); sim.p.kill('SIGKILL'); }, 150000);
 
-// A page's event stream: each event parsed and handed over.
-function stream(onEvent) {
-  const controller = new AbortController();
-  const done = (async () => {
-    try {
-      const r = await fetch(`${base}/api/events`, { signal: controller.signal });
-      const reader = r.body.getReader();
-      const decoder = new TextDecoder();
-      let buffer = '';
-      for (;;) {
-        const { value, done: end } = await reader.read();
-        if (end) break;
-        buffer += decoder.decode(value, { stream: true });
-        let cut;
-        while ((cut = buffer.indexOf('\n\n')) >= 0) {
-          const block = buffer.slice(0, cut); buffer = buffer.slice(cut + 2);
-          const type = /^event: (.*)$/m.exec(block), data = /^data: (.*)$/m.exec(block);
-          if (type && data) onEvent(type[1], JSON.parse(data[1]));
-        }
-      }
-    } catch (e) { if (e.name !== 'AbortError') onEvent('error', { message: e.message }); }
-  })();
-  return { stop: () => controller.abort(), done };
-}
+const stream = (onEvent) => sharedStream(base, onEvent);
 async function post(body, raw) {
   const r = await fetch(`${base}/api/request`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
     body: raw !== undefined ? raw : JSON.stringify(body) });

@@ -32,3 +32,29 @@ export function run(program, args) {
   p.stderr.on('data', (d) => { out += d; });
   return { p, exited: new Promise((resolve) => p.on('exit', (code) => resolve({ code, out }))) };
 }
+
+// A page's event stream from the cockpit at base: each event parsed and handed over as
+// (type, data); stop() cuts it as a closed tab would.
+export function stream(base, onEvent) {
+  const controller = new AbortController();
+  const done = (async () => {
+    try {
+      const r = await fetch(`${base}/api/events`, { signal: controller.signal });
+      const reader = r.body.getReader();
+      const decoder = new TextDecoder();
+      let buffer = '';
+      for (;;) {
+        const { value, done: end } = await reader.read();
+        if (end) break;
+        buffer += decoder.decode(value, { stream: true });
+        let cut;
+        while ((cut = buffer.indexOf('\n\n')) >= 0) {
+          const block = buffer.slice(0, cut); buffer = buffer.slice(cut + 2);
+          const type = /^event: (.*)$/m.exec(block), data = /^data: (.*)$/m.exec(block);
+          if (type && data) onEvent(type[1], JSON.parse(data[1]));
+        }
+      }
+    } catch (e) { if (e.name !== 'AbortError') onEvent('error', { message: e.message }); }
+  })();
+  return { stop: () => controller.abort(), done };
+}

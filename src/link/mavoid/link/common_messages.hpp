@@ -659,6 +659,40 @@ struct DistanceSensor {
   }
 };
 
+struct AutopilotVersion {
+  static constexpr std::uint32_t kId = 148;
+  static constexpr std::string_view kName = "AUTOPILOT_VERSION";
+  std::uint64_t capabilities = 0;  // MAV_PROTOCOL_CAPABILITY bits
+  std::uint64_t uid = 0;
+  std::uint32_t flight_sw_version = 0;
+  std::uint32_t middleware_sw_version = 0;
+  std::uint32_t os_sw_version = 0;
+  std::uint32_t board_version = 0;
+  std::uint16_t vendor_id = 0;
+  std::uint16_t product_id = 0;
+  std::array<std::uint8_t, 8> flight_custom_version{};
+  std::array<std::uint8_t, 8> middleware_custom_version{};
+  std::array<std::uint8_t, 8> os_custom_version{};
+  std::array<std::uint8_t, 18> uid2{};
+  bool operator==(const AutopilotVersion&) const = default;
+  template <class Self, class Visitor>
+  static void fields(Self& m, Visitor& v) {
+    v("capabilities", m.capabilities);
+    v("uid", m.uid);
+    v("flight_sw_version", m.flight_sw_version);
+    v("middleware_sw_version", m.middleware_sw_version);
+    v("os_sw_version", m.os_sw_version);
+    v("board_version", m.board_version);
+    v("vendor_id", m.vendor_id);
+    v("product_id", m.product_id);
+    v("flight_custom_version", m.flight_custom_version);
+    v("middleware_custom_version", m.middleware_custom_version);
+    v("os_custom_version", m.os_custom_version);
+    v.extensions();
+    v("uid2", m.uid2);
+  }
+};
+
 struct HomePosition {
   static constexpr std::uint32_t kId = 242;
   static constexpr std::string_view kName = "HOME_POSITION";

@@ -28,7 +28,8 @@ inline constexpr std::uint8_t kFrameGlobal = 0, kFrameMission = 2, kFrameGlobalR
 inline constexpr std::uint16_t kCmdNavWaypoint = 16, kCmdNavLoiterUnlim = 17, kCmdNavReturnToLaunch = 20,
                                kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdDoSetHome = 179,
                                kCmdDoPauseContinue = 193, kCmdMissionStart = 300, kCmdComponentArmDisarm = 400,
-                               kCmdSetMessageInterval = 511, kCmdRequestMessage = 512;
+                               kCmdSetMessageInterval = 511, kCmdRequestMessage = 512,
+                               kCmdRequestAutopilotCapabilities = 520;
 // MAV_RESULT
 inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultDenied = 2,
                               kResultUnsupported = 3, kResultFailed = 4;

@@ -18,7 +18,7 @@ using Message =
                  GpsRawInt, Attitude, GlobalPositionInt, MissionItem, MissionRequest, MissionSetCurrent,
                  MissionCurrent, MissionRequestList, MissionCount, MissionClearAll, MissionItemReached, MissionAck,
                  MissionRequestInt, MissionItemInt, VfrHud, CommandInt, CommandLong, CommandAck, Timesync,
-                 DistanceSensor, HomePosition, Statustext, MavoidVehicle, MavoidLaserPoint, MavoidDecision,
+                 DistanceSensor, AutopilotVersion, HomePosition, Statustext, MavoidVehicle, MavoidLaserPoint, MavoidDecision,
                  MavoidSide>;
 
 struct MessageInfo {

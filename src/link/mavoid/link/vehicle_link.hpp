@@ -105,6 +105,7 @@ class VehicleLink final : public sim::FlightObserver {
   void send_all(std::vector<Message>& messages);
   void send_text(std::uint8_t severity, const std::string& text);
   void send_heartbeat();
+  void send_autopilot_version();
   void send_global_position();
   void send_attitude();
   void send_hud();
