@@ -4,8 +4,8 @@
 # ends, the page in headless Chromium) on a Release build; the unit tests again under
 # AddressSanitizer + UndefinedBehaviorSanitizer; each file parser's, the command line's, the
 # MAVLink parser's and the simulated vehicle's libFuzzer target for a short run
-# (scripts/fuzz-long.sh runs them for minutes); and the quick planner and simulation benchmarks,
-# to show they still run.
+# (scripts/fuzz-long.sh runs them for minutes); and the quick planner, simulation and codec
+# benchmarks, to show they still run (scripts/bench-link.sh adds the cockpit's load).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -37,7 +37,7 @@ for target in world_json dem footprints scenario cli mavlink vehicle_link; do
   rm -rf "$work"
 done
 
-echo "== Quick planner and simulation benchmarks"
+echo "== Quick planner, simulation and codec benchmarks"
 if [ -x build/bin/mavoid_bench_planner ]; then
   build/bin/mavoid_bench_planner --quick
 fi
@@ -46,5 +46,8 @@ if [ -x build/bin/mavoid_bench_sim ]; then
 fi
 if [ -x build/bin/mavoid_bench_replan ]; then
   build/bin/mavoid_bench_replan --benchmark_filter=replan_paper_city
+fi
+if [ -x build/bin/mavoid_bench_link ]; then
+  node src/link/node/codec_bench.mjs build/bin/mavoid_bench_link
 fi
 echo "all tests passed"
