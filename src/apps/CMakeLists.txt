@@ -70,7 +70,7 @@ if(MAVOID_TESTS)
     add_test(NAME cli.cockpit_worlds
              COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_worlds.mjs $<TARGET_FILE:mavoid>
                      ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-worlds)
-    set_tests_properties(cli.cockpit_worlds PROPERTIES LABELS "cli;node;browser" TIMEOUT 200)
+    set_tests_properties(cli.cockpit_worlds PROPERTIES LABELS "cli;node;browser" TIMEOUT 220)
     # node-mavlink as a vehicle that is not mavoid's, against the cockpit.
     add_test(NAME cli.cockpit_foreign_vehicle
              COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_foreign_vehicle.mjs $<TARGET_FILE:mavoid>

@@ -2,7 +2,8 @@
 // vehicle yet (a plan through waypoints clicked on the map, round the blocks), and a real DEM
 // (San Francisco's 1 arc-second GeoTIFF, fetched by scripts/fetch-test-data.sh) with mavoid sim
 // flying 80 m above it: the terrain is shaded in 2-D and meshed in 3-D, and the aircraft the
-// page shows flies above the terrain the page draws under it. Screenshots are kept.
+// page shows flies above the terrain the page draws under it; then that flight's .tlog
+// replayed. Screenshots are kept.
 // Usage: node cockpit_worlds.mjs MAVOID SOURCE_DIR WORK_DIR
 import { existsSync, readFileSync, rmSync, mkdirSync, statSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -15,7 +16,7 @@ mkdirSync(work, { recursive: true });
 const { failures, check } = checker();
 const report = {};
 const running = [];
-const hardStop = setTimeout(() => { check(false, 'the test took more than 150 s'); for (const r of running) r.p.kill('SIGKILL'); }, 150000);
+const hardStop = setTimeout(() => { check(false, 'the test took more than 170 s'); for (const r of running) r.p.kill('SIGKILL'); }, 170000);
 
 async function openPage(browser, httpPort) {
   const page = await browser.newPage({ viewport: { width: 1200, height: 1150 } });
@@ -130,11 +131,48 @@ async function dem(browser) {
   }
 }
 
+// The DEM flight's .tlog replayed: the page shows the recorded flight at its own pace, the
+// aircraft over the same terrain, with no vehicle on any link.
+async function replay(browser) {
+  const tlog = path.join(work, 'dem.tlog');
+  if (!existsSync(tlog)) { check(false, 'no dem.tlog to replay'); return; }
+  const httpPort = await freePort('tcp');
+  const cockpit = run(mavoid, ['cockpit', '--scenario', path.join(sourceDir, 'scenarios/terrain-height.yaml'), '--replay', tlog,
+    '--http', `127.0.0.1:${httpPort}`, '--duration', '40', '--quiet']);
+  running.push(cockpit);
+  await sleep(600);
+  try {
+    const { page, errors } = await openPage(browser, httpPort);
+    await page.waitForFunction(() => window.cockpit.vehicle && window.cockpit.vehicle.position, null, { timeout: 20000 });
+    const before = await page.evaluate(() => ({ events: window.cockpit.events, track: window.cockpit.track.length }));
+    await sleep(3000);
+    const after = await page.evaluate(() => {
+      const v = window.cockpit.world.terrain_view, p = window.cockpit.vehicle.position;
+      const r = Math.round((p[0] - v.north_min_m) / v.step_m), c = Math.round((p[1] - v.east_min_m) / v.step_m);
+      const ground = v.heights_m[Math.min(v.rows - 1, Math.max(0, r)) * v.cols + Math.min(v.cols - 1, Math.max(0, c))];
+      return { events: window.cockpit.events, track: window.cockpit.track.length, above_m: p[2] - ground,
+               simulated: window.cockpit.vehicle.simulated, link: document.getElementById('link').className };
+    });
+    report.replay = { events_per_s: (after.events - before.events) / 3, track_points: after.track, above_terrain_m: after.above_m };
+    check(report.replay.events_per_s >= 8, `the replay comes at the recording's pace: ${report.replay.events_per_s.toFixed(1)} events/s`);
+    check(after.track > before.track + 10, `the replayed track grows: ${before.track} to ${after.track} points`);
+    check(after.above_m > 40 && after.above_m < 130, `the replayed aircraft over the terrain: ${after.above_m.toFixed(0)} m above it`);
+    check(after.simulated === true && after.link === 'ok', 'the recorded vehicle as it was: mavoid sim, the link up');
+    await page.screenshot({ path: path.join(work, 'replay.png') });
+    check(errors.length === 0, `replay page errors: ${errors.join('; ')}`);
+  } finally {
+    cockpit.p.kill('SIGINT');
+    const c = await cockpit.exited;
+    check(c.code === 0, `mavoid cockpit --replay exited ${c.code}: ${c.out}`);
+  }
+}
+
 let browser;
 try {
   browser = await launchChromium('cockpit_worlds');
   await city(browser);
   await dem(browser);
+  await replay(browser);
 } catch (e) {
   check(false, `error: ${e.stack}`);
 } finally {
