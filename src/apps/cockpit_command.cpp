@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -309,7 +310,7 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
     std::thread http_thread([&] { server.listen_after_bind(); });
 
     // Ctrl-C ends the loop below, so that the .tlog is closed under its own name.
-    io::stop_on_first_interrupt(&g_stop);
+    const io::InterruptHandOff hand_off(g_stop);  // until the .tlog is closed, below
     if (!o.quiet)
       std::cerr << fmt::format("mavoid cockpit: open http://{}:{}/ ; {}; Ctrl-C stops it\n", http.host, http.port,
                                replay ? fmt::format("replaying {} ({} frames)", o.replay, replay->records.size())

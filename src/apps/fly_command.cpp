@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -285,7 +286,7 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
   datagram.reserve(kDatagramBytes + link::kMaxFrameBytes);
   // The first Ctrl-C ends the flight here and its record is written as for --duration.
   std::atomic<bool> interrupted{false};
-  io::stop_on_first_interrupt(&interrupted);
+  std::optional<io::InterruptHandOff> hand_off(std::in_place, interrupted);
   for (std::uint64_t tick = 1;; ++tick) {
     const double now_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (live.duration_s && now_s >= *live.duration_s) break;
@@ -322,7 +323,7 @@ sim::FlightResult run_live_simulation(const world::World& truth, const world::Wo
     vehicle.outgoing().clear();
     std::this_thread::sleep_until(t0 + tick * kTick);
   }
-  io::stop_on_first_interrupt(nullptr);
+  hand_off.reset();  // a Ctrl-C from here on, while the flight is written, writes nothing
   simulation.stop(interrupted ? "interrupted" : live.duration_s ? "duration" : "stopped");
   if (!quiet) {
     const link::VehicleLinkCounts& c = vehicle.counts();

@@ -406,16 +406,28 @@ bool OutputFolder::commit(RunOutcome outcome, CommitOutcome* what, std::string* 
 }
 
 namespace {
-std::atomic<std::atomic<bool>*>& stop_request() {
-  static std::atomic<std::atomic<bool>*> flag{nullptr};
-  return flag;
+// The flag a live command gave, under a mutex: the signal thread sets it while holding the
+// lock, so a command that takes the hand-off back (and then lets its flag go) never has it
+// written after. The signal thread is an ordinary thread (sigwait), so a mutex is allowed.
+struct StopRequest {
+  std::mutex mutex;
+  std::atomic<bool>* flag = nullptr;
+};
+StopRequest& stop_request() {
+  static StopRequest request;
+  return request;
 }
 }  // namespace
 
 void stop_on_first_interrupt(std::atomic<bool>* flag) {
   install_interrupt_cleanup();
-  stop_request().store(flag);
+  StopRequest& r = stop_request();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.flag = flag;
 }
+
+InterruptHandOff::InterruptHandOff(std::atomic<bool>& flag) { stop_on_first_interrupt(&flag); }
+InterruptHandOff::~InterruptHandOff() { stop_on_first_interrupt(nullptr); }
 
 void install_interrupt_cleanup() {
   static std::once_flag once;
@@ -433,9 +445,11 @@ void install_interrupt_cleanup() {
       int sig = 0;
       for (;;) {
         if (sigwait(&set, &sig) != 0) continue;
-        std::atomic<bool>* const flag = stop_request().exchange(nullptr);
-        if (flag == nullptr) break;
-        flag->store(true);  // the command stops on its own; the next signal ends the process
+        StopRequest& r = stop_request();
+        const std::lock_guard<std::mutex> lock(r.mutex);
+        if (r.flag == nullptr) break;
+        r.flag->store(true);  // the command stops on its own; the next signal ends the process
+        r.flag = nullptr;
       }
       // Held until the process ends: no write or commit starts after the folders are gone.
       registry_mutex().lock();

@@ -378,7 +378,7 @@ namespace {
 // other command. In a child started afresh ("threadsafe"), with its own signal thread.
 TEST(InterruptDeathTest, TheFirstSignalIsHandedToTheCommandAndTheSecondEndsTheProcess) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  for (const int sig : {SIGINT, SIGTERM}) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
     EXPECT_EXIT(
         {
           // At its default, as for a user's foreground run (a script's background job, which
@@ -397,6 +397,22 @@ TEST(InterruptDeathTest, TheFirstSignalIsHandedToTheCommandAndTheSecondEndsThePr
         ::testing::KilledBySignal(sig), "handed over")
         << "signal " << sig;
   }
+}
+
+// Taken back (the scope of the hand-off left), the first signal ends the process again.
+TEST(InterruptDeathTest, AHandOffTakenBackLeavesTheSignalToEndTheProcess) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        ::signal(SIGINT, SIG_DFL);
+        std::atomic<bool> stop{false};
+        { const InterruptHandOff hand_off(stop); }
+        std::fputs("taken back\n", stderr);
+        ::kill(::getpid(), SIGINT);
+        std::this_thread::sleep_for(std::chrono::seconds(5));
+        ::_exit(stop ? 5 : 4);  // handed over after all, or not ended
+      },
+      ::testing::KilledBySignal(SIGINT), "taken back");
 }
 
 }  // namespace

@@ -101,7 +101,17 @@ void install_interrupt_cleanup();
 // Hands the first SIGINT, SIGTERM or SIGHUP to a command that stops cleanly on its own (the
 // cockpit's server, a live simulation: they end their loop, close their records and write
 // what they have): *flag is set and the process goes on. A second signal cleans up and ends
-// the process as above. nullptr takes the hand-off back. The flag must outlive the hand-off.
+// the process as above. nullptr takes the hand-off back: once it returns, the flag is not
+// written again. Prefer InterruptHandOff, which takes it back on every way out of a scope.
 void stop_on_first_interrupt(std::atomic<bool>* flag);
+
+// stop_on_first_interrupt(&flag) for the life of the object.
+class InterruptHandOff {
+ public:
+  explicit InterruptHandOff(std::atomic<bool>& flag);
+  ~InterruptHandOff();
+  InterruptHandOff(const InterruptHandOff&) = delete;
+  InterruptHandOff& operator=(const InterruptHandOff&) = delete;
+};
 
 }  // namespace mavoid::io
