@@ -315,36 +315,58 @@ json Cockpit::make_plan(const json& body) {
   }
   std::vector<Vec2> stops = via;
   stops.push_back(*goal);
+  // One budget for the whole plan, however many legs: the planner runs under the server's
+  // lock, and the link waits meanwhile. Each leg takes what the legs before it left. A join
+  // that breaks a rule (a leg's last segment too short for the corner there) is tried again
+  // with the next draws of the same generator, while budget is left.
   geometry::Rng rng(p_.planner_seed);
+  const std::size_t budget = p_.planner.max_iterations;
+  std::size_t used = 0;
   planning::PlanResult r;
-  Vec3 from(start->x(), start->y(), -alt_m);
-  for (std::size_t leg = 0; leg < stops.size(); ++leg) {
-    planning::PlanResult piece = planning::plan_path(map_, from, Vec3(stops[leg].x(), stops[leg].y(), -alt_m), params, rng);
-    if (!piece.found()) {
-      json out{{"ok", false}, {"status", planning::to_string(piece.status)}, {"message", piece.message}};
-      const std::string why = piece.message.empty() ? planning::to_string(piece.status) : piece.message;
-      out["error"] = stops.size() == 1 ? why
-                     : leg + 1 < stops.size() ? fmt::format("leg {} (to waypoint {} [{:.0f}, {:.0f}]): {}", leg + 1, leg + 1,
-                                                            stops[leg].x(), stops[leg].y(), why)
-                                              : fmt::format("leg {} (to the goal): {}", leg + 1, why);
-      return out;
+  json failure;
+  constexpr int kJoinAttempts = 3;
+  for (int attempt = 0; attempt < kJoinAttempts; ++attempt) {
+    planning::PlannerParams leg_params = params;
+    Vec3 from(start->x(), start->y(), -alt_m);
+    failure = nullptr;
+    r = {};
+    for (std::size_t leg = 0; leg < stops.size() && failure.is_null(); ++leg) {
+      leg_params.max_iterations = budget - used;
+      planning::PlanResult piece;
+      if (leg_params.max_iterations > 0)
+        piece = planning::plan_path(map_, from, Vec3(stops[leg].x(), stops[leg].y(), -alt_m), leg_params, rng);
+      used += piece.iterations;
+      if (!piece.found()) {
+        const std::string why = leg_params.max_iterations == 0 ? "the planner's budget was spent on the legs before"
+                                : piece.message.empty()        ? planning::to_string(piece.status)
+                                                               : piece.message;
+        failure = {{"ok", false}, {"status", planning::to_string(piece.status)}, {"message", piece.message}};
+        failure["error"] = stops.size() == 1 ? why
+                           : leg + 1 < stops.size()
+                               ? fmt::format("leg {} (to waypoint {} [{:.0f}, {:.0f}]): {}", leg + 1, leg + 1, stops[leg].x(),
+                                             stops[leg].y(), why)
+                               : fmt::format("leg {} (to the goal): {}", leg + 1, why);
+        break;
+      }
+      if (leg == 0) {
+        r = std::move(piece);
+      } else {
+        r.waypoints.insert(r.waypoints.end(), piece.waypoints.begin() + 1, piece.waypoints.end());
+        r.length_m += piece.length_m;
+      }
+      const std::size_t n = r.waypoints.size();
+      from = r.waypoints.back();
+      const Vec2 arrival = (r.waypoints[n - 1] - r.waypoints[n - 2]).head<2>();
+      leg_params.flight.start_heading_rad = std::atan2(arrival.y(), arrival.x());
     }
-    if (leg == 0) {
-      r = std::move(piece);
-    } else {
-      r.waypoints.insert(r.waypoints.end(), piece.waypoints.begin() + 1, piece.waypoints.end());
-      r.length_m += piece.length_m;
-      r.iterations += piece.iterations;
-    }
-    const std::size_t n = r.waypoints.size();
-    from = r.waypoints.back();
-    const Vec2 arrival = (r.waypoints[n - 1] - r.waypoints[n - 2]).head<2>();
-    params.flight.start_heading_rad = std::atan2(arrival.y(), arrival.x());
-  }
-  if (stops.size() > 1) {
+    r.iterations = used;
+    if (!failure.is_null()) return failure;  // a leg with no way: another draw is no likelier to find one
+    if (stops.size() == 1) break;
     // Each leg kept the rules on its own; the joins are checked as one path.
-    if (const auto v = planning::PathRules(map_, r.flight).check(r.waypoints))
-      return fail("the legs joined at the waypoints break a rule: " + v->message);
+    const auto v = planning::PathRules(map_, r.flight).check(r.waypoints);
+    if (!v) break;
+    if (attempt + 1 == kJoinAttempts || used >= budget)
+      return fail(fmt::format("the legs joined at the waypoints break a rule ({} tries): {}", attempt + 1, v->message));
   }
   json out{{"ok", true}, {"status", planning::to_string(r.status)}, {"message", r.message}};
   plan_ = r.waypoints;

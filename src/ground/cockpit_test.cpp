@@ -212,7 +212,18 @@ TEST(Cockpit, APlanGoesThroughThePagesWaypointsInOrder) {
     flight.altitude_m = 30.0;
     EXPECT_FALSE(planning::PathRules(city, flight).check(path).has_value()) << "seed " << seed;
     EXPECT_EQ(cockpit.planned_path().size(), path.size());
+    // One budget for all the legs: the link waits while the planner runs.
+    EXPECT_LE(r["iterations"].get<std::size_t>(), params.planner.max_iterations) << "seed " << seed;
   }
+  // A budget too small for the legs: refused naming the leg it ran out on, nothing planned.
+  params.planner.max_iterations = 40;
+  Cockpit poor(city, frame, params);
+  const json r = poor.request({{"op", "plan"}, {"start", {0, 0}}, {"goal", {5 * pitch, 5 * pitch}}, {"altitude_m", 30},
+                               {"via", {{5 * pitch, 0}, {0, 5 * pitch}}}},
+                              0.0);
+  EXPECT_FALSE(r["ok"]) << r.dump();
+  EXPECT_NE(r["error"].get<std::string>().find("leg "), std::string::npos) << r.dump();
+  EXPECT_TRUE(poor.planned_path().empty());
 }
 
 TEST(Cockpit, BadRequestsAreRefusedNamingTheField) {

@@ -126,9 +126,15 @@ canvas.addEventListener('click', (ev) => {
   const r = canvas.getBoundingClientRect();
   const p = ne(ev.clientX - r.left, ev.clientY - r.top);
   const mode = ev.shiftKey ? 'start' : $('clickmode').value;
+  const b = state.world.bounds;
+  if (!(p[0] >= b.north_min_m && p[0] <= b.north_max_m && p[1] >= b.east_min_m && p[1] <= b.east_max_m)) {
+    say(`that ${mode} is off the map`, true); return;
+  }
   if (mode === 'start') state.start = p;
   else if (mode === 'waypoint') {
     if (state.via.length >= 50) { say('at most 50 waypoints before the goal', true); return; }
+    const last = state.via[state.via.length - 1];
+    if (last && Math.hypot(last[0] - p[0], last[1] - p[1]) < 5) return;  // a double click, not a new waypoint
     state.via.push(p);
   } else state.goal = p;
   draw2d();
