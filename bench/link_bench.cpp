@@ -88,11 +88,21 @@ std::vector<std::uint8_t> mix_stream() {
   return out;
 }
 
+// The messages are built before timing (as codec_bench.mjs does): encoding is what is timed.
 void encode_mix(benchmark::State& state) {
+  std::vector<link::Message> messages;
+  messages.reserve(kFrames);
+  for (std::size_t i = 0; i < kFrames; ++i) {
+    const link::EncodedFrame f = mix_frame(i);
+    link::FrameParser parser;
+    parser.feed(f.view(), [&](const link::Frame& frame) { messages.push_back(*link::decode(frame)); });
+  }
+  if (messages.size() != kFrames) state.SkipWithError("the mix did not decode");
   std::size_t bytes = 0;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < kFrames; ++i) {
-      const link::EncodedFrame f = mix_frame(i);
+    for (std::size_t i = 0; i < messages.size(); ++i) {
+      const link::FrameHeader header{static_cast<std::uint8_t>(i & 0xff), 1, 1};
+      const link::EncodedFrame f = std::visit([&](const auto& m) { return link::encode_frame(m, header); }, messages[i]);
       bytes += f.size;
       benchmark::DoNotOptimize(f.bytes.data());
     }

@@ -2,8 +2,8 @@
 // the same telemetry mix (HEARTBEAT, GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD, DISTANCE_SENSOR in
 // turn, 10 000 frames, the same formulas on both sides: the streams come out the same length).
 // node-mavlink goes its own documented way: protocol.serialize to encode, its splitter and
-// parser streams to split, protocol.data to decode. Medians of 7 runs each; the table and the
-// JSON go to stdout. Usage: node codec_bench.mjs path/to/mavoid_bench_link
+// parser streams to split, protocol.data to decode. Messages are built before timing on both
+// sides; node gets a warm-up pass. Medians of 7 runs each; the table and the JSON go to stdout. Usage: node codec_bench.mjs path/to/mavoid_bench_link
 import { createRequire } from 'node:module';
 import { spawnSync } from 'node:child_process';
 import { Readable } from 'node:stream';
@@ -45,10 +45,14 @@ const registry = { ...minimal.REGISTRY, ...common.REGISTRY };
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
 const ms = (t0) => Number(process.hrtime.bigint() - t0) / 1e6;
 
+// The messages are built before the clock starts, on both sides: encoding is what is timed.
+const protocol = new MavLinkProtocolV2(1, 1);
 function encodeOnce() {
+  const buffers = new Array(kFrames);
   const t0 = process.hrtime.bigint();
-  const buffers = messages.map((m, i) => new MavLinkProtocolV2(1, 1).serialize(m, i & 0xff));
-  return { ms: ms(t0), stream: Buffer.concat(buffers) };
+  for (let i = 0; i < kFrames; i++) buffers[i] = protocol.serialize(messages[i], i & 0xff);
+  const took = ms(t0);
+  return { ms: took, stream: Buffer.concat(buffers) };
 }
 async function splitOnce(stream, decode) {
   const t0 = process.hrtime.bigint();
@@ -70,6 +74,10 @@ async function splitOnce(stream, decode) {
 
 const encodeRuns = [], splitRuns = [], decodeRuns = [];
 let stream;
+// A first pass of each, untimed, so that node's JIT has compiled them (the C++ side's
+// repetitions are warm too).
+stream = encodeOnce().stream;
+await splitOnce(stream, true);
 for (let r = 0; r < kRuns; r++) { const e = encodeOnce(); encodeRuns.push(e.ms); stream = e.stream; }
 for (let r = 0; r < kRuns; r++) splitRuns.push(await splitOnce(stream, false));
 for (let r = 0; r < kRuns; r++) decodeRuns.push(await splitOnce(stream, true));

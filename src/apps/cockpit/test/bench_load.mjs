@@ -1,5 +1,6 @@
 // Benchmark: the cockpit serving many pages at once on loopback while mavoid sim flies live,
-// against the same flight with no page open (the baseline, in the same run). For each number
+// against the same flight with no page open, one event stream watching (the baseline, in the
+// same run). For each number
 // of pages: every page loads what a browser loads (the page, its script, three.js, the world,
 // the history), then holds the event stream; the figures are the state events each page gets
 // per second, the delay from the cockpit sending a state to a page reading it (sent_ms against
@@ -15,8 +16,10 @@ import { freePort, run, sleep, stream } from './harness.mjs';
 const [mavoid, sourceDir, work, secondsArg, pagesArg] = process.argv.slice(2);
 const seconds = Number(secondsArg || 20);
 const pageCounts = (pagesArg || '0,50').split(',').map(Number);
-if (!(seconds >= 5 && seconds <= 600) || pageCounts.some((n) => !(n >= 0 && n <= 200)))
-  { console.error('bench_load: SECONDS in [5, 600], PAGES each in [0, 200]'); process.exit(2); }
+// The cockpit's HTTP server holds a worker thread per open connection (72 in all): more pages
+// than 60 would wait for one, and measure the pool, not the cockpit.
+if (!(seconds >= 5 && seconds <= 600) || pageCounts.some((n) => !(n >= 0 && n <= 60)))
+  { console.error('bench_load: SECONDS in [5, 600], PAGES each in [0, 60]'); process.exit(2); }
 rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
 const scenario = path.join(sourceDir, 'scenarios/paper-city-popups.yaml');
@@ -30,10 +33,18 @@ async function once(pages) {
   await sleep(800);
   const sim = run(mavoid, ['sim', '--scenario', scenario, '--anytime', '--max-iterations', '20000', '--time-limit', '10',
     '--mavlink', `udpout:127.0.0.1:${udpPort}`, '--duration', String(seconds + 4), '--out', path.join(work, `sim-${pages}`), '--force']);
-  // The pages open once the vehicle is heard, then each loads and listens for the rest.
-  await sleep(3000);
+  // One stream (the baseline's only one) watches from the start; the pages open once the
+  // vehicle is heard flying (the simulator's live loop has begun), then load and listen.
   const delays = [], perPage = Array.from({ length: pages }, () => ({ states: 0, loadMs: 0, errors: 0 }));
-  const watcher = stream(base, (type, data) => { if (type === 'state' && data.sent_ms) delays.push(Date.now() - data.sent_ms); });
+  let flying = false;
+  const watcher = stream(base, (type, data) => {
+    if (type !== 'state') return;
+    if (data.vehicle && data.vehicle.position) flying = true;
+    if (flying && data.sent_ms) delays.push(Date.now() - data.sent_ms);
+  });
+  const waitFrom = Date.now();
+  while (!flying && Date.now() - waitFrom < 60000) await sleep(100);
+  if (!flying) { console.error('bench_load: the vehicle was never heard'); process.exit(1); }
   const streams = [];
   const t0 = Date.now();
   await Promise.all(perPage.map(async (p) => {
@@ -77,11 +88,12 @@ const results = [];
 for (const n of pageCounts) results.push(await once(n));
 writeFileSync(path.join(work, 'bench_load.json'), JSON.stringify(results, null, 2) + '\n');
 const f = (v, d = 0) => (Number.isFinite(v) ? v.toFixed(d) : '-');
-console.log('| pages | state events per page per s: least, median | delay to the page, ms: median, p99 | page load, ms: median, max | sim: stepping, ms per s flown | sim: spare, x real time | sim: ticks > 20 ms late | sim: latest tick, ms |');
+console.log('| pages | state events per page per s: least, median | delay to the page, ms: median, p99 | page load, ms: median, max | sim: stepping, ms per s flown | sim: stepping alone could run, x real time | sim: ticks > 20 ms late | sim: latest tick, ms |');
 console.log('|---|---|---|---|---|---|---|---|');
 for (const r of results)
   console.log(`| ${r.pages} | ${r.pages ? `${f(r.states_per_s_per_page_min, 1)}, ${f(r.states_per_s_per_page_median, 1)}` : '-'} | ` +
     `${f(r.delay_ms_median)}, ${f(r.delay_ms_p99)} | ${r.pages ? `${f(r.page_load_ms_median)}, ${f(r.page_load_ms_max)}` : '-'} | ` +
     `${f(r.sim_stepping_ms / r.sim_flown_s, 2)} | ${f(r.sim_spare_x)} | ${f(r.sim_ticks_late)} of ${f(r.sim_ticks)} | ${f(r.sim_latest_tick_ms, 1)} |`);
-const bad = results.filter((r) => r.sim_exit !== 0 || r.page_errors > 0 || !Number.isFinite(r.sim_spare_x));
+const bad = results.filter((r) => r.sim_exit !== 0 || r.page_errors > 0 || !Number.isFinite(r.sim_spare_x) ||
+  (r.pages > 0 && !(r.states_per_s_per_page_min >= 9)));
 if (bad.length) { console.error(`bench_load: runs with errors: ${JSON.stringify(bad)}`); process.exit(1); }

@@ -18,6 +18,16 @@ const report = {};
 const running = [];
 const hardStop = setTimeout(() => { check(false, 'the test took more than 170 s'); for (const r of running) r.p.kill('SIGKILL'); }, 170000);
 
+// Ctrl-C (SIGINT) and how long the program took to stop after it: a program that ignored it
+// would still exit 0 at its --duration, tens of seconds on (the cockpit takes a few seconds
+// to close the connections its pages hold).
+async function interrupt(program) {
+  const t0 = Date.now();
+  program.p.kill('SIGINT');
+  const r = await program.exited;
+  return { ...r, ms: Date.now() - t0 };
+}
+
 async function openPage(browser, httpPort) {
   const page = await browser.newPage({ viewport: { width: 1200, height: 1150 } });
   const errors = [];
@@ -64,9 +74,8 @@ async function city(browser) {
     await page.screenshot({ path: path.join(work, 'city.png') });
     check(errors.length === 0, `city page errors: ${errors.join('; ')}`);
   } finally {
-    cockpit.p.kill('SIGINT');
-    const c = await cockpit.exited;
-    check(c.code === 0, `mavoid cockpit (city) exited ${c.code}: ${c.out}`);
+    const c = await interrupt(cockpit);
+    check(c.code === 0 && c.ms < 8000, `mavoid cockpit (city) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
   }
 }
 
@@ -111,6 +120,21 @@ async function dem(browser) {
     report.dem_height_above_drawn_terrain_m = { min: heights[0], median: heights[6], max: heights[11] };
     check(heights[0] > 20 && heights[6] > 50 && heights[6] < 120,
       `the aircraft flies about 80 m above the terrain drawn under it: ${heights.map((h) => h.toFixed(0)).join(', ')} m`);
+    // The right way round: the highest post is drawn in the high tint (red over green), the
+    // lowest in the low one, where the map's transform puts them (a flipped picture fails).
+    const tints = await page.evaluate(() => {
+      const v = window.cockpit.world.terrain_view, c = document.getElementById('map').getContext('2d');
+      let hi = 0, lo = 0;
+      v.heights_m.forEach((h, k) => { if (h > v.heights_m[hi]) hi = k; if (h < v.heights_m[lo]) lo = k; });
+      const at = (k) => {
+        const [x, y] = window.cockpitView.px(v.north_min_m + Math.floor(k / v.cols) * v.step_m, v.east_min_m + (k % v.cols) * v.step_m);
+        const d = c.getImageData(Math.round(x), Math.round(y), 1, 1).data;
+        return d[0] / Math.max(1, d[1]);
+      };
+      return { high: at(hi), low: at(lo) };
+    });
+    report.dem_red_over_green = tints;
+    check(tints.high > 1.1 && tints.low < 0.95, `the terrain drawn the right way round: red/green ${tints.high.toFixed(2)} at the highest post, ${tints.low.toFixed(2)} at the lowest`);
     report.dem_colours_2d = await colours2d(page);
     report.dem_colours_3d = await colours3d(page);
     check(report.dem_colours_2d > 100, `the shaded terrain: ${report.dem_colours_2d} colours in 2-D`);
@@ -118,12 +142,10 @@ async function dem(browser) {
     await page.screenshot({ path: path.join(work, 'dem.png') });
     check(errors.length === 0, `DEM page errors: ${errors.join('; ')}`);
   } finally {
-    sim.p.kill('SIGINT');
-    cockpit.p.kill('SIGINT');
-    const [s, c] = [await sim.exited, await cockpit.exited];
-    // Ctrl-C ends both cleanly: the flight so far is written, the link's record is closed.
-    check(s.code === 0, `mavoid sim (DEM) exited ${s.code} on Ctrl-C: ${s.out}`);
-    check(c.code === 0, `mavoid cockpit (DEM) exited ${c.code} on Ctrl-C: ${c.out}`);
+    const [s, c] = await Promise.all([interrupt(sim), interrupt(cockpit)]);
+    // Ctrl-C ends both cleanly and at once: the flight so far is written, the link's record closed.
+    check(s.code === 0 && s.ms < 8000, `mavoid sim (DEM) exited ${s.code} ${s.ms} ms after Ctrl-C: ${s.out}`);
+    check(c.code === 0 && c.ms < 8000, `mavoid cockpit (DEM) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
     const summary = path.join(work, 'dem-sim/summary.json');
     check(existsSync(summary) && /"interrupted"/.test(readFileSync(summary, 'utf8')), 'the interrupted flight is written, and says so');
     const tlog = path.join(work, 'dem.tlog');
@@ -161,9 +183,8 @@ async function replay(browser) {
     await page.screenshot({ path: path.join(work, 'replay.png') });
     check(errors.length === 0, `replay page errors: ${errors.join('; ')}`);
   } finally {
-    cockpit.p.kill('SIGINT');
-    const c = await cockpit.exited;
-    check(c.code === 0, `mavoid cockpit --replay exited ${c.code}: ${c.out}`);
+    const c = await interrupt(cockpit);
+    check(c.code === 0 && c.ms < 8000, `mavoid cockpit --replay exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
   }
 }
 
