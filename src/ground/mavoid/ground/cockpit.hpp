@@ -33,16 +33,16 @@ struct CockpitParams {
 };
 std::string validate(const CockpitParams& params);
 
-// The terrain as the page draws it: heights sampled at most max_posts_per_side posts along the
-// longer side of the world's bounds (never closer than the raster's own post spacing), exact on
-// the bilinear surface at each post, with the surface's least and greatest height over the
-// bounds for the colour scale. {"type": "none"} over flat ground. The raster itself (up to
-// millions of posts) stays on the server: the page needs a picture, not the planner's surface.
-// {"north_min_m", "east_min_m", "step_m", "rows", "cols", "heights_m" (row-major, north from
-// north_min_m, east from east_min_m), "min_m", "max_m"}.
 // The most waypoints a page may ask a plan through before its goal.
 inline constexpr std::size_t kMaxVia = 50;
 
+// The terrain as the page draws it: heights sampled at most max_posts_per_side posts along the
+// longer side of the world's bounds (never closer than the raster's own post spacing), exact on
+// the bilinear surface at each post, with the surface's least and greatest height over the
+// bounds for the colour scale. {"type": "none", "height_m"} over flat ground. The raster itself (up to
+// millions of posts) stays on the server: the page needs a picture, not the planner's surface.
+// {"north_min_m", "east_min_m", "step_m", "rows", "cols", "heights_m" (row-major, north from
+// north_min_m, east from east_min_m), "min_m", "max_m"}.
 nlohmann::json terrain_view(const world::World& map, std::size_t max_posts_per_side = 257);
 
 class Cockpit {
