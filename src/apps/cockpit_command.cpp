@@ -242,6 +242,8 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
     server.set_read_timeout(5, 0);
     server.set_write_timeout(5, 0);
     server.set_keep_alive_max_count(100);
+    // An idle kept-alive connection holds its worker this long, and stopping waits for it.
+    server.set_keep_alive_timeout(1);
     auto json_reply = [](httplib::Response& res, const json& j, int status = 200) {
       res.status = status;
       res.set_header("Cache-Control", "no-store");

@@ -19,12 +19,12 @@ const running = [];
 const hardStop = setTimeout(() => { check(false, 'the test took more than 170 s'); for (const r of running) r.p.kill('SIGKILL'); }, 170000);
 
 // Ctrl-C (SIGINT) and how long the program took to stop after it: a program that ignored it
-// would still exit 0 at its --duration, tens of seconds on (the cockpit takes a few seconds
-// to close the connections its pages hold).
-async function interrupt(program) {
+// would still exit 0 at its --duration, tens of seconds on.
+async function interrupt(program, name) {
   const t0 = Date.now();
   program.p.kill('SIGINT');
   const r = await program.exited;
+  (report.stopped_ms = report.stopped_ms || {})[name] = Date.now() - t0;
   return { ...r, ms: Date.now() - t0 };
 }
 
@@ -74,8 +74,8 @@ async function city(browser) {
     await page.screenshot({ path: path.join(work, 'city.png') });
     check(errors.length === 0, `city page errors: ${errors.join('; ')}`);
   } finally {
-    const c = await interrupt(cockpit);
-    check(c.code === 0 && c.ms < 8000, `mavoid cockpit (city) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
+    const c = await interrupt(cockpit, 'city cockpit');
+    check(c.code === 0 && c.ms < 3000, `mavoid cockpit (city) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
   }
 }
 
@@ -142,10 +142,10 @@ async function dem(browser) {
     await page.screenshot({ path: path.join(work, 'dem.png') });
     check(errors.length === 0, `DEM page errors: ${errors.join('; ')}`);
   } finally {
-    const [s, c] = await Promise.all([interrupt(sim), interrupt(cockpit)]);
+    const [s, c] = await Promise.all([interrupt(sim, 'DEM sim'), interrupt(cockpit, 'DEM cockpit')]);
     // Ctrl-C ends both cleanly and at once: the flight so far is written, the link's record closed.
-    check(s.code === 0 && s.ms < 8000, `mavoid sim (DEM) exited ${s.code} ${s.ms} ms after Ctrl-C: ${s.out}`);
-    check(c.code === 0 && c.ms < 8000, `mavoid cockpit (DEM) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
+    check(s.code === 0 && s.ms < 3000, `mavoid sim (DEM) exited ${s.code} ${s.ms} ms after Ctrl-C: ${s.out}`);
+    check(c.code === 0 && c.ms < 3000, `mavoid cockpit (DEM) exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
     const summary = path.join(work, 'dem-sim/summary.json');
     check(existsSync(summary) && /"interrupted"/.test(readFileSync(summary, 'utf8')), 'the interrupted flight is written, and says so');
     const tlog = path.join(work, 'dem.tlog');
@@ -183,8 +183,8 @@ async function replay(browser) {
     await page.screenshot({ path: path.join(work, 'replay.png') });
     check(errors.length === 0, `replay page errors: ${errors.join('; ')}`);
   } finally {
-    const c = await interrupt(cockpit);
-    check(c.code === 0 && c.ms < 8000, `mavoid cockpit --replay exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
+    const c = await interrupt(cockpit, 'replay cockpit');
+    check(c.code === 0 && c.ms < 3000, `mavoid cockpit --replay exited ${c.code} ${c.ms} ms after Ctrl-C: ${c.out}`);
   }
 }
 
