@@ -28,7 +28,8 @@ const socket = dgram.createSocket('udp4');
 await new Promise((resolve) => socket.bind(0, '127.0.0.1', resolve));
 const port = socket.address().port;
 let vehicle = null;  // {address, port} of the simulator's socket, once heard
-const heard = [];    // {name, msg, sys, comp, t}
+const heard = [];    // {name, msg, sys, comp, t, n}
+let arrivals = 0;    // messages heard so far: the next one's n
 const waiters = [];
 let badFrames = 0;
 socket.on('message', (buf, rinfo) => {
@@ -43,7 +44,9 @@ socket.on('message', (buf, rinfo) => {
     const clazz = registry[id];
     if (!clazz || frame.readUInt16LE(10 + len) !== x25crc(frame, 1, 2, clazz.MAGIC_NUMBER)) { badFrames++; i += 12 + len; continue; }
     const msg = new MavLinkProtocolV2().data(frame.subarray(10, 10 + len), clazz);
-    const entry = { name: clazz.MSG_NAME, msg, sys: frame[5], comp: frame[6], t: Date.now() };
+    // n: the order of arrival. A reply is one heard after its request was sent, by this count, not
+    // by the clock: two messages in the same millisecond would otherwise pass for each other's.
+    const entry = { name: clazz.MSG_NAME, msg, sys: frame[5], comp: frame[6], t: Date.now(), n: arrivals++ };
     heard.push(entry);
     for (const w of [...waiters]) if (w.pred(entry)) { waiters.splice(waiters.indexOf(w), 1); w.resolve(entry); }
     i += 12 + len;
@@ -75,11 +78,11 @@ function make(clazz, fields) {  // every field set: node-mavlink's defaults are 
   return m;
 }
 async function command(cmd, params = [], what = `command ${cmd}`) {
-  const since = Date.now();
+  const since = arrivals;
   const c = make(common.CommandLong, { targetSystem: 1, targetComponent: 1, command: cmd, confirmation: 0 });
   params.forEach((p, k) => { c[`_param${k + 1}`] = p; });
   send(c);
-  const ack = await waitFor((e) => e.t >= since && e.name === 'COMMAND_ACK' && e.msg.command === cmd, 3000, `COMMAND_ACK for ${what}`);
+  const ack = await waitFor((e) => e.n >= since && e.name === 'COMMAND_ACK' && e.msg.command === cmd, 3000, `COMMAND_ACK for ${what}`);
   return ack ? ack.msg.result : null;
 }
 
@@ -118,15 +121,15 @@ try {
 
   // 3. The mission, downloaded.
   async function download() {
-    const since = Date.now();
+    const since = arrivals;
     send(make(common.MissionRequestList, { targetSystem: 1, targetComponent: 1, missionType: 0 }));
-    const count = await waitFor((e) => e.t >= since && e.name === 'MISSION_COUNT', 3000, 'MISSION_COUNT');
+    const count = await waitFor((e) => e.n >= since && e.name === 'MISSION_COUNT', 3000, 'MISSION_COUNT');
     if (!count) return null;
     const items = [];
     for (let s = 0; s < count.msg.count; s++) {
-      const asked = Date.now();
+      const asked = arrivals;
       send(make(common.MissionRequestInt, { targetSystem: 1, targetComponent: 1, seq: s, missionType: 0 }));
-      const item = await waitFor((e) => e.t >= asked && e.name === 'MISSION_ITEM_INT' && e.msg.seq === s, 3000, `MISSION_ITEM_INT ${s}`);
+      const item = await waitFor((e) => e.n >= asked && e.name === 'MISSION_ITEM_INT' && e.msg.seq === s, 3000, `MISSION_ITEM_INT ${s}`);
       if (!item) return null;
       items.push(item.msg);
     }
@@ -145,14 +148,14 @@ try {
     const upload = [[last.x, last.y, last.z], [last.x, last.y + east, last.z + 10]].map(([x, y, z], k) => make(common.MissionItemInt, {
       targetSystem: 1, targetComponent: 1, seq: k, frame: 6, command: 16, current: 0, autocontinue: 1,
       _param1: 0, _param2: 0, _param3: 0, _param4: 0, x, y, z, missionType: 0 }));
-    const since = Date.now();
+    const since = arrivals;
     send(make(common.MissionCount, { targetSystem: 1, targetComponent: 1, count: upload.length, missionType: 0, opaqueId: 0 }));
     for (let s = 0; s < upload.length; s++) {
-      const req = await waitFor((e) => e.t >= since && e.name === 'MISSION_REQUEST_INT' && e.msg.seq === s, 3000, `MISSION_REQUEST_INT ${s}`);
+      const req = await waitFor((e) => e.n >= since && e.name === 'MISSION_REQUEST_INT' && e.msg.seq === s, 3000, `MISSION_REQUEST_INT ${s}`);
       if (!req) break;
       send(upload[s]);
     }
-    const ack = await waitFor((e) => e.t >= since && e.name === 'MISSION_ACK', 3000, 'MISSION_ACK of the upload');
+    const ack = await waitFor((e) => e.n >= since && e.name === 'MISSION_ACK', 3000, 'MISSION_ACK of the upload');
     check(ack && ack.msg.type === 0, `upload accepted: ${ack && ack.msg.type}`);
     const back = await download();
     check(back && back.length === upload.length && back.every((it, k) => it.x === upload[k].x && it.y === upload[k].y &&
@@ -168,9 +171,9 @@ try {
   check(await command(4242, [], 'an unknown command') === 3, 'an unknown command is unsupported');
   // AUTOPILOT_VERSION, asked both ways (QGroundControl asks it first), decoded by node-mavlink.
   for (const [cmd, params] of [[520, [1]], [512, [148]]]) {
-    const since = Date.now();
+    const since = arrivals;
     check(await command(cmd, params, `AUTOPILOT_VERSION by ${cmd}`) === 0, `${cmd} for AUTOPILOT_VERSION accepted`);
-    const v = await waitFor((e) => e.t >= since && e.name === 'AUTOPILOT_VERSION', 3000, `AUTOPILOT_VERSION after ${cmd}`);
+    const v = await waitFor((e) => e.n >= since && e.name === 'AUTOPILOT_VERSION', 3000, `AUTOPILOT_VERSION after ${cmd}`);
     const caps = v ? BigInt(v.msg.capabilities) : 0n;
     check((caps & 8192n) !== 0n && (caps & 4n) !== 0n, `capabilities MAVLink 2 and MISSION_INT: ${caps}`);
     check(v && (v.msg.flightSwVersion & 0xff) === 255 && (BigInt(v.msg.uid) & 0xffn) === 1n, 'a release version and the system id in the uid');
@@ -183,8 +186,13 @@ try {
   socket.send(damaged, vehicle.port, vehicle.address);
   socket.send(Buffer.from(Array.from({ length: 300 }, (_, k) => (k * 37) & 255)), vehicle.port, vehicle.address);
   check(await command(512, [0], 'request HEARTBEAT') === 0, 'the link answers after garbage');
-  const stillAuto = heard.filter((e) => e.name === 'HEARTBEAT').pop();
-  check(stillAuto && stillAuto.msg.customMode === 0, `the damaged RTL was not acted on (mode ${stillAuto && stillAuto.msg.customMode})`);
+  // Still auto (custom mode 0), not returning (2); the modes as they went and the acks are
+  // printed with a failure.
+  const beats = heard.filter((e) => e.name === 'HEARTBEAT');
+  const last = beats[beats.length - 1];
+  const modes = beats.map((e) => e.msg.customMode).filter((m, k, a) => k === 0 || m !== a[k - 1]).join(' > ');
+  const acks = heard.filter((e) => e.name === 'COMMAND_ACK').map((e) => `${e.msg.command}:${e.msg.result}`).join(' ');
+  check(last && last.msg.customMode === 0, `the damaged RTL was not acted on, still auto (mode ${last && last.msg.customMode}; modes ${modes}; acks ${acks})`);
   check(badFrames === 0, `every frame from the vehicle checked: ${badFrames} bad`);
 } catch (e) {
   check(false, `error: ${e.stack}`);
