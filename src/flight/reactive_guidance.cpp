@@ -219,6 +219,18 @@ bool ReactiveGuidance::threat_ahead(const Vec2& position, const Vec2& ahead, con
   return false;
 }
 
+bool ReactiveGuidance::mission_clear_of_points(const Vec2& position, const PathManager& mission) const {
+  const double reach = 1.25 * p_.avoidance.triangle_length_m;
+  const double keep_m = p_.map_clearance_m + 2.0;
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (!memory_[i].hit) continue;
+    const Vec2 q = memory_[i].position_ned_m.head<2>();
+    if ((q - position).squaredNorm() > reach * reach) continue;
+    if (mission.distance_ahead_m(q, position, reach) <= keep_m) return false;
+  }
+  return true;
+}
+
 bool ReactiveGuidance::fly_side(const reactive::AvoidanceSide& side) {
   const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
   const Vec2 beyond = side.end + 3.0 * p_.avoidance.triangle_length_m * u;
@@ -548,6 +560,11 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // A side into the map's buildings is not flown while a free way is left.
     if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
       return true;
+    // Nor while the mission itself (planned clear of the map) keeps clear of every stored point:
+    // inside the threat band but outside the clearance, it is a better way than a side into a
+    // wall; the replan is tried again at the next return. Part of the last resort (escape).
+    if (p_.escape && plan && (!side || !map_clear(*side, position, altitude_m)) && mission_clear_of_points(position, mission))
+      return false;
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;

@@ -387,5 +387,34 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGround
   }
 }
 
+TEST(ReactiveGuidance, DeepInAStreetWithNoWayOutTheMissionIsKeptWhileItPassesClearOfThePoints) {
+  // In the street, 30 m short of a point the laser found: no triangle side keeps clear of the
+  // blocks, no replan (off here), and no free way runs a turn radius. A point 11 m beside the
+  // mission path (inside the triangles' 17.5 m, outside the 5 m clearance and 2 m more) is
+  // passed on the mission, which the map leaves clear; one 3 m beside it is not, and the least
+  // bad side is flown as before. (The pop-up campaign's `--case 5:0.4:40` flew such a side
+  // into the tower.)
+  const world::World map = street();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const double east : {11.0, -11.0, 3.0}) {
+    ReactiveParams p = guidance_params();
+    p.replan.enabled = false;
+    ReactiveGuidance g(p, 1, &map);
+    const auto pose = pose_at(450, 0);
+    g.record(pose, return_at(pose, {480, east, -40}, 0.0, 1), 40.0);
+    const bool decided = g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan);
+    if (std::abs(east) > 7.0) {
+      EXPECT_FALSE(decided) << "east " << east << ": " << to_string(g.last_decision().kind);
+      EXPECT_FALSE(g.avoiding()) << "east " << east;
+    } else {
+      ASSERT_TRUE(decided);
+      EXPECT_TRUE(g.avoiding());
+      EXPECT_TRUE(g.last_decision().has_side);
+      EXPECT_FALSE(g.last_decision().side_map_clear);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mavoid::flight

@@ -186,6 +186,9 @@ class ReactiveGuidance {
   // behind the aircraft along ahead, within 1.25 triangle_length (step 2's reach).
   [[nodiscard]] bool threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
                                   double behind_m) const;
+  // No stored obstacle point within map_clearance_m + 2 m of the mission's path ahead (within
+  // 1.25 triangle_length).
+  [[nodiscard]] bool mission_clear_of_points(const Vec2& position, const PathManager& mission) const;
   bool fly_side(const reactive::AvoidanceSide& side);
   // Of the last run's sides not crossed, of this sign (0: either): the best ranked (see choose()).
   [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, const Vec2& position, double altitude_m) const;
