@@ -43,7 +43,10 @@
 //    when one fits over clear ground. It keeps replanning (retry_failed_s) on the way, takes
 //    the first replan found, resumes once nothing lies on the mission ahead, and turns onto a
 //    new free way when the one flown has less than two turn radii clear ahead. The decision
-//    (kEscape) records the turn, the free run and whether it is an orbit. Climbing over the
+//    (kEscape) records the turn, the free run and whether it is an orbit. With no free way
+//    either, the mission itself is kept while it passes every stored point by more than
+//    map_clearance_m + 2 m (it was planned clear of the map; a side is not), the replan tried
+//    again at each return; only a point nearer than that gets the least bad side. Climbing over the
 //    obstacle is not tried: the laser is never aimed above the flight path, so the top of a
 //    new obstacle is unknown (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
