@@ -52,30 +52,22 @@ if(MAVOID_TESTS)
   # (src/link/node, installed by scripts/install-node-test-deps.sh).
   find_program(MAVOID_NODE node)
   if(MAVOID_NODE)
-    add_test(NAME cli.sim_ground_station
-             COMMAND ${MAVOID_NODE} ${CMAKE_SOURCE_DIR}/src/link/node/ground_station.mjs $<TARGET_FILE:mavoid>
-                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-sim-ground-station)
-    set_tests_properties(cli.sim_ground_station PROPERTIES LABELS "cli;node" TIMEOUT 150)
+    # A node script run against the mavoid program: SCRIPT MAVOID SOURCE_DIR WORK_DIR, the work
+    # folder under the build tree.
+    function(mavoid_node_cli_test name script work labels timeout)
+      add_test(NAME ${name} COMMAND ${MAVOID_NODE} ${script} $<TARGET_FILE:mavoid> ${CMAKE_SOURCE_DIR}
+                                    ${CMAKE_BINARY_DIR}/${work})
+      set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+    endfunction()
+    mavoid_node_cli_test(cli.sim_ground_station ${CMAKE_SOURCE_DIR}/src/link/node/ground_station.mjs cli-sim-ground-station "cli;node" 150)
     # mavoid cockpit flying mavoid sim, through the cockpit's HTTP side as its page uses it.
-    add_test(NAME cli.cockpit_live
-             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_live.mjs $<TARGET_FILE:mavoid>
-                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-live)
-    set_tests_properties(cli.cockpit_live PROPERTIES LABELS "cli;node" TIMEOUT 200)
+    mavoid_node_cli_test(cli.cockpit_live ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_live.mjs cli-cockpit-live "cli;node" 200)
     # The page in headless Chromium (Debian's), driven by playwright-core (src/apps/cockpit/test).
-    add_test(NAME cli.cockpit_browser
-             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_browser.mjs $<TARGET_FILE:mavoid>
-                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-browser)
-    set_tests_properties(cli.cockpit_browser PROPERTIES LABELS "cli;node;browser" TIMEOUT 200)
+    mavoid_node_cli_test(cli.cockpit_browser ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_browser.mjs cli-cockpit-browser "cli;node;browser" 200)
     # The page over a city (a plan through clicked waypoints) and over a real DEM flown live.
-    add_test(NAME cli.cockpit_worlds
-             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_worlds.mjs $<TARGET_FILE:mavoid>
-                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-worlds)
-    set_tests_properties(cli.cockpit_worlds PROPERTIES LABELS "cli;node;browser" TIMEOUT 220)
+    mavoid_node_cli_test(cli.cockpit_worlds ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_worlds.mjs cli-cockpit-worlds "cli;node;browser" 220)
     # node-mavlink as a vehicle that is not mavoid's, against the cockpit.
-    add_test(NAME cli.cockpit_foreign_vehicle
-             COMMAND ${MAVOID_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_foreign_vehicle.mjs $<TARGET_FILE:mavoid>
-                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli-cockpit-foreign-vehicle)
-    set_tests_properties(cli.cockpit_foreign_vehicle PROPERTIES LABELS "cli;node" TIMEOUT 150)
+    mavoid_node_cli_test(cli.cockpit_foreign_vehicle ${CMAKE_CURRENT_SOURCE_DIR}/cockpit/test/cockpit_foreign_vehicle.mjs cli-cockpit-foreign-vehicle "cli;node" 150)
   endif()
   add_test(NAME cli.output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:mavoid>
            ${CMAKE_BINARY_DIR}/cli-output-test ${CMAKE_SOURCE_DIR})
