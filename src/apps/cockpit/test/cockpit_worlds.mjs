@@ -111,9 +111,8 @@ async function dem(browser) {
     for (let i = 0; i < 12; ++i) {
       await sleep(1000);
       heights.push(await page.evaluate(() => {
-        const v = window.cockpit.world.terrain_view, p = window.cockpit.vehicle.position;
-        const r = Math.round((p[0] - v.north_min_m) / v.step_m), c = Math.round((p[1] - v.east_min_m) / v.step_m);
-        return p[2] - v.heights_m[Math.min(v.rows - 1, Math.max(0, r)) * v.cols + Math.min(v.cols - 1, Math.max(0, c))];
+        const p = window.cockpit.vehicle.position;
+        return p[2] - window.cockpitView.groundAt(p[0], p[1]);
       }));
     }
     heights.sort((a, b) => a - b);
@@ -169,9 +168,8 @@ async function replay(browser) {
     const before = await page.evaluate(() => ({ events: window.cockpit.events, track: window.cockpit.track.length }));
     await sleep(3000);
     const after = await page.evaluate(() => {
-      const v = window.cockpit.world.terrain_view, p = window.cockpit.vehicle.position;
-      const r = Math.round((p[0] - v.north_min_m) / v.step_m), c = Math.round((p[1] - v.east_min_m) / v.step_m);
-      const ground = v.heights_m[Math.min(v.rows - 1, Math.max(0, r)) * v.cols + Math.min(v.cols - 1, Math.max(0, c))];
+      const p = window.cockpit.vehicle.position;
+      const ground = window.cockpitView.groundAt(p[0], p[1]);
       return { events: window.cockpit.events, track: window.cockpit.track.length, above_m: p[2] - ground,
                simulated: window.cockpit.vehicle.simulated, link: document.getElementById('link').className };
     });

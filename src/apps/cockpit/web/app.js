@@ -22,7 +22,7 @@ function fitView() {
 }
 const px = (n, e) => [(e - view.e0) * view.scale, (view.n0 - n) * view.scale];
 const ne = (x, y) => [view.n0 - y / view.scale, x / view.scale + view.e0];
-window.cockpitView = { px, ne };  // the map's transform, for tests
+window.cockpitView = { px, ne, groundAt };  // the map's transform and the terrain drawn, for tests
 
 function polyline(points, style, width = 1.5) {
   if (points.length < 2) return;
