@@ -17,6 +17,8 @@
 #include "cli_support.hpp"
 #include "parallel_runs.hpp"
 #include "mavoid/io/campaign_records.hpp"
+#include "mavoid/io/flight_records.hpp"
+#include "mavoid/report/flight_pictures.hpp"
 #include "mavoid/io/scenario.hpp"
 #include "mavoid/report/rate_plot.hpp"
 #include "mavoid/sim/city_campaign.hpp"
@@ -47,6 +49,53 @@ std::vector<TheoremCondition> parse_conditions(const std::string& text) {
   return out;
 }
 
+// --case PLACEMENT:RATIO: one placement flown under each condition asked, every file of a flight.
+int run_one_case(const CampaignOptions& o, const sim::TheoremCampaignParams& p, const std::vector<TheoremCondition>& conditions) {
+  std::string text = o.one_case;
+  std::replace(text.begin(), text.end(), ':', ',');
+  const auto parts = parse_numbers(text, 2, 2);
+  if (!parts || (*parts)[0] < 0.0 || (*parts)[0] != std::floor((*parts)[0]) || (*parts)[0] > 1e6)
+    throw BadInput{fmt::format("--case '{}': give PLACEMENT:RATIO, a placement index in [0, 1000000] and a triangle_length / r_t",
+                               o.one_case)};
+  const double ratio = (*parts)[1];
+  sim::TheoremCampaignParams one = p;
+  one.ratios = {ratio};
+  if (std::string why = sim::validate(one); !why.empty()) throw BadInput{"--case: " + why};
+  const auto placement = static_cast<std::size_t>((*parts)[0]);
+  OutputFolder out(o.run.out_dir, {}, o.run.force);
+  for (const TheoremCondition condition : conditions) {
+    sim::TheoremFlight flight;
+    const sim::TheoremOutcome f = sim::run_theorem_case(one, sim::theorem_case(one, placement, ratio, condition), &flight);
+    const std::string name = sim::to_string(condition);
+    if (!f.planned) {
+      if (!o.run.quiet) std::cout << fmt::format("{}: not flown: {}\n", name, f.message);
+      continue;
+    }
+    if (f.status != sim::SimStatus::kOk) throw BadInput{fmt::format("{}: the flight could not start: {}", name, f.message)};
+    const sim::FlightResult& r = flight.result;
+    report::GroundTrackOptions track;
+    track.title = fmt::format("Theorem V.1 campaign, seed {}, placement {}, L = {:g} r_t: {}", p.seed, placement, ratio, name);
+    track.flight_altitude_m = p.altitude_m;
+    // The oracle's tower is on its map; the others' is the pop-up they did not know.
+    if (condition != TheoremCondition::kExactOracle) track.popups = {flight.tower};
+    io::FlightInfo info;
+    out.write(name + "-events.jsonl", io::events_jsonl(r));
+    out.write(name + "-telemetry.csv", io::telemetry_csv(r));
+    out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
+    out.write(name + "-ground_track.svg", report::render_ground_track_svg(flight.view, r, flight.mission.waypoints, track));
+    if (!o.run.quiet)
+      std::cout << fmt::format("{}: {}{}, {}, {} avoidances, {} replans, least clearance {:.1f} m\n", name,
+                               f.completed ? "finished" : "did not finish", f.collided ? ", COLLISION" : "",
+                               f.first_decision_distance_m < 0.0
+                                   ? std::string("no side flown")
+                                   : fmt::format("first side flown {:.1f} m before the tower", f.first_decision_distance_m),
+                               f.avoidances, f.replans, f.min_clearance_m);
+  }
+  out.commit();
+  if (!o.run.quiet) std::cout << "wrote " << out.target().string() << "/CONDITION-{events.jsonl,telemetry.csv,summary.json,ground_track.svg}\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_campaign_options(CLI::App& app, CampaignOptions& o) {
@@ -61,6 +110,7 @@ void add_campaign_options(CLI::App& app, CampaignOptions& o) {
   app.add_option("--conditions", o.conditions,
                  "exact (no wind, exact laser and sensors: the theorem's assumptions) and/or wind-noise (wind, light "
                  "gusts, laser noise and dropouts, sensor noise); default both");
+  app.add_option("--case", o.one_case, "fly one placement, PLACEMENT:RATIO (as in runs.csv), and write each condition's flight files");
   add_campaign_run_options(app, o.run, "placements and every flight's noise");
 }
 
@@ -86,6 +136,7 @@ int run_campaign(const CampaignOptions& o) {
     p.seed = o.run.seed;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<TheoremCondition> conditions = parse_conditions(o.conditions);
+    if (!o.one_case.empty()) return run_one_case(o, p, conditions);
     const unsigned threads = worker_threads(o.run.threads);
     std::vector<std::string> inputs;
     if (!aircraft::builtin_airframe(airframe)) inputs.push_back(airframe);

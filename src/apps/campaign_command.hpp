@@ -19,6 +19,7 @@ struct CampaignOptions {
   std::string model = "guidance";                // --model guidance|6dof
   std::string airframe;                          // --airframe NAME|FILE (6-DOF only); empty: aerosonde
   std::string conditions = "exact,wind-noise";   // --conditions
+  std::string one_case;                          // --case PLACEMENT:RATIO
   CampaignRun run{0, 1, "out/campaign", false, true, false};  // --threads --seed --out --force --no-progress --quiet
 };
 

@@ -80,7 +80,7 @@ TheoremCase theorem_case(const TheoremCampaignParams& p, std::size_t index, doub
   return c;
 }
 
-TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCase& c) {
+TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCase& c, TheoremFlight* flight) {
   TheoremOutcome out;
   out.c = c;
   const Vec2 u = geometry::unit_from_heading(c.leg_heading_rad);
@@ -94,7 +94,8 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
   bounds.horizontal.extend(goal - Vec2{margin, margin});
   bounds.max_alt_m = p.altitude_m + 500.0;
   const world::World map(bounds, world::Terrain::flat(), {});
-  const world::World truth = with_popups(map, {PopupBox{centre, c.width_m, c.width_m, 2.0 * p.altitude_m, "tower"}});
+  const PopupBox tower{centre, c.width_m, c.width_m, 2.0 * p.altitude_m, "tower"};
+  const world::World truth = with_popups(map, {tower});
 
   Mission m;
   m.waypoints = {Vec3{0.0, 0.0, -p.altitude_m}, Vec3{goal.x(), goal.y(), -p.altitude_m}};
@@ -142,7 +143,7 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
     m = Mission{round.waypoints, round.flight};
     carried = &truth;
   }
-  const FlightResult r = fly(truth, m, s, carried);
+  FlightResult r = fly(truth, m, s, carried);
   out.status = r.status;
   out.message = r.message;
   out.collided = r.summary.collided;
@@ -156,6 +157,16 @@ TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCas
     if (!d.decision.has_side) continue;  // a blocked decision began no avoidance
     out.first_decision_distance_m = c.distance_m - d.decision.position_ne_m.dot(u);
     break;
+  }
+  if (flight != nullptr) {
+    world::WorldBounds view = bounds;
+    view.horizontal = geometry::Box2{};
+    view.horizontal.extend(Vec2{0.0, 0.0});
+    view.horizontal.extend(goal);
+    view.horizontal.extend(centre);
+    view.horizontal = view.horizontal.inflated(4.0 * p.turn_radius_m + c.width_m);
+    const world::World open(view, world::Terrain::flat(), {});
+    *flight = TheoremFlight{std::move(r), carried == &truth ? with_popups(open, {tower}) : open, tower, m};
   }
   return out;
 }

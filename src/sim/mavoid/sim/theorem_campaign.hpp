@@ -82,8 +82,18 @@ struct TheoremOutcome {
   double flight_time_s = 0.0;
 };
 
-// Flies one case.
-TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCase& c);
+// What one case's flight drew on, for its pictures (`mavoid campaign --case`).
+struct TheoremFlight {
+  FlightResult result;
+  // What the aircraft carried (open ground, or the tower too for the oracle), cut down to the
+  // start, the tower and the goal with 4 r_t round them: the campaign's map is far wider.
+  world::World view;
+  PopupBox tower;
+  Mission mission;      // as flown from the start (the oracle's is planned round the tower)
+};
+
+// Flies one case. flight: when given, the whole flight and what it flew on.
+TheoremOutcome run_theorem_case(const TheoremCampaignParams& p, const TheoremCase& c, TheoremFlight* flight = nullptr);
 
 // The collisions of one condition at one ratio, over the flights planned: all of them, and
 // those whose avoidance began at least triangle_length (ratio x turn_radius_m) from the tower,
