@@ -179,6 +179,29 @@ TEST(ScanScheduler, MissesAreRememberedSoTheSameStretchIsNotScannedTwice) {
   EXPECT_NEAR(memory[1].position_ned_m.y(), 120.0 * std::sin(deg_to_rad(10)), 1e-9);
 }
 
+TEST(ScanScheduler, AMissPassingBesideThePathDoesNotShowThePathFree) {
+  // After a corner the aircraft flies a few metres off the leg, and its beams along the leg pass
+  // beside it: a tower whose edge stands on the leg is missed by a beam 4 m to the side of it
+  // (Theorem V.1 campaign, placement 38 at 3 r_t, collided with the tower when such beams were
+  // taken to have shown the leg free). A beam that close to the path does not count; one within
+  // the revisit radius does.
+  std::vector<Vec2> path;
+  ScanScheduler probe({}, 1);
+  for (int k = 0; k < probe.params().look_ahead_steps; ++k) path.emplace_back(probe.look_ahead_m(k), 0.0);
+  auto first_target_with_miss_beside = [&](double beside_m) {
+    PointMemory memory(8);
+    ScanPoint miss;
+    miss.origin_ned_m = ned_from(-50, -beside_m, 50);
+    miss.position_ned_m = ned_from(350, -beside_m, 50);
+    memory.add(miss);
+    ScanScheduler s({}, 1);
+    return s.next(level_north(), memory, 0, path.data()).target_ned_m;
+  };
+  EXPECT_NEAR(first_target_with_miss_beside(4.0).x(), path[0].x(), 1e-9);
+  EXPECT_GT(probe.params().revisit_radius_m, 1.5);
+  EXPECT_GT(first_target_with_miss_beside(1.5).x(), path[0].x() + 1.0);
+}
+
 TEST(ScanScheduler, AimsBeyondTheGimbalAreClampedAndSaySo) {
   ScanScheduler s({}, 1);
   PointMemory memory(8);

@@ -27,7 +27,11 @@ struct ScanParams {
   geometry::LaserReach laser;           // its range is the farthest scan point; aimed within its stops
   int look_ahead_steps = 6;             // points per sweep along the predicted trajectory
   double behind_margin_m = 10.0;        // points this far behind the aircraft are forgotten
-  double revisit_radius_m = 5.0;        // a point this close to a missed beam counts as scanned
+  // A point this close to a missed beam counts as scanned. At 5 m, beams fired along a leg
+  // from a few metres off it (after the corner onto it) passed beside a tower's edge and counted
+  // the leg inside it as free: Theorem V.1's exact campaign at 3 r_t went from 10 collisions in
+  // 1 000 to 0 at 2 m (docs/reactive.md).
+  double revisit_radius_m = 2.0;
   double path_side_bias = 0.75;         // chance of the planned path's side when no neighbour decides
   // Beyond the paper: where the caller gives the path it follows, the trajectory scan looks at
   // the points on it at the look-ahead distances, so that before a corner it looks along the
