@@ -484,6 +484,25 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
         fc = follower_.follow(path, p, e.course_rad(), e.groundspeed_mps());
       }
     }
+    // The last resort's climb over the map's buildings: the higher of it and the mission's,
+    // reached by a ramp at the climb angle the planner counted on (with its feed-forward, as a
+    // climbing leg is flown: a step of tens of metres winds the altitude hold up and stalls the
+    // aircraft when the climb ends), and left by one down to the mission's at half that angle.
+    const double climb = !manager_.finished() && !circling_on_command ? reactive_->climb_altitude_m()
+                                                                      : std::numeric_limits<double>::quiet_NaN();
+    const double ramp_m = e.groundspeed_mps() * std::tan(reactive_->params().climb_angle_rad) * dt_s;
+    if (std::isfinite(climb) || std::isfinite(climb_ramp_m_)) {
+      if (!std::isfinite(climb_ramp_m_)) climb_ramp_m_ = std::max(altitude_cmd, e.altitude_m());
+      const double target = std::isfinite(climb) ? std::max(climb, altitude_cmd) : altitude_cmd;
+      const double before = climb_ramp_m_;
+      climb_ramp_m_ = std::clamp(target, climb_ramp_m_ - 0.5 * ramp_m, climb_ramp_m_ + ramp_m);
+      if (!std::isfinite(climb) && climb_ramp_m_ <= altitude_cmd) {
+        climb_ramp_m_ = std::numeric_limits<double>::quiet_NaN();  // back on the mission's altitude
+      } else if (climb_ramp_m_ > altitude_cmd) {
+        gradient = dt_s > 0.0 ? (climb_ramp_m_ - before) / (e.groundspeed_mps() * dt_s + 1e-9) : 0.0;
+        altitude_cmd = climb_ramp_m_;
+      }
+    }
     status_.avoiding = reactive_->avoiding() && !manager_.finished() && !circling_on_command;
     if (status_.avoiding) {
       reactive_->advance(p, lead_m);

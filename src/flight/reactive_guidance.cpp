@@ -28,6 +28,11 @@ constexpr double kFreeFloorM = 0.5;
 // every leg of its polygon is longer than the two fillets on it.
 constexpr double kEscapeCircleScale = 1.02;
 constexpr std::size_t kEscapeWaypoints = 2 + kOrbitLoops * 12 + 2;
+// The last resort's climb: the way flown before the climb is under way (the pitch-up), counted
+// as level at this many seconds of flight.
+constexpr double kClimbLagS = 2.0;
+// ... and it is given up once the aircraft is this close to the mission path again.
+constexpr double kOnMissionM = 10.0;
 
 // The point s along a turn by turn_rad (positive right) at radius r from p on course, then
 // straight on.
@@ -69,6 +74,10 @@ std::string validate(const ReactiveParams& p) {
     return fmt::format("reactive.map_clearance_m = {} is out of range (negative for the mission's, up to 100]", p.map_clearance_m);
   if (!(std::isfinite(p.map_tolerance_per_m) && p.map_tolerance_per_m >= 0.0 && p.map_tolerance_per_m <= 0.2))
     return fmt::format("reactive.map_tolerance_per_m = {} is out of range [0, 0.2]", p.map_tolerance_per_m);
+  if (!(std::isfinite(p.climb_angle_rad) && p.climb_angle_rad < 0.5 * geometry::kPi))
+    return fmt::format("reactive.climb_angle_rad = {} is out of range (negative for none, up to pi/2)", p.climb_angle_rad);
+  if (std::string m = check("max_climb_m", p.max_climb_m, 0.0, 1000.0); !m.empty()) return m;
+  if (std::string m = check("climb_step_m", p.climb_step_m, 0.0, 100.0); !m.empty()) return m;
   if (std::string m = validate(p.replan); !m.empty()) return m;
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
@@ -97,6 +106,7 @@ const char* to_string(ReactiveDecision::Kind kind) {
     case ReactiveDecision::Kind::kBlocked: return "blocked";
     case ReactiveDecision::Kind::kReplan: return "replan";
     case ReactiveDecision::Kind::kEscape: return "escape";
+    case ReactiveDecision::Kind::kClimb: return "climb";
   }
   return "?";
 }
@@ -187,7 +197,8 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
     const double tolerance = p_.map_tolerance_m + p_.map_tolerance_per_m * range;
     if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * tolerance) <= tolerance)
       kind = ReturnKind::kKnown;
-    else if (geometry::altitude_of(point.position_ned_m) < altitude_cmd_m - p_.below_margin_m)
+    else if (geometry::altitude_of(point.position_ned_m) <
+             (std::isfinite(climb_altitude_m_) ? std::max(altitude_cmd_m, climb_altitude_m_) : altitude_cmd_m) - p_.below_margin_m)
       kind = ReturnKind::kBelow;
   }
   // Known and low returns are stored as free beams up to the return: nothing new in the way there.
@@ -318,8 +329,7 @@ bool ReactiveGuidance::free_at(const Vec2& q, double altitude_m) const {
   return true;
 }
 
-ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& position, double course_rad,
-                                                             double altitude_m) {
+void ReactiveGuidance::set_free_margins(const Vec2& position, double altitude_m) {
   // Already inside a margin (beside a wall in a street, beside the obstacle): the way out need
   // not keep more than the aircraft has now.
   escape_map_margin_m_ = p_.map_clearance_m;
@@ -333,6 +343,11 @@ ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& positio
       escape_point_margin_m_ =
           std::min(escape_point_margin_m_,
                    std::max((memory_[i].position_ned_m.head<2>() - position).norm() - 1.0, kFreeFloorM));
+}
+
+ReactiveGuidance::FreeWay ReactiveGuidance::longest_free_way(const Vec2& position, double course_rad,
+                                                             double altitude_m) {
+  set_free_margins(position, altitude_m);
   const double r = kEscapeCircleScale * p_.avoidance.turn_radius_m;
   const double horizon_m = scheduler_.params().laser.range_m;
   auto run = [&](double turn_rad, double length_m) {
@@ -484,6 +499,62 @@ bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_
   return true;
 }
 
+bool ReactiveGuidance::on_mission(const Vec2& position, const PathManager& mission) const {
+  Vec2 on;
+  return mission.finished() || !mission.point_ahead(position, 0.0, &on) || (on - position).norm() <= kOnMissionM;
+}
+
+bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s, int sign,
+                             const PathManager& mission, std::size_t considered) {
+  if (!p_.escape || !map_ || !(p_.climb_angle_rad > 0.0)) return false;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  const double now_m = geometry::altitude_of(pose.position_ned_m);
+  const double ceiling_m = map_->bounds().max_alt_m - p_.map_clearance_m;
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double tan_climb = std::tan(p_.climb_angle_rad);
+  const double margin = p_.map_clearance_m;
+  // How far the way onto the side and along it runs clear of the map at the present altitude.
+  auto clear_run_m = [&](const reactive::AvoidanceSide& side) {
+    const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
+    const Vec2 corners[4] = {position, side.track_point, side.end,
+                             side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u};
+    double run_m = 0.0;
+    for (int k = 0; k + 1 < 4; ++k) {
+      const Vec2 leg = corners[k + 1] - corners[k];
+      const double length = leg.norm();
+      for (double s = 0.0; s < length; s += kFreeSampleM) {
+        const Vec2 q = corners[k] + (s / length) * leg;
+        if (map_->clearance_m(Vec3(q.x(), q.y(), -now_m), margin) < margin) return run_m + s;
+      }
+      run_m += length;
+    }
+    return run_m;
+  };
+  for (double h = altitude_m + p_.climb_step_m; h <= std::min(altitude_m + p_.max_climb_m, ceiling_m) + 1e-9;
+       h += p_.climb_step_m) {
+    const reactive::AvoidanceSide* side = sign != 0 ? choose(sign, position, h) : nullptr;
+    if (!side || !map_clear(*side, position, h)) side = choose(0, position, h);
+    if (!side || !map_clear(*side, position, h)) continue;
+    if (h - now_m > std::max(clear_run_m(*side) - v * kClimbLagS, 0.0) * tan_climb) continue;  // out of reach
+    // And the way back to the mission from past the side's end clear at that altitude too: the
+    // climb is held until it is clear at the mission's own.
+    const Vec2 past = side->end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) *
+                                      geometry::unit_from_heading(planner_psi_d_rad_);
+    if (!rejoin_clear(past, mission, h)) continue;
+    if (!fly_side(*side)) continue;
+    avoiding_ = true;
+    climb_altitude_m_ = h;
+    open_decision(ReactiveDecision::Kind::kClimb, position, course_rad, t_s, considered);
+    decision_.has_side = true;
+    decision_.side = *side;
+    decision_.side_map_clear = true;
+    decision_.climb_altitude_m = h;
+    return true;
+  }
+  return false;
+}
+
 void ReactiveGuidance::open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
                                      std::size_t considered) {
   decision_ = {};
@@ -509,6 +580,9 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   replan_tried_ = false;
   if (!p_.avoid) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
+  // The climb held: everything is judged at its altitude, the aircraft's command.
+  const double mission_altitude_m = altitude_m;
+  if (std::isfinite(climb_altitude_m_)) altitude_m = std::max(altitude_m, climb_altitude_m_);
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
     open_decision(kind, position, course_rad, t_s, considered);
     if (side) {
@@ -528,10 +602,18 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
 
   if (mission.finished()) {
     // Past the last waypoint the mission's final orbit is flown, obstacles or not.
+    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
     if (!avoiding_) return false;
     avoiding_ = false;
     escaping_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
+  }
+  if (!avoiding_ && std::isfinite(climb_altitude_m_) && on_mission(position, mission) &&
+      rejoin_clear(position, mission, mission_altitude_m) && !threat_ahead(position, mission.tangent_at(position), mission, 0.0)) {
+    // Back on the mission, its way ahead clear at its own altitude: the climb is given up
+    // (not in the turn back to it: descending in a steep bank stalled the aircraft).
+    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+    altitude_m = mission_altitude_m;
   }
   if (!avoiding_) {
     // A street: replanned at first sight, up to the laser's range away, while there is room to
@@ -557,7 +639,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
     if (!good(side) && replan(ReactiveDecision::ReplanCause::kNoSide))
       return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
-    // A side into the map's buildings is not flown while a free way is left.
+    // A side into the map's buildings is not flown while a climb over them is within reach, nor
+    // while a free way is left.
+    if ((!side || !map_clear(*side, position, altitude_m)) && climb(pose, course_rad, altitude_m, t_s, 0, mission, d.points_considered))
+      return true;
     if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
       return true;
     // Nor while the mission itself (planned clear of the map) keeps clear of every stored point:
@@ -581,9 +666,20 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
     // Beside a street's obstacle the mission path can lie behind a block: back to it by a
     // replan then (from the side flown), else straight back as the paper does.
-    if (!rejoin_clear(position, mission, altitude_m) && replan(ReactiveDecision::ReplanCause::kRejoin)) {
-      gather();
-      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    if (!rejoin_clear(position, mission, altitude_m)) {
+      if (replan(ReactiveDecision::ReplanCause::kRejoin)) {
+        gather();
+        return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+      }
+      // Part of the last resort: not straight back into a building while the path flown runs
+      // free ahead; the replan is tried again at the next return.
+      if (p_.escape && map_) {
+        const double needed_m = 2.0 * p_.avoidance.turn_radius_m;
+        set_free_margins(position, altitude_m);
+        if (free_ahead_m(position, altitude_m, needed_m) >= needed_m) return false;
+        gather();
+        if (escape(pose, course_rad, altitude_m, t_s, points_.size())) return true;
+      }
     }
     avoiding_ = false;
     escaping_ = false;
@@ -623,7 +719,9 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if ((!side || !map_clear(*side, position, altitude_m) || (!side->trackable && street)) &&
       replan(ReactiveDecision::ReplanCause::kNoSide))
     return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
-  if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+  if ((!side || !map_clear(*side, position, altitude_m)) &&
+      (climb(pose, course_rad, altitude_m, t_s, flown_.side, mission, d.points_considered) ||
+       escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
     return true;
   if (!side) {
     // Every side crossed (the paper's triangles always leave the outermost two; kept honest):

@@ -345,6 +345,42 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   }
 }
 
+TEST(ReactiveGuidance, WithNoReplanTheWayBackThroughABuildingIsNotTakenWhileThePathFlownRunsFree) {
+  // As above, with the wall, but no replan to be had (off): past the point the aircraft does not
+  // resume straight into the wall; it keeps to the path flown while that runs free ahead, else
+  // turns onto a free way, and asks again at the next return. Without the last resort (escape
+  // off) it resumes as the paper does.
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  const world::World map(bounds, world::Terrain::flat(), {box(570, 700, -25, -10, 80, "wall")});
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const bool escape : {true, false}) {
+    ReactiveParams p = guidance_params();
+    p.replan.enabled = false;
+    p.escape = escape;
+    ReactiveGuidance g(p, 1, &map);
+    const auto seen_from = pose_at(420, 0);
+    g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(seen_from, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kAvoid);
+    const auto past = pose_at(560, -40);
+    g.record(past, miss_at(3.0, 2), 40.0);
+    const bool decided = g.decide(past, 0.0, 0.0, mission, 40.0, 3.0, &plan);
+    if (escape) {
+      // On the side's path (free ahead) or onto a free way (the side's continuation meets the wall).
+      EXPECT_TRUE(g.avoiding());
+      if (decided) {
+        EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kEscape);
+      }
+    } else {
+      ASSERT_TRUE(decided);
+      EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kResume);
+    }
+  }
+}
+
 TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGroundInsteadOfHittingAWall) {
   // The aircraft 50 m short of the street's mouth, a point in the street 100 m ahead: both
   // triangle sides run into the blocks, and no replan is to be had (off here). The paper's
@@ -412,6 +448,60 @@ TEST(ReactiveGuidance, DeepInAStreetWithNoWayOutTheMissionIsKeptWhileItPassesCle
       EXPECT_TRUE(g.avoiding());
       EXPECT_TRUE(g.last_decision().has_side);
       EXPECT_FALSE(g.last_decision().side_map_clear);
+    }
+  }
+}
+
+TEST(ReactiveGuidance, WithNoSideClearOfTheMapItClimbsOverALowBlockWithinReachAndGivesTheClimbUpPastIt) {
+  // A point 30 m into a street whose east block is low (roof 44 m, flight at 40 m): at 40 m both
+  // triangle sides run into a block and no replan is to be had (off here). At 50 m the east
+  // side clears the low block by the 5 m clearance, and a 10 m climb fits in the 70 m flown
+  // before the block at 23 deg less the 2 s pitch-up: the aircraft climbs onto it. With the roof
+  // at 75 m (40 m to climb), or no climb angle known, it does not.
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -500});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const double roof_m : {44.0, 75.0}) {
+    for (const double climb_angle_rad : {0.4, -1.0}) {
+      const world::World map(bounds, world::Terrain::flat(),
+                             {box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, roof_m, "east block")});
+      ReactiveParams p = guidance_params();
+      p.replan.enabled = false;
+      p.climb_angle_rad = climb_angle_rad;
+      ReactiveGuidance g(p, 1, &map);
+      const auto pose = pose_at(130, 0);
+      g.record(pose, return_at(pose, {230, 0, -40}, 0.0, 1), 40.0);
+      ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+      const ReactiveDecision& d = g.last_decision();
+      if (roof_m > 60.0 || climb_angle_rad < 0.0) {
+        EXPECT_NE(d.kind, ReactiveDecision::Kind::kClimb) << roof_m << " " << climb_angle_rad;
+        EXPECT_TRUE(std::isnan(g.climb_altitude_m()));
+        continue;
+      }
+      ASSERT_EQ(d.kind, ReactiveDecision::Kind::kClimb);
+      EXPECT_GE(d.climb_altitude_m, roof_m + 5.0);
+      EXPECT_LE(d.climb_altitude_m, roof_m + 5.0 + p.climb_step_m);
+      EXPECT_EQ(g.climb_altitude_m(), d.climb_altitude_m);
+      ASSERT_TRUE(d.has_side);
+      EXPECT_EQ(d.side.side, 1);  // east, over the low block
+      EXPECT_TRUE(g.avoiding());
+      // The side flown keeps the clearance from the blocks at the climb's altitude, not at 40 m.
+      const world::AltitudeSpan climbed = world::AltitudeSpan::linear_from(d.climb_altitude_m, d.climb_altitude_m);
+      const world::AltitudeSpan level = world::AltitudeSpan::linear_from(40.0, 40.0);
+      const geometry::Segment2 side{d.side.apex, d.side.end};
+      EXPECT_FALSE(map.segment_obstruction(side, climbed, 5.0, false).has_value());
+      EXPECT_TRUE(map.segment_obstruction(side, level, 5.0, false).has_value());
+      // Past the street, back over open ground on the mission: the climb is held while the
+      // obstacle is ahead, then given up.
+      const auto beyond = pose_at(900, 0);
+      g.record(beyond, miss_at(40.0, 2), 40.0);
+      g.decide(beyond, 0.0, 0.0, mission, 40.0, 40.0, &plan);
+      EXPECT_FALSE(g.avoiding());
+      g.record(beyond, miss_at(40.3, 3), 40.0);
+      g.decide(beyond, 0.0, 0.0, mission, 40.0, 40.3, &plan);
+      EXPECT_TRUE(std::isnan(g.climb_altitude_m()));
     }
   }
 }

@@ -194,8 +194,8 @@ void Cockpit::on_message(const link::Message& message) {
           const double range_m = (hit ? m.current_distance : m.max_distance) * 0.01;
           emit({{"type", "beam"}, {"from", vec3_json(*from)}, {"to", vec3_json(*from + range_m * direction)}, {"hit", hit}});
         } else if constexpr (std::is_same_v<M, link::MavoidDecision>) {
-          static constexpr const char* kKinds[] = {"avoid", "switch", "resume", "untrackable", "blocked", "replan", "escape"};
-          decision_ = {{"type", "decision"}, {"decision", m.decision}, {"kind", m.kind < 7 ? kKinds[m.kind] : "other"},
+          static constexpr const char* kKinds[] = {"avoid", "switch", "resume", "untrackable", "blocked", "replan", "escape", "climb"};
+          decision_ = {{"type", "decision"}, {"decision", m.decision}, {"kind", m.kind < std::size(kKinds) ? kKinds[m.kind] : "other"},
                        {"at", json::array({m.x, m.y})}, {"course_rad", m.course}, {"desired_course_rad", m.desired_course},
                        {"points_considered", m.points_considered}, {"sides_weighed", m.sides},
                        {"chosen", m.chosen == link::kNoSideChosen ? json(nullptr) : json(m.chosen)},

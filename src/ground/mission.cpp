@@ -83,21 +83,17 @@ std::vector<std::string> beyond_flight_limits(const sim::SimParams& aircraft_par
     out.push_back(fmt::format("turn radius {:.0f} m is tighter than the {:.0f} m the aircraft can hold at {:.0f} m/s in "
                               "{:.1f} m/s of wind with {:.0f} deg of bank; --turn-radius {:.0f} plans for it",
                               m.flight.turn_radius_m, needed, airspeed, wind, bank_deg, std::ceil(needed)));
-  double climb_rad = 0.0, descent_rad = 0.0;
   std::string aircraft;
+  const aircraft::ClimbEnvelope e = sim::climb_limits(aircraft_params, airspeed);
+  if (!e.why.empty()) {
+    out.push_back(fmt::format("the {} cannot fly level at {:.0f} m/s: {}", aircraft_params.airframe.name, airspeed, e.why));
+    return out;
+  }
+  const double climb_rad = e.max_climb_rad, descent_rad = e.max_descent_rad;
   if (aircraft_params.model == aircraft::ModelKind::kSixDof) {
-    const aircraft::ClimbEnvelope e = aircraft::climb_envelope(aircraft_params.airframe, airspeed, aircraft_params.autopilot.pitch_limit_rad);
-    if (!e.why.empty()) {
-      out.push_back(fmt::format("the {} cannot fly level at {:.0f} m/s: {}", aircraft_params.airframe.name, airspeed, e.why));
-      return out;
-    }
-    climb_rad = e.max_climb_rad;
-    descent_rad = e.max_descent_rad;
     aircraft = fmt::format("the {} holds at {:.0f} m/s with its pitch within {:.0f} deg", aircraft_params.airframe.name, airspeed,
                            geometry::rad_to_deg(aircraft_params.autopilot.pitch_limit_rad));
   } else {
-    climb_rad = std::asin(std::min(1.0, aircraft_params.guidance.max_climb_rate_mps / airspeed));
-    descent_rad = std::asin(std::min(1.0, aircraft_params.guidance.max_descent_rate_mps / airspeed));
     aircraft = fmt::format("the guidance model holds at {:.0f} m/s ({:.1f} and {:.1f} m/s)", airspeed,
                            aircraft_params.guidance.max_climb_rate_mps, aircraft_params.guidance.max_descent_rate_mps);
   }

@@ -150,6 +150,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
       way["orbit"] = d.decision.escape_orbit;
       o["escape"] = std::move(way);
     }
+    if (d.decision.kind == flight::ReactiveDecision::Kind::kClimb) o["climb_altitude_m"] = number(d.decision.climb_altitude_m);
     if (d.decision.replan_tried) {
       // The replan in flight: the prisms round the laser points, the mission before and the
       // one found (null when none was).
@@ -262,6 +263,7 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["replans"] = s.replans;
   o["replans_failed"] = s.replans_failed;
   o["escapes"] = s.escapes;
+  o["climbs"] = s.climbs;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
   o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();

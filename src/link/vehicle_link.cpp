@@ -51,6 +51,7 @@ std::uint8_t decision_kind(flight::ReactiveDecision::Kind kind) {
     case K::kBlocked: return static_cast<std::uint8_t>(MavoidDecisionKind::kBlocked);
     case K::kReplan: return static_cast<std::uint8_t>(MavoidDecisionKind::kReplan);
     case K::kEscape: return static_cast<std::uint8_t>(MavoidDecisionKind::kEscape);
+    case K::kClimb: return static_cast<std::uint8_t>(MavoidDecisionKind::kClimb);
   }
   return 0;
 }

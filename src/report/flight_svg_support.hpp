@@ -225,6 +225,7 @@ inline const char* decision_class(flight::ReactiveDecision::Kind k) {
     case flight::ReactiveDecision::Kind::kBlocked: return "blocked";
     case flight::ReactiveDecision::Kind::kReplan: return "replan";
     case flight::ReactiveDecision::Kind::kEscape: return "escape";
+    case flight::ReactiveDecision::Kind::kClimb: return "climb";
   }
   return "other";
 }

@@ -252,7 +252,7 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   out.avoidances = r.summary.avoidances;
   out.replans = r.summary.replans;
   out.replans_failed = r.summary.replans_failed;
-  out.escapes = r.summary.escapes;
+  out.escapes = r.summary.escapes + r.summary.climbs;  // the last resort, either way
   out.flight_time_s = r.summary.flight_time_s;
   if (p.judge_collisions && out.collided && condition != PopupCondition::kOracle)
     out.way_from_sight = way_round_from_sight(plan, truth, tower, r, &out.first_sight_t_s, &out.first_sight_m);

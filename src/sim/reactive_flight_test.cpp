@@ -2,6 +2,8 @@
 // seen by the laser and flown round on a triangle side, then the mission resumed.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include "mavoid/sim/simulation.hpp"
 
 namespace mavoid::sim {
@@ -163,6 +165,38 @@ TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
   const FlightResult r = fly(truth, straight_north(), fig10_params(aircraft::ModelKind::kGuidance, 3), &map);
   EXPECT_FALSE(r.summary.collided);
   EXPECT_EQ(r.summary.avoidances, 0u);
+}
+
+TEST(ReactiveFlight, WithNoSideClearOfTheMapTheAircraftClimbsOverALowBlockAndComesBackDownOnTheMission) {
+  // A street from north 300 to 700 between a tall west block (80 m) and a low east one (roof
+  // 39 m, flight at 40 m, 5 m clearance), a pop-up tower in its mouth (north 300-320); no replan (off). At 40 m
+  // no triangle side clears the blocks; at 45 m the east side clears the low one, and the 5 m
+  // climb fits in the way before it: the aircraft climbs, flies the side over the low block,
+  // and once back on the mission past the street descends to the mission's altitude.
+  world::Building west = box({500, -107.5}, 400, 185, 80, "west block");
+  world::Building east = box({500, 107.5}, 400, 185, 39, "east block");
+  const world::World map = open_field({west, east});
+  const world::World truth = with_popups(map, {popup({310, 0}, 20, 20, 100)});
+  for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      SimParams p = fig10_params(model, seed);
+      p.reactive.replan.enabled = false;
+      Mission m = straight_north();
+      m.flight.clearance_m = 5.0;
+      const FlightResult r = fly(truth, m, p, &map);
+      const std::string what = fmt::format("{} seed {}", to_string(model), seed);
+      ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+      EXPECT_FALSE(r.summary.collided) << what << ": " << (r.summary.collision ? r.summary.collision->obstacle : "");
+      EXPECT_TRUE(r.summary.completed) << what;
+      EXPECT_GE(r.summary.climbs, 1u) << what;
+      double highest_m = 0.0;
+      for (const TelemetrySample& s : r.telemetry) highest_m = std::max(highest_m, -s.position_ned_m.z());
+      EXPECT_GE(highest_m, 39.0 + 5.0 - 1.0) << what;
+      ASSERT_FALSE(r.telemetry.empty());
+      EXPECT_NEAR(-r.telemetry.back().position_ned_m.z(), 40.0, 3.0) << what;
+      for (const Event& e : r.events) EXPECT_NE(e.kind, EventKind::kStall) << what << " at " << e.t_s;
+    }
+  }
 }
 
 // Many placements and seeds: the decision records say what was weighed, every decision that

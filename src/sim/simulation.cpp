@@ -12,6 +12,8 @@
 namespace mavoid::sim {
 
 namespace {
+// The share of the airframe's steadiest climb the reactive planner's last resort counts on.
+constexpr double kClimbShare = 0.6;
 // Independent random streams drawn from the experiment seed (geometry::derive_seed).
 constexpr std::uint64_t kWindStream = 1;
 constexpr std::uint64_t kSensorStream = 2;
@@ -172,6 +174,12 @@ std::string Simulation::init() {
     laser_ = std::make_unique<aircraft::LaserRanger>(params_.laser, geometry::derive_seed(params_.seed, kLaserStream));
     flight::ReactiveParams reactive = params_.reactive;
     reactive.scan.laser = params_.laser.reach;  // the hardware's reach, as the flight software's parameter
+    // The climb the last resort counts on, as the flight software would be set up: 60 % of the
+    // airframe's steady climb at full throttle, since it climbs banked on a side.
+    if (reactive.climb_angle_rad < 0.0) {
+      const aircraft::ClimbEnvelope e = climb_limits(params_, airspeed);
+      reactive.climb_angle_rad = e.why.empty() ? kClimbShare * e.max_climb_rad : 0.0;
+    }
     autopilot_->enable_reactive(reactive, geometry::derive_seed(params_.seed, kScanStream), map_);
   }
   if (std::string m = model_->reset(ic, params_.wind.steady_ned_mps); !m.empty())
@@ -443,6 +451,7 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
       --summary.replans_failed;
       break;
     case flight::ReactiveDecision::Kind::kEscape: ++summary.escapes; break;
+    case flight::ReactiveDecision::Kind::kClimb: ++summary.avoidances; ++summary.climbs; break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {
@@ -482,6 +491,9 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
                             d.side.side < 0 ? "left" : "right", d.side.apex.x(), d.side.apex.y(), d.side.end.x(),
                             d.side.end.y(), d.side.cost_m, d.side.case_one ? "case 1" : "case 2");
     if (d.has_side && !d.side_map_clear) detail += "; no side kept clear of the map's buildings";
+    if (d.kind == flight::ReactiveDecision::Kind::kClimb)
+      detail += fmt::format("; no side clear of the map's buildings at {:.0f} m and no replan found: climbing to {:.0f} m "
+                            "over them", s.altitude_m(), d.climb_altitude_m);
     if (d.replan_tried)
       detail += fmt::format("; a replan was tried first and found none ({})", to_string(d.replan_status));
   }
@@ -657,6 +669,14 @@ void Simulation::stop(const std::string& reason) {
 }
 
 FlightResult Simulation::take_result() { return std::move(result_); }
+
+aircraft::ClimbEnvelope climb_limits(const SimParams& p, double airspeed_mps) {
+  if (p.model == aircraft::ModelKind::kSixDof) return aircraft::climb_envelope(p.airframe, airspeed_mps, p.autopilot.pitch_limit_rad);
+  aircraft::ClimbEnvelope e;
+  e.max_climb_rad = std::asin(std::min(1.0, p.guidance.max_climb_rate_mps / airspeed_mps));
+  e.max_descent_rad = std::asin(std::min(1.0, p.guidance.max_descent_rate_mps / airspeed_mps));
+  return e;
+}
 
 FlightResult fly(const world::World& world, const Mission& mission, const SimParams& params,
                  const world::World* map) {

@@ -21,6 +21,7 @@
       <entry value="4" name="MAVOID_DECISION_BLOCKED"><description>No side could be flown.</description></entry>
       <entry value="5" name="MAVOID_DECISION_REPLAN"><description>A new path planned round the obstacles found, flown instead.</description></entry>
       <entry value="6" name="MAVOID_DECISION_ESCAPE"><description>The last resort: the longest free way, or an orbit over clear ground.</description></entry>
+      <entry value="7" name="MAVOID_DECISION_CLIMB"><description>The last resort: a climb over the map's buildings onto a side clear of them.</description></entry>
     </enum>
     <enum name="MAVOID_SIDE_FLAGS" bitmask="true">
       <description>What became of a triangle side in the decision that weighed it (paper section IV).</description>

@@ -285,6 +285,9 @@ class Autopilot {
                       const planning::FlightConstraints& flight, FlightMode mode);
   // integrator states
   double course_integral_ = 0, altitude_integral_ = 0, throttle_integral_ = 0;
+  // The reactive planner's climb over the map's buildings, as a ramp the altitude hold can
+  // follow: its command now (NaN: none), up to the climb and back down to the mission's.
+  double climb_ramp_m_ = std::numeric_limits<double>::quiet_NaN();
   double yaw_rate_lowpass_ = 0;  // the yaw damper's washout state
   std::optional<ReactiveGuidance> reactive_;
   [[nodiscard]] reactive::AircraftPose pose() const;

@@ -46,9 +46,13 @@
 //    (kEscape) records the turn, the free run and whether it is an orbit. With no free way
 //    either, the mission itself is kept while it passes every stored point by more than
 //    map_clearance_m + 2 m (it was planned clear of the map; a side is not), the replan tried
-//    again at each return; only a point nearer than that gets the least bad side. Climbing over the
-//    obstacle is not tried: the laser is never aimed above the flight path, so the top of a
-//    new obstacle is unknown (docs/reactive.md, "The last resort").
+//    again at each return; only a point nearer than that gets the least bad side. Before a free
+//    way, a climb over the map's buildings (whose roofs are known) onto a side clear of them,
+//    when it fits before the first building (climb_angle_rad); held until the aircraft is back
+//    on the mission with its way clear at the mission's altitude (kClimb). Climbing over a
+//    pop-up is not tried: the laser is never aimed above the flight path, so the top of a new
+//    obstacle is unknown. Past the obstacles, a way back to the mission through the map's
+//    buildings is not taken while the path flown runs free (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
 #include <cstddef>
@@ -89,6 +93,12 @@ struct ReactiveParams {
   double map_clearance_m = -1.0;
   // The last resort (see above); false: the least bad side is flown, as the paper would.
   bool escape = true;
+  // The last resort's climb over the map's buildings: the steepest climb the aircraft is counted
+  // on for, rad (negative: none is known, no climb; the simulation gives the airframe's), the
+  // most it climbs above the commanded altitude, and the steps tried.
+  double climb_angle_rad = -1.0;
+  double max_climb_m = 60.0;
+  double climb_step_m = 5.0;
   // Replanning in flight; its prisms default to half_width triangle_width/2 + 1 m less the
   // mission's clearance (at least 2 m) and depth resume_margin_m, so a path planned round a
   // point keeps it beyond the threat band of triangle_width/2.
@@ -113,6 +123,7 @@ struct ReactiveDecision {
                     // triangles; kept honest) or none loads as a path
     kReplan,        // a new mission planned round the obstacles found (Replanner), flown instead
     kEscape,        // the last resort: no side clear of the map and no replan; the longest free way
+    kClimb,         // the last resort: a side clear of the map's buildings once climbed over them
   } kind = Kind::kAvoid;
   // Why a replan was run: a street no triangle side can pass (street), no side both clear of
   // the map and trackable (no_side), or, the obstacles passed, a way back to the mission that
@@ -136,6 +147,8 @@ struct ReactiveDecision {
   double escape_turn_rad = 0.0;
   double escape_free_m = 0.0;
   bool escape_orbit = false;
+  // kClimb: the altitude climbed to (held until the way back to the mission is clear at its own).
+  double climb_altitude_m = std::numeric_limits<double>::quiet_NaN();
 };
 const char* to_string(ReactiveDecision::Kind kind);
 const char* to_string(ReactiveDecision::ReplanCause cause);
@@ -172,8 +185,12 @@ class ReactiveGuidance {
   void drop_avoidance() {
     avoiding_ = false;
     escaping_ = false;
+    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
   }
   [[nodiscard]] bool escaping() const { return escaping_; }
+  // The altitude of the last resort's climb while it is held (the autopilot flies the higher of
+  // it and the mission's); NaN otherwise.
+  [[nodiscard]] double climb_altitude_m() const { return climb_altitude_m_; }
   [[nodiscard]] const PathManager& avoidance_path() const { return avoidance_path_; }
   [[nodiscard]] const ReactiveDecision& last_decision() const { return decision_; }
   [[nodiscard]] std::uint32_t decision_count() const { return decisions_; }
@@ -214,11 +231,21 @@ class ReactiveGuidance {
     double free_m = 0.0;
     bool orbit = false;
   };
+  // Sets the margins free_at() keeps: map_clearance_m and triangle_width/2, or what the
+  // aircraft has now where it has less.
+  void set_free_margins(const Vec2& position, double altitude_m);
   // (It sets the margins free_at() keeps.)
   [[nodiscard]] FreeWay longest_free_way(const Vec2& position, double course_rad, double altitude_m);
   // The last resort taken, when a free way runs at least a turn radius; the decision then.
   bool escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
               std::size_t considered);
+  // Within a few metres of the mission's path (or past its end).
+  [[nodiscard]] bool on_mission(const Vec2& position, const PathManager& mission) const;
+  // The last resort's climb: the lowest altitude, within max_climb_m and reach (climb_angle_rad
+  // over the way before the first building at the present altitude), at which a side not
+  // crossed (of this sign first, then either) is clear of the map; flown, and the decision then.
+  bool climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s, int sign,
+             const PathManager& mission, std::size_t considered);
   // Starts decision_ (its kind, the pose, the replan tried in this decide()) and counts it.
   void open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
                      std::size_t considered);
@@ -255,6 +282,7 @@ class ReactiveGuidance {
   bool new_mission_ = false;
   double next_replan_t_s_ = -std::numeric_limits<double>::infinity();
   std::uint32_t replans_run_ = 0;
+  double climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();  // the climb held (NaN: none)
   bool fresh_hit_ = false;           // the last return was an obstacle point
   Vec2 last_hit_{Vec2::Zero()};
   ReactiveDecision decision_;

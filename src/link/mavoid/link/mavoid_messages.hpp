@@ -11,7 +11,7 @@ inline constexpr std::uint8_t kMavoidDialectVersion = 1;
 inline constexpr std::uint16_t kMavCmdMavoidAddPopup = 52500;  // MAV_CMD_MAVOID_ADD_POPUP
 
 enum class MavoidDecisionKind : std::uint8_t {
-  kAvoid = 0, kSwitch = 1, kResume = 2, kUntrackable = 3, kBlocked = 4, kReplan = 5, kEscape = 6,
+  kAvoid = 0, kSwitch = 1, kResume = 2, kUntrackable = 3, kBlocked = 4, kReplan = 5, kEscape = 6, kClimb = 7,
 };
 // MAVOID_SIDE_FLAGS
 inline constexpr std::uint8_t kSideCrossed = 1, kSideTrackable = 2, kSideCaseOne = 4, kSideChosen = 8;

@@ -11,6 +11,7 @@
 
 #include "mavoid/planning/constraints.hpp"
 #include "mavoid/aircraft/airframe.hpp"
+#include "mavoid/aircraft/rigid_body.hpp"
 #include "mavoid/flight/autopilot.hpp"
 #include "mavoid/aircraft/guidance_model.hpp"
 #include "mavoid/aircraft/laser.hpp"
@@ -79,6 +80,11 @@ struct SimParams {
 };
 
 std::string validate(const SimParams& p);
+
+// The steepest climb and descent the aircraft flown by these parameters holds at this airspeed:
+// the 6-DOF airframe's with its pitch within the autopilot's limit (aircraft::climb_envelope),
+// the guidance model's from its rate limits. why: set when the airframe cannot fly level there.
+aircraft::ClimbEnvelope climb_limits(const SimParams& p, double airspeed_mps);
 
 struct TelemetrySample {
   double t_s = 0.0;
@@ -172,6 +178,7 @@ struct FlightSummary {
   std::size_t replans = 0;          // new missions planned in flight round the obstacles found
   std::size_t replans_failed = 0;   // replans run that found none
   std::size_t escapes = 0;          // the last resort taken: no side clear of the map, no replan
+  std::size_t climbs = 0;           // ... as a climb over the map's buildings onto a side clear of them
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
   double time_avoiding_s = 0.0;
   std::size_t laser_shots = 0;
