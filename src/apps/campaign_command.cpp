@@ -49,6 +49,37 @@ std::vector<TheoremCondition> parse_conditions(const std::string& text) {
   return out;
 }
 
+// The options a --case command needs besides the case: those given other than their defaults.
+std::string case_options(const CampaignOptions& o) {
+  const CampaignOptions d;
+  std::string out = fmt::format("--seed {}", o.run.seed);
+  if (o.turn_radius_m != d.turn_radius_m) out += fmt::format(" --turn-radius {:g}", o.turn_radius_m);
+  if (o.triangle_width_m != d.triangle_width_m) out += fmt::format(" --triangle-width {:g}", o.triangle_width_m);
+  if (o.airspeed_mps != d.airspeed_mps) out += fmt::format(" --airspeed {:g}", o.airspeed_mps);
+  if (o.wind_fraction != d.wind_fraction) out += fmt::format(" --wind-fraction {:g}", o.wind_fraction);
+  if (o.model != d.model) out += " --model " + o.model;
+  if (!o.airframe.empty()) out += " --airframe " + o.airframe;
+  return out;
+}
+
+// Every collision of mavoid's aircraft and of the oracle (the paper's planner's are the
+// baseline, hundreds of them), each with the command that flies it again.
+std::string collisions_md(const CampaignOptions& o, const std::vector<TheoremOutcome>& outcomes) {
+  std::string list;
+  for (const TheoremOutcome& f : outcomes) {
+    if (!f.collided || f.c.condition == TheoremCondition::kExactPaper) continue;
+    list += fmt::format("- {}, L = {:g} r_t, placement {} (approach {:.0f} deg, tower {:.1f} m wide, its near face {:.0f} m along the leg; {}):\n"
+                        "  `mavoid campaign {} --case {}:{:g} --conditions {} --out out/campaign-case`\n",
+                        sim::to_string(f.c.condition), f.c.ratio, f.c.index, geometry::rad_to_deg(f.c.approach_rad), f.c.width_m,
+                        f.c.distance_m,
+                        f.first_decision_distance_m < 0.0 ? std::string("no side flown")
+                                                           : fmt::format("first side flown {:.0f} m before it", f.first_decision_distance_m),
+                        case_options(o), f.c.index, f.c.ratio, sim::to_string(f.c.condition));
+  }
+  return list.empty() ? std::string("No collision of exact, wind-noise or exact-oracle.\n")
+                      : "Collisions of exact, wind-noise and exact-oracle, each with the command that remakes it:\n\n" + list;
+}
+
 // --case PLACEMENT:RATIO: one placement flown under each condition asked, every file of a flight.
 int run_one_case(const CampaignOptions& o, const sim::TheoremCampaignParams& p, const std::vector<TheoremCondition>& conditions) {
   std::string text = o.one_case;
@@ -209,6 +240,7 @@ int run_campaign(const CampaignOptions& o) {
     out.write("rates.csv", io::theorem_rates_csv(rates));
     out.write("rates.json", doc.dump(2) + "\n");
     out.write("collision_rate.svg", report::render_rate_plot_svg(series, plot));
+    out.write("collisions.md", collisions_md(o, outcomes));
     out.commit();
     if (!o.run.quiet) {
       std::cout << fmt::format("{} flights in {:.1f} s on {} threads\n", outcomes.size(), wall_s, threads);
@@ -218,7 +250,7 @@ int run_campaign(const CampaignOptions& o) {
           std::cout << fmt::format("  {:.1f}: {}/{}", r.x, r.events, r.runs);
         std::cout << "\n";
       }
-      std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg,manifest.json}\n";
+      std::cout << "wrote " << out.target().string() << "/{runs.csv,rates.csv,rates.json,collision_rate.svg,collisions.md,manifest.json}\n";
     }
     return 0;
   });
