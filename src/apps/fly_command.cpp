@@ -610,8 +610,11 @@ int run_flight(const FlyOptions& o, const CLI::App& cmd, const LiveOptions* live
                                  s.untrackable ? fmt::format(", {} begun on a side not trackable in time", s.untrackable) : "",
                                  s.replans, sc.sim.reactive.replan.enabled ? fmt::format(" ({} found none)", s.replans_failed)
                                                                            : std::string(" (off: --no-replan)"))
-                << (s.escapes ? fmt::format("last resort taken {} time(s): no side clear of the map and no replan\n", s.escapes)
-                              : std::string());
+                << (s.escapes + s.climbs ? fmt::format("last resort taken {} time(s): no side clear of the map and no replan{}\n",
+                                                       s.escapes + s.climbs,
+                                                       s.climbs ? fmt::format(" ({} a climb over the map's buildings)", s.climbs)
+                                                                : std::string())
+                                         : std::string());
       std::cout << "wrote " << out.target().string()
                 << "/{world.json," << (plan ? "path.json,plan.svg," : "")
                 << (mission.flight.mode == planning::AltitudeMode::kConstantHeight ? "path.plan,path-amsl.plan," : "path.plan,")

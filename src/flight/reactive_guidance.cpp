@@ -77,7 +77,8 @@ std::string validate(const ReactiveParams& p) {
   if (!(std::isfinite(p.climb_angle_rad) && p.climb_angle_rad < 0.5 * geometry::kPi))
     return fmt::format("reactive.climb_angle_rad = {} is out of range (negative for none, up to pi/2)", p.climb_angle_rad);
   if (std::string m = check("max_climb_m", p.max_climb_m, 0.0, 1000.0); !m.empty()) return m;
-  if (std::string m = check("climb_step_m", p.climb_step_m, 0.0, 100.0); !m.empty()) return m;
+  if (!(std::isfinite(p.climb_step_m) && p.climb_step_m >= 0.5 && p.climb_step_m <= 100.0))
+    return fmt::format("reactive.climb_step_m = {} is out of range [0.5, 100]", p.climb_step_m);
   if (std::string m = validate(p.replan); !m.empty()) return m;
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
@@ -197,8 +198,7 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
     const double tolerance = p_.map_tolerance_m + p_.map_tolerance_per_m * range;
     if (map_ && map_->clearance_m(point.position_ned_m, 2.0 * tolerance) <= tolerance)
       kind = ReturnKind::kKnown;
-    else if (geometry::altitude_of(point.position_ned_m) <
-             (std::isfinite(climb_altitude_m_) ? std::max(altitude_cmd_m, climb_altitude_m_) : altitude_cmd_m) - p_.below_margin_m)
+    else if (geometry::altitude_of(point.position_ned_m) < judged_altitude_m(pose, altitude_cmd_m) - p_.below_margin_m)
       kind = ReturnKind::kBelow;
   }
   // Known and low returns are stored as free beams up to the return: nothing new in the way there.
@@ -504,17 +504,24 @@ bool ReactiveGuidance::on_mission(const Vec2& position, const PathManager& missi
   return mission.finished() || !mission.point_ahead(position, 0.0, &on) || (on - position).norm() <= kOnMissionM;
 }
 
-bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s, int sign,
-                             const PathManager& mission, std::size_t considered) {
+double ReactiveGuidance::judged_altitude_m(const reactive::AircraftPose& pose, double altitude_cmd_m) const {
+  if (!std::isfinite(climb_altitude_m_)) return altitude_cmd_m;
+  return std::max(altitude_cmd_m, std::min(climb_altitude_m_, geometry::altitude_of(pose.position_ned_m)));
+}
+
+bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double highest_m,
+                             double t_s, int sign, const PathManager& mission, std::size_t considered) {
   if (!p_.escape || !map_ || !(p_.climb_angle_rad > 0.0)) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   const double now_m = geometry::altitude_of(pose.position_ned_m);
-  const double ceiling_m = map_->bounds().max_alt_m - p_.map_clearance_m;
+  const double ceiling_m = std::min(highest_m, map_->bounds().max_alt_m - p_.map_clearance_m);
   const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
                                                                                      : std::max(pose.airspeed_mps, 1.0);
   const double tan_climb = std::tan(p_.climb_angle_rad);
   const double margin = p_.map_clearance_m;
-  // How far the way onto the side and along it runs clear of the map at the present altitude.
+  // How far the way onto the side and along it runs clear of the map's buildings at the present
+  // altitude (buildings only, as map_clear(): the altitude hold keeps the terrain).
+  const world::AltitudeSpan level = world::AltitudeSpan::linear_from(now_m, now_m);
   auto clear_run_m = [&](const reactive::AvoidanceSide& side) {
     const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
     const Vec2 corners[4] = {position, side.track_point, side.end,
@@ -524,8 +531,9 @@ bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_r
       const Vec2 leg = corners[k + 1] - corners[k];
       const double length = leg.norm();
       for (double s = 0.0; s < length; s += kFreeSampleM) {
-        const Vec2 q = corners[k] + (s / length) * leg;
-        if (map_->clearance_m(Vec3(q.x(), q.y(), -now_m), margin) < margin) return run_m + s;
+        const double e = std::min(s + kFreeSampleM, length);
+        const geometry::Segment2 piece{corners[k] + (s / length) * leg, corners[k] + (e / length) * leg};
+        if (map_->segment_obstruction(piece, level, margin, false)) return run_m + s;
       }
       run_m += length;
     }
@@ -580,9 +588,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   replan_tried_ = false;
   if (!p_.avoid) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
-  // The climb held: everything is judged at its altitude, the aircraft's command.
+  // The climb held: everything is judged at the altitude climbed to so far (a new side taken
+  // on the way up is checked from there, climb() included).
   const double mission_altitude_m = altitude_m;
-  if (std::isfinite(climb_altitude_m_)) altitude_m = std::max(altitude_m, climb_altitude_m_);
+  altitude_m = judged_altitude_m(pose, altitude_m);
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
     open_decision(kind, position, course_rad, t_s, considered);
     if (side) {
@@ -615,6 +624,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
     altitude_m = mission_altitude_m;
   }
+  const double ceiling_m = mission_altitude_m + p_.max_climb_m;
   if (!avoiding_) {
     // A street: replanned at first sight, up to the laser's range away, while there is room to
     // turn; the triangles would only see it from 1.25 triangle_length.
@@ -641,7 +651,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
       return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
     // A side into the map's buildings is not flown while a climb over them is within reach, nor
     // while a free way is left.
-    if ((!side || !map_clear(*side, position, altitude_m)) && climb(pose, course_rad, altitude_m, t_s, 0, mission, d.points_considered))
+    if ((!side || !map_clear(*side, position, altitude_m)) && climb(pose, course_rad, altitude_m, ceiling_m, t_s, 0, mission, d.points_considered))
       return true;
     if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
       return true;
@@ -720,7 +730,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
       replan(ReactiveDecision::ReplanCause::kNoSide))
     return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
   if ((!side || !map_clear(*side, position, altitude_m)) &&
-      (climb(pose, course_rad, altitude_m, t_s, flown_.side, mission, d.points_considered) ||
+      (climb(pose, course_rad, altitude_m, ceiling_m, t_s, flown_.side, mission, d.points_considered) ||
        escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
     return true;
   if (!side) {

@@ -493,8 +493,17 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapItClimbsOverALowBlockWithinReachAn
       const geometry::Segment2 side{d.side.apex, d.side.end};
       EXPECT_FALSE(map.segment_obstruction(side, climbed, 5.0, false).has_value());
       EXPECT_TRUE(map.segment_obstruction(side, level, 5.0, false).has_value());
-      // Past the street, back over open ground on the mission: the climb is held while the
-      // obstacle is ahead, then given up.
+      const double climbed_to_m = d.climb_altitude_m;  // d is the last decision, which the next ones replace
+      // Past the point on the side, 20 m off the mission over the low block: the obstacle is
+      // behind and the avoidance resumed, but the climb is held until the aircraft is back on
+      // the mission.
+      const auto over_block = pose_at(300, 20);
+      g.record(over_block, miss_at(10.0, 4), 40.0);
+      g.decide(over_block, 0.0, 0.0, mission, 40.0, 10.0, &plan);
+      g.record(over_block, miss_at(10.3, 5), 40.0);
+      g.decide(over_block, 0.0, 0.0, mission, 40.0, 10.3, &plan);
+      EXPECT_EQ(g.climb_altitude_m(), climbed_to_m);
+      // Past the street, back over open ground on the mission: given up.
       const auto beyond = pose_at(900, 0);
       g.record(beyond, miss_at(40.0, 2), 40.0);
       g.decide(beyond, 0.0, 0.0, mission, 40.0, 40.0, &plan);

@@ -846,8 +846,12 @@ void read_reactive(const Section& top, Scenario& sc) {
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
                    "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
-                   "replan_retry_s", "replan_retry_failed_s", "scan_follows_path", "escape"});
+                   "replan_retry_s", "replan_retry_failed_s", "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m"});
   s.boolean("escape", &p.escape);
+  // The last resort's climb: the angle counted on (0: never climb; left out: 60 % of the
+  // airframe's steadiest climb) and the most it climbs.
+  s.degrees("climb_angle_deg", &p.climb_angle_rad, closed(0.0, 45.0));
+  s.number("max_climb_m", &p.max_climb_m, open_closed(0.0, 1000.0));
   s.boolean("scan_follows_path", &p.scan.follow_path);
   s.boolean("enabled", &p.avoid);
   s.boolean("replan", &p.replan.enabled);

@@ -168,19 +168,26 @@ TEST(ReactiveFlight, APopUpLowerThanTheFlightIsFlownOver) {
 }
 
 TEST(ReactiveFlight, WithNoSideClearOfTheMapTheAircraftClimbsOverALowBlockAndComesBackDownOnTheMission) {
-  // A street from north 300 to 700 between a tall west block (80 m) and a low east one (roof
-  // 39 m, flight at 40 m, 5 m clearance), a pop-up tower in its mouth (north 300-320); no replan (off). At 40 m
-  // no triangle side clears the blocks; at 45 m the east side clears the low one, and the 5 m
-  // climb fits in the way before it: the aircraft climbs, flies the side over the low block,
-  // and once back on the mission past the street descends to the mission's altitude.
-  world::Building west = box({500, -107.5}, 400, 185, 80, "west block");
-  world::Building east = box({500, 107.5}, 400, 185, 39, "east block");
-  const world::World map = open_field({west, east});
-  const world::World truth = with_popups(map, {popup({310, 0}, 20, 20, 100)});
+  // A street from north 300 to 700 between a tall west block (80 m) and a lower east one (roof
+  // 50 m for the guidance model, 45 m for the 6-DOF Aerosonde, whose climb is gentler; flight
+  // at 40 m, 5 m clearance), a pop-up tower in its mouth (north 300-320); no replan (off);
+  // 150 m triangles, so that the decision comes early enough for the climb. At 40 m no
+  // triangle side clears the blocks; 10-15 m higher the east side clears the lower one, and the
+  // climb fits in the way before it: the aircraft climbs, flies the side over the block (below
+  // its roof it would hit it), and once back on the mission past the street descends to the
+  // mission's altitude, without a stall (a step command stalled the Aerosonde when a climb
+  // ended, and so did descending in the steep turn back to the mission).
   for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
+    const double roof_m = model == aircraft::ModelKind::kGuidance ? 50.0 : 45.0;
+    world::Building west = box({500, -107.5}, 400, 185, 80, "west block");
+    world::Building east = box({500, 107.5}, 400, 185, roof_m, "east block");
+    const world::World map = open_field({west, east});
+    const world::World truth = with_popups(map, {popup({310, 0}, 20, 20, 100)});
     for (const std::uint64_t seed : {1u, 2u, 3u}) {
       SimParams p = fig10_params(model, seed);
       p.reactive.replan.enabled = false;
+      p.reactive.avoidance.triangle_length_m = 150.0;
+      p.guidance.max_climb_rate_mps = 6.0;  // the guidance model's default 3 m/s is a gentle airframe's
       Mission m = straight_north();
       m.flight.clearance_m = 5.0;
       const FlightResult r = fly(truth, m, p, &map);
@@ -191,7 +198,7 @@ TEST(ReactiveFlight, WithNoSideClearOfTheMapTheAircraftClimbsOverALowBlockAndCom
       EXPECT_GE(r.summary.climbs, 1u) << what;
       double highest_m = 0.0;
       for (const TelemetrySample& s : r.telemetry) highest_m = std::max(highest_m, -s.position_ned_m.z());
-      EXPECT_GE(highest_m, 39.0 + 5.0 - 1.0) << what;
+      EXPECT_GE(highest_m, roof_m + 5.0 - 1.0) << what;
       ASSERT_FALSE(r.telemetry.empty());
       EXPECT_NEAR(-r.telemetry.back().position_ned_m.z(), 40.0, 3.0) << what;
       for (const Event& e : r.events) EXPECT_NE(e.kind, EventKind::kStall) << what << " at " << e.t_s;

@@ -244,8 +244,12 @@ class ReactiveGuidance {
   // The last resort's climb: the lowest altitude, within max_climb_m and reach (climb_angle_rad
   // over the way before the first building at the present altitude), at which a side not
   // crossed (of this sign first, then either) is clear of the map; flown, and the decision then.
-  bool climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s, int sign,
-             const PathManager& mission, std::size_t considered);
+  // highest_m: the mission's altitude plus max_climb_m (climbs do not stack beyond it).
+  bool climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double highest_m, double t_s,
+             int sign, const PathManager& mission, std::size_t considered);
+  // The altitude returns and ways are judged at: the command, or while a climb is held the
+  // altitude climbed to so far (never above the climb's).
+  [[nodiscard]] double judged_altitude_m(const reactive::AircraftPose& pose, double altitude_cmd_m) const;
   // Starts decision_ (its kind, the pose, the replan tried in this decide()) and counts it.
   void open_decision(ReactiveDecision::Kind kind, const Vec2& position, double course_rad, double t_s,
                      std::size_t considered);
