@@ -23,14 +23,19 @@ world::Building box(double n0, double n1, double e0, double e1, double top_m, co
   return b;
 }
 
-// A street 30 m wide running north between two 80 m blocks from north 200 to 800, open ground
-// round them: the way round a tower in the street is outside a block.
-world::World street() {
+// Flat open ground from (-300, -500) to (1300, 500) with these buildings.
+world::World ground_with(std::vector<world::Building> buildings) {
   world::WorldBounds bounds;
   bounds.horizontal.extend(Vec2{-300, -500});
   bounds.horizontal.extend(Vec2{1300, 500});
-  return world::World(bounds, world::Terrain::flat(),
-                      {box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, 80, "east block")});
+  return world::World(bounds, world::Terrain::flat(), std::move(buildings));
+}
+
+// A street 30 m wide running north between two blocks from north 200 to 800 (80 m tall, or the
+// east one east_roof_m), open ground round them: the way round a tower in the street is outside
+// a block.
+world::World street(double east_roof_m = 80.0) {
+  return ground_with({box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, east_roof_m, "east block")});
 }
 
 planning::FlightConstraints flight() {
@@ -158,10 +163,7 @@ TEST(Replanner, MidCornerItPlansFromWhereTheCornerTakesTheAircraftNotStraightAhe
   // within the clearance of the block; the arc itself keeps 8 m from it.
   std::vector<world::Building> buildings = street().buildings();
   buildings.push_back(box(125, 190, 8, 200, 80, "corner block"));
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-300, -500});
-  bounds.horizontal.extend(Vec2{1300, 500});
-  const world::World map(bounds, world::Terrain::flat(), buildings);
+  const world::World map = ground_with(buildings);
   const std::vector<Vec3> mission{Vec3{100, -400, -40}, Vec3{100, 0, -40}, Vec3{1100, 0, -40}};
   const planning::FlightConstraints f = flight();
   PathManager corner;
@@ -273,6 +275,14 @@ ReactiveParams guidance_params() {
   return p;
 }
 
+// No replan to be had: what the last resort (escape on) or the paper (off) does is left.
+ReactiveParams last_resort_params(bool escape) {
+  ReactiveParams p = guidance_params();
+  p.replan.enabled = false;
+  p.escape = escape;
+  return p;
+}
+
 TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
   // Seen 400 m away, far beyond the triangles' reach: neither side round it clears the walls,
   // so the aircraft replans at once, and the new mission is handed over once.
@@ -312,16 +322,13 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   // Open ground but for a wall west of the mission, north of a point on it: the triangles pass
   // the point; beside it and past it, turning straight back to the mission would cross the
   // wall, so the aircraft replans its way back; without the wall it resumes as the paper does.
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-300, -500});
-  bounds.horizontal.extend(Vec2{1300, 500});
   ReactiveParams p = guidance_params();
   const PathManager mission = north_mission();
   const ReplanRequest plan = north_plan();
   for (const bool wall : {true, false}) {
     std::vector<world::Building> buildings;
     if (wall) buildings.push_back(box(570, 700, -25, -10, 80, "wall"));
-    const world::World map(bounds, world::Terrain::flat(), buildings);
+    const world::World map = ground_with(buildings);
     ReactiveGuidance g(p, 1, &map);
     const auto seen_from = pose_at(420, 0);
     g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
@@ -350,16 +357,11 @@ TEST(ReactiveGuidance, WithNoReplanTheWayBackThroughABuildingIsNotTakenWhileTheP
   // resume straight into the wall; it keeps to the path flown while that runs free ahead, else
   // turns onto a free way, and asks again at the next return. Without the last resort (escape
   // off) it resumes as the paper does.
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-300, -500});
-  bounds.horizontal.extend(Vec2{1300, 500});
-  const world::World map(bounds, world::Terrain::flat(), {box(570, 700, -25, -10, 80, "wall")});
+  const world::World map = ground_with({box(570, 700, -25, -10, 80, "wall")});
   const PathManager mission = north_mission();
   const ReplanRequest plan = north_plan();
   for (const bool escape : {true, false}) {
-    ReactiveParams p = guidance_params();
-    p.replan.enabled = false;
-    p.escape = escape;
+    const ReactiveParams p = last_resort_params(escape);
     ReactiveGuidance g(p, 1, &map);
     const auto seen_from = pose_at(420, 0);
     g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
@@ -390,9 +392,7 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGround
   const PathManager mission = north_mission();
   const ReplanRequest plan = north_plan();
   for (const bool escape : {true, false}) {
-    ReactiveParams p = guidance_params();
-    p.replan.enabled = false;
-    p.escape = escape;
+    const ReactiveParams p = last_resort_params(escape);
     ReactiveGuidance g(p, 1, &map);
     const auto pose = pose_at(150, 0);
     g.record(pose, return_at(pose, {250, 0, -40}, 0.0, 1), 40.0);
@@ -458,17 +458,12 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapItClimbsOverALowBlockWithinReachAn
   // side clears the low block by the 5 m clearance, and a 10 m climb fits in the 70 m flown
   // before the block at 23 deg less the 2 s pitch-up: the aircraft climbs onto it. With the roof
   // at 75 m (40 m to climb), or no climb angle known, it does not.
-  world::WorldBounds bounds;
-  bounds.horizontal.extend(Vec2{-300, -500});
-  bounds.horizontal.extend(Vec2{1300, 500});
   const PathManager mission = north_mission();
   const ReplanRequest plan = north_plan();
   for (const double roof_m : {44.0, 75.0}) {
     for (const double climb_angle_rad : {0.4, -1.0}) {
-      const world::World map(bounds, world::Terrain::flat(),
-                             {box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, roof_m, "east block")});
-      ReactiveParams p = guidance_params();
-      p.replan.enabled = false;
+      const world::World map = street(roof_m);
+      ReactiveParams p = last_resort_params(true);
       p.climb_angle_rad = climb_angle_rad;
       ReactiveGuidance g(p, 1, &map);
       const auto pose = pose_at(130, 0);
