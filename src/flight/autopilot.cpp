@@ -490,8 +490,8 @@ ActuatorCommands Autopilot::update(const SensorReadings& r, double dt_s) {
     // aircraft when the climb ends), and left by one down to the mission's at half that angle.
     const double climb = !manager_.finished() && !circling_on_command ? reactive_->climb_altitude_m()
                                                                       : std::numeric_limits<double>::quiet_NaN();
-    const double ramp_m = e.groundspeed_mps() * std::tan(reactive_->params().climb_angle_rad) * dt_s;
     if (std::isfinite(climb) || std::isfinite(climb_ramp_m_)) {
+      const double ramp_m = e.groundspeed_mps() * std::tan(reactive_->params().climb_angle_rad) * dt_s;
       if (!std::isfinite(climb_ramp_m_)) climb_ramp_m_ = std::max(altitude_cmd, e.altitude_m());
       const double target = std::isfinite(climb) ? std::max(climb, altitude_cmd) : altitude_cmd;
       const double before = climb_ramp_m_;

@@ -276,10 +276,13 @@ bool ReactiveGuidance::continuation_clear(const reactive::AvoidanceSide& side) c
   return !planner_.crosses_triangle(side.end, side.end + 3.0 * p_.avoidance.triangle_length_m * u, point_of(side));
 }
 
+Vec2 ReactiveGuidance::past_end(const reactive::AvoidanceSide& side) const {
+  return side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * geometry::unit_from_heading(planner_psi_d_rad_);
+}
+
 bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const {
   if (!map_) return true;
-  const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
-  const Vec2 past = side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u;
+  const Vec2 past = past_end(side);
   const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
   // Buildings only: the altitude hold keeps the terrain (and constant height follows it). From
   // the aircraft to where it meets the side, along the side, and past its end.
@@ -523,9 +526,7 @@ bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_r
   // altitude (buildings only, as map_clear(): the altitude hold keeps the terrain).
   const world::AltitudeSpan level = world::AltitudeSpan::linear_from(now_m, now_m);
   auto clear_run_m = [&](const reactive::AvoidanceSide& side) {
-    const Vec2 u = geometry::unit_from_heading(planner_psi_d_rad_);
-    const Vec2 corners[4] = {position, side.track_point, side.end,
-                             side.end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) * u};
+    const Vec2 corners[4] = {position, side.track_point, side.end, past_end(side)};
     double run_m = 0.0;
     for (int k = 0; k + 1 < 4; ++k) {
       const Vec2 leg = corners[k + 1] - corners[k];
@@ -539,17 +540,14 @@ bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_r
     }
     return run_m;
   };
-  for (double h = altitude_m + p_.climb_step_m; h <= std::min(altitude_m + p_.max_climb_m, ceiling_m) + 1e-9;
-       h += p_.climb_step_m) {
+  for (double h = altitude_m + p_.climb_step_m; h <= ceiling_m + 1e-9; h += p_.climb_step_m) {
     const reactive::AvoidanceSide* side = sign != 0 ? choose(sign, position, h) : nullptr;
     if (!side || !map_clear(*side, position, h)) side = choose(0, position, h);
     if (!side || !map_clear(*side, position, h)) continue;
     if (h - now_m > std::max(clear_run_m(*side) - v * kClimbLagS, 0.0) * tan_climb) continue;  // out of reach
     // And the way back to the mission from past the side's end clear at that altitude too: the
     // climb is held until it is clear at the mission's own.
-    const Vec2 past = side->end + (p_.avoidance.triangle_width_m + p_.resume_margin_m) *
-                                      geometry::unit_from_heading(planner_psi_d_rad_);
-    if (!rejoin_clear(past, mission, h)) continue;
+    if (!rejoin_clear(past_end(*side), mission, h)) continue;
     if (!fly_side(*side)) continue;
     avoiding_ = true;
     climb_altitude_m_ = h;
@@ -601,10 +599,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     }
     return true;
   };
-  // A side both clear of the map and trackable in time: the triangles can pass; else a replan.
-  auto good = [&](const reactive::AvoidanceSide* side) {
-    return side && side->trackable && map_clear(*side, position, altitude_m);
-  };
+
   auto replan = [&](ReactiveDecision::ReplanCause cause) {
     return plan && try_replan(pose, course_rad, altitude_m, t_s, *plan, mission, cause);
   };
@@ -647,19 +642,19 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     if (d.status == reactive::AvoidanceDecision::Status::kClear) return false;  // the threat lies behind the course
     planner_psi_d_rad_ = psi_d_rad;
     const reactive::AvoidanceSide* side = choose(0, position, altitude_m);
-    if (!good(side) && replan(ReactiveDecision::ReplanCause::kNoSide))
+    const bool side_map_clear = side && map_clear(*side, position, altitude_m);
+    // A side both clear of the map and trackable in time: the triangles can pass; else a replan.
+    if (!(side_map_clear && side->trackable) && replan(ReactiveDecision::ReplanCause::kNoSide))
       return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
     // A side into the map's buildings is not flown while a climb over them is within reach, nor
     // while a free way is left.
-    if ((!side || !map_clear(*side, position, altitude_m)) && climb(pose, course_rad, altitude_m, ceiling_m, t_s, 0, mission, d.points_considered))
-      return true;
-    if ((!side || !map_clear(*side, position, altitude_m)) && escape(pose, course_rad, altitude_m, t_s, d.points_considered))
+    if (!side_map_clear && (climb(pose, course_rad, altitude_m, ceiling_m, t_s, 0, mission, d.points_considered) ||
+                            escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
       return true;
     // Nor while the mission itself (planned clear of the map) keeps clear of every stored point:
     // inside the threat band but outside the clearance, it is a better way than a side into a
     // wall; the replan is tried again at the next return. Part of the last resort (escape).
-    if (p_.escape && plan && (!side || !map_clear(*side, position, altitude_m)) && mission_clear_of_points(position, mission))
-      return false;
+    if (p_.escape && plan && !side_map_clear && mission_clear_of_points(position, mission)) return false;
     if (!side || !fly_side(*side)) {
       // Said once per approach: the decision is re-run at every return, and stays blocked.
       if (blocked_said_) return false;
@@ -726,10 +721,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   // mapped buildings within triangle_width (a street) asks for a replan.
   const bool street = map_ && map_->clearance_m(Vec3(position.x(), position.y(), -altitude_m),
                                                 p_.avoidance.triangle_width_m) < p_.avoidance.triangle_width_m;
-  if ((!side || !map_clear(*side, position, altitude_m) || (!side->trackable && street)) &&
-      replan(ReactiveDecision::ReplanCause::kNoSide))
+  const bool side_map_clear = side && map_clear(*side, position, altitude_m);
+  if ((!side_map_clear || (!side->trackable && street)) && replan(ReactiveDecision::ReplanCause::kNoSide))
     return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
-  if ((!side || !map_clear(*side, position, altitude_m)) &&
+  if (!side_map_clear &&
       (climb(pose, course_rad, altitude_m, ceiling_m, t_s, flown_.side, mission, d.points_considered) ||
        escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
     return true;

@@ -213,6 +213,9 @@ class ReactiveGuidance {
   // Of the last run's sides not crossed, of this sign (0: either): the best ranked (see choose()).
   [[nodiscard]] const reactive::AvoidanceSide* choose(int sign, const Vec2& position, double altitude_m) const;
   [[nodiscard]] bool map_clear(const reactive::AvoidanceSide& side, const Vec2& position, double altitude_m) const;
+  // Past the side's end by triangle_width + resume_margin_m along the last run's psi_d: as far
+  // as map_clear() looks.
+  [[nodiscard]] Vec2 past_end(const reactive::AvoidanceSide& side) const;
   [[nodiscard]] bool continuation_clear(const reactive::AvoidanceSide& side) const;
   [[nodiscard]] Vec2 point_of(const reactive::AvoidanceSide& side) const;
   // Neither triangle side round the obstacle point q, laid along the line of sight from the
