@@ -17,8 +17,6 @@
 #include "cli_support.hpp"
 #include "parallel_runs.hpp"
 #include "mavoid/io/campaign_records.hpp"
-#include "mavoid/io/flight_records.hpp"
-#include "mavoid/report/flight_pictures.hpp"
 #include "mavoid/io/scenario.hpp"
 #include "mavoid/report/rate_plot.hpp"
 #include "mavoid/sim/city_campaign.hpp"
@@ -109,11 +107,7 @@ int run_one_case(const CampaignOptions& o, const sim::TheoremCampaignParams& p, 
     track.flight_altitude_m = p.altitude_m;
     // The oracle's tower is on its map; the others' is the pop-up they did not know.
     if (condition != TheoremCondition::kExactOracle) track.popups = {flight.tower};
-    io::FlightInfo info;
-    out.write(name + "-events.jsonl", io::events_jsonl(r));
-    out.write(name + "-telemetry.csv", io::telemetry_csv(r));
-    out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
-    out.write(name + "-ground_track.svg", report::render_ground_track_svg(flight.view, r, flight.mission.waypoints, track));
+    write_case_flight(out, name, r, flight.view, flight.mission.waypoints, track);
     if (!o.run.quiet)
       std::cout << fmt::format("{}: {}{}, {}, {} avoidances, {} replans, least clearance {:.1f} m\n", name,
                                f.completed ? "finished" : "did not finish", f.collided ? ", COLLISION" : "",

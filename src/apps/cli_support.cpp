@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "mavoid/io/flight_records.hpp"
 #include "mavoid/io/path_export.hpp"
 
 
@@ -140,6 +141,15 @@ bool OutputFolder::commit(io::RunOutcome outcome) {
   io::CommitOutcome what = io::CommitOutcome::kWritten;
   if (!folder_->commit(outcome, &what, &error)) throw BadInput{error};
   return what == io::CommitOutcome::kWritten;
+}
+
+void write_case_flight(OutputFolder& out, const std::string& name, const sim::FlightResult& r, const world::World& drawn,
+                       const std::vector<geometry::Vec3>& waypoints, const report::GroundTrackOptions& track) {
+  const io::FlightInfo info;
+  out.write(name + "-events.jsonl", io::events_jsonl(r));
+  out.write(name + "-telemetry.csv", io::telemetry_csv(r));
+  out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
+  out.write(name + "-ground_track.svg", report::render_ground_track_svg(drawn, r, waypoints, track));
 }
 
 }  // namespace mavoid::apps

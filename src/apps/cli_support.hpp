@@ -14,6 +14,7 @@
 
 #include "mavoid/geometry/vec.hpp"
 #include "mavoid/io/output_folder.hpp"
+#include "mavoid/report/flight_pictures.hpp"
 #include "mavoid/world/world.hpp"
 
 namespace mavoid::apps {
@@ -66,5 +67,10 @@ class OutputFolder {
  private:
   std::unique_ptr<io::OutputFolder> folder_;
 };
+
+// One flight of a campaign's --case, as NAME-{events.jsonl,telemetry.csv,summary.json,
+// ground_track.svg}: the track drawn on `drawn` with the waypoints given.
+void write_case_flight(OutputFolder& out, const std::string& name, const sim::FlightResult& r, const world::World& drawn,
+                       const std::vector<geometry::Vec3>& waypoints, const report::GroundTrackOptions& track);
 
 }  // namespace mavoid::apps

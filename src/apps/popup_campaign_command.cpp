@@ -101,14 +101,9 @@ int run_one_case(const PopupCampaignOptions& o, const sim::PopupCampaignParams& 
     // The oracle's tower is on its map; the others' is the pop-up they did not know.
     if (c != PopupCondition::kOracle) track.popups = {tower};
     const world::World drawn = c == PopupCondition::kOracle ? sim::with_popups(plan.map, {tower}) : plan.map;
-    io::FlightInfo info;
-    out.write(name + "-events.jsonl", io::events_jsonl(r));
-    out.write(name + "-telemetry.csv", io::telemetry_csv(r));
-    out.write(name + "-summary.json", io::summary_json(r, info).dump(2) + "\n");
-    out.write(name + "-ground_track.svg", report::render_ground_track_svg(drawn, r, r.decisions.empty() || c == PopupCondition::kOracle
-                                                                                   ? std::vector<geometry::Vec3>{}
-                                                                                   : plan.mission.waypoints,
-                                                                      track));
+    write_case_flight(out, name, r, drawn,
+                      r.decisions.empty() || c == PopupCondition::kOracle ? std::vector<geometry::Vec3>{} : plan.mission.waypoints,
+                      track);
     if (!o.run.quiet)
       std::cout << fmt::format("{}: {}{}, first detection {:.0f} m, {} avoidances, {} replans ({} found none), least clearance {:.1f} m\n",
                                name, f.completed ? "finished" : "did not finish",
