@@ -123,6 +123,9 @@ void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o) {
   app.add_option("--widths", o.widths, "the square towers' widths, m (default 20,40)");
   app.add_option("--conditions", o.conditions, "paper, scan, replan and/or oracle (default all four)");
   app.add_option("--case", o.one_case, "fly one tower, CITY:FRACTION:WIDTH, and write each condition's flight files");
+  app.add_option("--replan-margin", o.replan_margin_m,
+                 "how far beyond the city's bounds (the middle of its outer street) the aircraft's replans, the oracle and "
+                 "the judge may plan, m (default 150; 0: fenced at the bounds)");
   add_campaign_run_options(app, o.run, "cities, winds, plans and every flight's noise");
 }
 
@@ -133,6 +136,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     p.fractions = parse_numbers("--fractions", o.fractions);
     p.widths_m = parse_numbers("--widths", o.widths);
     p.seed = o.run.seed;
+    p.replan_bounds_margin_m = o.replan_margin_m;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<PopupCondition> conditions = parse_popup_conditions(o.conditions);
     if (!o.one_case.empty()) return run_one_case(o, p, conditions);
@@ -218,6 +222,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                          {"clearance_asked_m", p.clearance_m},
                          {"triangle_length_m", p.triangle_length_m},
                          {"triangle_width_m", p.triangle_width_m},
+                         {"replan_bounds_margin_m", p.replan_bounds_margin_m},
                          {"seed", p.seed}};
     doc["cities_without_a_mission"] = no_city;
     doc["flights"] = outcomes.size();

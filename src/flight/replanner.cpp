@@ -34,7 +34,20 @@ std::string validate(const ReplanParams& p) {
     return fmt::format("reactive.replan_lead_s = {} is out of range [0, 10]", p.lead_s);
   if (!std::isfinite(p.roll_rate_radps) || p.roll_rate_radps < 0.1 || p.roll_rate_radps > 20.0)
     return fmt::format("replan roll rate = {} rad/s is out of range [0.1, 20]", p.roll_rate_radps);
+  if (!std::isfinite(p.bounds_margin_m) || p.bounds_margin_m < 0.0 || p.bounds_margin_m > 10000.0)
+    return fmt::format("reactive.replan_bounds_margin_m = {} is out of range [0, 10000]", p.bounds_margin_m);
   return {};
+}
+
+geometry::Box2 replan_bounds(const ReplanParams& p, const world::World& map) {
+  const geometry::Box2& own = map.bounds().horizontal;
+  if (p.bounds_margin_m <= 0.0) return own;
+  const geometry::Box2 posts = map.terrain().extent();
+  geometry::Box2 grown = own.inflated(p.bounds_margin_m);
+  grown.min = grown.min.cwiseMax(posts.min);
+  grown.max = grown.max.cwiseMin(posts.max);
+  grown.extend(own);
+  return grown;
 }
 
 const char* to_string(ReplanResult::Status status) {
@@ -65,7 +78,7 @@ world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, 
 }
 
 Replanner::Replanner(const ReplanParams& params, const world::World& map, std::uint64_t seed)
-    : p_(params), map_(map), rng_(seed) {}
+    : p_(params), map_(map), bounds_(replan_bounds(params, map)), rng_(seed) {}
 
 ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMemory& memory) {
   ReplanResult out;
@@ -79,7 +92,7 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
     out.message = "no mission waypoint left to rejoin";
     return out;
   }
-  const world::World world = map_.with_buildings(out.obstacles);
+  const world::World world = map_.with_buildings(out.obstacles, bounds_);
   out.clearance_m = rq.flight.clearance_m;
   out.status = ReplanResult::Status::kNoPath;
   // Along the path followed; where no way out starts there, straight ahead with the budget

@@ -198,6 +198,74 @@ TEST(Replanner, MidCornerItPlansFromWhereTheCornerTakesTheAircraftNotStraightAhe
   }
 }
 
+// A street along the west edge of the map: the bounds end 20 m west of its middle, a block
+// fills everything east of it up to the east bound. With the tower in the street the only ways
+// north lie beyond the bounds.
+world::World street_at_the_edge() {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-300, -20});
+  bounds.horizontal.extend(Vec2{1300, 500});
+  return world::World(bounds, world::Terrain::flat(), {box(200, 800, 15, 500, 80, "east block")});
+}
+
+TEST(Replanner, AWayOutBeyondTheBoundsIsPlannedOnlyWithinTheMarginGiven) {
+  const world::World map = street_at_the_edge();
+  const Vec3 aircraft{100, 0, -40};
+  const reactive::PointMemory hits = tower_hits(aircraft);
+  ReplanParams within = params();
+  ASSERT_EQ(within.bounds_margin_m, 0.0);  // opt-in: the bounds are the user's geofence
+  ReplanParams beyond = params();
+  beyond.bounds_margin_m = 120.0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Replanner fenced(within, map, seed);
+    const ReplanResult none = fenced.replan(request_at(aircraft), hits);
+    EXPECT_FALSE(none.found()) << "seed " << seed;
+    Replanner free(beyond, map, seed);
+    const ReplanResult r = free.replan(request_at(aircraft), hits);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << to_string(r.status) << " " << r.message;
+    // Beyond the bounds (round the block's west or east side), within the margin.
+    const geometry::Box2 grown = map.bounds().horizontal.inflated(beyond.bounds_margin_m);
+    bool outside = false;
+    for (const Vec3& w : r.waypoints) {
+      outside = outside || !map.bounds().horizontal.contains(geometry::horizontal(w));
+      EXPECT_TRUE(grown.contains(geometry::horizontal(w))) << "seed " << seed;
+    }
+    EXPECT_TRUE(outside) << "seed " << seed;
+    planning::FlightConstraints f = flight();
+    f.start_heading_rad = 0.0;
+    const world::World planned_in = map.with_buildings(r.obstacles, replan_bounds(beyond, map));
+    const auto broken = planning::PathRules(planned_in, f).check(r.waypoints);
+    EXPECT_FALSE(broken.has_value()) << "seed " << seed << ": " << (broken ? broken->message : "");
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      EXPECT_GT(distance_to_path(geometry::horizontal(hits[i].position_ned_m), r.waypoints), 17.5) << "seed " << seed;
+  }
+}
+
+TEST(Replanner, TheMarginNeverReachesBeyondTheTerrainsPosts) {
+  world::HeightGrid grid;
+  grid.north_of_row0_m = 1000.0;
+  grid.east_of_col0_m = -1000.0;
+  grid.spacing_north_m = grid.spacing_east_m = 100.0;
+  grid.rows = grid.cols = 21;  // posts from -1000 to 1000 both ways
+  grid.heights_m.assign(grid.rows * grid.cols, 0.0);
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(Vec2{-900, -500});
+  bounds.horizontal.extend(Vec2{900, 500});
+  const world::World dem(bounds, world::Terrain::from_grid(grid), {});
+  ReplanParams p;
+  EXPECT_EQ(replan_bounds(p, dem).min, bounds.horizontal.min);
+  EXPECT_EQ(replan_bounds(p, dem).max, bounds.horizontal.max);
+  p.bounds_margin_m = 300.0;
+  EXPECT_EQ(replan_bounds(p, dem).min, Vec2(-1000, -800));
+  EXPECT_EQ(replan_bounds(p, dem).max, Vec2(1000, 800));
+  // Flat ground has no edge.
+  EXPECT_EQ(replan_bounds(p, street()).min, Vec2(-600, -800));
+  p.bounds_margin_m = -1.0;
+  EXPECT_NE(validate(p).find("replan_bounds_margin_m"), std::string::npos);
+  p.bounds_margin_m = std::nan("");
+  EXPECT_NE(validate(p).find("replan_bounds_margin_m"), std::string::npos);
+}
+
 TEST(Replanner, IsReproducibleFromItsSeed) {
   const world::World map = street();
   const Vec3 aircraft{100, 0, -40};

@@ -543,7 +543,8 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "        dropout_probability: 0.1}\n"
                                    "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
                                    "           point_capacity: 64, map_tolerance_m: 2, map_clearance_m: 4, below_margin_m: 5,\n"
-                                   "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30}\n");
+                                   "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30,\n"
+                                   "           replan_bounds_margin_m: 150}\n");
   ASSERT_TRUE(l.ok()) << l.error;
   const io::Scenario& sc = *l.scenario;
   ASSERT_EQ(sc.popups.size(), 2u);
@@ -579,6 +580,9 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.sim.reactive.resume_margin_m, 10.0);
   EXPECT_NEAR(sc.sim.reactive.climb_angle_rad, geometry::deg_to_rad(6.0), 1e-12);
   EXPECT_EQ(sc.sim.reactive.max_climb_m, 30.0);
+  EXPECT_EQ(sc.sim.reactive.replan.bounds_margin_m, 150.0);
+  // Left out, a replan stays within the map's bounds (they are the user's geofence).
+  EXPECT_EQ(parse(kMinimal + "laser: {}\nreactive: {}\n").scenario->sim.reactive.replan.bounds_margin_m, 0.0);
   // Left out, the climb angle is the simulation's to set from the airframe (negative).
   EXPECT_LT(parse(kMinimal + "laser: {}\nreactive: {triangle_length_m: 90}\n").scenario->sim.reactive.climb_angle_rad, 0.0);
   // Without the sections: no laser, no pop-ups.
@@ -606,6 +610,8 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
   EXPECT_TRUE(starts(error_of(kMinimal + "laser: {}\nreactive: {width: 3}\n"), "test.yaml: reactive: unknown key 'width'"));
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {climb_angle_deg: 50}\n"),
             "test.yaml: reactive.climb_angle_deg = 50 is out of range [0, 45]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_bounds_margin_m: -5}\n"),
+            "test.yaml: reactive.replan_bounds_margin_m = -5 is out of range [0, 10000]");
 }
 
 TEST(ScenarioErrors, WorldAndMission) {

@@ -40,6 +40,8 @@ std::string validate(const PopupCampaignParams& p) {
     return fmt::format("triangle_length_m = {} is out of range (0, 2000]", p.triangle_length_m);
   if (!in(p.triangle_width_m, 0.0, 1000.0))
     return fmt::format("triangle_width_m = {} is out of range (0, 1000]", p.triangle_width_m);
+  if (!std::isfinite(p.replan_bounds_margin_m) || p.replan_bounds_margin_m < 0.0 || p.replan_bounds_margin_m > 10000.0)
+    return fmt::format("replan-margin = {} m is out of range [0, 10000]", p.replan_bounds_margin_m);
   return world::validate(p.city);
 }
 
@@ -84,6 +86,7 @@ PopupCityPlan plan_popup_city(const PopupCampaignParams& p, std::size_t index) {
   s.laser_enabled = true;
   s.reactive.avoidance.triangle_length_m = p.triangle_length_m;
   s.reactive.avoidance.triangle_width_m = p.triangle_width_m;
+  s.reactive.replan.bounds_margin_m = p.replan_bounds_margin_m;
 
   planning::PlannerParams& planner = out.planner;
   planner.flight.altitude_m = p.altitude_m;
@@ -223,7 +226,8 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
     case PopupCondition::kOracle: {
       // The tower on the map from the start: planned round a priori, with the same seed.
       geometry::Rng rng(plan.city.planner_seed);
-      const planning::PlanResult round = planning::plan_path(truth, plan.mission.waypoints.front(),
+      const world::World within = truth.with_buildings({}, flight::replan_bounds(s.reactive.replan, truth));
+      const planning::PlanResult round = planning::plan_path(within, plan.mission.waypoints.front(),
                                                              plan.mission.waypoints.back(), plan.planner, rng);
       if (!round.found()) {
         out.message = "no path round the tower within the planner's budget: " + round.message;

@@ -31,6 +31,36 @@ TEST(PopupCampaign, CitiesAreDrawnFromTheSeedAndTheIndexAlone) {
   bad = p;
   bad.narrow_street_m = 40.0;
   EXPECT_NE(validate(bad).find("narrow_street_m"), std::string::npos);
+  bad = p;
+  bad.replan_bounds_margin_m = -1.0;
+  EXPECT_NE(validate(bad).find("replan-margin = -1 m is out of range"), std::string::npos);
+}
+
+TEST(PopupCampaign, AMarginBeyondTheBoundsIsGivenAlikeToTheAircraftsReplansAndTheOracle) {
+  // City 0 of seed 1: a tower in the outer street near the goal leaves no way round inside the
+  // city's bounds, which end at that street; 150 m beyond them, the oracle and the aircraft's
+  // replan both go round outside.
+  PopupCampaignParams p;
+  EXPECT_EQ(p.replan_bounds_margin_m, 150.0);  // the campaign's cities stand on open ground
+  p.replan_bounds_margin_m = 0.0;
+  const PopupCityPlan fenced = plan_popup_city(p, 0);
+  ASSERT_TRUE(fenced.planned) << fenced.message;
+  EXPECT_EQ(fenced.sim.reactive.replan.bounds_margin_m, 0.0);
+  const PopupOutcome no_way = run_popup_case(p, fenced, 0.9, 20.0, PopupCondition::kOracle);
+  EXPECT_FALSE(no_way.flown);
+  EXPECT_NE(no_way.message.find("no path round the tower"), std::string::npos);
+  p.replan_bounds_margin_m = 150.0;
+  const PopupCityPlan open = plan_popup_city(p, 0);
+  ASSERT_TRUE(open.planned) << open.message;
+  EXPECT_EQ(open.sim.reactive.replan.bounds_margin_m, 150.0);
+  const PopupOutcome oracle = run_popup_case(p, open, 0.9, 20.0, PopupCondition::kOracle);
+  ASSERT_TRUE(oracle.flown) << oracle.message;
+  EXPECT_FALSE(oracle.collided);
+  EXPECT_TRUE(oracle.completed);
+  const PopupOutcome replan = run_popup_case(p, open, 0.9, 20.0, PopupCondition::kReplan);
+  ASSERT_TRUE(replan.flown) << replan.message;
+  EXPECT_FALSE(replan.collided);
+  EXPECT_GE(replan.replans, 1u);
 }
 
 TEST(PopupCampaign, TheReplanTakesTheAircraftRoundTowersInStreetsTheTrianglesCannotPass) {
@@ -85,11 +115,12 @@ TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTower
   EXPECT_GE(judged, 3u);
   EXPECT_GE(exists, 2u);
 
-  // A tower over the goal: no way round from anywhere, whatever was seen.
+  // A tower over the goal: no way round from anywhere, whatever was seen (the paper's aircraft
+  // flies into it; the replanning one, free beyond the bounds, keeps clear until the timeout).
   const PopupBox over_goal = popup_tower(plan, 0.95, 400.0, p.tower_height_m);
   const world::World truth = with_popups(plan.map, {over_goal});
   FlightResult flight;
-  const PopupOutcome c = run_popup_case(p, plan, 0.95, 400.0, PopupCondition::kReplan, &flight);
+  const PopupOutcome c = run_popup_case(p, plan, 0.95, 400.0, PopupCondition::kPaper, &flight);
   ASSERT_TRUE(c.collided);
   double t_s = -1.0, range_m = -1.0;
   EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNone);

@@ -47,8 +47,13 @@ World::World(WorldBounds bounds, Terrain terrain, std::vector<Building> building
 }
 
 World World::with_buildings(const std::vector<Building>& extra) const {
+  return with_buildings(extra, bounds_.horizontal);
+}
+
+World World::with_buildings(const std::vector<Building>& extra, const Box2& horizontal) const {
   World w;
   w.bounds_ = bounds_;
+  w.bounds_.horizontal = horizontal;
   w.terrain_ = terrain_;
   w.origin_ = origin_;
   w.buildings_.reserve(buildings_.size() + extra.size());

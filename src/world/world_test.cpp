@@ -43,6 +43,23 @@ TEST(World, DefaultMadeWorldAnswersQueries) {
   EXPECT_FALSE(w.segment_obstruction(Segment2{Vec2{0, 0}, Vec2{5, 5}}, AltitudeSpan::linear_from(10, 10), 1.0, false));
 }
 
+TEST(World, WithBuildingsAndOtherBoundsKeepsTheMapAndItsAltitudeBounds) {
+  const World w = one_box(50.0);
+  std::vector<Building> extra{{mavoid::geometry::make_rectangle({100, 100}, {110, 110}), 0.0, 30.0, "extra"}};
+  const World grown = w.with_buildings(extra, Box2{Vec2{-800, -600}, Vec2{700, 900}});
+  ASSERT_EQ(grown.buildings().size(), 2u);
+  EXPECT_EQ(grown.buildings()[0].id, "box");
+  EXPECT_EQ(grown.buildings()[1].id, "extra");
+  EXPECT_EQ(grown.bounds().horizontal.min, Vec2(-800, -600));
+  EXPECT_EQ(grown.bounds().horizontal.max, Vec2(700, 900));
+  EXPECT_EQ(grown.bounds().max_alt_m, 500.0);
+  EXPECT_EQ(&grown.terrain(), &w.terrain());  // shared, not copied
+  // Out of the old bounds, in the new: a point there is free only in the grown world.
+  EXPECT_TRUE(w.point_obstruction(Vec3(-700, 0, -30), 0.0).has_value());
+  EXPECT_FALSE(grown.point_obstruction(Vec3(-700, 0, -30), 0.0).has_value());
+  EXPECT_FALSE(grown.segment_free(Vec3(105, 90, -20), Vec3(105, 120, -20), 0.0));
+}
+
 TEST(World, ArcAroundCornerRespectsMargin) {
   const World w = one_box(50.0);
   // A quarter circle of radius 10 about the corner (20, 20): stays exactly 10 m away.

@@ -65,9 +65,19 @@ struct ReplanParams {
   // (ReactiveGuidance): the time to roll out of a turn.
   double lead_s = 1.0;
   double roll_rate_radps = 1.5;
+  // How far beyond the map's horizontal bounds a replan may go (0: not at all). The bounds
+  // are a user's geofence, so this is opt-in; where it is given the ground beyond is taken as
+  // open (as the last resort's free ways already take it), and never beyond the terrain's
+  // posts. A city's bounds end at its outer street, so without it no turn back at the edge of
+  // the city can be planned (docs/reactive.md, "Beyond the bounds").
+  double bounds_margin_m = 0.0;
 };
 
 std::string validate(const ReplanParams& p);
+
+// The horizontal bounds a replan samples and checks within: the map's, grown by
+// bounds_margin_m, no further than the terrain's extent (and never less than the map's).
+geometry::Box2 replan_bounds(const ReplanParams& p, const world::World& map);
 
 struct ReplanRequest {
   Vec3 position_ned_m{Vec3::Zero()};      // the aircraft's estimate, at the commanded altitude
@@ -122,6 +132,7 @@ class Replanner {
   void plan_round(const world::World& world, const ReplanRequest& request, ReplanResult& out);
   ReplanParams p_;
   const world::World& map_;
+  geometry::Box2 bounds_;  // replan_bounds(p_, map_)
   geometry::Rng rng_;
 };
 

@@ -36,6 +36,13 @@ struct PopupCampaignParams {
   std::size_t max_iterations = 20000;
   double triangle_length_m = 120.0;  // the default job's (paper-city-popups.yaml)
   double triangle_width_m = 35.0;
+  // How far beyond the city's bounds the aircraft's replans, the oracle's plan and the judge
+  // may go (flight::ReplanParams::bounds_margin_m): the same for all three, or the oracle
+  // would count ways round that the aircraft may not take. The generated city's bounds run
+  // along the middle of its outer street, not along a fence: the campaign's cities stand on
+  // open ground, two of the Aerosonde's turn radii of it taken as free (0: fenced at the
+  // bounds; four 40-city campaigns: 245 collisions fenced, 126 with 150 m, docs/reactive.md).
+  double replan_bounds_margin_m = 150.0;
   // Judge each collision by way_round_from_sight (it replans with a large budget, four times:
   // off where only the flights are timed).
   bool judge_collisions = true;

@@ -56,6 +56,8 @@ class World {
   // tens of megabytes), so the aircraft's in-flight replanner and the simulator's pop-ups can
   // build one cheaply.
   [[nodiscard]] World with_buildings(const std::vector<Building>& extra) const;
+  // ... and with other horizontal bounds (the altitude bounds kept).
+  [[nodiscard]] World with_buildings(const std::vector<Building>& extra, const Box2& horizontal) const;
 
   [[nodiscard]] const WorldBounds& bounds() const { return bounds_; }
   [[nodiscard]] const Terrain& terrain() const { return *terrain_; }
