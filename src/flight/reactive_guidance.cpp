@@ -292,6 +292,18 @@ bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2
          !map_->segment_obstruction(geometry::Segment2{side.end, past}, level, margin, false);
 }
 
+bool ReactiveGuidance::among_buildings(const Vec2& q, double altitude_m) const {
+  if (!map_) return false;
+  // Only buildings the aircraft cannot fly over (paper Fig. 12's low roofs are open ground).
+  const double w = p_.avoidance.triangle_width_m;
+  bool near = false;
+  map_->for_each_building_in(geometry::Box2{q, q}.inflated(w), [&](std::size_t i) {
+    const world::Building& b = map_->buildings()[i];
+    near = near || (b.top_alt_m > altitude_m - p_.map_clearance_m && geometry::distance(b.footprint, q) < w);
+  });
+  return near;
+}
+
 bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const {
   if (!map_) return false;
   const Vec2 sight = q - position;
@@ -490,11 +502,11 @@ const reactive::AvoidanceSide* ReactiveGuidance::choose(int sign, const Vec2& po
 }
 
 bool ReactiveGuidance::escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
-                              std::size_t considered) {
+                              std::size_t considered, double at_least_m) {
   if (!p_.escape || !map_) return false;
   const Vec2 position = pose.position_ned_m.head<2>();
   const FreeWay way = longest_free_way(position, course_rad, altitude_m);
-  if (way.free_m < p_.avoidance.turn_radius_m || !fly_free_way(position, course_rad, way)) return false;
+  if (way.free_m < at_least_m || !fly_free_way(position, course_rad, way)) return false;
   open_decision(ReactiveDecision::Kind::kEscape, position, course_rad, t_s, considered);
   decision_.escape_turn_rad = way.turn_rad;
   decision_.escape_free_m = way.free_m;
@@ -622,11 +634,18 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   const double ceiling_m = mission_altitude_m + p_.max_climb_m;
   if (!avoiding_) {
     // A street: replanned at first sight, up to the laser's range away, while there is room to
-    // turn; the triangles would only see it from 1.25 triangle_length.
+    // turn; the triangles would only see it from 1.25 triangle_length. A street is where the
+    // obstacle stands among the map's buildings, or where neither triangle side clears them:
+    // a side over a low roof that looked clear at first sight was often crossed later (four
+    // 40-city pop-up campaigns: 126 collisions with the triangles' test alone, 109 with both).
+    // Not on open ground, where the triangles do better than a plan round the few points seen
+    // first (the Theorem V.1 campaign at 3 r_t: 0 collisions, 3.9 % replanning at every first
+    // sight).
     if (fresh_hit && plan &&
         mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser.range_m) <=
             0.5 * p_.avoidance.triangle_width_m &&
-        street_blocked(position, last_hit_, altitude_m) && replan(ReactiveDecision::ReplanCause::kStreet)) {
+        (among_buildings(last_hit_, altitude_m) || street_blocked(position, last_hit_, altitude_m)) &&
+        replan(ReactiveDecision::ReplanCause::kStreet)) {
       gather();
       return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
     }
@@ -649,7 +668,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // A side into the map's buildings is not flown while a climb over them is within reach, nor
     // while a free way is left.
     if (!side_map_clear && (climb(pose, course_rad, altitude_m, ceiling_m, t_s, 0, mission, d.points_considered) ||
-                            escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
+                            escape(pose, course_rad, altitude_m, t_s, d.points_considered, p_.avoidance.turn_radius_m)))
       return true;
     // Nor while the mission itself (planned clear of the map) keeps clear of every stored point:
     // inside the threat band but outside the clearance, it is a better way than a side into a
@@ -683,7 +702,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
         set_free_margins(position, altitude_m);
         if (free_ahead_m(position, altitude_m, needed_m) >= needed_m) return false;
         gather();
-        if (escape(pose, course_rad, altitude_m, t_s, points_.size())) return true;
+        if (escape(pose, course_rad, altitude_m, t_s, points_.size(), p_.avoidance.turn_radius_m)) return true;
       }
     }
     avoiding_ = false;
@@ -693,15 +712,20 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   }
   if (escaping_) {
     // On the last resort's free way: out by the first replan found, or onto a new free way
-    // when this one has less than two turn radii clear ahead.
+    // when this one has less than two turn radii clear ahead: one a turn radius long, or where
+    // none is, any that runs further clear than this one (flying on along it went into the
+    // points it ran out at: 4.3 s and 95 m of it in the pop-up campaign's seed 1, --case
+    // 20:0.2:20).
     if (replan(ReactiveDecision::ReplanCause::kNoSide)) {
       gather();
       return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
     }
     const double needed_m = 2.0 * p_.avoidance.turn_radius_m;
-    if (free_ahead_m(position, altitude_m, needed_m) >= needed_m) return false;
+    const double free_now_m = free_ahead_m(position, altitude_m, needed_m);
+    if (free_now_m >= needed_m) return false;
     gather();
-    return escape(pose, course_rad, altitude_m, t_s, points_.size());
+    return escape(pose, course_rad, altitude_m, t_s, points_.size(),
+                  std::min(p_.avoidance.turn_radius_m, free_now_m + kFreeSampleM));
   }
   gather();
   const reactive::AvoidanceDecision d = planner_.plan(position, course_rad, held_psi_d_rad_, points_.data(), points_.size());
@@ -726,7 +750,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     return note(ReactiveDecision::Kind::kReplan, nullptr, d.points_considered);
   if (!side_map_clear &&
       (climb(pose, course_rad, altitude_m, ceiling_m, t_s, flown_.side, mission, d.points_considered) ||
-       escape(pose, course_rad, altitude_m, t_s, d.points_considered)))
+       escape(pose, course_rad, altitude_m, t_s, d.points_considered, p_.avoidance.turn_radius_m)))
     return true;
   if (!side) {
     // Every side crossed (the paper's triangles always leave the outermost two; kept honest):

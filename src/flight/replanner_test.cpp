@@ -386,6 +386,32 @@ TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
   EXPECT_EQ(k.replans_run(), 0u);
 }
 
+TEST(ReactiveGuidance, ATowerBesideATallBlockIsReplannedAtFirstSightThoughOneTriangleSideClearsTheMap) {
+  // A block west of the mission, 20 m off it, open ground east: the east triangle side clears
+  // the map, yet the tower stands among buildings, so the aircraft replans at first sight.
+  // Under a roof it flies over (30 m, the mission at 40 m with 5 m of clearance), or on open
+  // ground, the triangles are left to pass it.
+  ReactiveParams p = guidance_params();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  const auto pose = pose_at(100, 0);
+  for (const double roof_m : {80.0, 30.0}) {
+    const world::World map = ground_with({box(400, 700, -200, -20, roof_m, "west block")});
+    ReactiveGuidance g(p, 1, &map);
+    EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0), ReturnKind::kObstacle);
+    const bool decided = g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan);
+    if (roof_m > 40.0) {
+      ASSERT_TRUE(decided);
+      EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kReplan);
+      EXPECT_EQ(g.last_decision().replan_cause, ReactiveDecision::ReplanCause::kStreet);
+      EXPECT_NE(g.take_new_mission(), nullptr);
+    } else {
+      EXPECT_FALSE(decided) << "roof " << roof_m;
+      EXPECT_EQ(g.replans_run(), 0u) << "roof " << roof_m;
+    }
+  }
+}
+
 TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   // Open ground but for a wall west of the mission, north of a point on it: the triangles pass
   // the point; beside it and past it, turning straight back to the mission would cross the
@@ -489,6 +515,35 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapAndNoReplanItOrbitsOverClearGround
     EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.4, &plan));
     EXPECT_TRUE(g.escaping());
   }
+}
+
+TEST(ReactiveGuidance, OnAFreeWayThatRunsOutItTurnsOntoALongerOneEvenShorterThanATurnRadius) {
+  // Orbiting right as above, the aircraft finds points 25 m ahead on the right and a ring of
+  // them 45 m round it: no free way runs a turn radius, but one turning left, away from the
+  // points, runs further than the orbit, and is taken rather than flying on into them.
+  const world::World map = street();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  const ReactiveParams p = last_resort_params(true);
+  ReactiveGuidance g(p, 1, &map);
+  const auto pose = pose_at(150, 0);
+  g.record(pose, return_at(pose, {250, 0, -40}, 0.0, 1), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+  ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kEscape);
+  std::uint32_t shot = 2;
+  for (const double east : {16.0, 19.0, 22.0}) g.record(pose, return_at(pose, {175, east, -40}, 0.5, shot++), 40.0);
+  for (int k = 0; k < 36; ++k) {
+    const double bearing = geometry::deg_to_rad(10.0 * k);
+    g.record(pose, return_at(pose, {150 + 45 * std::cos(bearing), 45 * std::sin(bearing), -40}, 0.5, shot++), 40.0);
+  }
+  g.record(pose, miss_at(0.7, shot++), 40.0);
+  ASSERT_TRUE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.7, &plan));
+  const ReactiveDecision& d = g.last_decision();
+  ASSERT_EQ(d.kind, ReactiveDecision::Kind::kEscape);
+  EXPECT_FALSE(d.escape_orbit);
+  EXPECT_LT(d.escape_free_m, p.avoidance.turn_radius_m);
+  EXPECT_GT(d.escape_free_m, 5.0);
+  EXPECT_LT(d.escape_turn_rad, 0.0) << "left, away from the points on the right-hand orbit";
 }
 
 TEST(ReactiveGuidance, DeepInAStreetWithNoWayOutTheMissionIsKeptWhileItPassesClearOfThePoints) {

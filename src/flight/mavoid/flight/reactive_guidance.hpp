@@ -221,6 +221,9 @@ class ReactiveGuidance {
   // Neither triangle side round the obstacle point q, laid along the line of sight from the
   // aircraft, is clear of the map's buildings: a street narrower than the triangles.
   [[nodiscard]] bool street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const;
+  // A mapped building within triangle_width of the point, its roof above the altitude less
+  // map_clearance_m: a street's obstacle.
+  [[nodiscard]] bool among_buildings(const Vec2& q, double altitude_m) const;
   // The way back from the position to the mission path: to its point rejoin_reach_m on from
   // the position's place on it, clear of the map's buildings by map_clearance_m.
   [[nodiscard]] bool rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const;
@@ -239,9 +242,10 @@ class ReactiveGuidance {
   void set_free_margins(const Vec2& position, double altitude_m);
   // (It sets the margins free_at() keeps.)
   [[nodiscard]] FreeWay longest_free_way(const Vec2& position, double course_rad, double altitude_m);
-  // The last resort taken, when a free way runs at least a turn radius; the decision then.
+  // The last resort taken, when a free way runs at least at_least_m (a turn radius, or less
+  // when the way flown now runs out sooner); the decision then.
   bool escape(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double t_s,
-              std::size_t considered);
+              std::size_t considered, double at_least_m);
   // Within a few metres of the mission's path (or past its end).
   [[nodiscard]] bool on_mission(const Vec2& position, const PathManager& mission) const;
   // The last resort's climb: the lowest altitude, within max_climb_m and reach (climb_angle_rad
