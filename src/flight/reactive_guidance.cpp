@@ -324,7 +324,8 @@ bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, doubl
   return true;
 }
 
-bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m) const {
+bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m,
+                                     double course_rad) const {
   if (!map_ || mission.finished()) return true;
   // The follower meets a line it is d off within about d plus two turn radii of flight
   // (it turns in at up to chi_inf and out again): that point, or the path's end if sooner.
@@ -333,7 +334,26 @@ bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mis
   const double reach_m = (on_path - position).norm() + 2.0 * p_.avoidance.turn_radius_m;
   if (!mission.point_ahead(position, reach_m, &rejoin)) rejoin = on_path;  // near its end: straight to it
   const world::AltitudeSpan level = world::AltitudeSpan::linear_from(altitude_m, altitude_m);
-  return !map_->segment_obstruction(geometry::Segment2{position, rejoin}, level, p_.map_clearance_m, false);
+  if (map_->segment_obstruction(geometry::Segment2{position, rejoin}, level, p_.map_clearance_m, false)) return false;
+  if (!std::isfinite(course_rad)) return true;
+  // On the course flown, the way back is a turn at the turn radius towards that point, then
+  // the tangent to it: heading away from a street's path the turn swings out a radius beyond
+  // the straight line (the pop-up campaign's seed 2, --case 31:0.1:20: back into a corner block
+  // after passing a tower at the city's edge).
+  const double r = p_.avoidance.turn_radius_m;
+  const Vec2 right = geometry::right_normal(geometry::unit_from_heading(course_rad));
+  const double sign = (rejoin - position).dot(right) >= 0.0 ? 1.0 : -1.0;
+  const Vec2 centre = position + sign * r * right;
+  const Vec2 to_rejoin = rejoin - centre;
+  if (to_rejoin.norm() <= r) return true;  // within the turn's circle: the follower's own business
+  const double tangent_rad = geometry::heading_of(to_rejoin) - sign * std::acos(r / to_rejoin.norm());
+  geometry::Arc2 turn;
+  turn.center = centre;
+  turn.radius_m = r;
+  turn.start_angle_rad = geometry::heading_of(position - centre);
+  turn.sweep_rad = sign * geometry::wrap_two_pi(sign * (tangent_rad - turn.start_angle_rad));
+  return !map_->arc_obstruction(turn, level, p_.map_clearance_m, false) &&
+         !map_->segment_obstruction(geometry::Segment2{turn.end(), rejoin}, level, p_.map_clearance_m, false);
 }
 
 bool ReactiveGuidance::free_at(const Vec2& q, double altitude_m) const {
@@ -688,9 +708,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   // Avoiding: resume once the obstacles on the mission path are behind.
   const Vec2 u = geometry::unit_from_heading(held_psi_d_rad_);
   if (!threat_ahead(position, u, mission, p_.resume_margin_m)) {
-    // Beside a street's obstacle the mission path can lie behind a block: back to it by a
-    // replan then (from the side flown), else straight back as the paper does.
-    if (!rejoin_clear(position, mission, altitude_m)) {
+    // Beside a street's obstacle the mission path can lie behind a block, or the turn back to
+    // it swing into one: back to it by a replan then (from the side flown), else straight back
+    // as the paper does.
+    if (!rejoin_clear(position, mission, altitude_m, course_rad)) {
       if (replan(ReactiveDecision::ReplanCause::kRejoin)) {
         gather();
         return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());

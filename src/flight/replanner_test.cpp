@@ -446,6 +446,34 @@ TEST(ReactiveGuidance, AWayBackToTheMissionThroughABuildingIsReplanned) {
   }
 }
 
+TEST(ReactiveGuidance, ATurnBackToTheMissionThatSwingsIntoABuildingIsReplanned) {
+  // Past the point as above, but flying west: the straight line back to the mission runs
+  // clear, the right turn back (30 m radius) swings 30 m further west, beside a block.
+  // The aircraft replans its way back; with the block 40 m further off it resumes.
+  ReactiveParams p = guidance_params();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const double block_east_m : {-72.0, -115.0}) {
+    const world::World map = ground_with({box(570, 620, block_east_m - 25.0, block_east_m, 80, "block")});
+    ReactiveGuidance g(p, 1, &map);
+    const auto seen_from = pose_at(420, 0);
+    g.record(seen_from, return_at(seen_from, {500, 0, -40}, 0.0, 1), 40.0);
+    ASSERT_TRUE(g.decide(seen_from, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    ASSERT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kAvoid) << block_east_m;
+    auto past = pose_at(560, -40);
+    past.course_rad = -0.5 * geometry::kPi;
+    g.record(past, miss_at(3.0, 2), 40.0);
+    ASSERT_TRUE(g.decide(past, past.course_rad, 0.0, mission, 40.0, 3.0, &plan));
+    const ReactiveDecision& d = g.last_decision();
+    if (block_east_m > -100.0) {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kReplan);
+      EXPECT_EQ(d.replan_cause, ReactiveDecision::ReplanCause::kRejoin);
+    } else {
+      EXPECT_EQ(d.kind, ReactiveDecision::Kind::kResume);
+    }
+  }
+}
+
 TEST(ReactiveGuidance, WithNoReplanTheWayBackThroughABuildingIsNotTakenWhileThePathFlownRunsFree) {
   // As above, with the wall, but no replan to be had (off): past the point the aircraft does not
   // resume straight into the wall; it keeps to the path flown while that runs free ahead, else
