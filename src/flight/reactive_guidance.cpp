@@ -294,14 +294,14 @@ bool ReactiveGuidance::map_clear(const reactive::AvoidanceSide& side, const Vec2
 
 bool ReactiveGuidance::among_buildings(const Vec2& q, double altitude_m) const {
   if (!map_) return false;
-  // Only buildings the aircraft cannot fly over (paper Fig. 12's low roofs are open ground).
+  // Only buildings the aircraft cannot fly over (paper Fig. 12's low roofs are open ground):
+  // a prism grown by w reaches w above its roof, so the point raised by w - map_clearance_m is
+  // within w of exactly those whose roof stands above altitude_m - map_clearance_m. (The
+  // world's queries keep their scratch space: nothing is allocated in the loop.)
   const double w = p_.avoidance.triangle_width_m;
-  bool near = false;
-  map_->for_each_building_in(geometry::Box2{q, q}.inflated(w), [&](std::size_t i) {
-    const world::Building& b = map_->buildings()[i];
-    near = near || (b.top_alt_m > altitude_m - p_.map_clearance_m && geometry::distance(b.footprint, q) < w);
-  });
-  return near;
+  const double probe_m = altitude_m - p_.map_clearance_m + w;
+  return map_->segment_obstruction(geometry::Segment2{q, q}, world::AltitudeSpan::linear_from(probe_m, probe_m), w, false)
+      .has_value();
 }
 
 bool ReactiveGuidance::street_blocked(const Vec2& position, const Vec2& q, double altitude_m) const {
@@ -345,7 +345,10 @@ bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mis
   const double sign = (rejoin - position).dot(right) >= 0.0 ? 1.0 : -1.0;
   const Vec2 centre = position + sign * r * right;
   const Vec2 to_rejoin = rejoin - centre;
-  if (to_rejoin.norm() <= r) return true;  // within the turn's circle: the follower's own business
+  // Within the turn's circle (the point is nearer than a turn radius, so within a radius of the
+  // mission's end or of a path the aircraft is almost on) no turn-then-tangent reaches it: the
+  // straight line, checked above, is what is left to judge.
+  if (to_rejoin.norm() <= r) return true;
   const double tangent_rad = geometry::heading_of(to_rejoin) - sign * std::acos(r / to_rejoin.norm());
   geometry::Arc2 turn;
   turn.center = centre;
@@ -579,7 +582,7 @@ bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_r
     if (h - now_m > std::max(clear_run_m(*side) - v * kClimbLagS, 0.0) * tan_climb) continue;  // out of reach
     // And the way back to the mission from past the side's end clear at that altitude too: the
     // climb is held until it is clear at the mission's own.
-    if (!rejoin_clear(past_end(*side), mission, h)) continue;
+    if (!rejoin_clear(past_end(*side), mission, h, planner_psi_d_rad_)) continue;
     if (!fly_side(*side)) continue;
     avoiding_ = true;
     climb_altitude_m_ = h;
@@ -656,11 +659,9 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // A street: replanned at first sight, up to the laser's range away, while there is room to
     // turn; the triangles would only see it from 1.25 triangle_length. A street is where the
     // obstacle stands among the map's buildings, or where neither triangle side clears them:
-    // a side over a low roof that looked clear at first sight was often crossed later (four
-    // 40-city pop-up campaigns: 126 collisions with the triangles' test alone, 109 with both).
-    // Not on open ground, where the triangles do better than a plan round the few points seen
-    // first (the Theorem V.1 campaign at 3 r_t: 0 collisions, 3.9 % replanning at every first
-    // sight).
+    // a side over a low roof that looked clear at first sight was often crossed later. Not on
+    // open ground, where the triangles do better than a plan round the few points seen first
+    // (docs/reactive.md, "Replanning in flight": the pop-up and Theorem V.1 campaigns).
     if (fresh_hit && plan &&
         mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser.range_m) <=
             0.5 * p_.avoidance.triangle_width_m &&
@@ -735,13 +736,15 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // On the last resort's free way: out by the first replan found, or onto a new free way
     // when this one has less than two turn radii clear ahead: one a turn radius long, or where
     // none is, any that runs further clear than this one (flying on along it went into the
-    // points it ran out at: 4.3 s and 95 m of it in the pop-up campaign's seed 1, --case
-    // 20:0.2:20).
+    // points it ran out at; docs/reactive.md, "The last resort").
     if (replan(ReactiveDecision::ReplanCause::kNoSide)) {
       gather();
       return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
     }
     const double needed_m = 2.0 * p_.avoidance.turn_radius_m;
+    // Measured with the margins a new way would be weighed with (longest_free_way sets them
+    // here), or a way would look longer only for being measured more loosely.
+    set_free_margins(position, altitude_m);
     const double free_now_m = free_ahead_m(position, altitude_m, needed_m);
     if (free_now_m >= needed_m) return false;
     gather();

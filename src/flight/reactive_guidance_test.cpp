@@ -227,7 +227,9 @@ TEST(PathManager, DistanceAheadCountsTheHorizonFromTheAircraft) {
 }
 
 TEST(ReactiveGuidance, DecisionsAllocateNothing) {
-  const world::World map = field({box(200, 240, 60, 100, 60)});
+  // A low block beside the wall (roof 20 m, flown over at 40 m): the hits are weighed for the
+  // first-sight replan among buildings, which finds none.
+  const world::World map = field({box(200, 240, 60, 100, 60), box(470, 530, 30, 60, 20)});
   ReactiveParams params = fig10();
   params.point_capacity = 128;
   ReactiveGuidance g(params, 1, &map);

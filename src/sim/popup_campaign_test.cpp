@@ -124,6 +124,10 @@ TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTower
   ASSERT_TRUE(c.collided);
   double t_s = -1.0, range_m = -1.0;
   EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNone);
+  const PopupOutcome kept_clear = run_popup_case(p, plan, 0.95, 400.0, PopupCondition::kReplan);
+  EXPECT_TRUE(kept_clear.flown);
+  EXPECT_FALSE(kept_clear.collided);
+  EXPECT_FALSE(kept_clear.completed);
   // A flight whose laser never hit it: never seen.
   flight.laser.clear();
   EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNeverSeen);

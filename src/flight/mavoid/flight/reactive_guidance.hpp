@@ -226,8 +226,8 @@ class ReactiveGuidance {
   [[nodiscard]] bool among_buildings(const Vec2& q, double altitude_m) const;
   // The way back from the position to the mission path: to its point rejoin_reach_m on from
   // the position's place on it, clear of the map's buildings by map_clearance_m.
-  // Given the course flown, the turn back to that point at the turn radius and the tangent to
-  // it too.
+  // When the course is given, the turn at the turn radius onto the tangent to that point is
+  // checked as well.
   [[nodiscard]] bool rejoin_clear(const Vec2& position, const PathManager& mission, double altitude_m,
                                   double course_rad = std::numeric_limits<double>::quiet_NaN()) const;
   // Clear of the map's buildings by map_clearance_m and of the stored points by
