@@ -340,23 +340,13 @@ bool ReactiveGuidance::rejoin_clear(const Vec2& position, const PathManager& mis
   // the tangent to it: heading away from a street's path the turn swings out a radius beyond
   // the straight line (the pop-up campaign's seed 2, --case 31:0.1:20: back into a corner block
   // after passing a tower at the city's edge).
-  const double r = p_.avoidance.turn_radius_m;
-  const Vec2 right = geometry::right_normal(geometry::unit_from_heading(course_rad));
-  const double sign = (rejoin - position).dot(right) >= 0.0 ? 1.0 : -1.0;
-  const Vec2 centre = position + sign * r * right;
-  const Vec2 to_rejoin = rejoin - centre;
+  const std::optional<geometry::Arc2> turn = geometry::turn_towards(position, course_rad, p_.avoidance.turn_radius_m, rejoin);
   // Within the turn's circle (the point is nearer than a turn radius, so within a radius of the
   // mission's end or of a path the aircraft is almost on) no turn-then-tangent reaches it: the
   // straight line, checked above, is what is left to judge.
-  if (to_rejoin.norm() <= r) return true;
-  const double tangent_rad = geometry::heading_of(to_rejoin) - sign * std::acos(r / to_rejoin.norm());
-  geometry::Arc2 turn;
-  turn.center = centre;
-  turn.radius_m = r;
-  turn.start_angle_rad = geometry::heading_of(position - centre);
-  turn.sweep_rad = sign * geometry::wrap_two_pi(sign * (tangent_rad - turn.start_angle_rad));
-  return !map_->arc_obstruction(turn, level, p_.map_clearance_m, false) &&
-         !map_->segment_obstruction(geometry::Segment2{turn.end(), rejoin}, level, p_.map_clearance_m, false);
+  if (!turn) return true;
+  return !map_->arc_obstruction(*turn, level, p_.map_clearance_m, false) &&
+         !map_->segment_obstruction(geometry::Segment2{turn->end(), rejoin}, level, p_.map_clearance_m, false);
 }
 
 bool ReactiveGuidance::free_at(const Vec2& q, double altitude_m) const {

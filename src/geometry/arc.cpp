@@ -76,4 +76,21 @@ double distance(const Arc2& arc, const Polygon2& poly) {
   return best;
 }
 
+std::optional<Arc2> turn_towards(const Vec2& position, double course_rad, double radius_m, const Vec2& target) {
+  const Vec2 right = right_normal(unit_from_heading(course_rad));
+  const double sign = (target - position).dot(right) >= 0.0 ? 1.0 : -1.0;
+  const Vec2 centre = position + sign * radius_m * right;
+  const Vec2 to_target = target - centre;
+  if (to_target.norm() <= radius_m) return std::nullopt;
+  // The tangent point: the radius there makes acos(r / d) with the line from the centre to the
+  // target, on the side the turn comes from.
+  const double tangent_rad = heading_of(to_target) - sign * std::acos(radius_m / to_target.norm());
+  Arc2 turn;
+  turn.center = centre;
+  turn.radius_m = radius_m;
+  turn.start_angle_rad = heading_of(position - centre);
+  turn.sweep_rad = sign * wrap_two_pi(sign * (tangent_rad - turn.start_angle_rad));
+  return turn;
+}
+
 }  // namespace mavoid::geometry

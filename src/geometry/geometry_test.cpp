@@ -59,6 +59,41 @@ TEST(Arc, BoundsAndCoverage) {
 
 // Property test: the exact arc-segment distance agrees with dense sampling of both curves
 // (sampling can only over-estimate, so exact <= sampled and the gap shrinks with density).
+TEST(Arc, TurnTowardsATargetStartsOnTheCourseAndEndsHeadingStraightAtIt) {
+  // Property over random poses and targets: the arc starts at the aircraft along its course,
+  // turns to the target's side, and where it ends the direction of flight points at the target
+  // (ahead of it, not behind); a target within the turn's circle has no such turn.
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-300.0, 300.0);
+  std::uniform_real_distribution<double> ang(-kPi, kPi);
+  int within = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Vec2 position{u(rng), u(rng)};
+    const Vec2 target{u(rng), u(rng)};
+    const double course = ang(rng);
+    const double r = 20.0 + 0.2 * std::abs(u(rng));
+    const std::optional<Arc2> turn = turn_towards(position, course, r, target);
+    const Vec2 right = right_normal(unit_from_heading(course));
+    const double side = (target - position).dot(right) >= 0.0 ? 1.0 : -1.0;
+    if (!turn) {
+      EXPECT_LE((target - (position + side * r * right)).norm(), r + 1e-9) << "trial " << trial;
+      ++within;
+      continue;
+    }
+    EXPECT_NEAR((turn->start() - position).norm(), 0.0, 1e-9) << "trial " << trial;
+    EXPECT_GE(turn->sweep_rad * side, 0.0) << "trial " << trial;
+    EXPECT_LT(std::abs(turn->sweep_rad), 2.0 * kPi) << "trial " << trial;
+    // Flying the arc, the direction at an angle is the radius turned a quarter in the sweep's sense.
+    auto heading_at = [&](double angle) { return angle + (turn->sweep_rad >= 0.0 ? 0.5 : -0.5) * kPi; };
+    EXPECT_NEAR(wrap_pi(heading_at(turn->start_angle_rad) - course), 0.0, 1e-9) << "trial " << trial;
+    const Vec2 out = unit_from_heading(heading_at(turn->start_angle_rad + turn->sweep_rad));
+    const Vec2 to_target = target - turn->end();
+    EXPECT_NEAR(out.dot(to_target.normalized()), 1.0, 1e-9) << "trial " << trial;
+  }
+  EXPECT_GT(within, 0);
+  EXPECT_LT(within, 300);
+}
+
 TEST(Arc, SegmentDistanceMatchesDenseSampling) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> u(-30.0, 30.0);

@@ -1,5 +1,7 @@
 #pragma once
 // Circular arcs in the (north, east) plane: the turning pieces of kappa-trajectories.
+#include <optional>
+
 #include "mavoid/geometry/polygon.hpp"
 
 namespace mavoid::geometry {
@@ -24,6 +26,12 @@ struct Arc2 {
   [[nodiscard]] bool covers_angle(double angle_rad) const;
   [[nodiscard]] Box2 bounds() const;
 };
+
+// The turn at radius_m from position, flying course_rad, towards target, up to where the
+// aircraft heads straight at it (the turn of a Dubins turn-then-straight path, turning to the
+// target's side): its end is where the tangent to target leaves the circle. nullopt when the
+// target lies within the circle (no turn-then-straight reaches it).
+std::optional<Arc2> turn_towards(const Vec2& position, double course_rad, double radius_m, const Vec2& target);
 
 double distance(const Arc2& arc, const Vec2& p);
 double distance(const Arc2& arc, const Segment2& s);
