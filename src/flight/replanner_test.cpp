@@ -389,19 +389,19 @@ TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
 TEST(ReactiveGuidance, ATowerBesideATallBlockIsReplannedAtFirstSightThoughOneTriangleSideClearsTheMap) {
   // A block west of the mission, 20 m off it, open ground east: the east triangle side clears
   // the map, yet the tower stands among buildings, so the aircraft replans at first sight.
-  // Under a roof it flies over (30 m, the mission at 40 m with 5 m of clearance), or on open
-  // ground, the triangles are left to pass it.
+  // Beside a roof it flies over (at most 35 m: the mission at 40 m with 5 m of clearance), or
+  // on open ground, the triangles are left to pass it.
   ReactiveParams p = guidance_params();
   const PathManager mission = north_mission();
   const ReplanRequest plan = north_plan();
   const auto pose = pose_at(100, 0);
-  for (const double roof_m : {80.0, 30.0}) {
+  for (const double roof_m : {80.0, 36.0, 34.0, 30.0}) {
     const world::World map = ground_with({box(400, 700, -200, -20, roof_m, "west block")});
     ReactiveGuidance g(p, 1, &map);
     EXPECT_EQ(g.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0), ReturnKind::kObstacle);
     const bool decided = g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan);
-    if (roof_m > 40.0) {
-      ASSERT_TRUE(decided);
+    if (roof_m > 35.0) {
+      ASSERT_TRUE(decided) << "roof " << roof_m;
       EXPECT_EQ(g.last_decision().kind, ReactiveDecision::Kind::kReplan);
       EXPECT_EQ(g.last_decision().replan_cause, ReactiveDecision::ReplanCause::kStreet);
       EXPECT_NE(g.take_new_mission(), nullptr);
