@@ -68,6 +68,15 @@ try {
   await page.waitForFunction(() => window.cockpit.lastMission, null, { timeout: 15000 });
   check(await page.evaluate(() => window.cockpit.lastMission.ok), 'the mission uploaded from the page was taken');
   await sleep(3000);  // into the turn onto the new path
+  // Then onto the path itself, headed at the goal: the pop-up goes 250 m ahead on the course,
+  // and dropped mid-turn it can miss the path, so that nothing is avoided (under load the turn's
+  // phase after a fixed sleep varied, and the test failed). Never longer than 15 s.
+  await page.waitForFunction(([gn, ge]) => {
+    const v = window.cockpit.vehicle;
+    if (!v || !v.position || !v.hud || v.hud.heading_deg === undefined) return false;
+    const bearing = (Math.atan2(ge - v.position[1], gn - v.position[0]) * 180) / Math.PI;
+    return Math.abs(((((v.hud.heading_deg - bearing) % 360) + 540) % 360) - 180) < 8;
+  }, goal, { timeout: 15000 }).catch(() => {});
   // A pop-up ahead of the aircraft, from the page.
   const dropped = page.waitForResponse((r) => r.url().endsWith('/api/request') && r.request().postData().includes('popup'));
   await page.click('#popup');
