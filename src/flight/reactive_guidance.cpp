@@ -134,6 +134,7 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
         return scan;
       }(), seed),
       memory_(params.point_capacity),
+      kept_hits_(std::max<std::size_t>(params.replan.kept_hits, 1)),
       planner_(params.avoidance, params.point_capacity) {
   if (p_.resume_margin_m < 0.0) p_.resume_margin_m = 0.5 * p_.avoidance.triangle_width_m;
   if (p_.map_clearance_m < 0.0) p_.map_clearance_m = 5.0;
@@ -204,9 +205,17 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   // Known and low returns are stored as free beams up to the return: nothing new in the way there.
   point.hit = kind == ReturnKind::kObstacle;
   memory_.add(point);
+  if (point.hit && replanner_ && p_.replan.kept_hits > 0) keep_for_replan(point);
   fresh_hit_ = point.hit;
   if (point.hit) last_hit_ = point.position_ned_m.head<2>();
   return kind;
+}
+
+void ReactiveGuidance::keep_for_replan(const reactive::ScanPoint& point) {
+  const double spacing2 = p_.replan.kept_hit_spacing_m * p_.replan.kept_hit_spacing_m;
+  for (std::size_t i = 0; i < kept_hits_.size(); ++i)
+    if ((kept_hits_[i].position_ned_m.head<2>() - point.position_ned_m.head<2>()).squaredNorm() < spacing2) return;
+  kept_hits_.add(point);
 }
 
 void ReactiveGuidance::gather() {
@@ -468,7 +477,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
                                                                                      : std::max(pose.airspeed_mps, 1.0);
   request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
-  replan_ = replanner_->replan(request, memory_);
+  replan_ = replanner_->replan(request, memory_, p_.replan.kept_hits > 0 ? &kept_hits_ : nullptr);
   ++replans_run_;
   replan_tried_ = true;
   replan_cause_ = cause;

@@ -36,6 +36,10 @@ std::string validate(const ReplanParams& p) {
     return fmt::format("replan roll rate = {} rad/s is out of range [0.1, 20]", p.roll_rate_radps);
   if (!std::isfinite(p.bounds_margin_m) || p.bounds_margin_m < 0.0 || p.bounds_margin_m > 10000.0)
     return fmt::format("reactive.replan_bounds_margin_m = {} is out of range [0, 10000]", p.bounds_margin_m);
+  if (p.kept_hits > 100000)
+    return fmt::format("reactive.replan_kept_hits = {} is out of range [0, 100000]", p.kept_hits);
+  if (!std::isfinite(p.kept_hit_spacing_m) || p.kept_hit_spacing_m <= 0.0 || p.kept_hit_spacing_m > 1000.0)
+    return fmt::format("reactive.replan_kept_hit_spacing_m = {} is out of range (0, 1000]", p.kept_hit_spacing_m);
   return {};
 }
 
@@ -80,12 +84,26 @@ world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, 
 Replanner::Replanner(const ReplanParams& params, const world::World& map, std::uint64_t seed)
     : p_(params), map_(map), bounds_(replan_bounds(params, map)), rng_(seed) {}
 
-ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMemory& memory) {
+ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMemory& memory,
+                               const reactive::PointMemory* kept) {
   ReplanResult out;
   for (std::size_t i = 0; i < memory.size(); ++i) {
     if (!memory[i].hit) continue;
     out.obstacles.push_back(obstacle_prism(memory[i].position_ned_m, memory[i].origin_ned_m, p_.obstacle_half_width_m,
                                            p_.obstacle_depth_m, map_));
+  }
+  const double spacing2 = p_.kept_hit_spacing_m * p_.kept_hit_spacing_m;
+  for (std::size_t i = 0; kept && i < kept->size(); ++i) {
+    const reactive::ScanPoint& k = (*kept)[i];
+    if (!k.hit) continue;
+    bool remembered = false;
+    for (std::size_t j = 0; j < memory.size() && !remembered; ++j)
+      remembered = memory[j].hit &&
+                   (geometry::horizontal(memory[j].position_ned_m) - geometry::horizontal(k.position_ned_m)).squaredNorm() <
+                       spacing2;
+    if (!remembered)
+      out.obstacles.push_back(
+          obstacle_prism(k.position_ned_m, k.origin_ned_m, p_.obstacle_half_width_m, p_.obstacle_depth_m, map_));
   }
   if (!rq.mission || rq.mission->size() < 2 || rq.next_waypoint >= rq.mission->size()) {
     out.status = ReplanResult::Status::kNoRejoin;

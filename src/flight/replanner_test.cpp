@@ -157,6 +157,36 @@ TEST(Replanner, SaysWhenThereIsNoWayOut) {
   EXPECT_LE(r.iterations, 5u);
 }
 
+TEST(Replanner, PlansRoundHitsKeptPastTheMemorysForgettingOnceEach) {
+  // The memory has forgotten the tower (it lay behind the aircraft once): the kept hits alone
+  // are planned round, as the memory's would be; kept hits within the spacing of one the
+  // memory still holds add no second prism.
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  const reactive::PointMemory kept = tower_hits(aircraft);
+  const reactive::PointMemory nothing(1);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Replanner replanner(params(), map, seed);
+    EXPECT_EQ(replanner.replan(request_at(aircraft), nothing).status, ReplanResult::Status::kFound) << "seed " << seed;
+    EXPECT_TRUE(replanner.replan(request_at(aircraft), nothing).obstacles.empty());
+    const ReplanResult r = replanner.replan(request_at(aircraft), nothing, &kept);
+    ASSERT_TRUE(r.found()) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.obstacles.size(), 3u);
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      EXPECT_GT(distance_to_path(geometry::horizontal(kept[i].position_ned_m), r.waypoints), 17.5) << "seed " << seed;
+  }
+  Replanner replanner(params(), map, 1);
+  EXPECT_EQ(replanner.replan(request_at(aircraft), kept, &kept).obstacles.size(), 3u);
+  // One kept 4 m from a remembered hit is the same obstacle; one 6 m off is another.
+  reactive::PointMemory near_and_far(4);
+  for (const double east : {4.0, 12.0}) {
+    reactive::ScanPoint q = kept[2];
+    q.position_ned_m.y() = 6.0 + east;
+    near_and_far.add(q);
+  }
+  EXPECT_EQ(replanner.replan(request_at(aircraft), kept, &near_and_far).obstacles.size(), 4u);
+}
+
 TEST(Replanner, MidCornerItPlansFromWhereTheCornerTakesTheAircraftNotStraightAhead) {
   // The mission comes in heading east and turns north into the street at (100, 0); a block
   // stands on the corner's outside. Halfway round the arc, straight ahead on the course runs
@@ -291,6 +321,12 @@ TEST(Replanner, ParametersOutOfRangeAreNamed) {
   p = {};
   p.retry_failed_s = std::nan("");
   EXPECT_NE(validate(p).find("replan_retry_failed_s"), std::string::npos);
+  p = {};
+  p.kept_hits = 100001;
+  EXPECT_NE(validate(p).find("replan_kept_hits"), std::string::npos);
+  p = {};
+  p.kept_hit_spacing_m = 0.0;
+  EXPECT_NE(validate(p).find("replan_kept_hit_spacing_m"), std::string::npos);
 }
 
 reactive::AircraftPose pose_at(double north_m, double east_m) {
@@ -384,6 +420,39 @@ TEST(ReactiveGuidance, ATowerInAStreetIsReplannedRoundAtFirstSight) {
   k.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
   EXPECT_FALSE(k.decide(pose, 0.0, 0.0, mission, 40.0, 0.0));
   EXPECT_EQ(k.replans_run(), 0u);
+}
+
+TEST(ReactiveGuidance, HitsAreKeptForTheReplanPastTheMemorysForgettingSpacedAndBounded) {
+  // Three hits on a tower, two of them 3 m apart: two are kept. Once the aircraft is past the
+  // tower the scan forgets them (they lie behind it); the kept ones stay. The store holds at most
+  // kept_hits, the oldest giving way; with kept_hits 0 nothing is kept.
+  const world::World map = ground_with({});
+  ReactiveParams p = guidance_params();
+  p.replan.kept_hits = 2;
+  ReactiveGuidance g(p, 1, &map);
+  const auto pose = pose_at(100, 0);
+  std::uint32_t shot = 1;
+  for (const double east : {0.0, 3.0, 9.0})
+    EXPECT_EQ(g.record(pose, return_at(pose, {500, east, -40}, 0.0, shot++), 40.0), ReturnKind::kObstacle);
+  EXPECT_EQ(g.memory().size(), 3u);
+  ASSERT_EQ(g.kept_hits().size(), 2u);
+  EXPECT_NEAR(g.kept_hits()[0].position_ned_m.y(), 0.0, 0.5);
+  EXPECT_NEAR(g.kept_hits()[1].position_ned_m.y(), 9.0, 0.5);
+  const auto past = pose_at(600, 0);
+  (void)g.aim(past, nullptr);
+  std::size_t remembered_hits = 0;
+  for (std::size_t i = 0; i < g.memory().size(); ++i) remembered_hits += g.memory()[i].hit ? 1 : 0;
+  EXPECT_EQ(remembered_hits, 0u);
+  EXPECT_EQ(g.kept_hits().size(), 2u);
+  g.record(past, return_at(past, {700, 0, -40}, 1.0, shot++), 40.0);
+  ASSERT_EQ(g.kept_hits().size(), 2u);
+  EXPECT_NEAR(g.kept_hits()[1].position_ned_m.x(), 700.0, 0.5);
+
+  p.replan.kept_hits = 0;
+  ReactiveGuidance none(p, 1, &map);
+  none.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_EQ(none.memory().size(), 1u);
+  EXPECT_EQ(none.kept_hits().size(), 0u);
 }
 
 TEST(ReactiveGuidance, ATowerBesideATallBlockIsReplannedAtFirstSightThoughOneTriangleSideClearsTheMap) {

@@ -544,7 +544,7 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
                                    "           point_capacity: 64, map_tolerance_m: 2, map_clearance_m: 4, below_margin_m: 5,\n"
                                    "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30,\n"
-                                   "           replan_bounds_margin_m: 150}\n");
+                                   "           replan_bounds_margin_m: 150, replan_kept_hits: 32, replan_kept_hit_spacing_m: 8}\n");
   ASSERT_TRUE(l.ok()) << l.error;
   const io::Scenario& sc = *l.scenario;
   ASSERT_EQ(sc.popups.size(), 2u);
@@ -581,6 +581,8 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_NEAR(sc.sim.reactive.climb_angle_rad, geometry::deg_to_rad(6.0), 1e-12);
   EXPECT_EQ(sc.sim.reactive.max_climb_m, 30.0);
   EXPECT_EQ(sc.sim.reactive.replan.bounds_margin_m, 150.0);
+  EXPECT_EQ(sc.sim.reactive.replan.kept_hits, 32u);
+  EXPECT_EQ(sc.sim.reactive.replan.kept_hit_spacing_m, 8.0);
   // Left out, a replan stays within the map's bounds (they are the user's geofence).
   EXPECT_EQ(parse(kMinimal + "laser: {}\nreactive: {}\n").scenario->sim.reactive.replan.bounds_margin_m, 0.0);
   // Left out, the climb angle is the simulation's to set from the airframe (negative).
@@ -612,6 +614,10 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
             "test.yaml: reactive.climb_angle_deg = 50 is out of range [0, 45]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_bounds_margin_m: -5}\n"),
             "test.yaml: reactive.replan_bounds_margin_m = -5 is out of range [0, 10000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hit_spacing_m: 0}\n"),
+            "test.yaml: reactive.replan_kept_hit_spacing_m = 0 is out of range (0, 1000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hits: 200000}\n"),
+            "test.yaml: reactive.replan_kept_hits = 200000 is out of range [0, 100000]");
 }
 
 TEST(ScenarioErrors, WorldAndMission) {

@@ -198,10 +198,14 @@ class ReactiveGuidance {
   [[nodiscard]] const std::vector<Vec2>& points() const { return points_; }
   [[nodiscard]] const std::vector<reactive::AvoidanceSide>& sides() const { return planner_.sides(); }
   [[nodiscard]] const reactive::PointMemory& memory() const { return memory_; }
+  // The hits kept for the replanner past the memory's forgetting (ReplanParams::kept_hits).
+  [[nodiscard]] const reactive::PointMemory& kept_hits() const { return kept_hits_; }
   [[nodiscard]] const ReactiveParams& params() const { return p_; }
 
  private:
   void gather();
+  // Keeps a hit for the replanner unless one kept lies within kept_hit_spacing_m. No allocation.
+  void keep_for_replan(const reactive::ScanPoint& point);
   // An obstacle point within triangle_width/2 of the mission's path, not more than behind_m
   // behind the aircraft along ahead, within 1.25 triangle_length (step 2's reach).
   [[nodiscard]] bool threat_ahead(const Vec2& position, const Vec2& ahead, const PathManager& mission,
@@ -273,6 +277,7 @@ class ReactiveGuidance {
   const world::World* map_;
   reactive::ScanScheduler scheduler_;
   reactive::PointMemory memory_;
+  reactive::PointMemory kept_hits_;  // for the replanner (ReplanParams::kept_hits)
   reactive::AvoidancePlanner planner_;
   PathManager avoidance_path_;
   PathManager spare_path_;           // a side is loaded here, then swapped in

@@ -8,7 +8,10 @@
 //    from half_width_m in front of the point to depth_m behind it, half_width_m to each side,
 //    from below the ground to above the world. With half_width_m + the mission's clearance
 //    beyond triangle_width/2, a path planned round it keeps every used point outside the band
-//    in which the reactive planner would see it as a threat to the mission again.
+//    in which the reactive planner would see it as a threat to the mission again. The hits
+//    the memory has forgotten (it drops what lies behind the aircraft) are planned round too,
+//    from a bounded store of them (kept_hits): a way back that turns round must not run
+//    through a tower already passed.
 //  - Rejoin: the first remaining mission waypoint whose own position and every leg and corner
 //    after it are clear of those prisms; planned to with the modified RRT from a point ahead
 //    of the aircraft (on the path it follows when it is on it, else straight ahead on its
@@ -71,6 +74,12 @@ struct ReplanParams {
   // posts. A city's bounds end at its outer street, so without it no turn back at the edge of
   // the city can be planned (docs/reactive.md, "Beyond the bounds").
   double bounds_margin_m = 0.0;
+  // Hits kept for the replan after the reactive memory has forgotten them (ReactiveGuidance):
+  // at most this many (0: none), no two within kept_hit_spacing_m. The memory forgets what lies
+  // behind the aircraft, as the triangles need; a replanned way that turns back must not be
+  // planned through a pop-up the aircraft has already passed.
+  std::size_t kept_hits = 128;
+  double kept_hit_spacing_m = 5.0;
 };
 
 std::string validate(const ReplanParams& p);
@@ -123,9 +132,11 @@ class Replanner {
  public:
   // map: the a priori world the mission was planned in; must outlive the replanner.
   Replanner(const ReplanParams& params, const world::World& map, std::uint64_t seed);
-  // Plans from the request's state round the memory's hits. Deterministic given the seed and
-  // the sequence of calls.
-  ReplanResult replan(const ReplanRequest& request, const reactive::PointMemory& memory);
+  // Plans from the request's state round the memory's hits, and round those kept (may be
+  // null) that lie no closer than kept_hit_spacing_m to one of them. Deterministic given the
+  // seed and the sequence of calls.
+  ReplanResult replan(const ReplanRequest& request, const reactive::PointMemory& memory,
+                      const reactive::PointMemory* kept = nullptr);
   [[nodiscard]] const ReplanParams& params() const { return p_; }
 
  private:
