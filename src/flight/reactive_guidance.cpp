@@ -148,6 +148,8 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
     if (replan.obstacle_half_width_m < 0.0)
       replan.obstacle_half_width_m = std::max(0.5 * p_.avoidance.triangle_width_m + 1.0 - p_.map_clearance_m, 2.0);
     if (replan.obstacle_depth_m < 0.0) replan.obstacle_depth_m = std::max(p_.resume_margin_m, 1.0);
+    // Kept hits further apart than a prism's half width would leave gaps between their prisms.
+    replan.kept_hit_spacing_m = std::min(replan.kept_hit_spacing_m, replan.obstacle_half_width_m);
     p_.replan = replan;
     replanner_.emplace(replan, *map_, geometry::derive_seed(seed, 7));
   }
@@ -205,7 +207,7 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   // Known and low returns are stored as free beams up to the return: nothing new in the way there.
   point.hit = kind == ReturnKind::kObstacle;
   memory_.add(point);
-  if (point.hit && replanner_ && p_.replan.kept_hits > 0) keep_for_replan(point);
+  if (point.hit && p_.replan.kept_hits > 0) keep_for_replan(point);
   fresh_hit_ = point.hit;
   if (point.hit) last_hit_ = point.position_ned_m.head<2>();
   return kind;

@@ -36,8 +36,8 @@ std::string validate(const ReplanParams& p) {
     return fmt::format("replan roll rate = {} rad/s is out of range [0.1, 20]", p.roll_rate_radps);
   if (!std::isfinite(p.bounds_margin_m) || p.bounds_margin_m < 0.0 || p.bounds_margin_m > 10000.0)
     return fmt::format("reactive.replan_bounds_margin_m = {} is out of range [0, 10000]", p.bounds_margin_m);
-  if (p.kept_hits > 100000)
-    return fmt::format("reactive.replan_kept_hits = {} is out of range [0, 100000]", p.kept_hits);
+  if (p.kept_hits > 10000)
+    return fmt::format("reactive.replan_kept_hits = {} is out of range [0, 10000]", p.kept_hits);
   if (!std::isfinite(p.kept_hit_spacing_m) || p.kept_hit_spacing_m <= 0.0 || p.kept_hit_spacing_m > 1000.0)
     return fmt::format("reactive.replan_kept_hit_spacing_m = {} is out of range (0, 1000]", p.kept_hit_spacing_m);
   return {};

@@ -167,8 +167,10 @@ TEST(Replanner, PlansRoundHitsKeptPastTheMemorysForgettingOnceEach) {
   const reactive::PointMemory nothing(1);
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     Replanner replanner(params(), map, seed);
-    EXPECT_EQ(replanner.replan(request_at(aircraft), nothing).status, ReplanResult::Status::kFound) << "seed " << seed;
-    EXPECT_TRUE(replanner.replan(request_at(aircraft), nothing).obstacles.empty());
+    // Blind to them, the way runs on up the street through the tower.
+    const ReplanResult blind = replanner.replan(request_at(aircraft), nothing);
+    ASSERT_TRUE(blind.found()) << "seed " << seed;
+    EXPECT_LT(distance_to_path(geometry::horizontal(kept[1].position_ned_m), blind.waypoints), 17.5) << "seed " << seed;
     const ReplanResult r = replanner.replan(request_at(aircraft), nothing, &kept);
     ASSERT_TRUE(r.found()) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.obstacles.size(), 3u);
@@ -179,7 +181,7 @@ TEST(Replanner, PlansRoundHitsKeptPastTheMemorysForgettingOnceEach) {
   EXPECT_EQ(replanner.replan(request_at(aircraft), kept, &kept).obstacles.size(), 3u);
   // One kept 4 m from a remembered hit is the same obstacle; one 6 m off is another.
   reactive::PointMemory near_and_far(4);
-  for (const double east : {4.0, 12.0}) {
+  for (const double east : {4.0, 6.0}) {
     reactive::ScanPoint q = kept[2];
     q.position_ned_m.y() = 6.0 + east;
     near_and_far.add(q);
@@ -322,7 +324,7 @@ TEST(Replanner, ParametersOutOfRangeAreNamed) {
   p.retry_failed_s = std::nan("");
   EXPECT_NE(validate(p).find("replan_retry_failed_s"), std::string::npos);
   p = {};
-  p.kept_hits = 100001;
+  p.kept_hits = 10001;
   EXPECT_NE(validate(p).find("replan_kept_hits"), std::string::npos);
   p = {};
   p.kept_hit_spacing_m = 0.0;
@@ -453,6 +455,29 @@ TEST(ReactiveGuidance, HitsAreKeptForTheReplanPastTheMemorysForgettingSpacedAndB
   none.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
   EXPECT_EQ(none.memory().size(), 1u);
   EXPECT_EQ(none.kept_hits().size(), 0u);
+}
+
+TEST(ReactiveGuidance, AReplanPlansRoundTheHitsTheMemoryHasForgotten) {
+  // Three hits on a tower in the street at north 500, forgotten once the aircraft is 100 m past
+  // it; a new obstacle ahead at 750 is replanned round at first sight, with the tower's kept
+  // hits among the prisms (the new hit's own once).
+  const world::World map = street();
+  ReactiveParams p = guidance_params();
+  ReactiveGuidance g(p, 1, &map);
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  const auto seen_from = pose_at(400, 0);
+  std::uint32_t shot = 1;
+  for (const double east : {-6.0, 0.0, 6.0})
+    ASSERT_EQ(g.record(seen_from, return_at(seen_from, {500, east, -40}, 0.0, shot++), 40.0), ReturnKind::kObstacle);
+  const auto past = pose_at(600, 0);
+  (void)g.aim(past, &mission);
+  for (std::size_t i = 0; i < g.memory().size(); ++i) EXPECT_FALSE(g.memory()[i].hit);
+  ASSERT_EQ(g.record(past, return_at(past, {750, 0, -40}, 5.0, shot++), 40.0), ReturnKind::kObstacle);
+  EXPECT_EQ(g.kept_hits().size(), 4u);
+  (void)g.decide(past, 0.0, 0.0, mission, 40.0, 5.0, &plan);
+  EXPECT_EQ(g.replans_run(), 1u);
+  EXPECT_EQ(g.last_replan().obstacles.size(), 4u);
 }
 
 TEST(ReactiveGuidance, ATowerBesideATallBlockIsReplannedAtFirstSightThoughOneTriangleSideClearsTheMap) {

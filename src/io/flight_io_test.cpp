@@ -617,7 +617,7 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hit_spacing_m: 0}\n"),
             "test.yaml: reactive.replan_kept_hit_spacing_m = 0 is out of range (0, 1000]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hits: 200000}\n"),
-            "test.yaml: reactive.replan_kept_hits = 200000 is out of range [0, 100000]");
+            "test.yaml: reactive.replan_kept_hits = 200000 is out of range [0, 10000]");
 }
 
 TEST(ScenarioErrors, WorldAndMission) {

@@ -864,7 +864,7 @@ void read_reactive(const Section& top, Scenario& sc) {
   s.number("replan_retry_s", &p.replan.retry_interval_s, closed(0.0, 60.0));
   s.number("replan_retry_failed_s", &p.replan.retry_failed_s, closed(0.0, 60.0));
   s.number("replan_bounds_margin_m", &p.replan.bounds_margin_m, closed(0.0, 10000.0));
-  s.whole("replan_kept_hits", &p.replan.kept_hits, 0, 100000);
+  s.whole("replan_kept_hits", &p.replan.kept_hits, 0, 10000);
   s.number("replan_kept_hit_spacing_m", &p.replan.kept_hit_spacing_m, open_closed(0.0, 1000.0));
   s.number("triangle_length_m", &p.avoidance.triangle_length_m, open_closed(0.0, 2000.0));
   s.number("triangle_width_m", &p.avoidance.triangle_width_m, open_closed(0.0, 1000.0));

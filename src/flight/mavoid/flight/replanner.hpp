@@ -133,7 +133,7 @@ class Replanner {
   // map: the a priori world the mission was planned in; must outlive the replanner.
   Replanner(const ReplanParams& params, const world::World& map, std::uint64_t seed);
   // Plans from the request's state round the memory's hits, and round those kept (may be
-  // null) that lie no closer than kept_hit_spacing_m to one of them. Deterministic given the
+  // null) that lie no closer than kept_hit_spacing_m to any of them. Deterministic given the
   // seed and the sequence of calls.
   ReplanResult replan(const ReplanRequest& request, const reactive::PointMemory& memory,
                       const reactive::PointMemory* kept = nullptr);
