@@ -143,16 +143,15 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
   avoidance_waypoints_.reserve(kEscapeWaypoints);
   points_.reserve(params.point_capacity);
   path_ahead_.resize(static_cast<std::size_t>(std::max(scheduler_.params().look_ahead_steps, 1)));
-  if (map_ && p_.replan.enabled) {
-    ReplanParams replan = p_.replan;
-    if (replan.obstacle_half_width_m < 0.0)
-      replan.obstacle_half_width_m = std::max(0.5 * p_.avoidance.triangle_width_m + 1.0 - p_.map_clearance_m, 2.0);
-    if (replan.obstacle_depth_m < 0.0) replan.obstacle_depth_m = std::max(p_.resume_margin_m, 1.0);
-    // Kept hits further apart than a prism's half width would leave gaps between their prisms.
-    replan.kept_hit_spacing_m = std::min(replan.kept_hit_spacing_m, replan.obstacle_half_width_m);
-    p_.replan = replan;
-    replanner_.emplace(replan, *map_, geometry::derive_seed(seed, 7));
-  }
+  // The prisms' sizes are resolved whether or not this guidance replans: the flight computer's
+  // own way to a new mission or home plans round the same points with these params.
+  ReplanParams& replan = p_.replan;
+  if (replan.obstacle_half_width_m < 0.0)
+    replan.obstacle_half_width_m = std::max(0.5 * p_.avoidance.triangle_width_m + 1.0 - p_.map_clearance_m, 2.0);
+  if (replan.obstacle_depth_m < 0.0) replan.obstacle_depth_m = std::max(p_.resume_margin_m, 1.0);
+  // Kept hits further apart than a prism's half width would leave gaps between their prisms.
+  replan.kept_hit_spacing_m = std::min(replan.kept_hit_spacing_m, replan.obstacle_half_width_m);
+  if (map_ && replan.enabled) replanner_.emplace(replan, *map_, geometry::derive_seed(seed, 7));
 }
 
 reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, const PathManager* mission) {

@@ -450,6 +450,14 @@ TEST(ReactiveGuidance, HitsAreKeptForTheReplanPastTheMemorysForgettingSpacedAndB
   ASSERT_EQ(g.kept_hits().size(), 2u);
   EXPECT_NEAR(g.kept_hits()[1].position_ned_m.x(), 700.0, 0.5);
 
+  // With no map (no replan in flight), the hits are kept all the same, and the prisms' sizes
+  // resolved, for the flight computer's way to a new mission or home.
+  ReactiveGuidance mapless(p, 1, nullptr);
+  EXPECT_DOUBLE_EQ(mapless.params().replan.obstacle_half_width_m, 0.5 * 35.0 + 1.0 - 5.0);
+  EXPECT_DOUBLE_EQ(mapless.params().replan.obstacle_depth_m, 17.5);
+  mapless.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
+  EXPECT_EQ(mapless.kept_hits().size(), 1u);
+
   p.replan.kept_hits = 0;
   ReactiveGuidance none(p, 1, &map);
   none.record(pose, return_at(pose, {500, 0, -40}, 0.0, 1), 40.0);
