@@ -203,9 +203,8 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
     const reactive::PointMemory none(1);
     // Round what the laser found, the hits the memory has forgotten too: a new mission, or the
     // way home, often turns back past a tower.
-    const reactive::PointMemory* kept =
-        reactive_ && reactive_->params().replan.kept_hits > 0 ? &reactive_->kept_hits() : nullptr;
-    const ReplanResult r = planner.replan(rq, reactive_ ? reactive_->memory() : none, kept);
+    const ReplanResult r =
+        planner.replan(rq, reactive_ ? reactive_->memory() : none, reactive_ ? &reactive_->kept_hits() : nullptr);
     const std::string target = mode == FlightMode::kReturn ? std::string("home") : fmt::format("mission item {}", items[1]);
     if (!r.found()) return fmt::format("no way from the aircraft to {}: {}", target, r.message);
     if (!fresh.load(r.waypoints, flight.turn_radius_m, flight.kappa, course).empty())

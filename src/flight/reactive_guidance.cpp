@@ -478,7 +478,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
                                                                                      : std::max(pose.airspeed_mps, 1.0);
   request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
-  replan_ = replanner_->replan(request, memory_, p_.replan.kept_hits > 0 ? &kept_hits_ : nullptr);
+  replan_ = replanner_->replan(request, memory_, &kept_hits_);
   ++replans_run_;
   replan_tried_ = true;
   replan_cause_ = cause;

@@ -198,7 +198,8 @@ class ReactiveGuidance {
   [[nodiscard]] const std::vector<Vec2>& points() const { return points_; }
   [[nodiscard]] const std::vector<reactive::AvoidanceSide>& sides() const { return planner_.sides(); }
   [[nodiscard]] const reactive::PointMemory& memory() const { return memory_; }
-  // The hits kept for the replanner past the memory's forgetting (ReplanParams::kept_hits).
+  // The hits kept for the replanner past the memory's forgetting (ReplanParams::kept_hits;
+  // empty when that is 0).
   [[nodiscard]] const reactive::PointMemory& kept_hits() const { return kept_hits_; }
   [[nodiscard]] const ReactiveParams& params() const { return p_; }
 
