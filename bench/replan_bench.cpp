@@ -74,6 +74,9 @@ const sim::Mission& paper_mission() {
 struct Case {
   flight::ReplanRequest request;
   reactive::PointMemory hits{8};
+  // A full store of kept hits (ReplanParams::kept_hits, 128): pop-ups passed earlier, 25 m
+  // beside the path flown, on alternate sides.
+  reactive::PointMemory kept{128};
   std::vector<Vec3> mission;
 };
 std::vector<Case>& cases() {
@@ -109,6 +112,18 @@ std::vector<Case>& cases() {
         p.hit = true;
         c.hits.add(p);
       }
+      const double flown = f - 300.0 / length;
+      for (std::size_t j = 0; j < c.kept.capacity(); ++j) {
+        const double g = flown * (static_cast<double>(j) + 0.5) / static_cast<double>(c.kept.capacity());
+        const geometry::Vec2 on = sim::point_along(m.waypoints, g);
+        const geometry::Vec2 ahead = sim::point_along(m.waypoints, g + 1.0 / length) - on;
+        const geometry::Vec2 side = geometry::right_normal(ahead.normalized()) * (j % 2 == 0 ? 25.0 : -25.0);
+        reactive::ScanPoint p;
+        p.origin_ned_m = {on.x(), on.y(), -50.0};
+        p.position_ned_m = {on.x() + side.x(), on.y() + side.y(), -50.0};
+        p.hit = true;
+        c.kept.add(p);
+      }
       v.push_back(std::move(c));
     }
     for (Case& c : v) c.request.mission = &c.mission;
@@ -122,9 +137,10 @@ double quantile(std::vector<double> v, double q) {
   return v.empty() ? 0.0 : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
-// One replan per iteration, round the 30 towers in turn. Counters: the per-call median, p99
-// and worst wall time (ms), the share found, and the heap it held at its peak (MB).
-void replan_paper_city(benchmark::State& state) {
+// One replan per iteration, round the 30 towers in turn (and, with_kept, round a full store of
+// kept hits too). Counters: the per-call median, p99 and worst wall time (ms), the share found,
+// and the heap it held at its peak (MB).
+void replan_round(benchmark::State& state, bool with_kept) {
   flight::ReplanParams params;
   params.obstacle_half_width_m = 0.5 * 35.0 + 1.0 - 7.0;
   params.obstacle_depth_m = 17.5;
@@ -138,7 +154,7 @@ void replan_paper_city(benchmark::State& state) {
     const long long before = g_live.load();
     g_peak = before;
     const auto t0 = std::chrono::steady_clock::now();
-    const flight::ReplanResult r = replanner.replan(c.request, c.hits);
+    const flight::ReplanResult r = replanner.replan(c.request, c.hits, with_kept ? &c.kept : nullptr);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     peak_bytes = std::max(peak_bytes, g_peak.load() - before);
     found += r.found() ? 1 : 0;
@@ -150,7 +166,10 @@ void replan_paper_city(benchmark::State& state) {
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(ms.size());
   state.counters["peak_heap_MB"] = static_cast<double>(peak_bytes) / 1e6;
 }
+void replan_paper_city(benchmark::State& state) { replan_round(state, false); }
+void replan_paper_city_kept_hits(benchmark::State& state) { replan_round(state, true); }
 BENCHMARK(replan_paper_city)->Iterations(300)->Unit(benchmark::kMillisecond);
+BENCHMARK(replan_paper_city_kept_hits)->Iterations(300)->Unit(benchmark::kMillisecond);
 
 // The a priori plan of the same city beside it: what the replan reuses.
 void plan_paper_city_as_the_job(benchmark::State& state) {
