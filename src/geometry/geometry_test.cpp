@@ -23,6 +23,26 @@ TEST(Segment, DistanceAndIntersection) {
   EXPECT_NEAR(distance(s, Segment2{{12, 0}, {20, 0}}), 2.0, 1e-12);
 }
 
+TEST(Segment, PointAheadOnAPolylineWalksRoundItsCorners) {
+  const std::vector<Vec2> l{{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+  // From (50, 3) on leg 0: 50 m to the corner, 100 up the second leg, 30 into the third.
+  const auto p = point_ahead_on_polyline(l, 0, {50, 3}, 180.0, 10.0);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR((*p - Vec2(70, 100)).norm(), 0.0, 1e-9);
+  // From a later leg, a position behind its start projects onto the start.
+  const auto q = point_ahead_on_polyline(l, 1, {95, -4}, 10.0, 10.0);
+  ASSERT_TRUE(q);
+  EXPECT_NEAR((*q - Vec2(100, 10)).norm(), 0.0, 1e-9);
+  EXPECT_FALSE(point_ahead_on_polyline(l, 0, {50, 3}, 251.0, 10.0));  // past the end
+  EXPECT_FALSE(point_ahead_on_polyline(l, 0, {50, 30}, 10.0, 10.0));  // off the leg
+  EXPECT_FALSE(point_ahead_on_polyline(l, 3, {0, 100}, 10.0, 10.0));  // no such leg
+  EXPECT_FALSE(point_ahead_on_polyline({}, 0, {0, 0}, 10.0, 10.0));
+  // A leg of no length is walked over.
+  const auto r = point_ahead_on_polyline({{0, 0}, {0, 0}, {0, 50}}, 0, {0, 0}, 20.0, 1.0);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR((*r - Vec2(0, 20)).norm(), 0.0, 1e-9);
+}
+
 TEST(Polygon, ContainsAndDistanceForConcaveFootprint) {
   // An L-shaped footprint: the notch at (north 5..10, east 5..10) is outside.
   const Polygon2 l{{{0, 0}, {10, 0}, {10, 5}, {5, 5}, {5, 10}, {0, 10}}};

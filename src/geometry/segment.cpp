@@ -47,4 +47,19 @@ double distance(const Segment2& s, const Segment2& t) {
   return std::min({distance(s, t.a), distance(s, t.b), distance(t, s.a), distance(t, s.b)});
 }
 
+std::optional<Vec2> point_ahead_on_polyline(const std::vector<Vec2>& points, std::size_t from_leg, const Vec2& position,
+                                            double ahead_m, double off_m) {
+  if (from_leg + 1 >= points.size()) return std::nullopt;
+  const Segment2 first{points[from_leg], points[from_leg + 1]};
+  const double t = closest_parameter(first, position);
+  if ((first.at(t) - position).norm() > off_m) return std::nullopt;
+  double left_m = ahead_m + t * first.length();  // from the leg's start
+  for (std::size_t i = from_leg; i + 1 < points.size(); ++i) {
+    const double len = (points[i + 1] - points[i]).norm();
+    if (left_m <= len) return Vec2(len > 0.0 ? Vec2(points[i] + (left_m / len) * (points[i + 1] - points[i])) : points[i]);
+    left_m -= len;
+  }
+  return std::nullopt;
+}
+
 }  // namespace mavoid::geometry

@@ -49,6 +49,10 @@ json terrain_view(const world::World& map, std::size_t max_posts_per_side) {
 
 namespace {
 
+// A vehicle this far from its mission's leg is taken as off the plan (a pop-up "ahead" is then
+// dropped on its course): beyond a side's offset and a replan's start.
+constexpr double kOnPlanM = 60.0;
+
 // The page's fields, checked one by one: a number in [lo, hi], or the message that says which
 // field and what is allowed.
 struct Fields {
@@ -410,8 +414,16 @@ json Cockpit::request(const json& body, double now_s) {
       const auto here = vehicle_ned();
       const auto& pos = link_.vehicle().position;
       if (!here || !pos) return fail("no vehicle position is known to put the pop-up ahead of");
+      // Along the plan the vehicle flies, when it is on it: dropped ahead on the course in a
+      // turn, the pop-up stood off the path, or where the path turned onto it late.
+      std::optional<Vec2> on_plan;
+      if (const auto& current = link_.vehicle().mission_current; current && plan_.size() >= 2) {
+        std::vector<Vec2> legs;
+        for (const Vec3& p : plan_) legs.push_back(p.head<2>());
+        on_plan = geometry::point_ahead_on_polyline(legs, current->seq, here->head<2>(), *ahead, kOnPlanM);
+      }
       const double course = std::hypot(pos->vx, pos->vy) > 100.0 ? std::atan2(pos->vy, pos->vx) : pos->hdg * 0.01 * M_PI / 180.0;
-      centre = here->head<2>() + *ahead * geometry::unit_from_heading(course);
+      centre = on_plan.value_or(Vec2(here->head<2>() + *ahead * geometry::unit_from_heading(course)));
     }
     json out = command(link::kMavCmdMavoidAddPopup,
                        {static_cast<float>(centre.x()), static_cast<float>(centre.y()), static_cast<float>(size),

@@ -152,6 +152,33 @@ TEST(Cockpit, APopUpDroppedAheadIsSeenAndAvoidedOnThePage) {
   EXPECT_TRUE(near_tower);
 }
 
+// On an uploaded plan, "ahead" is along the plan the vehicle flies, not along its course: in a
+// turn the course points off the path (the pop-up then stood where the path turned onto it
+// late, and under load the page's test once flew into it unseen).
+TEST(Cockpit, APopUpDroppedAheadOnAnUploadedPlanStandsOnThePlan) {
+  Station s;
+  s.run(3.0);
+  const json plan = s.ask({{"op", "plan"}, {"goal", {1800, 1500}}, {"via", {{900, 0}}}});
+  ASSERT_TRUE(plan["ok"]) << plan.dump();
+  ASSERT_TRUE(s.ask({{"op", "upload"}})["ok"]);
+  std::vector<Vec2> legs;
+  for (const json& w : plan["waypoints"]) legs.emplace_back(w[0].get<double>(), w[1].get<double>());
+  // Into the plan's second leg, or its turn onto it.
+  s.run(40.0);
+  const json r = s.ask({{"op", "popup"}, {"ahead_m", 250}, {"size_m", 20}, {"height_m", 90}});
+  ASSERT_TRUE(r["ok"]) << r.dump();
+  const Vec2 at(r["at"][0].get<double>(), r["at"][1].get<double>());
+  double off_plan = 1e9;
+  for (std::size_t i = 0; i + 1 < legs.size(); ++i)
+    off_plan = std::min(off_plan, geometry::distance(geometry::Segment2{legs[i], legs[i + 1]}, at));
+  EXPECT_LT(off_plan, 1e-6) << at.transpose();
+  const Vec2 here = s.sim.autopilot().estimate().position_ned_m.head<2>();
+  EXPECT_LE((at - here).norm(), 250.0 + 5.0);
+  EXPECT_GE((at - here).norm(), 150.0);
+  s.run(40.0);
+  EXPECT_FALSE(s.sim.result().summary.collided);
+}
+
 TEST(TerrainView, PostsLieOnTheSurfaceAndStayWithinTheBudget) {
   const world::World w = fixtures::grid_world();
   for (const std::size_t budget : {2u, 7u, 33u, 257u}) {

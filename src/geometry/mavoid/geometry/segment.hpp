@@ -1,5 +1,8 @@
 #pragma once
 // Exact 2-D segment queries: closest points, distances, intersection.
+#include <optional>
+#include <vector>
+
 #include "mavoid/geometry/vec.hpp"
 
 namespace mavoid::geometry {
@@ -23,5 +26,11 @@ double distance(const Segment2& s, const Vec2& p);
 // True when the closed segments share at least one point.
 bool intersects(const Segment2& s, const Segment2& t);
 double distance(const Segment2& s, const Segment2& t);
+
+// The point `ahead_m` on along a polyline (its corners flown over) from where `position`
+// projects onto its leg `from_leg` (points[from_leg] to points[from_leg + 1]), or nothing when
+// the polyline ends first, the leg does not exist, or `position` lies more than `off_m` from it.
+std::optional<Vec2> point_ahead_on_polyline(const std::vector<Vec2>& points, std::size_t from_leg, const Vec2& position,
+                                            double ahead_m, double off_m);
 
 }  // namespace mavoid::geometry
