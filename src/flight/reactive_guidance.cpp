@@ -610,6 +610,7 @@ void ReactiveGuidance::open_decision(ReactiveDecision::Kind kind, const Vec2& po
     decision_.replan_cause = replan_cause_;
     decision_.replan_status = replan_.status;
     decision_.replan_iterations = replan_.iterations;
+    decision_.replan_deep = replan_.deep;
   }
   ++decisions_;
 }

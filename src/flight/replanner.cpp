@@ -14,6 +14,14 @@ std::string validate(const ReplanParams& p) {
   if (p.max_iterations_per_plan < 1 || p.max_iterations_per_plan > p.max_iterations)
     return fmt::format("reactive.replan_iterations_per_plan = {} is out of range [1, replan_iterations = {}]",
                        p.max_iterations_per_plan, p.max_iterations);
+  if (p.deep_iterations != 0 && (p.deep_iterations < p.max_iterations || p.deep_iterations > 1'000'000))
+    return fmt::format("reactive.replan_deep_iterations = {} is out of range (0 for none, or [replan_iterations = {}, "
+                       "1000000])",
+                       p.deep_iterations, p.max_iterations);
+  if (p.deep_iterations != 0 &&
+      (p.deep_iterations_per_plan < 1 || p.deep_iterations_per_plan > p.deep_iterations))
+    return fmt::format("reactive.replan_deep_iterations_per_plan = {} is out of range [1, replan_deep_iterations = {}]",
+                       p.deep_iterations_per_plan, p.deep_iterations);
   if (p.max_rejoins_tried < 1 || p.max_rejoins_tried > 100)
     return fmt::format("reactive.replan_rejoins = {} is out of range [1, 100]", p.max_rejoins_tried);
   if (!std::isfinite(p.obstacle_half_width_m) || p.obstacle_half_width_m > 200.0 || p.obstacle_half_width_m == 0.0)
@@ -116,34 +124,47 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   // Along the path followed; where no way out starts there, straight ahead with the budget
   // left (where the aircraft was off the path both start straight ahead, and the second is the
   // same search drawn anew: a restart).
-  auto plan_from_both = [&] {
-    plan_round(world, rq, out);
+  auto plan_from_both = [&](std::size_t total, std::size_t per_plan) {
+    plan_round(world, rq, out, total, per_plan);
     if (out.found() || !rq.followed) return;
     ReplanRequest straight = rq;
     straight.followed = nullptr;
     const std::string along = out.message;
     const ReplanResult::Status along_status = out.status;
     out.status = ReplanResult::Status::kNoPath;
-    plan_round(world, straight, out);
+    plan_round(world, straight, out, total, per_plan);
     if (!out.found() && out.message.empty()) {
       out.status = along_status;
       out.message = along;
     }
   };
-  plan_from_both();
-  if (out.status == ReplanResult::Status::kStartBlocked && rq.flight.clearance_m > 1.0) {
-    // Already inside the clearance (a gust, a late side): half of it, rather than no way out.
-    out.clearance_m = 0.5 * rq.flight.clearance_m;
+  auto plan_with_clearances = [&](std::size_t total, std::size_t per_plan) {
+    plan_from_both(total, per_plan);
+    if (out.status == ReplanResult::Status::kStartBlocked && rq.flight.clearance_m > 1.0) {
+      // Already inside the clearance (a gust, a late side): half of it, rather than no way out.
+      out.clearance_m = 0.5 * rq.flight.clearance_m;
+      out.status = ReplanResult::Status::kNoPath;
+      out.message.clear();
+      plan_from_both(total, per_plan);
+    }
+  };
+  plan_with_clearances(p_.max_iterations, p_.max_iterations_per_plan);
+  // A start within the clearance is not a matter of depth.
+  if (!out.found() && out.status != ReplanResult::Status::kStartBlocked &&
+      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > out.iterations) {
+    out.clearance_m = rq.flight.clearance_m;
     out.status = ReplanResult::Status::kNoPath;
     out.message.clear();
-    plan_from_both();
+    out.deep = true;
+    plan_with_clearances(p_.deep_iterations, p_.deep_iterations_per_plan);
   }
   if (!out.found() && out.message.empty())
-    out.message = fmt::format("no way out within the {} iterations", p_.max_iterations);
+    out.message = fmt::format("no way out within the {} iterations", out.iterations);
   return out;
 }
 
-void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, ReplanResult& out) {
+void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, ReplanResult& out,
+                           std::size_t total_iterations, std::size_t per_plan) {
   planning::FlightConstraints flight = rq.flight;
   flight.clearance_m = out.clearance_m;
   flight.start_heading_rad = rq.course_rad;
@@ -182,7 +203,7 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
 
   planning::PlannerParams planner;
   planner.flight = flight;
-  planner.max_iterations = p_.max_iterations;
+  planner.max_iterations = per_plan;
   planner.step_m = p_.step_turn_radii * flight.turn_radius_m;
   planner.anytime = false;
   planner.smooth = true;
@@ -219,8 +240,8 @@ void Replanner::plan_round(const world::World& world, const ReplanRequest& rq, R
         break;
       }
       planner.flight.start_heading_rad = start_heading_rad;
-      if (out.iterations >= p_.max_iterations) break;
-      planner.max_iterations = std::min(p_.max_iterations - out.iterations, p_.max_iterations_per_plan);
+      if (out.iterations >= total_iterations) break;
+      planner.max_iterations = std::min(total_iterations - out.iterations, per_plan);
       const planning::PlanResult plan = planning::plan_path(world, start, mission[k], planner, rng_);
       out.iterations += plan.iterations;
       if (plan.status == planning::PlanStatus::kStartInvalid) {

@@ -151,10 +151,68 @@ TEST(Replanner, SaysWhenThereIsNoWayOut) {
   // A budget too small to find the way round: no path, within the budget.
   ReplanParams tiny = params();
   tiny.max_iterations = 5;
+  tiny.max_iterations_per_plan = 5;
+  tiny.deep_iterations = 0;
   Replanner hurried(tiny, map, 1);
   const ReplanResult r = hurried.replan(request_at(aircraft), tower_hits(aircraft));
   EXPECT_EQ(r.status, ReplanResult::Status::kNoPath);
   EXPECT_LE(r.iterations, 5u);
+  EXPECT_FALSE(r.deep);
+}
+
+TEST(Replanner, ADeeperSecondPassRunsOnlyWhenTheFirstFindsNothingOverManySeeds) {
+  const world::World map = street();
+  const Vec3 aircraft{100, 0, -40};
+  const reactive::PointMemory hits = tower_hits(aircraft);
+  int rescued = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    // A first pass too shallow to find the way round: the second finds it, within its budget.
+    ReplanParams shallow = params();
+    shallow.max_iterations = 5;
+    shallow.max_iterations_per_plan = 5;
+    shallow.deep_iterations = 20000;
+    shallow.deep_iterations_per_plan = 5000;
+    Replanner escalating(shallow, map, seed);
+    const ReplanResult r = escalating.replan(request_at(aircraft), hits);
+    EXPECT_TRUE(r.deep) << "seed " << seed;
+    EXPECT_LE(r.iterations, 20000u);
+    if (r.found()) {
+      ++rescued;
+      EXPECT_GT(r.iterations, 5u);
+      EXPECT_GE(distance_to_path(geometry::horizontal(hits[1].position_ned_m), r.waypoints), 17.5) << "seed " << seed;
+    }
+    // A first pass that finds a way keeps it: the same way as with no second pass at all.
+    ReplanParams with_deep = params();
+    ReplanParams without = params();
+    without.deep_iterations = 0;
+    Replanner a(with_deep, map, seed);
+    Replanner b(without, map, seed);
+    const ReplanResult ra = a.replan(request_at(aircraft), hits);
+    const ReplanResult rb = b.replan(request_at(aircraft), hits);
+    ASSERT_TRUE(rb.found()) << "seed " << seed;
+    EXPECT_FALSE(ra.deep);
+    EXPECT_EQ(ra.waypoints, rb.waypoints) << "seed " << seed;
+    EXPECT_EQ(ra.iterations, rb.iterations);
+  }
+  EXPECT_GE(rescued, 9);
+  // A start inside the clearance is not deepened: no depth makes it flyable.
+  ReplanParams p = params();
+  Replanner r(p, map, 1);
+  const ReplanResult close = r.replan(request_at({492, 0, -40}), tower_hits({480, 0, -40}));
+  EXPECT_EQ(close.status, ReplanResult::Status::kStartBlocked);
+  EXPECT_FALSE(close.deep);
+}
+
+TEST(Replanner, RejectsADeepBudgetBelowTheFirstPasss) {
+  ReplanParams p = params();
+  EXPECT_TRUE(validate(p).empty());
+  p.deep_iterations = p.max_iterations - 1;
+  EXPECT_NE(validate(p).find("replan_deep_iterations"), std::string::npos);
+  p.deep_iterations = 0;
+  EXPECT_TRUE(validate(p).empty());
+  p.deep_iterations = 30000;
+  p.deep_iterations_per_plan = 30001;
+  EXPECT_NE(validate(p).find("replan_deep_iterations_per_plan"), std::string::npos);
 }
 
 TEST(Replanner, PlansRoundHitsKeptPastTheMemorysForgettingOnceEach) {

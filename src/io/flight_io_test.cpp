@@ -544,7 +544,8 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
                                    "           point_capacity: 64, map_tolerance_m: 2, map_clearance_m: 4, below_margin_m: 5,\n"
                                    "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30,\n"
-                                   "           replan_bounds_margin_m: 150, replan_kept_hits: 32, replan_kept_hit_spacing_m: 8}\n");
+                                   "           replan_bounds_margin_m: 150, replan_kept_hits: 32, replan_kept_hit_spacing_m: 8,\n"
+                                   "           replan_deep_iterations: 30000, replan_deep_iterations_per_plan: 6000}\n");
   ASSERT_TRUE(l.ok()) << l.error;
   const io::Scenario& sc = *l.scenario;
   ASSERT_EQ(sc.popups.size(), 2u);
@@ -618,6 +619,14 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
             "test.yaml: reactive.replan_kept_hit_spacing_m = 0 is out of range (0, 1000]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hits: 200000}\n"),
             "test.yaml: reactive.replan_kept_hits = 200000 is out of range [0, 10000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations: 5000}\n"),
+            "test.yaml: reactive.replan_deep_iterations = 5000 is out of range (0 for none, or [replan_iterations = "
+            "12000, 1000000])");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations_per_plan: 50000}\n"),
+            "test.yaml: reactive.replan_deep_iterations_per_plan = 50000 is out of range [1, replan_deep_iterations = "
+            "40000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations: -1}\n"),
+            "test.yaml: reactive.replan_deep_iterations = -1 is out of range [0, 1000000]");
 }
 
 TEST(ScenarioErrors, WorldAndMission) {

@@ -158,6 +158,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
       replan["cause"] = to_string(d.decision.replan_cause);
       replan["status"] = to_string(d.decision.replan_status);
       replan["iterations"] = d.decision.replan_iterations;
+      replan["deep"] = d.decision.replan_deep;  // the deeper second pass ran (ReplanParams)
       auto path = [](const std::vector<Vec3>& w) {
         ojson a = ojson::array();
         for (const Vec3& p : w) a.push_back(ned_alt(p));

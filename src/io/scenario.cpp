@@ -847,7 +847,8 @@ void read_reactive(const Section& top, Scenario& sc) {
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
                    "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
                    "replan_retry_s", "replan_retry_failed_s", "replan_bounds_margin_m", "replan_kept_hits",
-                   "replan_kept_hit_spacing_m", "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m"});
+                   "replan_kept_hit_spacing_m", "replan_deep_iterations", "replan_deep_iterations_per_plan",
+                   "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m"});
   s.boolean("escape", &p.escape);
   // The last resort's climb: the angle counted on (0: never climb; left out: 60 % of the
   // airframe's steadiest climb) and the most it climbs.
@@ -859,6 +860,9 @@ void read_reactive(const Section& top, Scenario& sc) {
   s.whole("replan_iterations", &p.replan.max_iterations, 1, 1000000);
   s.whole("replan_iterations_per_plan", &p.replan.max_iterations_per_plan, 1, 1000000);
   s.whole("replan_rejoins", &p.replan.max_rejoins_tried, 1, 100);
+  // 0: no deeper second pass; else at least replan_iterations (checked with the rest, below).
+  s.whole("replan_deep_iterations", &p.replan.deep_iterations, 0, 1000000);
+  s.whole("replan_deep_iterations_per_plan", &p.replan.deep_iterations_per_plan, 1, 1000000);
   s.number("replan_obstacle_half_width_m", &p.replan.obstacle_half_width_m, open_closed(0.0, 200.0));
   s.number("replan_obstacle_depth_m", &p.replan.obstacle_depth_m, open_closed(0.0, 500.0));
   s.number("replan_retry_s", &p.replan.retry_interval_s, closed(0.0, 60.0));

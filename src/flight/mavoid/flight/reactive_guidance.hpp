@@ -132,6 +132,7 @@ struct ReactiveDecision {
   bool replan_tried = false;
   ReplanResult::Status replan_status = ReplanResult::Status::kNoPath;
   std::size_t replan_iterations = 0;
+  bool replan_deep = false;           // the replan's deeper second pass ran
   double t_s = 0.0;
   Vec2 position_ne_m{Vec2::Zero()};
   double course_rad = 0.0;

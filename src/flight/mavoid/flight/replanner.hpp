@@ -47,6 +47,14 @@ struct ReplanParams {
   // (its turn and corner limits rule out a k-d tree), so a tree's cost grows with its square.
   std::size_t max_iterations_per_plan = 4000;
   std::size_t max_rejoins_tried = 6;
+  // When that finds no way, a second pass with deeper trees, up to this many iterations in all
+  // (both passes) and this many in one tree (0: no second pass). Only then: a deep tree's first
+  // path wanders, and where the shallow pass finds a way its way is kept (the default job's
+  // first-sight replan flew a loop out and back and round the city with deep trees alone,
+  // 131 s against 60 s). In the pop-up campaign (40 cities, seeds 1-4) the escalation took the
+  // replanning aircraft's collisions from 102 to the figure in docs/reactive.md, "Budget".
+  std::size_t deep_iterations = 40000;
+  std::size_t deep_iterations_per_plan = 10000;
   // The RRT's extension step as a multiple of the turn radius: the a priori planner's two radii
   // (planning::step_used_m). Shorter steps found more ways out but worse ones: in the pop-up
   // campaign (20 cities, seed 1) 1 radius gave 49 collisions in 360 flights, half a radius 59,
@@ -115,6 +123,7 @@ struct ReplanResult {
   std::vector<Vec3> waypoints;            // the new mission: from the aircraft to the goal
   std::size_t rejoin_waypoint = 0;        // the old mission's waypoint it rejoins
   std::size_t iterations = 0;             // RRT iterations spent in all
+  bool deep = false;                      // the deeper second pass was run
   // The clearance planned with: the mission's, or half of it when the aircraft was already
   // inside the mission's clearance of the map or of the obstacles found.
   double clearance_m = 0.0;
@@ -140,7 +149,10 @@ class Replanner {
   [[nodiscard]] const ReplanParams& params() const { return p_; }
 
  private:
-  void plan_round(const world::World& world, const ReplanRequest& request, ReplanResult& out);
+  // One pass over the rejoins, until out.iterations reaches total_iterations, at most
+  // per_plan in one tree.
+  void plan_round(const world::World& world, const ReplanRequest& request, ReplanResult& out,
+                  std::size_t total_iterations, std::size_t per_plan);
   ReplanParams p_;
   const world::World& map_;
   geometry::Box2 bounds_;  // replan_bounds(p_, map_)
