@@ -21,7 +21,8 @@
 //    along the path found one, straight ahead with the budget left (in the pop-up campaign,
 //    40 cities, seed 1: 97 collisions in 720 flights without, 87 with; seed 2: 84 and 85).
 //  - Bounded: at most max_iterations RRT iterations in all, over at most max_rejoins_tried
-//    rejoins, so a replan's time and memory have a ceiling (docs/benchmarks.md). It allocates
+//    rejoins, and when those find nothing a second pass with deeper trees up to deep_iterations
+//    in both, so a replan's time and memory have a ceiling (docs/benchmarks.md). It allocates
 //    only while it replans (the world with the prisms, the RRT's tree and the result), never
 //    in the steps between, and frees it all before it returns.
 #include <cstddef>
@@ -51,8 +52,8 @@ struct ReplanParams {
   // (both passes) and this many in one tree (0: no second pass). Only then: a deep tree's first
   // path wanders, and where the shallow pass finds a way its way is kept (the default job's
   // first-sight replan flew a loop out and back and round the city with deep trees alone,
-  // 131 s against 60 s). In the pop-up campaign (40 cities, seeds 1-4) the escalation took the
-  // replanning aircraft's collisions from 102 to the figure in docs/reactive.md, "Budget".
+  // 131 s against 60 s). In the pop-up campaign (40 cities) it took the replanning aircraft's
+  // collisions from 102 to 93 (seeds 1-4) and from 222 to 214 (seeds 5-12).
   std::size_t deep_iterations = 40000;
   std::size_t deep_iterations_per_plan = 10000;
   // The RRT's extension step as a multiple of the turn radius: the a priori planner's two radii
