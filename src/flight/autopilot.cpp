@@ -163,11 +163,24 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
   PathManager fresh;
   // Straight means every piece from the aircraft up to and round waypoint 1 clear of the map:
   // the turn onto the leg from the course flown, the leg and the corner there (the corners
-  // beyond are the ground's plan).
+  // beyond are the ground's plan); and clear of what the laser found, the hits the memory has
+  // forgotten too, by a prism's half width and the clearance: the way to an item behind the
+  // aircraft, or home, turns back past a tower it has passed.
+  const double keep_from_hits_m = flight.clearance_m + (reactive_ ? reactive_->params().replan.obstacle_half_width_m : 0.0);
+  const auto near_a_hit = [&](const ManagedPiece& piece, const reactive::PointMemory& points) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!points[i].hit) continue;
+      const Vec2 q = geometry::horizontal(points[i].position_ned_m);
+      if ((piece.is_arc ? geometry::distance(piece.arc, q) : geometry::distance(piece.segment, q)) < keep_from_hits_m)
+        return true;
+    }
+    return false;
+  };
   const auto first_pieces_clear = [&] {
-    if (!map_) return true;
     for (const ManagedPiece& piece : fresh.pieces()) {
       if (piece.leg > 1) break;
+      if (reactive_ && (near_a_hit(piece, reactive_->memory()) || near_a_hit(piece, reactive_->kept_hits()))) return false;
+      if (!map_) continue;
       const auto span = world::AltitudeSpan::linear_from(piece.start_alt_m, piece.end_alt_m);
       const bool terrain = flight.mode != planning::AltitudeMode::kConstantHeight;
       const auto hit = piece.is_arc ? map_->arc_obstruction(piece.arc, span, flight.clearance_m, terrain)

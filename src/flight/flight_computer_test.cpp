@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "mavoid/flight/autopilot.hpp"
@@ -214,6 +215,102 @@ TEST(FlightComputer, ATurnOntoAClearLegThatCrossesABlockIsPlannedRoundIt) {
                               : map.segment_obstruction(piece.segment, span, constraints().clearance_m));
   }
   EXPECT_EQ(ap.status().mission_item, 2u);
+}
+
+// The way to a new mission item is flown straight only when it keeps clear of what the laser
+// found; else it is planned round it, the hits the memory has forgotten too (the way to an item
+// behind the aircraft turns back past a tower it saw on the way out).
+class TakeUpRoundHits : public ::testing::Test {
+ protected:
+  const world::World map = map_with({});
+  const std::vector<Vec3> mission{{0, 0, -kAlt},     {3000, 0, -kAlt},    {2800, 1500, -kAlt},
+                                  {-500, 30, -kAlt}, {-900, 1500, -kAlt}, {600, 2500, -kAlt}};
+  const std::vector<vehicle::SensorReadings> log = recorded_flight_north(40.0);
+
+  // Flies north for `steps`, the laser returning from `tower` every third of a second over
+  // steps [shots_from, shots_to) (none when null), then asks for `item`.
+  std::unique_ptr<Autopilot> flight(std::size_t kept_hits, const Vec3* tower, std::size_t shots_from,
+                                    std::size_t shots_to, std::size_t steps, std::size_t item) const {
+    auto ap = std::make_unique<Autopilot>(AutopilotParams{}, hand_gains());
+    EXPECT_EQ(ap->arm(true), "");
+    EXPECT_EQ(ap->load_mission(mission, constraints()), "");
+    ReactiveParams rp;
+    rp.avoid = false;  // scan and remember only: the readings do not answer the commands
+    rp.replan.kept_hits = kept_hits;
+    ap->enable_reactive(rp, 1, &map);
+    for (std::size_t i = 0; i < steps; ++i) {
+      vehicle::SensorReadings r = log[i];
+      if (tower && i >= shots_from && i < shots_to && i % 33 == 0) {
+        const NavigationEstimate& e = ap->estimate();
+        r.laser.fresh = true;
+        r.laser.t_s = r.time_s;
+        r.laser.fired = geometry::gimbal_angles_to(*tower, e.position_ned_m, e.roll_rad, e.pitch_rad, e.yaw_rad);
+        r.laser.hit = true;
+        r.laser.range_m = (*tower - e.position_ned_m).norm();
+        r.laser.shot = static_cast<std::uint32_t>(i);
+      }
+      ap->update(r, kDt);
+      // The laser is aimed before each shot (where the memory forgets what lies behind).
+      if (i % 33 == 0) (void)ap->laser_aim();
+    }
+    EXPECT_EQ(ap->set_current_item(item), "");
+    return ap;
+  }
+  static double least_distance(const Autopilot& ap, const Vec3& tower) {
+    double d = 1e9;
+    const Vec2 t = geometry::horizontal(tower);
+    for (const ManagedPiece& piece : ap.trajectory())
+      d = std::min(d, piece.is_arc ? geometry::distance(piece.arc, t) : geometry::distance(piece.segment, t));
+    return d;
+  }
+};
+
+TEST_F(TakeUpRoundHits, TheWayBackToAnItemBehindIsPlannedRoundATowerTheMemoryForgot) {
+  constexpr std::size_t kTurnBack = 3000;  // 30 s: north 600, 300 m past the tower
+  // The way back with nothing seen (a turn the path manager cannot take from the course: a
+  // replan): where it crosses north 300 on its way south, the tower stands.
+  const auto blind = flight(128, nullptr, 0, 0, kTurnBack, 3);
+  Vec3 tower{300, 0, -kAlt};
+  bool crossed = false;
+  for (const ManagedPiece& piece : blind->trajectory()) {
+    const geometry::Segment2& leg = piece.segment;
+    if (piece.is_arc || !(leg.a.x() > 300.0 && leg.b.x() <= 300.0)) continue;
+    const Vec2 q = leg.at((leg.a.x() - 300.0) / (leg.a.x() - leg.b.x()));
+    tower = {q.x(), q.y(), -kAlt};
+    crossed = true;
+    break;
+  }
+  ASSERT_TRUE(crossed);
+  // Seen from 60 to 160 m north.
+  const auto seen = flight(128, &tower, 300, 800, kTurnBack, 3);
+  ASSERT_NE(seen->points(), nullptr);
+  for (std::size_t i = 0; i < seen->points()->size(); ++i)
+    if ((*seen->points())[i].hit) ADD_FAILURE() << "the memory still holds a hit: the test needs it forgotten";
+  // Round the tower's prism (13.5 m half width with the default triangles).
+  EXPECT_GT(least_distance(*seen, tower), 13.5);
+  const auto forgetful = flight(0, &tower, 300, 800, kTurnBack, 3);
+  EXPECT_LT(least_distance(*forgetful, tower), 1.0) << "no kept hits: straight through the tower";
+}
+
+TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitAhead) {
+  constexpr std::size_t kTurn = 1500;  // 15 s: north 300, heading north
+  // Straight from here: the turn right onto the way to item 5, 150 m along its first leg.
+  const auto blind = flight(128, nullptr, 0, 0, kTurn, 5);
+  ASSERT_EQ(blind->mission_waypoints().size(), 2u) << "flown straight";
+  Vec3 tower{0, 0, -kAlt};
+  for (const ManagedPiece& piece : blind->trajectory())
+    if (!piece.is_arc && piece.segment.length() > 150.0) {
+      const Vec2 q = piece.segment.a + 150.0 * (piece.segment.b - piece.segment.a).normalized();
+      tower = {q.x(), q.y(), -kAlt};
+      break;
+    }
+  ASSERT_GT(tower.x(), 250.0);
+  const auto seen = flight(128, &tower, 900, 1400, kTurn, 5);
+  EXPECT_GT(seen->mission_waypoints().size(), 2u) << "planned round";
+  EXPECT_GT(least_distance(*seen, tower), 13.5);
+  // The memory holds the hits here: the kept store is not what keeps the way off them.
+  const auto forgetful = flight(0, &tower, 900, 1400, kTurn, 5);
+  EXPECT_GT(least_distance(*forgetful, tower), 13.5);
 }
 
 TEST(FlightComputer, PauseCirclesAndResumeGoesOnFromTheSameItem) {
