@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 #include <httplib.h>
+#include <sys/socket.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -35,6 +36,9 @@ using nlohmann::json;
 namespace {
 
 std::atomic<bool> g_stop{false};
+
+// Connections waiting to be accepted: more than the pages a test or a class opens at once.
+constexpr int kHttpBacklog = 128;
 
 // Events for the pages: a ring of the latest, each numbered; every page's stream keeps its own
 // place in it. A page that falls more than the ring behind is told to start again from the
@@ -307,8 +311,19 @@ int run_cockpit(const CockpitOptions& o, const CLI::App& cmd) {
       }
       res.set_content(it->second.first, it->second.second);
     });
+    // Debian's libcpp-httplib listens with a backlog of 5, compiled in: fifty pages opened at
+    // once overflowed it, and a page whose connection was dropped twice came 3 s late (the
+    // 50-page test failed so once). The listening socket is handed over before it is bound;
+    // a second listen() on it after the bind sets a new backlog (Linux, listen(2)).
+    socket_t listening = INVALID_SOCKET;
+    server.set_socket_options([&listening](socket_t sock) {
+      httplib::default_socket_options(sock);
+      listening = sock;
+    });
     if (!server.bind_to_port(http.host, http.port))
       throw BadInput{fmt::format("--http {}: cannot listen there (in use, or not an address of this machine)", o.http)};
+    if (listening != INVALID_SOCKET && ::listen(listening, kHttpBacklog) != 0)
+      throw std::runtime_error(fmt::format("--http {}: cannot listen with a backlog of {}", o.http, kHttpBacklog));
     std::thread http_thread([&] { server.listen_after_bind(); });
 
     // Ctrl-C ends the loop below, so that the .tlog is closed under its own name.
