@@ -266,6 +266,8 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["escapes"] = s.escapes;
   o["climbs"] = s.climbs;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
+  o["max_outside_bounds_m"] = number(s.max_outside_bounds_m);
+  o["replan_bounds_margin_m"] = number(s.bounds_margin_m);
   o["time_avoiding_s"] = number(s.time_avoiding_s);
   o["telemetry_samples"] = r.telemetry.size();
   o["events"] = r.events.size();

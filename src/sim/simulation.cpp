@@ -206,6 +206,7 @@ std::string Simulation::init() {
     summary.cross_track_bound_m = b.cross_track_m.value_or(margin);
     summary.altitude_bound_m = b.altitude_m.value_or(margin);
     summary.airspeed_bound_mps = b.airspeed_fraction * airspeed;
+    summary.bounds_margin_m = params_.laser_enabled && params_.reactive.replan.enabled ? params_.reactive.replan.bounds_margin_m : 0.0;
     rejoin_budget_s_ = std::max(20.0, 10.0 * mission_.flight.turn_radius_m / airspeed);
   }
   result_.summary.min_clearance_position_ned_m = last_position_;
@@ -287,6 +288,12 @@ bool Simulation::step() {
     for (FlightObserver* o : observers_) o->on_step(view);
   }
   summary.distance_flown_m += (s.position_ned_m - last_position_).norm();
+  {
+    const geometry::Box2& fence = map_->bounds().horizontal;
+    const Vec2 p = s.position_ned_m.head<2>();
+    const Vec2 out = (fence.min - p).cwiseMax(p - fence.max).cwiseMax(0.0);
+    summary.max_outside_bounds_m = std::max(summary.max_outside_bounds_m, out.norm());
+  }
 
   // The flight computer's progress along its kappa-trajectory, as it reports it (read afresh
   // at each use: an observer told of an event may command it).

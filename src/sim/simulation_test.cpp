@@ -455,6 +455,36 @@ TEST(Simulation, ARunEndsByTimeoutWhenTheBudgetIsShort) {
 }
 
 
+// The map's bounds are the user's geofence: the summary says how far outside them the aircraft
+// flew (the final orbit round a last waypoint near the edge leaves them), and nothing for a
+// flight that stays inside; and the margin its replans had beyond them.
+TEST(Simulation, TheSummarySaysHowFarOutsideTheMapsBoundsTheAircraftFlew) {
+  world::WorldBounds bounds;
+  bounds.horizontal.extend(geometry::Vec2{-200, -200});
+  bounds.horizontal.extend(geometry::Vec2{1000, 200});
+  const world::World field(bounds, world::Terrain::flat(), {});
+  SimParams p = guidance_params(1);
+  p.end_with_mission = false;
+  p.max_time_s = 90.0;
+  Mission edge;
+  edge.waypoints = {ned_from(0, 0, 50), ned_from(990, 0, 50)};
+  edge.flight.turn_radius_m = 40.0;
+  const FlightResult out = fly(field, edge, p);
+  EXPECT_EQ(out.status, SimStatus::kOk) << out.message;
+  // The orbit round (990, 0) reaches north 990 + its radius, at most two turn radii with the
+  // turn onto it.
+  EXPECT_GT(out.summary.max_outside_bounds_m, 10.0);
+  EXPECT_LT(out.summary.max_outside_bounds_m, 2.0 * 40.0 + 10.0);
+  Mission inside = edge;
+  inside.waypoints.back() = ned_from(600, 0, 50);
+  const FlightResult in = fly(field, inside, p);
+  EXPECT_EQ(in.summary.max_outside_bounds_m, 0.0);
+  EXPECT_EQ(in.summary.bounds_margin_m, 0.0);  // no laser, no replans
+  p.laser_enabled = true;
+  p.reactive.replan.bounds_margin_m = 150.0;
+  EXPECT_EQ(fly(field, inside, p).summary.bounds_margin_m, 150.0);
+}
+
 // §III.D constant height above ground over rolling terrain (a planned path), both models: the
 // rangefinder's height is held within a few metres and the aircraft never touches the ground.
 TEST(Simulation, ConstantHeightOverRollingTerrainIsHeld) {

@@ -180,6 +180,11 @@ struct FlightSummary {
   std::size_t escapes = 0;          // the last resort taken: no side clear of the map, no replan
   std::size_t climbs = 0;           // ... as a climb over the map's buildings onto a side clear of them
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
+  // The map's horizontal bounds are a user's geofence: how far outside them the aircraft flew
+  // (0: never), and how far the replans in flight were allowed beyond them (the reactive
+  // replan's bounds_margin_m). Beyond the margin it flew where nothing planned it to.
+  double max_outside_bounds_m = 0.0;
+  double bounds_margin_m = 0.0;
   double time_avoiding_s = 0.0;
   std::size_t laser_shots = 0;
   std::size_t obstacle_returns = 0; // returns the aircraft took for unmapped obstacles
