@@ -14,14 +14,15 @@ std::string validate(const ReplanParams& p) {
   if (p.max_iterations_per_plan < 1 || p.max_iterations_per_plan > p.max_iterations)
     return fmt::format("reactive.replan_iterations_per_plan = {} is out of range [1, replan_iterations = {}]",
                        p.max_iterations_per_plan, p.max_iterations);
-  if (p.deep_iterations != 0 && (p.deep_iterations < p.max_iterations || p.deep_iterations > 1'000'000))
-    return fmt::format("reactive.replan_deep_iterations = {} is out of range (0 for none, or [replan_iterations = {}, "
-                       "1000000])",
-                       p.deep_iterations, p.max_iterations);
-  if (p.deep_iterations != 0 &&
-      (p.deep_iterations_per_plan < 1 || p.deep_iterations_per_plan > p.deep_iterations))
+  // No more than replan_iterations (0 included) leaves no second pass: raising the first pass's
+  // budget past the default 40 000 then needs no second key.
+  if (p.deep_iterations > 1'000'000)
+    return fmt::format("reactive.replan_deep_iterations = {} is out of range [0, 1000000] (at most "
+                       "replan_iterations: no second pass)",
+                       p.deep_iterations);
+  if (p.deep_iterations_per_plan < 1 || p.deep_iterations_per_plan > std::max(p.deep_iterations, p.max_iterations))
     return fmt::format("reactive.replan_deep_iterations_per_plan = {} is out of range [1, replan_deep_iterations = {}]",
-                       p.deep_iterations_per_plan, p.deep_iterations);
+                       p.deep_iterations_per_plan, std::max(p.deep_iterations, p.max_iterations));
   if (p.max_rejoins_tried < 1 || p.max_rejoins_tried > 100)
     return fmt::format("reactive.replan_rejoins = {} is out of range [1, 100]", p.max_rejoins_tried);
   if (!std::isfinite(p.obstacle_half_width_m) || p.obstacle_half_width_m > 200.0 || p.obstacle_half_width_m == 0.0)
@@ -72,16 +73,23 @@ const char* to_string(ReplanResult::Status status) {
   return "?";
 }
 
-world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m, double depth_m,
-                               const world::World& map) {
+geometry::Polygon2 obstacle_footprint(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m,
+                                     double depth_m) {
   const Vec2 q = geometry::horizontal(hit_ned_m);
   Vec2 along = q - geometry::horizontal(origin_ned_m);
   // A beam fired straight down has no horizontal direction: any will do for a square.
   along = along.norm() > 1e-6 ? Vec2(along.normalized()) : Vec2(1.0, 0.0);
   const Vec2 across = geometry::right_normal(along);
+  geometry::Polygon2 footprint;
+  footprint.vertices = {q - half_width_m * along - half_width_m * across, q + depth_m * along - half_width_m * across,
+                        q + depth_m * along + half_width_m * across, q - half_width_m * along + half_width_m * across};
+  return footprint;
+}
+
+world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m, double depth_m,
+                               const world::World& map) {
   world::Building b;
-  b.footprint.vertices = {q - half_width_m * along - half_width_m * across, q + depth_m * along - half_width_m * across,
-                          q + depth_m * along + half_width_m * across, q - half_width_m * along + half_width_m * across};
+  b.footprint = obstacle_footprint(hit_ned_m, origin_ned_m, half_width_m, depth_m);
   // Its top is unknown: above the world, so that no altitude mode flies over it.
   b.base_alt_m = std::min(map.bounds().min_alt_m, map.terrain().min_height_in(b.footprint.bounds())) - 1.0;
   b.top_alt_m = map.bounds().max_alt_m + 1.0;
@@ -151,7 +159,8 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   plan_with_clearances(p_.max_iterations, p_.max_iterations_per_plan);
   // A start within the clearance is not a matter of depth.
   if (!out.found() && out.status != ReplanResult::Status::kStartBlocked &&
-      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > out.iterations) {
+      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > p_.max_iterations &&
+      p_.deep_iterations > out.iterations) {
     out.clearance_m = rq.flight.clearance_m;
     out.status = ReplanResult::Status::kNoPath;
     out.message.clear();
@@ -159,7 +168,7 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
     plan_with_clearances(p_.deep_iterations, p_.deep_iterations_per_plan);
   }
   if (!out.found() && out.message.empty())
-    out.message = fmt::format("no way out within the {} iterations", out.iterations);
+    out.message = fmt::format("no way out: {} iterations spent", out.iterations);
   return out;
 }
 

@@ -195,6 +195,15 @@ TEST(Replanner, ADeeperSecondPassRunsOnlyWhenTheFirstFindsNothingOverManySeeds) 
     EXPECT_EQ(ra.iterations, rb.iterations);
   }
   EXPECT_GE(rescued, 9);
+  // A deep budget no larger than the first pass's: no second pass.
+  ReplanParams flat = params();
+  flat.max_iterations = 5;
+  flat.max_iterations_per_plan = 5;
+  flat.deep_iterations = 5;
+  Replanner level(flat, map, 1);
+  const ReplanResult none = level.replan(request_at(aircraft), hits);
+  EXPECT_FALSE(none.deep);
+  EXPECT_LE(none.iterations, 5u);
   // A start inside the clearance is not deepened: no depth makes it flyable.
   ReplanParams p = params();
   Replanner r(p, map, 1);
@@ -203,16 +212,20 @@ TEST(Replanner, ADeeperSecondPassRunsOnlyWhenTheFirstFindsNothingOverManySeeds) 
   EXPECT_FALSE(close.deep);
 }
 
-TEST(Replanner, RejectsADeepBudgetBelowTheFirstPasss) {
+TEST(Replanner, ValidatesTheDeepBudget) {
   ReplanParams p = params();
   EXPECT_TRUE(validate(p).empty());
-  p.deep_iterations = p.max_iterations - 1;
+  p.deep_iterations = 2'000'000;
   EXPECT_NE(validate(p).find("replan_deep_iterations"), std::string::npos);
   p.deep_iterations = 0;
   EXPECT_TRUE(validate(p).empty());
   p.deep_iterations = 30000;
   p.deep_iterations_per_plan = 30001;
   EXPECT_NE(validate(p).find("replan_deep_iterations_per_plan"), std::string::npos);
+  // A first pass raised past the second's budget is no error: there is no second pass then.
+  ReplanParams raised = params();
+  raised.max_iterations = 50000;
+  EXPECT_TRUE(validate(raised).empty()) << validate(raised);
 }
 
 TEST(Replanner, PlansRoundHitsKeptPastTheMemorysForgettingOnceEach) {

@@ -619,9 +619,11 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
             "test.yaml: reactive.replan_kept_hit_spacing_m = 0 is out of range (0, 1000]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hits: 200000}\n"),
             "test.yaml: reactive.replan_kept_hits = 200000 is out of range [0, 10000]");
-  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations: 5000}\n"),
-            "test.yaml: reactive.replan_deep_iterations = 5000 is out of range (0 for none, or [replan_iterations = "
-            "12000, 1000000])");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations: 2000000}\n"),
+            "test.yaml: reactive.replan_deep_iterations = 2000000 is out of range [0, 1000000]");
+  // A first pass raised past the second's default needs no second key (it then has no second pass).
+  const io::ScenarioLoad raised = parse(kMinimal + "laser: {}\nreactive: {replan_iterations: 50000}\n");
+  EXPECT_TRUE(raised.ok()) << raised.error;
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations_per_plan: 50000}\n"),
             "test.yaml: reactive.replan_deep_iterations_per_plan = 50000 is out of range [1, replan_deep_iterations = "
             "40000]");

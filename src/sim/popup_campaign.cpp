@@ -173,6 +173,7 @@ PopupOutcome::SightWay way_round_from_sight(const PopupCityPlan& plan, const wor
   generous.max_iterations = 40000;
   generous.max_iterations_per_plan = 10000;
   generous.max_rejoins_tried = 10;
+  generous.deep_iterations = 0;  // its own deep budget above, in one pass
   const reactive::PointMemory nothing_seen(1);
   const flight::PathManager* const starts[] = {nullptr, &followed};
   for (const flight::PathManager* along : starts) {

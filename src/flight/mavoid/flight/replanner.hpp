@@ -49,7 +49,8 @@ struct ReplanParams {
   std::size_t max_iterations_per_plan = 4000;
   std::size_t max_rejoins_tried = 6;
   // When that finds no way, a second pass with deeper trees, up to this many iterations in all
-  // (both passes) and this many in one tree (0: no second pass). Only then: a deep tree's first
+  // (both passes) and this many in one tree (no more than max_iterations, 0 included: no
+  // second pass). Only then: a deep tree's first
   // path wanders, and where the shallow pass finds a way its way is kept (the default job's
   // first-sight replan flew a loop out and back and round the city with deep trees alone,
   // 131 s against 60 s). In the pop-up campaign (40 cities) it took the replanning aircraft's
@@ -71,7 +72,8 @@ struct ReplanParams {
   // After one that found nothing, no sooner than this: about a laser shot later, when the
   // aircraft has moved on and seen more, and the RRT draws anew. In the pop-up campaign
   // (40 cities, seed 1) waiting 1 s gave 105 collisions in 720 flights, 0.3 s 97; each
-  // failed try costs at most max_iterations (docs/benchmarks.md).
+  // failed try costs at most deep_iterations (max_iterations with no second pass;
+  // docs/benchmarks.md).
   double retry_failed_s = 0.3;
   // The new mission runs on for at least lead_s + |roll| / roll_rate_radps of flight
   // (ReactiveGuidance): the time to roll out of a turn.
@@ -134,7 +136,11 @@ struct ReplanResult {
 };
 const char* to_string(ReplanResult::Status status);
 
-// The prism round one laser hit (see above). origin: where the beam was fired from.
+// The footprint of the prism round one laser hit (see above). origin: where the beam was fired
+// from.
+geometry::Polygon2 obstacle_footprint(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m,
+                                     double depth_m);
+// The prism round one laser hit: that footprint, from below the ground to above the world.
 world::Building obstacle_prism(const Vec3& hit_ned_m, const Vec3& origin_ned_m, double half_width_m, double depth_m,
                                const world::World& map);
 
