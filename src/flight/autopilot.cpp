@@ -163,23 +163,30 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
   PathManager fresh;
   // Straight means every piece from the aircraft up to and round waypoint 1 clear of the map:
   // the turn onto the leg from the course flown, the leg and the corner there (the corners
-  // beyond are the ground's plan); and clear of what the laser found, the hits the memory has
-  // forgotten too, by a prism's half width and the clearance: the way to an item behind the
-  // aircraft, or home, turns back past a tower it has passed.
-  const double keep_from_hits_m = flight.clearance_m + (reactive_ ? reactive_->params().replan.obstacle_half_width_m : 0.0);
+  // beyond are the ground's plan); and clear by the clearance of the prisms a replan would plan
+  // round what the laser found, the hits the memory has forgotten too: the way to an item behind
+  // the aircraft, or home, turns back past a tower it has passed. (On a command, not in the loop:
+  // the footprints may allocate.)
   const auto near_a_hit = [&](const ManagedPiece& piece, const reactive::PointMemory& points) {
+    const ReplanParams& rp = reactive_->params().replan;
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (!points[i].hit) continue;
-      const Vec2 q = geometry::horizontal(points[i].position_ned_m);
-      if ((piece.is_arc ? geometry::distance(piece.arc, q) : geometry::distance(piece.segment, q)) < keep_from_hits_m)
+      const geometry::Polygon2 prism =
+          obstacle_footprint(points[i].position_ned_m, points[i].origin_ned_m, rp.obstacle_half_width_m, rp.obstacle_depth_m);
+      if ((piece.is_arc ? geometry::distance(piece.arc, prism) : geometry::distance(prism, piece.segment)) <
+          flight.clearance_m)
         return true;
     }
     return false;
   };
-  const auto first_pieces_clear = [&] {
+  const auto first_pieces_clear = [&](bool of_hits) {
     for (const ManagedPiece& piece : fresh.pieces()) {
       if (piece.leg > 1) break;
-      if (reactive_ && (near_a_hit(piece, reactive_->memory()) || near_a_hit(piece, reactive_->kept_hits()))) return false;
+      if (of_hits) {
+        if (reactive_ && (near_a_hit(piece, reactive_->memory()) || near_a_hit(piece, reactive_->kept_hits())))
+          return false;
+        continue;
+      }
       if (!map_) continue;
       const auto span = world::AltitudeSpan::linear_from(piece.start_alt_m, piece.end_alt_m);
       const bool terrain = flight.mode != planning::AltitudeMode::kConstantHeight;
@@ -189,7 +196,12 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
     }
     return true;
   };
-  if (!fresh.load(waypoints, flight.turn_radius_m, flight.kappa, course).empty() || !first_pieces_clear()) {
+  // Flyable straight but for the laser's hits: if no way round them is found, flown as it is
+  // (a command, the way home above all, is not refused for them; the reactive planner meets
+  // them again on the way).
+  const bool straight_but_hits = fresh.load(waypoints, flight.turn_radius_m, flight.kappa, course).empty() &&
+                                 first_pieces_clear(false);
+  if (!straight_but_hits || !first_pieces_clear(true)) {
     // Not straight from here (behind the aircraft, or across the map): planned as a replan in
     // flight, round the map and what the laser has stored, or over open ground with no map.
     world::World open_ground;
@@ -219,15 +231,19 @@ std::string Autopilot::take_up(std::vector<Vec3> waypoints, std::vector<std::siz
     const ReplanResult r =
         planner.replan(rq, reactive_ ? reactive_->memory() : none, reactive_ ? &reactive_->kept_hits() : nullptr);
     const std::string target = mode == FlightMode::kReturn ? std::string("home") : fmt::format("mission item {}", items[1]);
-    if (!r.found()) return fmt::format("no way from the aircraft to {}: {}", target, r.message);
-    if (!fresh.load(r.waypoints, flight.turn_radius_m, flight.kappa, course).empty())
+    PathManager planned;
+    if (r.found() && planned.load(r.waypoints, flight.turn_radius_m, flight.kappa, course).empty()) {
+      // The plan's own points lead to the waypoint it rejoins; the rest are the mission's.
+      const std::size_t tail = waypoints.size() - r.rejoin_waypoint;
+      std::vector<std::size_t> planned_items(r.waypoints.size(), items[r.rejoin_waypoint]);
+      for (std::size_t k = 0; k < tail; ++k) planned_items[r.waypoints.size() - tail + k] = items[r.rejoin_waypoint + k];
+      waypoints = r.waypoints;
+      items = std::move(planned_items);
+      fresh = std::move(planned);
+    } else if (!straight_but_hits) {
+      if (!r.found()) return fmt::format("no way from the aircraft to {}: {}", target, r.message);
       return fmt::format("no way from the aircraft to {} at the turn radius {:.0f} m", target, flight.turn_radius_m);
-    // The plan's own points lead to the waypoint it rejoins; the rest are the mission's.
-    const std::size_t tail = waypoints.size() - r.rejoin_waypoint;
-    std::vector<std::size_t> planned_items(r.waypoints.size(), items[r.rejoin_waypoint]);
-    for (std::size_t k = 0; k < tail; ++k) planned_items[r.waypoints.size() - tail + k] = items[r.rejoin_waypoint + k];
-    waypoints = r.waypoints;
-    items = std::move(planned_items);
+    }
   }
   flight_ = flight;
   manager_ = std::move(fresh);

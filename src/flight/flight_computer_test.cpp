@@ -224,7 +224,8 @@ class TakeUpRoundHits : public ::testing::Test {
  protected:
   const world::World map = map_with({});
   const std::vector<Vec3> mission{{0, 0, -kAlt},     {3000, 0, -kAlt},    {2800, 1500, -kAlt},
-                                  {-500, 30, -kAlt}, {-900, 1500, -kAlt}, {600, 2500, -kAlt}};
+                                  {-500, 30, -kAlt}, {-900, 1500, -kAlt}, {600, 2500, -kAlt},
+                                  {-300, 3500, -kAlt}};
   const std::vector<vehicle::SensorReadings> log = recorded_flight_north(40.0);
 
   // Flies north for `steps`, the laser returning from `tower` every third of a second over
@@ -256,6 +257,8 @@ class TakeUpRoundHits : public ::testing::Test {
     EXPECT_EQ(ap->set_current_item(item), "");
     return ap;
   }
+  // The waypoints of the way to `item` flown straight: the aircraft, then the items on.
+  [[nodiscard]] std::size_t straight_size(std::size_t item) const { return mission.size() - item + 1; }
   static double least_distance(const Autopilot& ap, const Vec3& tower) {
     double d = 1e9;
     const Vec2 t = geometry::horizontal(tower);
@@ -296,7 +299,7 @@ TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitAhea
   constexpr std::size_t kTurn = 1500;  // 15 s: north 300, heading north
   // Straight from here: the turn right onto the way to item 5, 150 m along its first leg.
   const auto blind = flight(128, nullptr, 0, 0, kTurn, 5);
-  ASSERT_EQ(blind->mission_waypoints().size(), 2u) << "flown straight";
+  ASSERT_EQ(blind->mission_waypoints().size(), straight_size(5)) << "flown straight";
   Vec3 tower{0, 0, -kAlt};
   for (const ManagedPiece& piece : blind->trajectory())
     if (!piece.is_arc && piece.segment.length() > 150.0) {
@@ -306,11 +309,36 @@ TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitAhea
     }
   ASSERT_GT(tower.x(), 250.0);
   const auto seen = flight(128, &tower, 900, 1400, kTurn, 5);
-  EXPECT_GT(seen->mission_waypoints().size(), 2u) << "planned round";
+  EXPECT_GT(seen->mission_waypoints().size(), straight_size(5)) << "planned round";
   EXPECT_GT(least_distance(*seen, tower), 13.5);
   // The memory holds the hits here: the kept store is not what keeps the way off them.
   const auto forgetful = flight(0, &tower, 900, 1400, kTurn, 5);
   EXPECT_GT(least_distance(*forgetful, tower), 13.5);
+}
+
+TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitOnlyTheKeptStoreHolds) {
+  constexpr std::size_t kTurn = 3000;  // 30 s: north 600, heading north
+  // Straight from here: the turn right onto the way to item 6, 300 m along its first leg,
+  // behind the aircraft (south of it) by then.
+  const auto blind = flight(128, nullptr, 0, 0, kTurn, 6);
+  ASSERT_EQ(blind->mission_waypoints().size(), straight_size(6)) << "flown straight";
+  Vec3 tower{0, 0, -kAlt};
+  for (const ManagedPiece& piece : blind->trajectory())
+    if (!piece.is_arc && piece.segment.length() > 300.0) {
+      const Vec2 q = piece.segment.a + 300.0 * (piece.segment.b - piece.segment.a).normalized();
+      tower = {q.x(), q.y(), -kAlt};
+      break;
+    }
+  ASSERT_LT(tower.x(), 560.0);
+  // Seen from 300 to 450 m north, forgotten once behind.
+  const auto seen = flight(128, &tower, 1500, 2250, kTurn, 6);
+  ASSERT_NE(seen->points(), nullptr);
+  for (std::size_t i = 0; i < seen->points()->size(); ++i)
+    if ((*seen->points())[i].hit) ADD_FAILURE() << "the memory still holds a hit: the test needs it forgotten";
+  EXPECT_GT(seen->mission_waypoints().size(), straight_size(6)) << "planned round";
+  EXPECT_GT(least_distance(*seen, tower), 13.5);
+  const auto forgetful = flight(0, &tower, 1500, 2250, kTurn, 6);
+  EXPECT_LT(least_distance(*forgetful, tower), 1.0) << "no kept hits: straight through the tower";
 }
 
 TEST(FlightComputer, PauseCirclesAndResumeGoesOnFromTheSameItem) {
