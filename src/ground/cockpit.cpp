@@ -415,11 +415,14 @@ json Cockpit::request(const json& body, double now_s) {
       const auto& pos = link_.vehicle().position;
       if (!here || !pos) return fail("no vehicle position is known to put the pop-up ahead of");
       // Along the plan the vehicle flies, when it is on it: dropped ahead on the course in a
-      // turn, the pop-up stood off the path, or where the path turned onto it late.
+      // turn, the pop-up stood off the path, or where the path turned onto it late. The plan
+      // uploaded last, while the vehicle's mission has its items (not one planned since, nor
+      // another station's).
       std::optional<Vec2> on_plan;
-      if (const auto& current = link_.vehicle().mission_current; current && plan_.size() >= 2) {
+      if (const auto& current = link_.vehicle().mission_current;
+          current && uploaded_plan_.size() >= 2 && current->total + 1u == uploaded_plan_.size()) {
         std::vector<Vec2> legs;
-        for (const Vec3& p : plan_) legs.push_back(p.head<2>());
+        for (const Vec3& p : uploaded_plan_) legs.push_back(p.head<2>());
         on_plan = geometry::point_ahead_on_polyline(legs, current->seq, here->head<2>(), *ahead, kOnPlanM);
       }
       const double course = std::hypot(pos->vx, pos->vy) > 100.0 ? std::atan2(pos->vy, pos->vx) : pos->hdg * 0.01 * M_PI / 180.0;
@@ -450,6 +453,7 @@ json Cockpit::request(const json& body, double now_s) {
       items.push_back(it);
     }
     if (std::string why = link_.upload_mission(items, now_s); !why.empty()) return fail("upload: " + why);
+    uploaded_plan_ = plan_;
     return {{"ok", true}, {"sent", "upload"}, {"items", items.size()}};
   }
   if (op == "download") {

@@ -163,8 +163,18 @@ TEST(Cockpit, APopUpDroppedAheadOnAnUploadedPlanStandsOnThePlan) {
   ASSERT_TRUE(s.ask({{"op", "upload"}})["ok"]);
   std::vector<Vec2> legs;
   for (const json& w : plan["waypoints"]) legs.emplace_back(w[0].get<double>(), w[1].get<double>());
+  // Mid-way along the first leg: 250 m on along it.
+  s.run(17.0);
+  const json mid = s.ask({{"op", "popup"}, {"ahead_m", 250}, {"size_m", 20}, {"height_m", 90}});
+  ASSERT_TRUE(mid["ok"]) << mid.dump();
+  const Vec2 mid_at(mid["at"][0].get<double>(), mid["at"][1].get<double>());
+  const Vec2 mid_here = s.sim.autopilot().estimate().position_ned_m.head<2>();
+  const geometry::Segment2 first{legs[0], legs[1]};
+  const double along_here = geometry::closest_parameter(first, mid_here) * first.length();
+  EXPECT_LT(geometry::distance(first, mid_at), 1e-6);
+  EXPECT_NEAR(geometry::closest_parameter(first, mid_at) * first.length() - along_here, 250.0, 5.0);
   // Into the plan's second leg, or its turn onto it.
-  s.run(40.0);
+  s.run(23.0);
   const json r = s.ask({{"op", "popup"}, {"ahead_m", 250}, {"size_m", 20}, {"height_m", 90}});
   ASSERT_TRUE(r["ok"]) << r.dump();
   const Vec2 at(r["at"][0].get<double>(), r["at"][1].get<double>());

@@ -93,6 +93,7 @@ class Cockpit {
   std::deque<geometry::Vec3> track_;
   std::deque<geometry::Vec3> points_;
   std::vector<geometry::Vec3> plan_;           // waypoints of the last plan made, start first
+  std::vector<geometry::Vec3> uploaded_plan_;  // ... and of the last one sent to the vehicle
   std::vector<geometry::Vec2> plan_trajectory_;
   nlohmann::json decision_;                   // the decision being gathered (its sides come after)
   nlohmann::json last_decision_;
