@@ -257,6 +257,15 @@ class TakeUpRoundHits : public ::testing::Test {
     EXPECT_EQ(ap->set_current_item(item), "");
     return ap;
   }
+  // The point `at_m` along the first straight leg longer than that (none: the origin).
+  static Vec3 along_first_leg(const Autopilot& ap, double at_m) {
+    for (const ManagedPiece& piece : ap.trajectory())
+      if (!piece.is_arc && piece.segment.length() > at_m) {
+        const Vec2 q = piece.segment.a + at_m * (piece.segment.b - piece.segment.a).normalized();
+        return {q.x(), q.y(), -kAlt};
+      }
+    return {0, 0, -kAlt};
+  }
   // The waypoints of the way to `item` flown straight: the aircraft, then the items on.
   [[nodiscard]] std::size_t straight_size(std::size_t item) const { return mission.size() - item + 1; }
   static double least_distance(const Autopilot& ap, const Vec3& tower) {
@@ -300,13 +309,7 @@ TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitAhea
   // Straight from here: the turn right onto the way to item 5, 150 m along its first leg.
   const auto blind = flight(128, nullptr, 0, 0, kTurn, 5);
   ASSERT_EQ(blind->mission_waypoints().size(), straight_size(5)) << "flown straight";
-  Vec3 tower{0, 0, -kAlt};
-  for (const ManagedPiece& piece : blind->trajectory())
-    if (!piece.is_arc && piece.segment.length() > 150.0) {
-      const Vec2 q = piece.segment.a + 150.0 * (piece.segment.b - piece.segment.a).normalized();
-      tower = {q.x(), q.y(), -kAlt};
-      break;
-    }
+  const Vec3 tower = along_first_leg(*blind, 150.0);
   ASSERT_GT(tower.x(), 250.0);
   const auto seen = flight(128, &tower, 900, 1400, kTurn, 5);
   EXPECT_GT(seen->mission_waypoints().size(), straight_size(5)) << "planned round";
@@ -322,13 +325,7 @@ TEST_F(TakeUpRoundHits, AWayThatTheManagerWouldFlyStraightIsPlannedRoundAHitOnly
   // behind the aircraft (south of it) by then.
   const auto blind = flight(128, nullptr, 0, 0, kTurn, 6);
   ASSERT_EQ(blind->mission_waypoints().size(), straight_size(6)) << "flown straight";
-  Vec3 tower{0, 0, -kAlt};
-  for (const ManagedPiece& piece : blind->trajectory())
-    if (!piece.is_arc && piece.segment.length() > 300.0) {
-      const Vec2 q = piece.segment.a + 300.0 * (piece.segment.b - piece.segment.a).normalized();
-      tower = {q.x(), q.y(), -kAlt};
-      break;
-    }
+  const Vec3 tower = along_first_leg(*blind, 300.0);
   ASSERT_LT(tower.x(), 560.0);
   // Seen from 300 to 450 m north, forgotten once behind.
   const auto seen = flight(128, &tower, 1500, 2250, kTurn, 6);
