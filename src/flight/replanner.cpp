@@ -159,8 +159,7 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   plan_with_clearances(p_.max_iterations, p_.max_iterations_per_plan);
   // A start within the clearance is not a matter of depth.
   if (!out.found() && out.status != ReplanResult::Status::kStartBlocked &&
-      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > p_.max_iterations &&
-      p_.deep_iterations > out.iterations) {
+      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > p_.max_iterations) {
     out.clearance_m = rq.flight.clearance_m;
     out.status = ReplanResult::Status::kNoPath;
     out.message.clear();
