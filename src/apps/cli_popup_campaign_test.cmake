@@ -92,5 +92,7 @@ expect_bad_input("fraction at the end" "fractions: 1 is out of range" --fraction
 expect_bad_input("fraction not a number" "--fractions 'half': 'half' is not a number" --fractions half)
 expect_bad_input("width" "widths: -5 m is out of range" --widths -5)
 expect_bad_input("unknown condition" "'blind' is not one of: paper, scan, replan, oracle" --conditions blind)
+expect_bad_input("tower height" "--tower-height = 0 m is out of range \\(0, 2000\\]" --tower-height 0)
+expect_bad_input("replan margin" "--replan-margin = -1 m is out of range" --replan-margin -1)
 expect_bad_input("case not three numbers" "--case '2:0.5': give CITY:FRACTION:WIDTH" --case 2:0.5)
 expect_bad_input("case fraction" "--case: fractions: 1.5 is out of range" --case 2:1.5:20)

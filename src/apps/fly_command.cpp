@@ -612,7 +612,10 @@ int run_flight(const FlyOptions& o, const CLI::App& cmd, const LiveOptions* live
                                                                            : std::string(" (off: --no-replan)"))
                 << (s.escapes + s.climbs ? fmt::format("last resort taken {} time(s): no side clear of the map and no replan{}\n",
                                                        s.escapes + s.climbs,
-                                                       s.climbs ? fmt::format(" ({} a climb over the map's buildings)", s.climbs)
+                                                       s.climbs ? fmt::format(" ({} a climb: {} over the map's buildings, {} over a "
+                                                                              "pop-up the probe found low enough)",
+                                                                              s.climbs, s.climbs - s.climbs_over_popups,
+                                                                              s.climbs_over_popups)
                                                                 : std::string())
                                          : std::string());
       std::cout << "wrote " << out.target().string()

@@ -64,8 +64,13 @@ std::vector<PopupCondition> parse_popup_conditions(const std::string& text) {
 }
 
 std::string remake_command(const PopupCampaignOptions& o, const sim::PopupOutcome& f) {
-  return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g} --conditions {} --out out/popup-case", o.run.seed, f.city,
-                     f.fraction, f.width_m, sim::to_string(f.condition));
+  // The options that change the flight, where they are not the defaults.
+  const PopupCampaignOptions defaults;
+  std::string extra;
+  if (o.replan_margin_m != defaults.replan_margin_m) extra += fmt::format(" --replan-margin {:g}", o.replan_margin_m);
+  if (o.tower_height_m != defaults.tower_height_m) extra += fmt::format(" --tower-height {:g}", o.tower_height_m);
+  return fmt::format("mavoid popup-campaign --seed {} --case {}:{:g}:{:g}{} --conditions {} --out out/popup-case", o.run.seed,
+                     f.city, f.fraction, f.width_m, extra, sim::to_string(f.condition));
 }
 
 // --case CITY:FRACTION:WIDTH: one tower flown under each condition asked, every file of a flight.
@@ -126,6 +131,9 @@ void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o) {
   app.add_option("--replan-margin", o.replan_margin_m,
                  "how far beyond the city's bounds (the middle of its outer street) the aircraft's replans, the oracle and "
                  "the judge may plan, m (default 150; 0: fenced at the bounds)");
+  app.add_option("--tower-height", o.tower_height_m,
+                 "the towers' height above the ground, m (default 100; the aircraft flies at 50 m, so a lower tower can be "
+                 "climbed over)");
   add_campaign_run_options(app, o.run, "cities, winds, plans and every flight's noise");
 }
 
@@ -137,6 +145,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     p.widths_m = parse_numbers("--widths", o.widths);
     p.seed = o.run.seed;
     p.replan_bounds_margin_m = o.replan_margin_m;
+    p.tower_height_m = o.tower_height_m;
     if (std::string why = sim::validate(p); !why.empty()) throw BadInput{"--" + why};
     const std::vector<PopupCondition> conditions = parse_popup_conditions(o.conditions);
     if (!o.one_case.empty()) return run_one_case(o, p, conditions);
@@ -165,7 +174,7 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
     std::string table =
         "| condition | towers flown | collisions | with the tower | with a building | collisions where a way round exists "
         "(95 % Wilson) | ... and from where the tower was first seen | first detection, m: median | replans: found / none "
-        "| last resort taken |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "| last resort taken (climbs over the tower) |\n|---|---|---|---|---|---|---|---|---|---|\n";
     std::string remakes;
     for (const sim::PopupConditionSummary& g : sim::summarize_popup_conditions(outcomes, conditions)) {
       if (g.condition != PopupCondition::kPaper && g.condition != PopupCondition::kScan)
@@ -189,10 +198,11 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
       const double rate =
           round.runs > 0 ? 100.0 * static_cast<double>(round.events) / static_cast<double>(round.runs) : 0.0;  // percent
       const double detection_median_m = sim::median(g.first_detection_m);
-      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} |\n",
+      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} ({}) |\n",
                            sim::to_string(g.condition), g.flown, g.collisions, g.collisions_with_tower,
                            g.collisions - g.collisions_with_tower, round.events, round.runs, rate, 100.0 * low, 100.0 * high,
-                           g.collisions_with_a_way_from_first_sight, detection_median_m, g.replans, g.replans_failed, g.escapes);
+                           g.collisions_with_a_way_from_first_sight, detection_median_m, g.replans, g.replans_failed, g.escapes,
+                           g.climbs_over);
       groups.push_back({{"condition", sim::to_string(g.condition)},
                         {"flown", g.flown},
                         {"collisions", g.collisions},
@@ -204,7 +214,8 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
                         {"first_detection_median_m", std::isfinite(detection_median_m) ? detection_median_m : -1.0},
                         {"replans", g.replans},
                         {"replans_failed", g.replans_failed},
-                        {"escapes", g.escapes}});
+                        {"escapes", g.escapes},
+                        {"climbs_over_the_tower", g.climbs_over}});
     }
     std::size_t no_city = 0;
     for (const std::string& m : unplanned) no_city += m.empty() ? 0 : 1;

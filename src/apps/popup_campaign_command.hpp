@@ -17,6 +17,7 @@ struct PopupCampaignOptions {
   std::string conditions = "paper,scan,replan,oracle"; // --conditions
   std::string one_case;                                // --case CITY:FRACTION:WIDTH
   double replan_margin_m = 150.0;                      // --replan-margin, m
+  double tower_height_m = 100.0;                       // --tower-height, m
   CampaignRun run{0, 1, "out/popup-campaign", false, true, false};  // --threads --seed --out --force --no-progress --quiet
 };
 void add_popup_campaign_options(CLI::App& app, PopupCampaignOptions& o);

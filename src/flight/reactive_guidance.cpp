@@ -33,6 +33,19 @@ constexpr std::size_t kEscapeWaypoints = 2 + kOrbitLoops * 12 + 2;
 constexpr double kClimbLagS = 2.0;
 // ... and it is given up once the aircraft is this close to the mission path again.
 constexpr double kOnMissionM = 10.0;
+// The elevation probe: its columns stand on the mission path where it passes a point; a stored
+// point near the path (within map_clearance_m + 2 m of it, as the mission kept) within this of a
+// column along the path shares its top (the shots along the path meet a face at places a few
+// metres apart as the aircraft wanders off the path and back). A probe beam that passed further
+// than kProbeAimM from its column (a gimbal stop, the attitude changed) says nothing of it.
+constexpr double kColumnAlongM = 5.0;
+constexpr double kProbeAimM = 3.0;
+// The time the probes of a column take (two at every other shot of a 3 Hz laser), counted
+// before the climb begins, so that a top found at the highest altitude in reach is still in
+// reach when the climb is decided.
+constexpr double kProbeLeadS = 2.0;
+// The climb over is flown only where the aircraft is on the mission and along it.
+constexpr double kClimbOverCourseRad = geometry::deg_to_rad(45.0);
 
 // The point s along a turn by turn_rad (positive right) at radius r from p on course, then
 // straight on.
@@ -80,6 +93,10 @@ std::string validate(const ReactiveParams& p) {
   if (!(std::isfinite(p.climb_step_m) && p.climb_step_m >= 0.5 && p.climb_step_m <= 100.0))
     return fmt::format("reactive.climb_step_m = {} is out of range [0.5, 100]", p.climb_step_m);
   if (std::string m = validate(p.replan); !m.empty()) return m;
+  if (!std::isfinite(p.probe_depth_m) || p.probe_depth_m > 1000.0)
+    return fmt::format("reactive.probe_depth_m = {} is out of range (negative for triangle_width, up to 1000]", p.probe_depth_m);
+  if (p.probe_columns < 1 || p.probe_columns > 10000)
+    return fmt::format("reactive.probe_columns = {} is out of range [1, 10000]", p.probe_columns);
   if (p.point_capacity < 1 || p.point_capacity > 100000)
     return fmt::format("reactive.point_capacity = {} is out of range [1, 100000]", p.point_capacity);
   if (!std::isfinite(p.resume_margin_m) || p.resume_margin_m > 1000.0)
@@ -143,6 +160,8 @@ ReactiveGuidance::ReactiveGuidance(const ReactiveParams& params, std::uint64_t s
   avoidance_waypoints_.reserve(kEscapeWaypoints);
   points_.reserve(params.point_capacity);
   path_ahead_.resize(static_cast<std::size_t>(std::max(scheduler_.params().look_ahead_steps, 1)));
+  columns_.reserve(p_.probe_columns);
+  probe_depth_m_ = p_.probe_depth_m < 0.0 ? p_.avoidance.triangle_width_m : p_.probe_depth_m;
   // The prisms' sizes are resolved whether or not this guidance replans: the flight computer's
   // own way to a new mission or home plans round the same points with these params.
   ReplanParams& replan = p_.replan;
@@ -173,6 +192,7 @@ reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, cons
       }
     }
   }
+  if (reactive::ScanAim probe; on_mission && probe_aim(pose, *mission, &probe)) return probe;
   const PathManager* followed = avoiding_ ? &avoidance_path_ : (on_mission ? mission : nullptr);
   if (followed && !followed->finished()) {
     const Vec2 here = pose.position_ned_m.head<2>();
@@ -187,6 +207,15 @@ reactive::ScanAim ReactiveGuidance::aim(const reactive::AircraftPose& pose, cons
 
 ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const LaserReturn& laser,
                                     double altitude_cmd_m) {
+  if (pending_probe_.valid) {
+    pending_probe_.valid = false;
+    probe_result(pose, laser);
+    // A probe's miss passed above the plane flown in: it shows nothing free there.
+    if (!laser.hit) {
+      fresh_hit_ = false;
+      return ReturnKind::kMiss;
+    }
+  }
   const double range = laser.hit ? laser.range_m : scheduler_.params().laser.range_m;
   reactive::ScanPoint point;
   point.origin_ned_m = pose.position_ned_m;
@@ -208,7 +237,7 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   memory_.add(point);
   if (point.hit && p_.replan.kept_hits > 0) keep_for_replan(point);
   fresh_hit_ = point.hit;
-  if (point.hit) last_hit_ = point.position_ned_m.head<2>();
+  if (point.hit) last_hit_ = point;
   return kind;
 }
 
@@ -547,9 +576,221 @@ double ReactiveGuidance::judged_altitude_m(const reactive::AircraftPose& pose, d
   return std::max(altitude_cmd_m, std::min(climb_altitude_m_, geometry::altitude_of(pose.position_ned_m)));
 }
 
+std::size_t ReactiveGuidance::column_at(const Vec2& q, const Vec2& along) const {
+  std::size_t found = columns_.size();
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    if (std::abs((q - columns_[k].position_ne_m).dot(along)) <= kColumnAlongM &&
+        (found == columns_.size() || columns_[k].t_s >= columns_[found].t_s))
+      found = k;
+  return found;
+}
+
+ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftPose& pose, const PathManager& mission,
+                                                       double lag_s, double behind_m, double tolerance_m) const {
+  OverPath out;
+  if (mission.finished()) return out;
+  const Vec2 position = pose.position_ned_m.head<2>();
+  const Vec2 ahead = mission.tangent_at(position);
+  const double horizon_m = scheduler_.params().laser.range_m + behind_m;
+  const double keep_m = p_.map_clearance_m + 2.0;
+  const double now_m = geometry::altitude_of(pose.position_ned_m);
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double tan_climb = std::tan(std::max(p_.climb_angle_rad, 0.0));
+  auto near_path = [&](const Vec2& q) {
+    const Vec2 d = q - position;
+    return d.dot(ahead) >= -behind_m && d.squaredNorm() <= horizon_m * horizon_m &&
+           mission.distance_ahead_m(q, position, horizon_m) <= keep_m;
+  };
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (!memory_[i].hit || !near_path(memory_[i].position_ned_m.head<2>())) continue;
+    ++out.points;
+    const std::size_t k = column_at(memory_[i].position_ned_m.head<2>(), ahead);
+    if (k < columns_.size() && columns_[k].clears >= kProbeClears && !columns_[k].too_high) continue;
+    out.all_capped = false;
+    out.too_high = out.too_high || (k < columns_.size() && columns_[k].too_high);
+    out.nearest_uncapped_m = std::min(out.nearest_uncapped_m, (memory_[i].position_ned_m.head<2>() - position).norm());
+  }
+  // The tops by the columns, which outlive the points (the memory forgets them sooner than
+  // probe_depth behind): the climb is held over the whole depth probed.
+  for (const ProbeColumn& c : columns_) {
+    if (c.clears < kProbeClears || c.too_high || !near_path(c.position_ne_m)) continue;
+    ++out.columns;
+    const double needed_m = c.top_below_m + p_.map_clearance_m;
+    out.needed_m = std::max(out.needed_m, needed_m);
+    out.top_m = std::max(out.top_m, c.top_below_m);
+    // Straight to the column is no longer than along the path to it: the reach is not overstated.
+    const Vec2 d = c.position_ne_m - position;
+    const double run_m = d.dot(ahead) > 0.0 ? std::max(d.norm() - v * lag_s, 0.0) : 0.0;
+    if (now_m + run_m * tan_climb < needed_m - tolerance_m) out.in_reach = false;
+  }
+  return out;
+}
+
+bool ReactiveGuidance::probe_aim(const reactive::AircraftPose& pose, const PathManager& mission, reactive::ScanAim* aim) {
+  pending_probe_.valid = false;
+  if (!probing_ || !climbs_over() || mission.finished()) return false;
+  probe_turn_ = !probe_turn_;
+  if (!probe_turn_) return false;
+  const Vec2 here = pose.position_ned_m.head<2>();
+  const Vec2 ahead = mission.tangent_at(here);
+  // Columns well behind are done with (the climb is held until its points are probe_depth behind).
+  const double behind_m = probe_depth_m_ + scheduler_.params().behind_margin_m;
+  columns_.erase(std::remove_if(columns_.begin(), columns_.end(),
+                                [&](const ProbeColumn& c) { return (c.position_ne_m - here).dot(ahead) < -behind_m; }),
+                 columns_.end());
+  const double range_m = scheduler_.params().laser.range_m;
+  const double keep_m = p_.map_clearance_m + 2.0;
+  // The beam over a column this far off: map_clearance_m below the highest altitude the climb
+  // reaches before it once the probes are done (or, under a climb over held, below its
+  // altitude), so that a clear beam caps the top where that climb keeps the clearance.
+  const double now_m = geometry::altitude_of(pose.position_ned_m);
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double highest_m = std::min(map_->bounds().max_alt_m - p_.map_clearance_m,
+                                    (std::isfinite(mission_altitude_m_) ? mission_altitude_m_ : now_m) + p_.max_climb_m);
+  auto beam_m = [&](double distance_m) {
+    if (std::isfinite(over_altitude_m_)) return over_altitude_m_ - p_.map_clearance_m;
+    const double run_m = std::max(distance_m - v * (kClimbLagS + kProbeLeadS), 0.0);
+    return std::min(now_m + run_m * std::tan(p_.climb_angle_rad), highest_m) - p_.map_clearance_m;
+  };
+  // The nearest point on the path whose column is not settled (no top found yet that a climb
+  // in reach clears); none once one is too high (no climb over this obstacle: the shots go back
+  // to the scans).
+  std::size_t best = memory_.size();
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < memory_.size(); ++i) {
+    if (!memory_[i].hit) continue;
+    const Vec2 q = memory_[i].position_ned_m.head<2>();
+    const Vec2 d = q - here;
+    if (d.dot(ahead) <= 0.0 || d.squaredNorm() > range_m * range_m) continue;
+    if (mission.distance_ahead_m(q, here, range_m) > keep_m) continue;
+    const std::size_t k = column_at(q, ahead);
+    if (k < columns_.size() && columns_[k].too_high) return false;
+    if (k < columns_.size() && columns_[k].clears >= kProbeClears && columns_[k].top_below_m <= beam_m(d.norm())) continue;
+    if (d.squaredNorm() < best_d2) {
+      best = i;
+      best_d2 = d.squaredNorm();
+    }
+  }
+  if (best == memory_.size()) return false;
+  const reactive::ScanPoint& point = memory_[best];
+  // Probed over the mission path where it passes the point: the way the climb would fly.
+  Vec2 q = point.position_ned_m.head<2>();
+  if (Vec2 on; mission.point_ahead(here, (q - here).dot(ahead), &on)) q = on;
+  std::size_t k = column_at(q, ahead);
+  if (k == columns_.size()) {
+    if (columns_.size() == p_.probe_columns) {
+      k = static_cast<std::size_t>(std::min_element(columns_.begin(), columns_.end(),
+                                                    [](const ProbeColumn& a, const ProbeColumn& b) { return a.t_s < b.t_s; }) -
+                                   columns_.begin());
+      columns_[k] = ProbeColumn{};
+    } else {
+      columns_.emplace_back();  // within the capacity reserved: no allocation
+    }
+    columns_[k].position_ne_m = q;
+    columns_[k].t_s = point.t_s;
+  }
+  q = columns_[k].position_ne_m;  // each probe of a column over the same place
+  const double distance_m = std::max((q - here).norm(), 1.0);
+  const double beam = beam_m(distance_m);
+  if (beam <= geometry::altitude_of(point.position_ned_m) + 0.5) {
+    columns_[k].too_high = true;  // no climb in reach clears even the point seen
+    return false;
+  }
+  const Vec2 far = q + probe_depth_m_ / distance_m * (q - here);
+  *aim = scheduler_.aim_probe(Vec3{far.x(), far.y(), -beam}, pose, memory_);
+  pending_probe_ = {true, k, q};
+  return true;
+}
+
+void ReactiveGuidance::probe_result(const reactive::AircraftPose& pose, const LaserReturn& laser) {
+  if (pending_probe_.column >= columns_.size() ||
+      (columns_[pending_probe_.column].position_ne_m - pending_probe_.point).squaredNorm() > 1e-6)
+    return;  // the column was dropped meanwhile
+  ProbeColumn& column = columns_[pending_probe_.column];
+  const Vec3 origin = pose.position_ned_m;
+  const Vec3 dir = geometry::beam_point_ned(origin, laser.fired, pose.roll_rad, pose.pitch_rad, pose.yaw_rad, 1.0) - origin;
+  const double horizontal = dir.head<2>().norm();
+  if (horizontal < 0.1) return;
+  const Vec2 u = dir.head<2>() / horizontal;
+  const Vec2 rel = pending_probe_.point - origin.head<2>();
+  const double along_m = rel.dot(u);
+  if (along_m <= 0.0 || std::abs(geometry::cross2(u, rel)) > kProbeAimM) return;  // aimed elsewhere
+  const double needed_m = along_m + probe_depth_m_;
+  const double clear_m = (laser.hit ? laser.range_m : scheduler_.params().laser.range_m) * horizontal;
+  if (clear_m >= needed_m) {
+    // The beam rises all the way, so over the point and its depth it is no higher than here.
+    const double top_m = geometry::altitude_of(origin) - dir.z() / horizontal * needed_m;
+    // One of the clear beams may be a dropout: the top is taken to be under all of them but the
+    // lowest, i.e. under the second lowest (with two, the higher).
+    if (top_m < column.lowest_clear_m[0]) {
+      column.lowest_clear_m[1] = column.lowest_clear_m[0];
+      column.lowest_clear_m[0] = top_m;
+    } else if (top_m < column.lowest_clear_m[1]) {
+      column.lowest_clear_m[1] = top_m;
+    }
+    ++column.clears;
+    column.top_below_m = column.lowest_clear_m[1];
+  } else if (laser.hit && clear_m >= along_m - kColumnAlongM) {
+    column.too_high = true;  // met at the point or behind it, under the beam
+  }
+  // Met nearer: something else stands in the way; the column is probed again.
+}
+
+bool ReactiveGuidance::take_climb_over(const reactive::AircraftPose& pose, double course_rad, const PathManager& mission,
+                                       double ceiling_m, double t_s) {
+  if (!probing_ || std::isfinite(over_altitude_m_) || !climbs_over() || mission.finished()) return false;
+  const OverPath over = over_path(pose, mission, kClimbLagS, 0.0, 0.0);
+  if (over.points == 0) {
+    probing_ = false;  // nothing left on the path ahead
+    return false;
+  }
+  const Vec2 position = pose.position_ned_m.head<2>();
+  if (!over.all_capped || over.columns == 0 || !over.in_reach || !on_mission(position, mission)) return false;
+  if (std::abs(geometry::wrap_pi(course_rad - geometry::heading_of(mission.tangent_at(position)))) > kClimbOverCourseRad)
+    return false;
+  const double highest_m = std::min(ceiling_m, map_->bounds().max_alt_m - p_.map_clearance_m);
+  if (over.needed_m > highest_m + 1e-9) return false;
+  avoiding_ = false;
+  escaping_ = false;
+  over_altitude_m_ = climb_altitude_m_ = std::isfinite(climb_altitude_m_) ? std::max(over.needed_m, climb_altitude_m_) : over.needed_m;
+  open_decision(ReactiveDecision::Kind::kClimb, position, course_rad, t_s, over.points);
+  decision_.climb_altitude_m = over_altitude_m_;
+  decision_.climb_over = true;
+  decision_.probed_top_m = over.top_m;
+  return true;
+}
+
+bool ReactiveGuidance::hold_climb_over(const reactive::AircraftPose& pose, const PathManager& mission, double ceiling_m) {
+  const Vec2 position = pose.position_ned_m.head<2>();
+  // 1 m of tolerance: the aircraft follows the ramp a little behind its command.
+  const OverPath over = over_path(pose, mission, 0.0, probe_depth_m_, 1.0);
+  const double highest_m = std::min(ceiling_m, map_->bounds().max_alt_m - p_.map_clearance_m);
+  // A point near the path not probed yet (another face of the obstacle, a new shot's) is left to
+  // the probe while it is far enough for its probes and the rest of the climb.
+  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double still_to_climb_m = std::max(over_altitude_m_ - geometry::altitude_of(pose.position_ned_m), 0.0);
+  const bool time_to_probe = over.nearest_uncapped_m >= v * kProbeLeadS + still_to_climb_m / std::tan(p_.climb_angle_rad);
+  if (over.columns > 0 && over.in_reach && over.needed_m <= highest_m + 1e-9 && !avoiding_ && !over.too_high &&
+      time_to_probe && on_mission(position, mission)) {
+    // Raised where a column found later (probed at the climb's altitude) is higher.
+    over_altitude_m_ = climb_altitude_m_ = std::max(over_altitude_m_, over.needed_m);
+    return true;
+  }
+  // Passed (its points probe_depth behind): back down to the mission's altitude; or something
+  // near the path that is not capped, or no longer in reach: the avoidance weighs every point again.
+  end_climb();
+  if (over.points == 0 && over.columns == 0) probing_ = false;
+  return false;
+}
+
 bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_rad, double altitude_m, double highest_m,
                              double t_s, int sign, const PathManager& mission, std::size_t considered) {
   if (!p_.escape || !map_ || !(p_.climb_angle_rad > 0.0)) return false;
+  // The last resort reached: the probe looks for a way over the points ahead too.
+  probing_ = probing_ || climbs_over();
   const Vec2 position = pose.position_ned_m.head<2>();
   const double now_m = geometry::altitude_of(pose.position_ned_m);
   const double ceiling_m = std::min(highest_m, map_->bounds().max_alt_m - p_.map_clearance_m);
@@ -625,6 +866,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   // The climb held: everything is judged at the altitude climbed to so far (a new side taken
   // on the way up is checked from there, climb() included).
   const double mission_altitude_m = altitude_m;
+  mission_altitude_m_ = altitude_m;
   altitude_m = judged_altitude_m(pose, altitude_m);
   auto note = [&](ReactiveDecision::Kind kind, const reactive::AvoidanceSide* side, std::size_t considered) {
     open_decision(kind, position, course_rad, t_s, considered);
@@ -642,13 +884,14 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
 
   if (mission.finished()) {
     // Past the last waypoint the mission's final orbit is flown, obstacles or not.
-    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+    end_climb();
+    probing_ = false;
     if (!avoiding_) return false;
     avoiding_ = false;
     escaping_ = false;
     return note(ReactiveDecision::Kind::kResume, nullptr, 0);
   }
-  if (!avoiding_ && std::isfinite(climb_altitude_m_) && on_mission(position, mission) &&
+  if (!avoiding_ && std::isfinite(climb_altitude_m_) && !std::isfinite(over_altitude_m_) && on_mission(position, mission) &&
       rejoin_clear(position, mission, mission_altitude_m) && !threat_ahead(position, mission.tangent_at(position), mission, 0.0)) {
     // Back on the mission, its way ahead clear at its own altitude: the climb is given up
     // (not in the turn back to it: descending in a steep bank stalled the aircraft).
@@ -656,6 +899,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     altitude_m = mission_altitude_m;
   }
   const double ceiling_m = mission_altitude_m + p_.max_climb_m;
+  // Over a pop-up whose top the probe found: the mission flown on at the climb's altitude while
+  // nothing else near its path is in the way; else the avoidance as below.
+  if (std::isfinite(over_altitude_m_) && hold_climb_over(pose, mission, ceiling_m)) return false;
+  if (take_climb_over(pose, course_rad, mission, ceiling_m, t_s)) return true;
   if (!avoiding_) {
     // A street: replanned at first sight, up to the laser's range away, while there is room to
     // turn; the triangles would only see it from 1.25 triangle_length. A street is where the
@@ -663,13 +910,17 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // a side over a low roof that looked clear at first sight was often crossed later. Not on
     // open ground, where the triangles do better than a plan round the few points seen first
     // (docs/reactive.md, "Replanning in flight": the pop-up and Theorem V.1 campaigns).
-    if (fresh_hit && plan &&
-        mission.distance_ahead_m(last_hit_, position, scheduler_.params().laser.range_m) <=
-            0.5 * p_.avoidance.triangle_width_m &&
-        (among_buildings(last_hit_, altitude_m) || street_blocked(position, last_hit_, altitude_m)) &&
-        replan(ReactiveDecision::ReplanCause::kStreet)) {
-      gather();
-      return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+    if (const Vec2 hit = last_hit_.position_ned_m.head<2>();
+        fresh_hit && plan &&
+        mission.distance_ahead_m(hit, position, scheduler_.params().laser.range_m) <= 0.5 * p_.avoidance.triangle_width_m &&
+        (among_buildings(hit, altitude_m) || street_blocked(position, hit, altitude_m))) {
+      if (replan(ReactiveDecision::ReplanCause::kStreet)) {
+        gather();
+        return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
+      }
+      // No way round found at first sight: the probe looks for one over, while the climb to it
+      // still fits before the obstacle.
+      probing_ = probing_ || climbs_over();
     }
     // Ahead along the mission path, not the course: rejoining it, the course swings toward the
     // path and the points just passed would be "ahead" of it again.
@@ -738,6 +989,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // when this one has less than two turn radii clear ahead: one a turn radius long, or where
     // none is, any that runs further clear than this one (flying on along it went into the
     // points it ran out at; docs/reactive.md, "The last resort").
+    probing_ = probing_ || climbs_over();
     if (replan(ReactiveDecision::ReplanCause::kNoSide)) {
       gather();
       return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());

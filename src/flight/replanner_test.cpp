@@ -2,9 +2,11 @@
 // whose walls leave no triangle side is planned round through the next street, the new mission
 // keeps every laser point it used out of the reactive planner's threat band, and the budget holds.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 
+#include "mavoid/geometry/random.hpp"
 #include "mavoid/planning/kappa.hpp"
 #include "mavoid/flight/reactive_guidance.hpp"
 #include "mavoid/flight/replanner.hpp"
@@ -830,6 +832,190 @@ TEST(ReactiveGuidance, WithNoSideClearOfTheMapItClimbsOverALowBlockWithinReachAn
       g.record(beyond, miss_at(40.3, 3), 40.0);
       g.decide(beyond, 0.0, 0.0, mission, 40.0, 40.3, &plan);
       EXPECT_TRUE(std::isnan(g.climb_altitude_m()));
+    }
+  }
+}
+
+// The elevation probe and the climb over a pop-up (ReactiveGuidance, "the last resort"): the
+// aircraft flies north up the 30 m street at 40 m, replanning off, towards a tower of a random
+// width, place and height that the map does not have. The laser (3 Hz) is simulated against the
+// truth, the street with the tower; the aircraft's altitude follows the climb it is given at the
+// climb angle, as the autopilot's ramp does. Returns: the least height above the tower's roof
+// flown over its footprint (or -inf when the climb over was never taken), and the climb's altitude.
+struct OverFlight {
+  bool climbed_over = false;
+  double climb_altitude_m = std::numeric_limits<double>::quiet_NaN();
+  double least_over_roof_m = std::numeric_limits<double>::infinity();  // over its footprint, from the climb on
+  double probed_top_m = std::numeric_limits<double>::quiet_NaN();
+  std::size_t probe_shots = 0;
+};
+
+OverFlight fly_up_the_street_to_a_tower(double tower_north_m, double half_width_m, double top_m, std::uint64_t seed,
+                                        double dropout_probability) {
+  const world::World map = street();
+  const world::World truth = ground_with({box(200, 800, -200, -15, 80, "west block"), box(200, 800, 15, 200, 80, "east block"),
+                                          box(tower_north_m, tower_north_m + 2.0 * half_width_m, -half_width_m, half_width_m,
+                                              top_m, "tower")});
+  ReactiveParams p = last_resort_params(true);
+  p.climb_angle_rad = 0.1;
+  ReactiveGuidance g(p, seed, &map);
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  geometry::Rng rng(seed);
+  OverFlight out;
+  reactive::AircraftPose pose = pose_at(-100, 0);
+  const double dt_s = 1.0 / 3.0;
+  std::uint32_t shot = 0;
+  for (double t = 0.0; pose.position_ned_m.x() < tower_north_m + 2.0 * half_width_m + 20.0; t += dt_s) {
+    const reactive::ScanAim aim = g.aim(pose, &mission);
+    out.probe_shots += aim.purpose == reactive::ScanAim::Purpose::kProbe ? 1 : 0;
+    LaserReturn r;
+    r.fresh = true;
+    r.t_s = t;
+    r.shot = ++shot;
+    r.fired = aim.gimbal;
+    const Vec3 dir = geometry::beam_direction_ned(aim.gimbal, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+    const std::optional<double> range = truth.raycast(pose.position_ned_m, dir, p.scan.laser.range_m);
+    r.hit = range.has_value() && geometry::uniform01(rng) >= dropout_probability;
+    r.range_m = range.value_or(0.0);
+    g.record(pose, r, 40.0);
+    if (g.decide(pose, 0.0, 0.0, mission, 40.0, t, &plan) && g.last_decision().kind == ReactiveDecision::Kind::kClimb &&
+        g.last_decision().climb_over) {
+      out.climbed_over = true;
+      out.climb_altitude_m = g.last_decision().climb_altitude_m;
+      out.probed_top_m = g.last_decision().probed_top_m;
+    }
+    // Along the mission at 20 m/s, climbing towards the climb held (or back down to 40 m).
+    const double target_m = std::isfinite(g.climb_altitude_m()) ? g.climb_altitude_m() : 40.0;
+    const double alt_m = -pose.position_ned_m.z();
+    const double step_m = 20.0 * dt_s * std::tan(p.climb_angle_rad);
+    pose.position_ned_m.x() += 20.0 * dt_s;
+    pose.position_ned_m.z() = -(alt_m + std::clamp(target_m - alt_m, -0.5 * step_m, step_m));
+    const double north = pose.position_ned_m.x();
+    if (out.climbed_over && north >= tower_north_m && north <= tower_north_m + 2.0 * half_width_m)
+      out.least_over_roof_m = std::min(out.least_over_roof_m, -pose.position_ned_m.z() - top_m);
+  }
+  return out;
+}
+
+TEST(ReactiveGuidance, TheClimbOverAPopUpIsTakenOnlyAboveItsProbedTopAndClearsItsRoof) {
+  // 60 towers: 2-20 m wide either side of the path, 300-700 m up the street, their roofs 1-60 m
+  // above the flight, the climb counted on 0.1 rad. Never a climb that flies lower than the roof's clearance over it; a climb
+  // over every roof low enough to be reached from where the laser first meets it; none over
+  // those out of reach. With 30 % dropouts too (a dropout reads as a clear beam: one clear
+  // probe is not enough).
+  geometry::Rng draw(2026);
+  int climbed = 0, low_enough = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double north_m = 300.0 + 400.0 * geometry::uniform01(draw);
+    const double half_width_m = 1.0 + 9.0 * geometry::uniform01(draw);
+    const double top_m = 41.0 + 59.0 * geometry::uniform01(draw);
+    for (const double dropout : {0.0, 0.3}) {
+      const OverFlight f = fly_up_the_street_to_a_tower(north_m, half_width_m, top_m, 100 + k, dropout);
+      const std::string what = fmt::format("tower at {:.0f} m, half width {:.1f} m, roof {:.1f} m, dropouts {}", north_m,
+                                           half_width_m, top_m, dropout);
+      EXPECT_GT(f.probe_shots, 0u) << what;
+      if (f.climbed_over) {
+        ++climbed;
+        EXPECT_GE(f.probed_top_m, top_m) << what;
+        EXPECT_GE(f.climb_altitude_m, top_m + 5.0) << what;
+        EXPECT_GE(f.least_over_roof_m, 5.0 - 1.0) << what << ": the climb came too late";
+      }
+      // First met 360-400 m off (the trajectory scan's sweep takes 2 s); the probes done within
+      // 4 s (80 m) of it and the climb begun 2 s later: a roof 5 m below what that reaches is
+      // climbed over; one that even a climb from first sight could not clear is not.
+      const double seen_m = 360.0;
+      const double reach_m = 40.0 + (seen_m - 20.0 * (2.0 + 2.0 + 4.0)) * std::tan(0.1);
+      if (dropout == 0.0 && top_m + 5.0 <= reach_m - 5.0) {
+        ++low_enough;
+        EXPECT_TRUE(f.climbed_over) << what << ": reach " << reach_m;
+      }
+      if (top_m + 5.0 > 40.0 + 400.0 * std::tan(0.1)) {
+        EXPECT_FALSE(f.climbed_over) << what;
+      }
+    }
+  }
+  EXPECT_GT(low_enough, 10);
+  EXPECT_GT(climbed, low_enough);
+}
+
+TEST(ReactiveGuidance, NoProbeAndNoClimbOverWhenAWayRoundIsFoundOrTheClimbOverIsOff) {
+  // The probe spends shots only once the first-sight replan or the last resort found no way:
+  // with the replan on, the tower is replanned round at first sight and never probed; with
+  // climb_over_popups off, the last resort never probes.
+  const world::World map = street();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const bool replan : {true, false}) {
+    ReactiveParams p = guidance_params();
+    p.replan.enabled = replan;
+    p.climb_angle_rad = 0.2;
+    p.climb_over_popups = replan;
+    ReactiveGuidance g(p, 1, &map);
+    const auto pose = pose_at(50, 0);
+    g.record(pose, return_at(pose, {400, 0, -40}, 0.0, 1), 40.0);
+    const bool decided = g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan);
+    EXPECT_EQ(decided, replan);
+    EXPECT_FALSE(g.probing());
+    for (int k = 0; k < 6; ++k) EXPECT_NE(g.aim(pose, &mission).purpose, reactive::ScanAim::Purpose::kProbe) << replan;
+  }
+}
+
+TEST(ReactiveGuidance, OneClearProbeIsNotEnoughTwoAreAndAProbeThatMeetsTheTowerEndsTheProbing) {
+  // A point on the path 350 m up the street, no replan: the probe aims over it, its depth
+  // (triangle_width) behind it, map_clearance_m below the highest climb in reach. A dropout
+  // reads as a clear beam, so the climb over waits for a second clear one; a probe that meets
+  // the tower under its beam says the top is out of reach, and the shots go back to the scans.
+  const world::World map = street();
+  const PathManager mission = north_mission();
+  const ReplanRequest plan = north_plan();
+  for (const bool second_clear : {true, false}) {
+    ReactiveParams p = last_resort_params(true);
+    p.climb_angle_rad = 0.1;
+    ReactiveGuidance g(p, 1, &map);
+    auto pose = pose_at(50, 0);
+    g.record(pose, return_at(pose, {400, 0, -40}, 0.0, 1), 40.0);
+    EXPECT_FALSE(g.decide(pose, 0.0, 0.0, mission, 40.0, 0.0, &plan));
+    ASSERT_TRUE(g.probing());
+    std::uint32_t shot = 1;
+    double t = 0.0;
+    auto probe_once = [&](bool clear) {
+      reactive::ScanAim aim = g.aim(pose, &mission);
+      if (aim.purpose != reactive::ScanAim::Purpose::kProbe) {  // the scans' turn: nothing found
+        LaserReturn miss = miss_at(t += 0.33, ++shot);
+        miss.fired = aim.gimbal;
+        g.record(pose, miss, 40.0);
+        g.decide(pose, 0.0, 0.0, mission, 40.0, t, &plan);
+        aim = g.aim(pose, &mission);
+      }
+      EXPECT_EQ(aim.purpose, reactive::ScanAim::Purpose::kProbe);
+      // Over the point and 35 m beyond it, 5 m under the reach: 40 m plus 0.1 rad over what is
+      // left of the 350 m once 4 s are flown (the pitch-up and the probes).
+      const double reach_m = 40.0 + (350.0 - 80.0) * std::tan(0.1);
+      EXPECT_NEAR(-aim.target_ned_m.z(), reach_m - 5.0, 1.0);
+      EXPECT_NEAR(aim.target_ned_m.x(), 435.0, 1.0);
+      LaserReturn r = clear ? miss_at(t += 0.33, ++shot) : return_at(pose, {400, 0, -50}, t += 0.33, ++shot);
+      r.fired = aim.gimbal;
+      if (!clear) r.range_m = 350.0 / std::cos(aim.gimbal.elevation_rad);
+      g.record(pose, r, 40.0);
+      return g.decide(pose, 0.0, 0.0, mission, 40.0, t, &plan);
+    };
+    EXPECT_FALSE(probe_once(true)) << "one clear beam (perhaps a dropout) is not enough";
+    EXPECT_TRUE(std::isnan(g.climb_altitude_m()));
+    const bool decided = probe_once(second_clear);
+    if (second_clear) {
+      ASSERT_TRUE(decided);
+      const ReactiveDecision& d = g.last_decision();
+      ASSERT_EQ(d.kind, ReactiveDecision::Kind::kClimb);
+      EXPECT_TRUE(d.climb_over);
+      EXPECT_NEAR(d.probed_top_m, 40.0 + 270.0 * std::tan(0.1) - 5.0, 1.0);
+      EXPECT_NEAR(d.climb_altitude_m, d.probed_top_m + 5.0, 1e-9);
+      EXPECT_EQ(g.climb_altitude_m(), d.climb_altitude_m);
+      EXPECT_FALSE(g.avoiding()) << "the mission is flown on, over the tower";
+    } else {
+      EXPECT_FALSE(decided);
+      EXPECT_TRUE(std::isnan(g.climb_altitude_m()));
+      for (int k = 0; k < 4; ++k) EXPECT_NE(g.aim(pose, &mission).purpose, reactive::ScanAim::Purpose::kProbe);
     }
   }
 }

@@ -82,12 +82,12 @@ std::string city_runs_csv(const std::vector<sim::CityOutcome>& outcomes) {
 std::string popup_runs_csv(const std::vector<sim::PopupOutcome>& outcomes) {
   std::string runs =
       "city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,obstacle,completed,"
-      "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,escapes,flight_time_s\n";
+      "first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,avoidances,replans,replans_failed,escapes,climbs_over,flight_time_s\n";
   for (const sim::PopupOutcome& f : outcomes)
-    runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},{},{},{:.1f},{:.1f},{},{:.2f},{},{},{},{},{:.1f}\n", f.city,
+    runs += fmt::format("{},{:.1f},{:g},{:g},{:.1f},{:.1f},{},{},{},{},{},{},{:.1f},{:.1f},{},{:.2f},{},{},{},{},{},{:.1f}\n", f.city,
                         f.street_width_m, f.fraction, f.width_m, f.tower_ne_m.x(), f.tower_ne_m.y(), sim::to_string(f.condition),
                         f.flown ? 1 : 0, f.collided ? 1 : 0, f.hit_tower ? 1 : 0, quoted(f.obstacle), f.completed ? 1 : 0,
-                        f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.escapes, f.flight_time_s);
+                        f.first_detection_m, f.first_sight_m, sim::to_string(f.way_from_sight), f.min_clearance_m, f.avoidances, f.replans, f.replans_failed, f.escapes, f.climbs_over, f.flight_time_s);
   return runs;
 }
 

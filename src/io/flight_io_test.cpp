@@ -544,6 +544,7 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "reactive: {triangle_length_m: 120, triangle_width_m: 55, turn_radius_m: 40,\n"
                                    "           point_capacity: 64, map_tolerance_m: 2, map_clearance_m: 4, below_margin_m: 5,\n"
                                    "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30,\n"
+                                   "           climb_over_popups: false, probe_depth_m: 20,\n"
                                    "           replan_bounds_margin_m: 150, replan_kept_hits: 32, replan_kept_hit_spacing_m: 8,\n"
                                    "           replan_deep_iterations: 30000, replan_deep_iterations_per_plan: 6000}\n");
   ASSERT_TRUE(l.ok()) << l.error;
@@ -581,6 +582,8 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.sim.reactive.resume_margin_m, 10.0);
   EXPECT_NEAR(sc.sim.reactive.climb_angle_rad, geometry::deg_to_rad(6.0), 1e-12);
   EXPECT_EQ(sc.sim.reactive.max_climb_m, 30.0);
+  EXPECT_FALSE(sc.sim.reactive.climb_over_popups);
+  EXPECT_EQ(sc.sim.reactive.probe_depth_m, 20.0);
   EXPECT_EQ(sc.sim.reactive.replan.bounds_margin_m, 150.0);
   EXPECT_EQ(sc.sim.reactive.replan.kept_hits, 32u);
   EXPECT_EQ(sc.sim.reactive.replan.kept_hit_spacing_m, 8.0);
@@ -613,6 +616,9 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
   EXPECT_TRUE(starts(error_of(kMinimal + "laser: {}\nreactive: {width: 3}\n"), "test.yaml: reactive: unknown key 'width'"));
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {climb_angle_deg: 50}\n"),
             "test.yaml: reactive.climb_angle_deg = 50 is out of range [0, 45]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {probe_depth_m: 0}\n"),
+            "test.yaml: reactive.probe_depth_m = 0 is out of range (0, 1000]");
+  EXPECT_TRUE(starts(error_of(kMinimal + "laser: {}\nreactive: {climb_over_popups: 3}\n"), "test.yaml: reactive.climb_over_popups"));
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_bounds_margin_m: -5}\n"),
             "test.yaml: reactive.replan_bounds_margin_m = -5 is out of range [0, 10000]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_kept_hit_spacing_m: 0}\n"),

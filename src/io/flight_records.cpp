@@ -102,7 +102,7 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
     o["end_nea_m"] = ned_alt(l.end_ned_m);
     o["hit"] = l.hit;
     o["dropout"] = l.dropout;
-    o["scan"] = l.dimension_scan ? "dimension" : "trajectory";
+    o["scan"] = l.probe ? "probe" : (l.dimension_scan ? "dimension" : "trajectory");
     o["seen_as"] = to_string(l.seen_as);
   } else if (e.kind == sim::EventKind::kAvoidance && e.record < r.decisions.size()) {
     const sim::DecisionRecord& d = r.decisions[e.record];
@@ -150,7 +150,11 @@ void add_record(ojson& o, const sim::Event& e, const sim::FlightResult& r) {
       way["orbit"] = d.decision.escape_orbit;
       o["escape"] = std::move(way);
     }
-    if (d.decision.kind == flight::ReactiveDecision::Kind::kClimb) o["climb_altitude_m"] = number(d.decision.climb_altitude_m);
+    if (d.decision.kind == flight::ReactiveDecision::Kind::kClimb) {
+      o["climb_altitude_m"] = number(d.decision.climb_altitude_m);
+      o["climb_over"] = d.decision.climb_over;
+      o["probed_top_m"] = d.decision.climb_over ? number(d.decision.probed_top_m) : ojson(nullptr);
+    }
     if (d.decision.replan_tried) {
       // The replan in flight: the prisms round the laser points, the mission before and the
       // one found (null when none was).
@@ -265,6 +269,8 @@ nlohmann::json summary_json(const sim::FlightResult& r, const FlightInfo& info) 
   o["replans_failed"] = s.replans_failed;
   o["escapes"] = s.escapes;
   o["climbs"] = s.climbs;
+  o["climbs_over_popups"] = s.climbs_over_popups;
+  o["probe_shots"] = s.probe_shots;
   o["max_avoidance_offset_m"] = number(s.max_avoidance_offset_m);
   o["max_outside_bounds_m"] = number(s.max_outside_bounds_m);
   o["replan_bounds_margin_m"] = number(s.bounds_margin_m);

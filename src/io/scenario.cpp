@@ -848,12 +848,15 @@ void read_reactive(const Section& top, Scenario& sc) {
                    "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
                    "replan_retry_s", "replan_retry_failed_s", "replan_bounds_margin_m", "replan_kept_hits",
                    "replan_kept_hit_spacing_m", "replan_deep_iterations", "replan_deep_iterations_per_plan",
-                   "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m"});
+                   "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m", "climb_over_popups", "probe_depth_m"});
   s.boolean("escape", &p.escape);
   // The last resort's climb: the angle counted on (0: never climb; left out: 60 % of the
   // airframe's steadiest climb) and the most it climbs.
   s.degrees("climb_angle_deg", &p.climb_angle_rad, closed(0.0, 45.0));
   s.number("max_climb_m", &p.max_climb_m, open_closed(0.0, 1000.0));
+  // The elevation probe and the climb over a pop-up it finds low enough (docs/reactive.md).
+  s.boolean("climb_over_popups", &p.climb_over_popups);
+  s.number("probe_depth_m", &p.probe_depth_m, open_closed(0.0, 1000.0));
   s.boolean("scan_follows_path", &p.scan.follow_path);
   s.boolean("enabled", &p.avoid);
   s.boolean("replan", &p.replan.enabled);

@@ -46,7 +46,7 @@ double ScanScheduler::look_ahead_m(int k) const {
   return params_.look_ahead_min_m + frac * (params_.laser.range_m - params_.look_ahead_min_m);
 }
 
-ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead) {
+void ScanScheduler::forget_behind(const AircraftPose& pose, PointMemory& memory) const {
   const Vec2 here = geometry::horizontal(pose.position_ned_m);
   // Behind the track, not the nose: a crabbing or side-slipping aircraft still flies along its course.
   const bool has_course = std::isfinite(pose.course_rad) && std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0;
@@ -54,6 +54,18 @@ ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int p
   memory.remove_if([&](const ScanPoint& p) {
     return (geometry::horizontal(p.position_ned_m) - here).dot(ahead) < -params_.behind_margin_m;
   });
+}
+
+ScanAim ScanScheduler::aim_probe(const Vec3& target, const AircraftPose& pose, PointMemory& memory) const {
+  forget_behind(pose, memory);
+  return aim_at(target, pose, ScanAim::Purpose::kProbe, 0);
+}
+
+ScanAim ScanScheduler::next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead) {
+  const Vec2 here = geometry::horizontal(pose.position_ned_m);
+  const bool has_course = std::isfinite(pose.course_rad) && std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0;
+  const Vec2 ahead = geometry::unit_from_heading(has_course ? pose.course_rad : pose.yaw_rad);
+  forget_behind(pose, memory);
   const bool dimension = dimension_turn_;
   dimension_turn_ = !dimension_turn_;
   const double half_width = 0.5 * params_.triangle_width_m;

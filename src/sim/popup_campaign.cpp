@@ -28,7 +28,7 @@ std::string validate(const PopupCampaignParams& p) {
   if (p.widths_m.empty()) return "widths: give at least one";
   for (const double w : p.widths_m)
     if (!in(w, 0.0, 500.0)) return fmt::format("widths: {} m is out of range (0, 500]", w);
-  if (!in(p.tower_height_m, 0.0, 2000.0)) return fmt::format("tower_height_m = {} is out of range (0, 2000]", p.tower_height_m);
+  if (!in(p.tower_height_m, 0.0, 2000.0)) return fmt::format("tower-height = {} m is out of range (0, 2000]", p.tower_height_m);
   if (!in(p.narrow_street_m, 0.0, p.city.street_width_m))
     return fmt::format("narrow_street_m = {} is out of range (0, {}] (the city's street width)", p.narrow_street_m,
                        p.city.street_width_m);
@@ -258,6 +258,7 @@ PopupOutcome run_popup_case(const PopupCampaignParams& p, const PopupCityPlan& p
   out.replans = r.summary.replans;
   out.replans_failed = r.summary.replans_failed;
   out.escapes = r.summary.escapes + r.summary.climbs;  // the last resort, either way
+  out.climbs_over = r.summary.climbs_over_popups;
   out.flight_time_s = r.summary.flight_time_s;
   if (p.judge_collisions && out.collided && condition != PopupCondition::kOracle)
     out.way_from_sight = way_round_from_sight(plan, truth, tower, r, &out.first_sight_t_s, &out.first_sight_m);
@@ -288,6 +289,7 @@ std::vector<PopupConditionSummary> summarize_popup_conditions(const std::vector<
       s.replans += f.replans;
       s.replans_failed += f.replans_failed;
       s.escapes += f.escapes;
+      s.climbs_over += f.climbs_over;
       if (f.first_detection_m >= 0.0) s.first_detection_m.push_back(f.first_detection_m);
       if (!oracle_found(i)) continue;
       ++s.where_a_way_round_exists.runs;

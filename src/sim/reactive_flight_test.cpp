@@ -206,6 +206,48 @@ TEST(ReactiveFlight, WithNoSideClearOfTheMapTheAircraftClimbsOverALowBlockAndCom
   }
 }
 
+TEST(ReactiveFlight, APopUpInAStreetWithNoWayRoundIsClimbedOverWhenTheProbeFindsItsTopWithinReach) {
+  // A 30 m street from north 200 to 900 between 80 m blocks, flight at 40 m with 5 m clearance,
+  // no replan (off), and a pop-up tower across the path at north 600: no triangle side, no
+  // replan, no free way. A tower whose roof is a few metres above the flight is probed from
+  // far off and climbed over on the mission path, the roof kept by the clearance, and the
+  // aircraft is back at the mission's altitude past it; one of 100 m is probed and not climbed.
+  const world::Building west = box({550, -107.5}, 700, 185, 80, "west block");
+  const world::Building east = box({550, 107.5}, 700, 185, 80, "east block");
+  const world::World map = open_field({west, east});
+  for (const auto model : {aircraft::ModelKind::kGuidance, aircraft::ModelKind::kSixDof}) {
+    for (const double roof_m : {44.0, 48.0, 100.0}) {
+      const world::World truth = with_popups(map, {popup({610, 0}, 20, 24, roof_m)});
+      for (const std::uint64_t seed : {1u, 2u, 3u}) {
+        SimParams p = fig10_params(model, seed);
+        p.reactive.replan.enabled = false;
+        Mission m = straight_north();
+        m.waypoints.back() = ned_from(1300, 0, 40);
+        m.flight.clearance_m = 5.0;
+        const FlightResult r = fly(truth, m, p, &map);
+        const std::string what = fmt::format("{} roof {} m seed {}", to_string(model), roof_m, seed);
+        ASSERT_EQ(r.status, SimStatus::kOk) << r.message;
+        EXPECT_GT(r.summary.probe_shots, 0u) << what;
+        if (roof_m > 90.0) {
+          EXPECT_EQ(r.summary.climbs_over_popups, 0u) << what;
+          continue;
+        }
+        EXPECT_FALSE(r.summary.collided) << what << ": " << (r.summary.collision ? r.summary.collision->obstacle : "");
+        EXPECT_TRUE(r.summary.completed) << what;
+        EXPECT_GE(r.summary.climbs_over_popups, 1u) << what;
+        double over_roof_m = std::numeric_limits<double>::infinity();
+        for (const TelemetrySample& s : r.telemetry)
+          if (std::abs(s.position_ned_m.x() - 610.0) <= 10.0 && std::abs(s.position_ned_m.y()) <= 12.0)
+            over_roof_m = std::min(over_roof_m, -s.position_ned_m.z() - roof_m);
+        EXPECT_GE(over_roof_m, 5.0 - 1.5) << what;
+        ASSERT_FALSE(r.telemetry.empty());
+        EXPECT_NEAR(-r.telemetry.back().position_ned_m.z(), 40.0, 3.0) << what;
+        for (const Event& e : r.events) EXPECT_NE(e.kind, EventKind::kStall) << what << " at " << e.t_s;
+      }
+    }
+  }
+}
+
 // Many placements and seeds: the decision records say what was weighed, every decision that
 // flew a side flew one not crossed, and the flights are deterministic.
 TEST(ReactiveFlight, DecisionsAreRecordedAndReproducible) {

@@ -264,12 +264,15 @@ bool Simulation::step() {
     rec.hit = fired.hit;
     rec.dropout = fired.dropout;
     rec.dimension_scan = aim.purpose == reactive::ScanAim::Purpose::kDimension;
+    rec.probe = aim.purpose == reactive::ScanAim::Purpose::kProbe;
+    result_.summary.probe_shots += rec.probe ? 1 : 0;
     // Kept (and told to observers) once the aircraft has said what it made of the return.
     laser_record = recorder_ ? result_.laser.size() : kNoRecord;
     shot = rec;
     emit(
         {truth.time_s, EventKind::kLaserShot, rec.end_ned_m, autopilot_->status().leg,
-         fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}", rec.dimension_scan ? "dimension" : "trajectory",
+         fmt::format("{} scan, azimuth {:.1f} deg, elevation {:.1f} deg: {}",
+                     rec.probe ? "probe" : (rec.dimension_scan ? "dimension" : "trajectory"),
                      geometry::rad_to_deg(fired.gimbal.azimuth_rad), geometry::rad_to_deg(fired.gimbal.elevation_rad),
                      fired.hit ? fmt::format("hit at {:.1f} m", fired.range_m)
                               : (fired.dropout ? std::string("dropout") : std::string("nothing within range"))),
@@ -458,7 +461,12 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
       --summary.replans_failed;
       break;
     case flight::ReactiveDecision::Kind::kEscape: ++summary.escapes; break;
-    case flight::ReactiveDecision::Kind::kClimb: ++summary.avoidances; ++summary.climbs; break;
+    case flight::ReactiveDecision::Kind::kClimb:
+      // Over a pop-up the mission is flown on (nothing avoided); onto a side, avoidance begins.
+      summary.avoidances += d.climb_over ? 0 : 1;
+      ++summary.climbs;
+      summary.climbs_over_popups += d.climb_over ? 1 : 0;
+      break;
   }
   std::size_t crossed = 0, untrackable = 0;
   for (const auto& side : rec.sides) {
@@ -480,6 +488,10 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
                                                             turn_deg),
                                d.escape_free_m);
     if (d.replan_tried) detail += fmt::format(" (the replan: {})", to_string(d.replan_status));
+  } else if (d.kind == flight::ReactiveDecision::Kind::kClimb && d.climb_over) {
+    detail = fmt::format("no way round found: the elevation probe put the top of the {} points near the mission path "
+                         "below {:.1f} m; climbing to {:.0f} m over them on the mission path",
+                         d.points_considered, d.probed_top_m, d.climb_altitude_m);
   } else if (d.kind == flight::ReactiveDecision::Kind::kReplan) {
     const flight::ReplanResult& r = report->last_replan;
     detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "

@@ -51,7 +51,11 @@
 //    when it fits before the first building (climb_angle_rad); held until the aircraft is back
 //    on the mission with its way clear at the mission's altitude (kClimb). Climbing over a
 //    pop-up is not tried: the laser is never aimed above the flight path, so the top of a new
-//    obstacle is unknown. Past the obstacles, a way back to the mission through the map's
+//    obstacle is unknown; but where the first-sight replan or the last resort finds no way, shots are
+//    spent on an elevation probe above the points on the mission path (each column passed clear
+//    twice, over the face and the obstacle's unseen depth behind it, at the highest altitude the
+//    climb can reach before it), and the mission is flown on over them at that altitude when
+//    every point near its path is so capped (kClimb, climb_over). Past the obstacles, a way back to the mission through the map's
 //    buildings is not taken while the path flown runs free (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
@@ -99,6 +103,13 @@ struct ReactiveParams {
   double climb_angle_rad = -1.0;
   double max_climb_m = 60.0;
   double climb_step_m = 5.0;
+  // The elevation probe and the climb over a pop-up whose top it found within reach (above;
+  // docs/reactive.md, "The last resort"); false: only the map's buildings are climbed over.
+  bool climb_over_popups = true;
+  // How far behind an obstacle point a probe must pass clear (its unseen depth), m; negative:
+  // triangle_width. The climb is held until the points are this far behind.
+  double probe_depth_m = -1.0;
+  std::size_t probe_columns = 32;        // columns probed, remembered (the oldest gives way)
   // Replanning in flight; its prisms default to half_width triangle_width/2 + 1 m less the
   // mission's clearance (at least 2 m) and depth resume_margin_m, so a path planned round a
   // point keeps it beyond the threat band of triangle_width/2.
@@ -150,6 +161,10 @@ struct ReactiveDecision {
   bool escape_orbit = false;
   // kClimb: the altitude climbed to (held until the way back to the mission is clear at its own).
   double climb_altitude_m = std::numeric_limits<double>::quiet_NaN();
+  // kClimb over a pop-up on the mission path (not over the map's buildings onto a side), and the
+  // highest top the elevation probe found below it there.
+  bool climb_over = false;
+  double probed_top_m = std::numeric_limits<double>::quiet_NaN();
 };
 const char* to_string(ReactiveDecision::Kind kind);
 const char* to_string(ReactiveDecision::ReplanCause cause);
@@ -186,7 +201,7 @@ class ReactiveGuidance {
   void drop_avoidance() {
     avoiding_ = false;
     escaping_ = false;
-    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+    end_climb();
   }
   [[nodiscard]] bool escaping() const { return escaping_; }
   // The altitude of the last resort's climb while it is held (the autopilot flies the higher of
@@ -203,8 +218,61 @@ class ReactiveGuidance {
   // empty when that is 0).
   [[nodiscard]] const reactive::PointMemory& kept_hits() const { return kept_hits_; }
   [[nodiscard]] const ReactiveParams& params() const { return p_; }
+  // A column over the mission path where it passes an obstacle point, that the elevation probe
+  // looked at: the obstacle's top
+  // there is no higher than top_below_m once clears reaches kProbeClears (a laser dropout reads
+  // as a clear beam, so one is not enough: the second lowest clear beam's altitude); too_high: a
+  // probe met it below the beam.
+  struct ProbeColumn {
+    Vec2 position_ne_m{Vec2::Zero()};
+    double top_below_m = std::numeric_limits<double>::infinity();
+    double lowest_clear_m[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    int clears = 0;
+    bool too_high = false;
+    double t_s = 0.0;
+  };
+  static constexpr int kProbeClears = 2;
+  [[nodiscard]] const std::vector<ProbeColumn>& probe_columns() const { return columns_; }
+  [[nodiscard]] bool probing() const { return probing_; }
+  // The climb over a pop-up held (NaN: none).
+  [[nodiscard]] double climb_over_altitude_m() const { return over_altitude_m_; }
 
  private:
+  void end_climb() {
+    climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+    over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+  }
+  [[nodiscard]] bool climbs_over() const { return p_.climb_over_popups && p_.escape && map_ && p_.climb_angle_rad > 0.0; }
+  // The column within kColumnAlongM of q along the path's direction there (the newest), or
+  // columns_.size().
+  [[nodiscard]] std::size_t column_at(const Vec2& q, const Vec2& along) const;
+  // The stored hits within map_clearance_m + 2 m of the mission path, from behind_m behind the
+  // aircraft to the laser's range: how many, whether every one lies in a column probed clear,
+  // the altitude that clears the highest by map_clearance_m, and whether the climb to it fits
+  // before each (at climb_angle_rad, after lag_s of flight; tolerance_m short of it allowed).
+  struct OverPath {
+    std::size_t points = 0;
+    std::size_t columns = 0;  // columns probed clear there (needed_m and the reach are theirs)
+    bool all_capped = true;
+    bool too_high = false;    // a point's column was met under the probe's beam
+    double nearest_uncapped_m = std::numeric_limits<double>::infinity();  // ... of the points not capped
+    bool in_reach = true;
+    double needed_m = -std::numeric_limits<double>::infinity();
+    double top_m = -std::numeric_limits<double>::infinity();
+  };
+  [[nodiscard]] OverPath over_path(const reactive::AircraftPose& pose, const PathManager& mission, double lag_s,
+                                   double behind_m, double tolerance_m) const;
+  // The elevation probe's next shot, when one is due (every other shot while probing_): above the
+  // nearest point on the mission path whose column is not settled. False: none.
+  bool probe_aim(const reactive::AircraftPose& pose, const PathManager& mission, reactive::ScanAim* aim);
+  // What the probe's return says of its column.
+  void probe_result(const reactive::AircraftPose& pose, const LaserReturn& laser);
+  // The climb over a pop-up: taken when every point near the mission path ahead is capped
+  // within reach and under ceiling_m; held, raised or given up at each return.
+  bool take_climb_over(const reactive::AircraftPose& pose, double course_rad, const PathManager& mission,
+                       double ceiling_m, double t_s);
+  // True while the held climb over goes on (the mission flown on, nothing else decided).
+  bool hold_climb_over(const reactive::AircraftPose& pose, const PathManager& mission, double ceiling_m);
   void gather();
   // Keeps a hit for the replanner unless one kept lies within kept_hit_spacing_m. No allocation.
   void keep_for_replan(const reactive::ScanPoint& point);
@@ -304,8 +372,19 @@ class ReactiveGuidance {
   double next_replan_t_s_ = -std::numeric_limits<double>::infinity();
   std::uint32_t replans_run_ = 0;
   double climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();  // the climb held (NaN: none)
+  double over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();   // ... when it is over a pop-up
+  double probe_depth_m_ = 0.0;
+  double mission_altitude_m_ = std::numeric_limits<double>::quiet_NaN();  // the last decide()'s command
+  std::vector<ProbeColumn> columns_;  // reserved at construction (probe_columns)
+  struct PendingProbe {
+    bool valid = false;
+    std::size_t column = 0;
+    Vec2 point{Vec2::Zero()};        // the obstacle point probed above
+  } pending_probe_;
+  bool probing_ = false;             // the first-sight replan or the last resort found no way
+  bool probe_turn_ = false;
   bool fresh_hit_ = false;           // the last return was an obstacle point
-  Vec2 last_hit_{Vec2::Zero()};
+  reactive::ScanPoint last_hit_;
   ReactiveDecision decision_;
   std::uint32_t decisions_ = 0;
 };

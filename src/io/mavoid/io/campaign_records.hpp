@@ -43,7 +43,7 @@ std::string city_runs_csv(const std::vector<sim::CityOutcome>& outcomes);
 // The pop-up campaign's runs.csv: a row per tower and condition, with the header
 //   city,street_width_m,fraction,width_m,tower_n_m,tower_e_m,condition,flown,collided,hit_tower,
 //   obstacle,completed,first_detection_m,first_sight_m,way_round_from_sight,min_clearance_m,
-//   avoidances,replans,replans_failed,escapes,flight_time_s
+//   avoidances,replans,replans_failed,escapes,climbs_over,flight_time_s
 std::string popup_runs_csv(const std::vector<sim::PopupOutcome>& outcomes);
 
 }  // namespace mavoid::io

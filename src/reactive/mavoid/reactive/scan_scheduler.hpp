@@ -53,7 +53,9 @@ struct AircraftPose {
 };
 
 struct ScanAim {
-  enum class Purpose { kTrajectory, kDimension } purpose = Purpose::kTrajectory;
+  // kProbe (beyond the paper): aimed above an obstacle point by the caller, to learn whether the
+  // obstacle's top is below a climb's altitude (flight::ReactiveGuidance, "the elevation probe").
+  enum class Purpose { kTrajectory, kDimension, kProbe } purpose = Purpose::kTrajectory;
   GimbalAngles gimbal;
   Vec3 target_ned_m{Vec3::Zero()};
   int side = 0;           // dimension scan: +1 right of the line of sight, -1 left
@@ -69,6 +71,9 @@ class ScanScheduler {
   // path_ahead: when given, look_ahead_steps points on the path followed, at look_ahead_m(k)
   // beyond the aircraft's place on it (non-finite where the path has ended).
   ScanAim next(const AircraftPose& pose, PointMemory& memory, int preferred_side, const Vec2* path_ahead = nullptr);
+  // A shot the caller aims itself (ScanAim::Purpose::kProbe), within the gimbal's limits; the
+  // two scans' turns are not advanced. Forgets points behind the aircraft, as next() does.
+  ScanAim aim_probe(const Vec3& target, const AircraftPose& pose, PointMemory& memory) const;
   // The trajectory scan's k-th look-ahead distance (k in [0, look_ahead_steps)).
   [[nodiscard]] double look_ahead_m(int k) const;
   // Stores what a shot found: the point hit, or the end of the beam that returned nothing.
@@ -78,6 +83,7 @@ class ScanScheduler {
 
  private:
   bool scanned(const Vec3& target, const PointMemory& memory) const;
+  void forget_behind(const AircraftPose& pose, PointMemory& memory) const;
   ScanAim aim_at(const Vec3& target, const AircraftPose& pose, ScanAim::Purpose purpose, int side) const;
   ScanParams params_;
   geometry::Rng rng_;

@@ -98,6 +98,7 @@ struct PopupOutcome {
   enum class SightWay { kNotJudged, kNeverSeen, kExists, kNone } way_from_sight = SightWay::kNotJudged;
   double min_clearance_m = 0.0;
   std::size_t avoidances = 0, replans = 0, replans_failed = 0, escapes = 0;
+  std::size_t climbs_over = 0;  // of the last resorts, climbs over the tower (its top probed within reach)
   double flight_time_s = 0.0;
 };
 
@@ -130,7 +131,7 @@ struct PopupConditionSummary {
   RateCount where_a_way_round_exists;            // towers with a way round, and collisions there
   std::size_t collisions_with_a_way_from_first_sight = 0;  // of those, a way round from where it was first seen
   std::vector<double> first_detection_m;         // of the flights that detected the tower
-  std::size_t replans = 0, replans_failed = 0, escapes = 0;
+  std::size_t replans = 0, replans_failed = 0, escapes = 0, climbs_over = 0;
   std::vector<std::size_t> collided_with_a_way_round;  // indices into outcomes, in order
 };
 std::vector<PopupConditionSummary> summarize_popup_conditions(const std::vector<PopupOutcome>& outcomes,

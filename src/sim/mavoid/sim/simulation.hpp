@@ -137,7 +137,8 @@ struct LaserRecord {
   Vec3 end_ned_m{Vec3::Zero()};       // the return, or the beam's end at the range limit
   bool hit = false;
   bool dropout = false;
-  bool dimension_scan = false;        // else the trajectory scan aimed it
+  bool dimension_scan = false;        // else the trajectory scan aimed it (or the probe)
+  bool probe = false;                 // the elevation probe aimed it (ReactiveGuidance)
   flight::ReturnKind seen_as = flight::ReturnKind::kMiss;
 };
 
@@ -178,7 +179,10 @@ struct FlightSummary {
   std::size_t replans = 0;          // new missions planned in flight round the obstacles found
   std::size_t replans_failed = 0;   // replans run that found none
   std::size_t escapes = 0;          // the last resort taken: no side clear of the map, no replan
-  std::size_t climbs = 0;           // ... as a climb over the map's buildings onto a side clear of them
+  std::size_t climbs = 0;           // ... as a climb over the map's buildings onto a side clear of them,
+                                    // or over a pop-up on the mission path:
+  std::size_t climbs_over_popups = 0;
+  std::size_t probe_shots = 0;      // laser shots spent on the elevation probe
   double max_avoidance_offset_m = 0.0;  // farthest from the mission's trajectory while avoiding
   // The map's horizontal bounds are a user's geofence: how far outside them the aircraft flew
   // (0: never), and how far the replans in flight were allowed beyond them (the reactive
