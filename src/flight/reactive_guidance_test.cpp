@@ -268,5 +268,58 @@ TEST(ReactiveGuidance, DecisionsAllocateNothing) {
   EXPECT_EQ(g.replans_run(), 0u);
 }
 
+TEST(ReactiveGuidance, TheElevationProbeAndTheClimbOverAPopUpAllocateNothing) {
+  // Up a 30 m street at 40 m towards an unmapped tower (roof 45 m) with no replan: the probe's
+  // shots, its columns and the climb over held, all without allocating once warmed (the first
+  // pass warms the map's query scratch; the second, with a new guidance, is counted).
+  const world::World map = field({box(200, 900, -200, -15, 80), box(200, 900, 15, 200, 80)});
+  const world::World truth = field({box(200, 900, -200, -15, 80), box(200, 900, 15, 200, 80), box(600, 620, -10, 10, 45)});
+  ReactiveParams params = fig10();
+  params.replan.enabled = false;
+  params.climb_angle_rad = 0.1;
+  params.map_clearance_m = 5.0;
+  const PathManager mission = north_mission();
+  const std::vector<Vec3> waypoints{Vec3{0, 0, -40}, Vec3{1000, 0, -40}};
+  ReplanRequest plan;
+  plan.mission = &waypoints;
+  plan.flight.turn_radius_m = 30.0;
+  plan.flight.altitude_m = 40.0;
+  long during = 0;
+  bool climbed_over = false;
+  std::size_t probes = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    ReactiveGuidance g(params, 1, &map);
+    reactive::AircraftPose pose = pose_at(0, 0, 40);
+    std::uint32_t shot = 0;
+    for (double t = 0.0; pose.position_ned_m.x() < 700.0; t += 1.0 / 3.0) {
+      const long before = g_allocations.load();
+      const reactive::ScanAim aim = g.aim(pose, &mission);
+      const long after_aim = g_allocations.load();
+      probes += pass == 1 && aim.purpose == reactive::ScanAim::Purpose::kProbe ? 1 : 0;
+      const Vec3 dir = geometry::beam_direction_ned(aim.gimbal, pose.roll_rad, pose.pitch_rad, pose.yaw_rad);
+      const std::optional<double> range = truth.raycast(pose.position_ned_m, dir, 400.0);
+      LaserReturn r;
+      r.fresh = true;
+      r.t_s = t;
+      r.shot = ++shot;
+      r.fired = aim.gimbal;
+      r.hit = range.has_value();
+      r.range_m = range.value_or(0.0);
+      const long before_record = g_allocations.load();
+      g.record(pose, r, 40.0);
+      if (g.decide(pose, 0.0, 0.0, mission, 40.0, t, &plan) && g.last_decision().climb_over) climbed_over = climbed_over || pass == 1;
+      g.advance(pose.position_ned_m.head<2>(), 6.0);
+      if (pass == 1) during += (after_aim - before) + (g_allocations.load() - before_record);
+      const double alt_m = -pose.position_ned_m.z();
+      const double target_m = std::isfinite(g.climb_altitude_m()) ? g.climb_altitude_m() : 40.0;
+      pose.position_ned_m.x() += 20.0 / 3.0;
+      pose.position_ned_m.z() = -(alt_m + std::clamp(target_m - alt_m, -0.33, 0.67));
+    }
+  }
+  EXPECT_TRUE(climbed_over);
+  EXPECT_GT(probes, 1u);
+  EXPECT_EQ(during, 0);
+}
+
 }  // namespace
 }  // namespace mavoid::flight
