@@ -127,11 +127,42 @@ void fly_city_towers(benchmark::State& state, sim::PopupCondition condition, boo
 void fly_6dof_city_towers_replan(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kReplan); }
 void fly_6dof_city_towers_paper(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kPaper); }
 void fly_6dof_city_towers_last_resort(benchmark::State& s) { fly_city_towers(s, sim::PopupCondition::kReplan, true); }
+// A tower 5 m above the flight (55 m; flight at 50 m) in the pop-up campaign's seed-3 city 6 at
+// 0.6 of its path, 20 and 40 m wide in turn: no replan is found at first sight, the elevation
+// probe finds the top within reach and the aircraft climbs over it (docs/reactive.md, "The last
+// resort"). The loop with the probe's shots and the climb held.
+void fly_6dof_city_tower_climbed_over(benchmark::State& state) {
+  static const sim::PopupCampaignParams p = [] {
+    sim::PopupCampaignParams q;
+    q.judge_collisions = false;
+    q.seed = 3;
+    q.tower_height_m = 55.0;
+    return q;
+  }();
+  static const sim::PopupCityPlan plan = sim::plan_popup_city(p, 6);
+  const double widths[] = {20.0, 40.0};
+  double simulated_s = 0.0;
+  std::size_t climbs_over = 0, collisions = 0, k = 0;
+  for (auto _ : state) {
+    sim::FlightResult r;
+    const sim::PopupOutcome o = sim::run_popup_case(p, plan, 0.6, widths[k++ % 2], sim::PopupCondition::kReplan, &r);
+    simulated_s += o.flight_time_s;
+    climbs_over += o.climbs_over;
+    collisions += o.collided ? 1 : 0;
+    benchmark::DoNotOptimize(r.summary.min_clearance_m);
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["realtime_x"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["climbs_over_per_run"] = static_cast<double>(climbs_over) / n;
+  state.counters["collisions_per_run"] = static_cast<double>(collisions) / n;
+  state.counters["sim_s_per_run"] = simulated_s / n;
+}
 BENCHMARK(fly_6dof_popups)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_popups_no_replan)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(fly_6dof_city_towers_replan)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 BENCHMARK(fly_6dof_city_towers_paper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 BENCHMARK(fly_6dof_city_towers_last_resort)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK(fly_6dof_city_tower_climbed_over)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
 // One decision of the reactive planner in the loop (flight::ReactiveGuidance::decide) while
 // avoiding, with N obstacle points stored on a wall across the path: the resume test, the six

@@ -918,9 +918,10 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
         gather();
         return note(ReactiveDecision::Kind::kReplan, nullptr, points_.size());
       }
-      // No way round found at first sight: the probe looks for one over, while the climb to it
-      // still fits before the obstacle.
-      probing_ = probing_ || climbs_over();
+      // No way round found at first sight (a replan run that found none, or no replanner): the
+      // probe looks for one over, while the climb to it still fits before the obstacle. Not
+      // while the replan waits for its retry: a way found a moment ago is being flown.
+      if (!replanner_ || replan_tried_) probing_ = probing_ || climbs_over();
     }
     // Ahead along the mission path, not the course: rejoining it, the course swings toward the
     // path and the points just passed would be "ahead" of it again.

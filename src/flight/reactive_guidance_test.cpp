@@ -75,6 +75,16 @@ PathManager north_mission() {
   return m;
 }
 
+// north_mission() as the replanner is asked to rejoin it.
+ReplanRequest north_plan() {
+  static const std::vector<Vec3> waypoints{Vec3{0, 0, -40}, Vec3{1000, 0, -40}};
+  ReplanRequest plan;
+  plan.mission = &waypoints;
+  plan.flight.turn_radius_m = 30.0;
+  plan.flight.altitude_m = 40.0;
+  return plan;
+}
+
 ReactiveParams fig10() {
   ReactiveParams p;
   p.avoidance = {90.0, 35.0, 30.0};
@@ -237,11 +247,7 @@ TEST(ReactiveGuidance, DecisionsAllocateNothing) {
   geometry::Rng rng(3);
   // With the mission's waypoints for replanning: on open ground the triangles pass, nothing is
   // replanned, and the loop still allocates nothing.
-  const std::vector<Vec3> waypoints{Vec3{0, 0, -40}, Vec3{1000, 0, -40}};
-  ReplanRequest plan;
-  plan.mission = &waypoints;
-  plan.flight.turn_radius_m = 30.0;
-  plan.flight.altitude_m = 40.0;
+  const ReplanRequest plan = north_plan();
   long during = 0;
   int decisions = 0;
   // A pass at an unmapped wall 20 m wide across the path at north 500, hit at random points,
@@ -279,11 +285,7 @@ TEST(ReactiveGuidance, TheElevationProbeAndTheClimbOverAPopUpAllocateNothing) {
   params.climb_angle_rad = 0.1;
   params.map_clearance_m = 5.0;
   const PathManager mission = north_mission();
-  const std::vector<Vec3> waypoints{Vec3{0, 0, -40}, Vec3{1000, 0, -40}};
-  ReplanRequest plan;
-  plan.mission = &waypoints;
-  plan.flight.turn_radius_m = 30.0;
-  plan.flight.altitude_m = 40.0;
+  const ReplanRequest plan = north_plan();
   long during = 0;
   bool climbed_over = false;
   std::size_t probes = 0;

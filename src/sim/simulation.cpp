@@ -494,7 +494,7 @@ void Simulation::record_reactive(const aircraft::AircraftState& s, LaserRecord* 
                          d.points_considered, d.probed_top_m, d.climb_altitude_m);
   } else if (d.kind == flight::ReactiveDecision::Kind::kReplan) {
     const flight::ReplanResult& r = report->last_replan;
-    detail = fmt::format("replanned ({}) round {} laser points in {} iterations: {} waypoints, rejoining the "
+    detail = fmt::format("replanned ({}) round {} prisms of laser points in {} iterations: {} waypoints, rejoining the "
                          "mission at its waypoint {}",
                          d.replan_cause == flight::ReactiveDecision::ReplanCause::kStreet
                              ? "no triangle side clear of the map in this street"

@@ -49,14 +49,16 @@
 //    again at each return; only a point nearer than that gets the least bad side. Before a free
 //    way, a climb over the map's buildings (whose roofs are known) onto a side clear of them,
 //    when it fits before the first building (climb_angle_rad); held until the aircraft is back
-//    on the mission with its way clear at the mission's altitude (kClimb). Climbing over a
-//    pop-up is not tried: the laser is never aimed above the flight path, so the top of a new
-//    obstacle is unknown; but where the first-sight replan or the last resort finds no way, shots are
-//    spent on an elevation probe above the points on the mission path (each column passed clear
-//    twice, over the face and the obstacle's unseen depth behind it, at the highest altitude the
-//    climb can reach before it), and the mission is flown on over them at that altitude when
-//    every point near its path is so capped (kClimb, climb_over). Past the obstacles, a way back to the mission through the map's
-//    buildings is not taken while the path flown runs free (docs/reactive.md, "The last resort").
+//    on the mission with its way clear at the mission's altitude (kClimb). A pop-up's top is
+//    unknown (the scans aim along the flight path, never above it): where the first-sight
+//    replan or the last resort finds no way, every other shot goes to an elevation probe over
+//    the mission path where it passes the points found (a column: the beam over the point and
+//    the obstacle's unseen depth behind it, map_clearance_m under the highest altitude the climb
+//    reaches before it; two clear beams cap the top, a dropout reading as one), and when every
+//    point near the path is so capped within reach, the mission is flown on over them at the cap
+//    plus map_clearance_m (kClimb, climb_over), held until the columns are the probe's depth
+//    behind. Past the obstacles, a way back to the mission through the map's buildings is not
+//    taken while the path flown runs free (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
 #include <cstddef>
