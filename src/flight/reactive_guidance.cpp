@@ -40,7 +40,7 @@ constexpr double kOnMissionM = 10.0;
 // than kProbeAimM from its column (a gimbal stop, the attitude changed) says nothing of it.
 constexpr double kColumnAlongM = 5.0;
 constexpr double kProbeAimM = 3.0;
-// The time the probes of a column take (two at every other shot of a 3 Hz laser), counted
+// The time the probes of a column take (three at every other shot of a 3 Hz laser), counted
 // before the climb begins, so that a top found at the highest altitude in reach is still in
 // reach when the climb is decided.
 constexpr double kProbeLeadS = 2.0;
@@ -525,6 +525,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
     return false;
   }
   new_mission_ = true;
+  stop_probing();  // its columns stood on the mission left
   avoiding_ = false;
   escaping_ = false;
   blocked_said_ = false;
@@ -577,9 +578,11 @@ double ReactiveGuidance::judged_altitude_m(const reactive::AircraftPose& pose, d
 }
 
 std::size_t ReactiveGuidance::column_at(const Vec2& q, const Vec2& along) const {
+  const double keep_m = p_.map_clearance_m + 2.0;
   std::size_t found = columns_.size();
   for (std::size_t k = 0; k < columns_.size(); ++k)
     if (std::abs((q - columns_[k].position_ne_m).dot(along)) <= kColumnAlongM &&
+        std::abs(geometry::cross2(along, q - columns_[k].position_ne_m)) <= keep_m &&
         (found == columns_.size() || columns_[k].t_s >= columns_[found].t_s))
       found = k;
   return found;
@@ -606,7 +609,11 @@ ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftP
     if (!memory_[i].hit || !near_path(memory_[i].position_ned_m.head<2>())) continue;
     ++out.points;
     const std::size_t k = column_at(memory_[i].position_ned_m.head<2>(), ahead);
-    if (k < columns_.size() && columns_[k].clears >= kProbeClears && !columns_[k].too_high) continue;
+    if (k < columns_.size() && columns_[k].clears >= kProbeClears && !columns_[k].too_high) {
+      // A hit above the cap (a probe met nearer, a shot on the way up) says the cap is wrong.
+      if (geometry::altitude_of(memory_[i].position_ned_m) <= columns_[k].top_below_m) continue;
+      out.too_high = true;
+    }
     out.all_capped = false;
     out.too_high = out.too_high || (k < columns_.size() && columns_[k].too_high);
     out.nearest_uncapped_m = std::min(out.nearest_uncapped_m, (memory_[i].position_ned_m.head<2>() - position).norm());
@@ -614,14 +621,22 @@ ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftP
   // The tops by the columns, which outlive the points (the memory forgets them sooner than
   // probe_depth behind): the climb is held over the whole depth probed.
   for (const ProbeColumn& c : columns_) {
-    if (c.clears < kProbeClears || c.too_high || !near_path(c.position_ne_m)) continue;
+    if (!near_path(c.position_ne_m)) continue;
+    if (c.too_high) {  // whether or not a stored point still falls in it
+      out.too_high = true;
+      out.all_capped = false;
+      continue;
+    }
+    if (c.clears < kProbeClears) continue;
     ++out.columns;
     const double needed_m = c.top_below_m + p_.map_clearance_m;
     out.needed_m = std::max(out.needed_m, needed_m);
     out.top_m = std::max(out.top_m, c.top_below_m);
     // Straight to the column is no longer than along the path to it: the reach is not overstated.
+    // One reached already is over or behind: giving the climb up there would only descend onto it.
     const Vec2 d = c.position_ne_m - position;
-    const double run_m = d.dot(ahead) > 0.0 ? std::max(d.norm() - v * lag_s, 0.0) : 0.0;
+    if (d.dot(ahead) <= 0.0) continue;
+    const double run_m = std::max(d.norm() - v * lag_s, 0.0);
     if (now_m + run_m * tan_climb < needed_m - tolerance_m) out.in_reach = false;
   }
   return out;
@@ -667,6 +682,8 @@ bool ReactiveGuidance::probe_aim(const reactive::AircraftPose& pose, const PathM
     if (mission.distance_ahead_m(q, here, range_m) > keep_m) continue;
     const std::size_t k = column_at(q, ahead);
     if (k < columns_.size() && columns_[k].too_high) return false;
+    // A beam can show clear only out to the laser's range: beyond it less the depth, not yet.
+    if (d.norm() + probe_depth_m_ > range_m) continue;
     if (k < columns_.size() && columns_[k].clears >= kProbeClears && columns_[k].top_below_m <= beam_m(d.norm())) continue;
     if (d.squaredNorm() < best_d2) {
       best = i;
@@ -681,8 +698,16 @@ bool ReactiveGuidance::probe_aim(const reactive::AircraftPose& pose, const PathM
   std::size_t k = column_at(q, ahead);
   if (k == columns_.size()) {
     if (columns_.size() == p_.probe_columns) {
+      // The one furthest behind, or with none behind the farthest ahead: the nearest columns
+      // are the climb's.
+      auto behind_first = [&](const ProbeColumn& c) {
+        const double along = (c.position_ne_m - here).dot(ahead);
+        return along < 0.0 ? along : -1e9 - along;
+      };
       k = static_cast<std::size_t>(std::min_element(columns_.begin(), columns_.end(),
-                                                    [](const ProbeColumn& a, const ProbeColumn& b) { return a.t_s < b.t_s; }) -
+                                                    [&](const ProbeColumn& a, const ProbeColumn& b) {
+                                                      return behind_first(a) < behind_first(b);
+                                                    }) -
                                    columns_.begin());
       columns_[k] = ProbeColumn{};
     } else {
@@ -720,18 +745,20 @@ void ReactiveGuidance::probe_result(const reactive::AircraftPose& pose, const La
   const double needed_m = along_m + probe_depth_m_;
   const double clear_m = (laser.hit ? laser.range_m : scheduler_.params().laser.range_m) * horizontal;
   if (clear_m >= needed_m) {
-    // The beam rises all the way, so over the point and its depth it is no higher than here.
-    const double top_m = geometry::altitude_of(origin) - dir.z() / horizontal * needed_m;
-    // One of the clear beams may be a dropout: the top is taken to be under all of them but the
-    // lowest, i.e. under the second lowest (with two, the higher).
-    if (top_m < column.lowest_clear_m[0]) {
-      column.lowest_clear_m[1] = column.lowest_clear_m[0];
-      column.lowest_clear_m[0] = top_m;
-    } else if (top_m < column.lowest_clear_m[1]) {
-      column.lowest_clear_m[1] = top_m;
-    }
+    // The top is under the beam over the column's stretch of the path and its depth: the beam's
+    // higher end there (the far one when it rises, the near one when it is aimed down from a
+    // climb).
+    const double rise_per_m = -dir.z() / horizontal;
+    const double near_m = std::max(along_m - kColumnAlongM, 0.0);
+    const double top_m = geometry::altitude_of(origin) + std::max(rise_per_m * near_m, rise_per_m * needed_m);
+    // Any of the clear beams may be a dropout's: the top is taken to be under the highest of
+    // the kProbeClears lowest (ProbeColumn).
+    std::array<double, kProbeClears>& lowest = column.lowest_clear_m;
+    double value = top_m;
+    for (int j = 0; j < kProbeClears; ++j)
+      if (value < lowest[j]) std::swap(value, lowest[j]);
     ++column.clears;
-    column.top_below_m = column.lowest_clear_m[1];
+    column.top_below_m = lowest[kProbeClears - 1];
   } else if (laser.hit && clear_m >= along_m - kColumnAlongM) {
     column.too_high = true;  // met at the point or behind it, under the beam
   }
@@ -743,7 +770,7 @@ bool ReactiveGuidance::take_climb_over(const reactive::AircraftPose& pose, doubl
   if (!probing_ || std::isfinite(over_altitude_m_) || !climbs_over() || mission.finished()) return false;
   const OverPath over = over_path(pose, mission, kClimbLagS, 0.0, 0.0);
   if (over.points == 0) {
-    probing_ = false;  // nothing left on the path ahead
+    stop_probing();  // nothing left on the path ahead
     return false;
   }
   const Vec2 position = pose.position_ned_m.head<2>();
@@ -779,10 +806,16 @@ bool ReactiveGuidance::hold_climb_over(const reactive::AircraftPose& pose, const
     over_altitude_m_ = climb_altitude_m_ = std::max(over_altitude_m_, over.needed_m);
     return true;
   }
-  // Passed (its points probe_depth behind): back down to the mission's altitude; or something
-  // near the path that is not capped, or no longer in reach: the avoidance weighs every point again.
-  end_climb();
-  if (over.points == 0 && over.columns == 0) probing_ = false;
+  // Passed (its points probe_depth behind): back down to the mission's altitude. Else something
+  // near the path that is not capped, or no longer in reach: the avoidance weighs every point
+  // again, at the altitude climbed to, held as the climb over the map's buildings is (given up
+  // once back on the mission with its way clear), not dropped over the roof.
+  if (over.points == 0 && over.columns == 0) {
+    end_climb();
+    stop_probing();
+  } else {
+    over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+  }
   return false;
 }
 
@@ -885,7 +918,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
   if (mission.finished()) {
     // Past the last waypoint the mission's final orbit is flown, obstacles or not.
     end_climb();
-    probing_ = false;
+    stop_probing();
     if (!avoiding_) return false;
     avoiding_ = false;
     escaping_ = false;

@@ -61,8 +61,10 @@
 //    taken while the path flown runs free (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <tuple>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -204,6 +206,7 @@ class ReactiveGuidance {
     avoiding_ = false;
     escaping_ = false;
     end_climb();
+    stop_probing();
   }
   [[nodiscard]] bool escaping() const { return escaping_; }
   // The altitude of the last resort's climb while it is held (the autopilot flies the higher of
@@ -222,18 +225,21 @@ class ReactiveGuidance {
   [[nodiscard]] const ReactiveParams& params() const { return p_; }
   // A column over the mission path where it passes an obstacle point, that the elevation probe
   // looked at: the obstacle's top
-  // there is no higher than top_below_m once clears reaches kProbeClears (a laser dropout reads
-  // as a clear beam, so one is not enough: the second lowest clear beam's altitude); too_high: a
-  // probe met it below the beam.
+  // there is no higher than top_below_m once clears reaches kProbeClears: a laser dropout reads
+  // as a clear beam, so the top is taken to be under the highest of the kProbeClears lowest
+  // clear beams (fooled only when all of them are dropouts: 8e-6 of columns at the default
+  // laser's 2 %); too_high: a probe met it below the beam.
   struct ProbeColumn {
     Vec2 position_ne_m{Vec2::Zero()};
     double top_below_m = std::numeric_limits<double>::infinity();
-    double lowest_clear_m[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    std::array<double, 3> lowest_clear_m{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                         std::numeric_limits<double>::infinity()};
     int clears = 0;
     bool too_high = false;
     double t_s = 0.0;
   };
-  static constexpr int kProbeClears = 2;
+  static constexpr int kProbeClears = 3;
+  static_assert(std::tuple_size_v<decltype(ProbeColumn::lowest_clear_m)> == kProbeClears);
   [[nodiscard]] const std::vector<ProbeColumn>& probe_columns() const { return columns_; }
   [[nodiscard]] bool probing() const { return probing_; }
   // The climb over a pop-up held (NaN: none).
@@ -245,6 +251,11 @@ class ReactiveGuidance {
     over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
   }
   [[nodiscard]] bool climbs_over() const { return p_.climb_over_popups && p_.escape && map_ && p_.climb_angle_rad > 0.0; }
+  // The probing ends with what it learnt (a new episode, a new mission, starts afresh).
+  void stop_probing() {
+    probing_ = false;
+    columns_.clear();
+  }
   // The column within kColumnAlongM of q along the path's direction there (the newest), or
   // columns_.size().
   [[nodiscard]] std::size_t column_at(const Vec2& q, const Vec2& along) const;
