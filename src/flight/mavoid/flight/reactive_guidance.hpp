@@ -54,7 +54,7 @@
 //    replan or the last resort finds no way, every other shot goes to an elevation probe over
 //    the mission path where it passes the points found (a column: the beam over the point and
 //    the obstacle's unseen depth behind it, map_clearance_m under the highest altitude the climb
-//    reaches before it; two clear beams cap the top, a dropout reading as one), and when every
+//    reaches before it; three clear beams cap the top, a dropout reading as one), and when every
 //    point near the path is so capped within reach, the mission is flown on over them at the cap
 //    plus map_clearance_m (kClimb, climb_over), held until the columns are the probe's depth
 //    behind. Past the obstacles, a way back to the mission through the map's buildings is not
