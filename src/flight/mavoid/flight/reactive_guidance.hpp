@@ -113,7 +113,7 @@ struct ReactiveParams {
   // How far behind an obstacle point a probe must pass clear (its unseen depth), m; negative:
   // triangle_width. The climb is held until the points are this far behind.
   double probe_depth_m = -1.0;
-  std::size_t probe_columns = 32;        // columns probed, remembered (the oldest gives way)
+  std::size_t probe_columns = 32;        // columns probed, remembered (the one furthest behind gives way)
   // Replanning in flight; its prisms default to half_width triangle_width/2 + 1 m less the
   // mission's clearance (at least 2 m) and depth resume_margin_m, so a path planned round a
   // point keeps it beyond the threat band of triangle_width/2.
