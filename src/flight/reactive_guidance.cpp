@@ -47,6 +47,12 @@ constexpr double kProbeLeadS = 2.0;
 // The climb over is flown only where the aircraft is on the mission and along it.
 constexpr double kClimbOverCourseRad = geometry::deg_to_rad(45.0);
 
+// The speed the aircraft covers ground at: the GPS groundspeed, else the airspeed (at least 1 m/s).
+double speed_over_ground_mps(const reactive::AircraftPose& pose) {
+  return std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
+                                                                           : std::max(pose.airspeed_mps, 1.0);
+}
+
 // The point s along a turn by turn_rad (positive right) at radius r from p on course, then
 // straight on.
 Vec2 along_turn(const Vec2& p, double course_rad, double r, double turn_rad, double s) {
@@ -237,7 +243,7 @@ ReturnKind ReactiveGuidance::record(const reactive::AircraftPose& pose, const La
   memory_.add(point);
   if (point.hit && p_.replan.kept_hits > 0) keep_for_replan(point);
   fresh_hit_ = point.hit;
-  if (point.hit) last_hit_ = point;
+  if (point.hit) last_hit_ = point.position_ned_m.head<2>();
   return kind;
 }
 
@@ -271,7 +277,7 @@ bool ReactiveGuidance::threat_ahead(const Vec2& position, const Vec2& ahead, con
 
 bool ReactiveGuidance::mission_clear_of_points(const Vec2& position, const PathManager& mission) const {
   const double reach = 1.25 * p_.avoidance.triangle_length_m;
-  const double keep_m = p_.map_clearance_m + 2.0;
+  const double keep_m = kept_clear_m();
   for (std::size_t i = 0; i < memory_.size(); ++i) {
     if (!memory_[i].hit) continue;
     const Vec2 q = memory_[i].position_ned_m.head<2>();
@@ -504,8 +510,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
     request.flight.altitude_m = altitude_m;
   // The new mission's first leg runs on (along the path followed, or the course) for the time
   // it takes to roll out of the present bank and more (Replanner).
-  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
-                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double v = speed_over_ground_mps(pose);
   request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
   replan_ = replanner_->replan(request, memory_, &kept_hits_);
   ++replans_run_;
@@ -578,7 +583,7 @@ double ReactiveGuidance::judged_altitude_m(const reactive::AircraftPose& pose, d
 }
 
 std::size_t ReactiveGuidance::column_at(const Vec2& q, const Vec2& along) const {
-  const double keep_m = p_.map_clearance_m + 2.0;
+  const double keep_m = kept_clear_m();
   std::size_t found = columns_.size();
   for (std::size_t k = 0; k < columns_.size(); ++k)
     if (std::abs((q - columns_[k].position_ne_m).dot(along)) <= kColumnAlongM &&
@@ -595,10 +600,9 @@ ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftP
   const Vec2 position = pose.position_ned_m.head<2>();
   const Vec2 ahead = mission.tangent_at(position);
   const double horizon_m = scheduler_.params().laser.range_m + behind_m;
-  const double keep_m = p_.map_clearance_m + 2.0;
+  const double keep_m = kept_clear_m();
   const double now_m = geometry::altitude_of(pose.position_ned_m);
-  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
-                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double v = speed_over_ground_mps(pose);
   const double tan_climb = std::tan(std::max(p_.climb_angle_rad, 0.0));
   auto near_path = [&](const Vec2& q) {
     const Vec2 d = q - position;
@@ -611,7 +615,7 @@ ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftP
     const std::size_t k = column_at(memory_[i].position_ned_m.head<2>(), ahead);
     if (k < columns_.size() && columns_[k].clears >= kProbeClears && !columns_[k].too_high) {
       // A hit above the cap (a probe met nearer, a shot on the way up) says the cap is wrong.
-      if (geometry::altitude_of(memory_[i].position_ned_m) <= columns_[k].top_below_m) continue;
+      if (geometry::altitude_of(memory_[i].position_ned_m) <= columns_[k].top_below_m()) continue;
       out.too_high = true;
     }
     out.all_capped = false;
@@ -629,9 +633,9 @@ ReactiveGuidance::OverPath ReactiveGuidance::over_path(const reactive::AircraftP
     }
     if (c.clears < kProbeClears) continue;
     ++out.columns;
-    const double needed_m = c.top_below_m + p_.map_clearance_m;
+    const double needed_m = c.top_below_m() + p_.map_clearance_m;
     out.needed_m = std::max(out.needed_m, needed_m);
-    out.top_m = std::max(out.top_m, c.top_below_m);
+    out.top_m = std::max(out.top_m, c.top_below_m());
     // Straight to the column is no longer than along the path to it: the reach is not overstated.
     // One reached already is over or behind: giving the climb up there would only descend onto it.
     const Vec2 d = c.position_ne_m - position;
@@ -655,15 +659,13 @@ bool ReactiveGuidance::probe_aim(const reactive::AircraftPose& pose, const PathM
                                 [&](const ProbeColumn& c) { return (c.position_ne_m - here).dot(ahead) < -behind_m; }),
                  columns_.end());
   const double range_m = scheduler_.params().laser.range_m;
-  const double keep_m = p_.map_clearance_m + 2.0;
+  const double keep_m = kept_clear_m();
   // The beam over a column this far off: map_clearance_m below the highest altitude the climb
   // reaches before it once the probes are done (or, under a climb over held, below its
   // altitude), so that a clear beam caps the top where that climb keeps the clearance.
   const double now_m = geometry::altitude_of(pose.position_ned_m);
-  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
-                                                                                     : std::max(pose.airspeed_mps, 1.0);
-  const double highest_m = std::min(map_->bounds().max_alt_m - p_.map_clearance_m,
-                                    (std::isfinite(mission_altitude_m_) ? mission_altitude_m_ : now_m) + p_.max_climb_m);
+  const double v = speed_over_ground_mps(pose);
+  const double highest_m = climb_ceiling_m((std::isfinite(mission_altitude_m_) ? mission_altitude_m_ : now_m) + p_.max_climb_m);
   auto beam_m = [&](double distance_m) {
     if (std::isfinite(over_altitude_m_)) return over_altitude_m_ - p_.map_clearance_m;
     const double run_m = std::max(distance_m - v * (kClimbLagS + kProbeLeadS), 0.0);
@@ -684,7 +686,7 @@ bool ReactiveGuidance::probe_aim(const reactive::AircraftPose& pose, const PathM
     if (k < columns_.size() && columns_[k].too_high) return false;
     // A beam can show clear only out to the laser's range: beyond it less the depth, not yet.
     if (d.norm() + probe_depth_m_ > range_m) continue;
-    if (k < columns_.size() && columns_[k].clears >= kProbeClears && columns_[k].top_below_m <= beam_m(d.norm())) continue;
+    if (k < columns_.size() && columns_[k].clears >= kProbeClears && columns_[k].top_below_m() <= beam_m(d.norm())) continue;
     if (d.squaredNorm() < best_d2) {
       best = i;
       best_d2 = d.squaredNorm();
@@ -758,7 +760,6 @@ void ReactiveGuidance::probe_result(const reactive::AircraftPose& pose, const La
     for (int j = 0; j < kProbeClears; ++j)
       if (value < lowest[j]) std::swap(value, lowest[j]);
     ++column.clears;
-    column.top_below_m = lowest[kProbeClears - 1];
   } else if (laser.hit && clear_m >= along_m - kColumnAlongM) {
     column.too_high = true;  // met at the point or behind it, under the beam
   }
@@ -777,7 +778,7 @@ bool ReactiveGuidance::take_climb_over(const reactive::AircraftPose& pose, doubl
   if (!over.all_capped || over.columns == 0 || !over.in_reach || !on_mission(position, mission)) return false;
   if (std::abs(geometry::wrap_pi(course_rad - geometry::heading_of(mission.tangent_at(position)))) > kClimbOverCourseRad)
     return false;
-  const double highest_m = std::min(ceiling_m, map_->bounds().max_alt_m - p_.map_clearance_m);
+  const double highest_m = climb_ceiling_m(ceiling_m);
   if (over.needed_m > highest_m + 1e-9) return false;
   avoiding_ = false;
   escaping_ = false;
@@ -793,11 +794,10 @@ bool ReactiveGuidance::hold_climb_over(const reactive::AircraftPose& pose, const
   const Vec2 position = pose.position_ned_m.head<2>();
   // 1 m of tolerance: the aircraft follows the ramp a little behind its command.
   const OverPath over = over_path(pose, mission, 0.0, probe_depth_m_, 1.0);
-  const double highest_m = std::min(ceiling_m, map_->bounds().max_alt_m - p_.map_clearance_m);
+  const double highest_m = climb_ceiling_m(ceiling_m);
   // A point near the path not probed yet (another face of the obstacle, a new shot's) is left to
   // the probe while it is far enough for its probes and the rest of the climb.
-  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
-                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double v = speed_over_ground_mps(pose);
   const double still_to_climb_m = std::max(over_altitude_m_ - geometry::altitude_of(pose.position_ned_m), 0.0);
   const bool time_to_probe = over.nearest_uncapped_m >= v * kProbeLeadS + still_to_climb_m / std::tan(p_.climb_angle_rad);
   if (over.columns > 0 && over.in_reach && over.needed_m <= highest_m + 1e-9 && !avoiding_ && !over.too_high &&
@@ -826,9 +826,8 @@ bool ReactiveGuidance::climb(const reactive::AircraftPose& pose, double course_r
   probing_ = probing_ || climbs_over();
   const Vec2 position = pose.position_ned_m.head<2>();
   const double now_m = geometry::altitude_of(pose.position_ned_m);
-  const double ceiling_m = std::min(highest_m, map_->bounds().max_alt_m - p_.map_clearance_m);
-  const double v = std::isfinite(pose.groundspeed_mps) && pose.groundspeed_mps > 1.0 ? pose.groundspeed_mps
-                                                                                     : std::max(pose.airspeed_mps, 1.0);
+  const double ceiling_m = climb_ceiling_m(highest_m);
+  const double v = speed_over_ground_mps(pose);
   const double tan_climb = std::tan(p_.climb_angle_rad);
   const double margin = p_.map_clearance_m;
   // How far the way onto the side and along it runs clear of the map's buildings at the present
@@ -943,7 +942,7 @@ bool ReactiveGuidance::decide(const reactive::AircraftPose& pose, double course_
     // a side over a low roof that looked clear at first sight was often crossed later. Not on
     // open ground, where the triangles do better than a plan round the few points seen first
     // (docs/reactive.md, "Replanning in flight": the pop-up and Theorem V.1 campaigns).
-    if (const Vec2 hit = last_hit_.position_ned_m.head<2>();
+    if (const Vec2& hit = last_hit_;
         fresh_hit && plan &&
         mission.distance_ahead_m(hit, position, scheduler_.params().laser.range_m) <= 0.5 * p_.avoidance.triangle_width_m &&
         (among_buildings(hit, altitude_m) || street_blocked(position, hit, altitude_m))) {

@@ -61,6 +61,7 @@
 //    taken while the path flown runs free (docs/reactive.md, "The last resort").
 // Aircraft code: all storage is sized at construction; decide() allocates nothing and throws
 // nothing.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -225,18 +226,18 @@ class ReactiveGuidance {
   [[nodiscard]] const ReactiveParams& params() const { return p_; }
   // A column over the mission path where it passes an obstacle point, that the elevation probe
   // looked at: the obstacle's top
-  // there is no higher than top_below_m once clears reaches kProbeClears: a laser dropout reads
+  // there is no higher than top_below_m() once clears reaches kProbeClears: a laser dropout reads
   // as a clear beam, so the top is taken to be under the highest of the kProbeClears lowest
   // clear beams (fooled only when all of them are dropouts: 8e-6 of columns at the default
   // laser's 2 %); too_high: a probe met it below the beam.
   struct ProbeColumn {
     Vec2 position_ne_m{Vec2::Zero()};
-    double top_below_m = std::numeric_limits<double>::infinity();
     std::array<double, 3> lowest_clear_m{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                          std::numeric_limits<double>::infinity()};
     int clears = 0;
     bool too_high = false;
     double t_s = 0.0;
+    [[nodiscard]] double top_below_m() const { return lowest_clear_m.back(); }
   };
   static constexpr int kProbeClears = 3;
   static_assert(std::tuple_size_v<decltype(ProbeColumn::lowest_clear_m)> == kProbeClears);
@@ -249,6 +250,13 @@ class ReactiveGuidance {
   void end_climb() {
     climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
     over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();
+  }
+  // The clearance the mission kept, and the probe's columns, keep from points beside the path.
+  [[nodiscard]] double kept_clear_m() const { return p_.map_clearance_m + 2.0; }
+  // A climb's ceiling: mission_ceiling_m (the mission's altitude plus max_climb_m), within the
+  // world's ceiling less the clearance.
+  [[nodiscard]] double climb_ceiling_m(double mission_ceiling_m) const {
+    return std::min(mission_ceiling_m, map_->bounds().max_alt_m - p_.map_clearance_m);
   }
   [[nodiscard]] bool climbs_over() const { return p_.climb_over_popups && p_.escape && map_ && p_.climb_angle_rad > 0.0; }
   // The probing ends with what it learnt (a new episode, a new mission, starts afresh).
@@ -397,7 +405,7 @@ class ReactiveGuidance {
   bool probing_ = false;             // the first-sight replan or the last resort found no way
   bool probe_turn_ = false;
   bool fresh_hit_ = false;           // the last return was an obstacle point
-  reactive::ScanPoint last_hit_;
+  Vec2 last_hit_{Vec2::Zero()};
   ReactiveDecision decision_;
   std::uint32_t decisions_ = 0;
 };
