@@ -44,6 +44,12 @@ foreach(name paper scan replan oracle)
   endif()
   math(EXPR i "${i} + 1")
 endforeach()
+# The oracle, which knows every building, takes no return for a new obstacle in these cities:
+# the table says so with a dash, not a median of nothing.
+file(READ ${OUT}/one/table.md table)
+if(table MATCHES "nan" OR NOT table MATCHES "\\| oracle \\|[^\n]*\\| — \\|")
+  message(FATAL_ERROR "table.md's oracle row has no dash for its first detection, or a nan:\n${table}")
+endif()
 # Only the replanning aircraft replans; the paper's and the scan's never do.
 string(JSON paper_replans GET "${doc}" groups 0 replans)
 string(JSON scan_replans GET "${doc}" groups 1 replans)

@@ -198,10 +198,13 @@ int run_popup_campaign(const PopupCampaignOptions& o) {
       const double rate =
           round.runs > 0 ? 100.0 * static_cast<double>(round.events) / static_cast<double>(round.runs) : 0.0;  // percent
       const double detection_median_m = sim::median(g.first_detection_m);
-      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {:.0f} | {} / {} | {} ({}) |\n",
+      // No flight of the condition took a return for a new obstacle: no median to give.
+      const std::string detection =
+          std::isfinite(detection_median_m) ? fmt::format("{:.0f}", detection_median_m) : std::string("—");
+      table += fmt::format("| {} | {} | {} | {} | {} | {}/{} = {:.1f} % ({:.1f}-{:.1f} %) | {} | {} | {} / {} | {} ({}) |\n",
                            sim::to_string(g.condition), g.flown, g.collisions, g.collisions_with_tower,
                            g.collisions - g.collisions_with_tower, round.events, round.runs, rate, 100.0 * low, 100.0 * high,
-                           g.collisions_with_a_way_from_first_sight, detection_median_m, g.replans, g.replans_failed, g.escapes,
+                           g.collisions_with_a_way_from_first_sight, detection, g.replans, g.replans_failed, g.escapes,
                            g.climbs_over);
       groups.push_back({{"condition", sim::to_string(g.condition)},
                         {"flown", g.flown},

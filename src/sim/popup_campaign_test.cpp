@@ -133,6 +133,26 @@ TEST(PopupCampaign, ACollisionIsJudgedByWhetherAWayRoundExistedFromWhereTheTower
   EXPECT_EQ(way_round_from_sight(plan, truth, over_goal, flight, &t_s, &range_m), PopupOutcome::SightWay::kNeverSeen);
 }
 
+TEST(PopupCampaign, AnAircraftThatKnowsEveryBuildingTakesNoneOfItsReturnsForANewObstacle) {
+  // The oracle flies with the tower on its map, so every return is the map's. In these cities
+  // (seed, city) the navigation's drift put returns from mapped walls at 30-60 m more than
+  // 3 m + 2 % of the range off the map (reactive.map_tolerance_m and _per_m before 2026-12-25)
+  // and they were taken for new obstacles; the tolerance now covers the drift near and is
+  // tighter far (docs/reactive.md, "Known obstacles").
+  for (const auto& [seed, city] : {std::pair<std::uint64_t, std::size_t>{2, 26}, {3, 15}, {4, 4}, {1, 0}, {1, 1}}) {
+    PopupCampaignParams p;
+    p.seed = seed;
+    const PopupCityPlan plan = plan_popup_city(p, city);
+    ASSERT_TRUE(plan.planned) << plan.message;
+    for (const double fraction : {0.3, 0.5}) {
+      const PopupOutcome o = run_popup_case(p, plan, fraction, 20.0, PopupCondition::kOracle);
+      ASSERT_TRUE(o.flown) << o.message;
+      EXPECT_FALSE(o.collided) << "seed " << seed << " city " << city << " at " << fraction;
+      EXPECT_LT(o.first_detection_m, 0.0) << "seed " << seed << " city " << city << " at " << fraction;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mavoid::sim
 

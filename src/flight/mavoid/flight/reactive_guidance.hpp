@@ -90,11 +90,15 @@ struct ReactiveParams {
   reactive::AvoidanceParams avoidance{90.0, 35.0, 0.0};
   std::size_t point_capacity = 256;      // laser points remembered
   bool avoid = true;                     // false: scan and remember, but never leave the mission
-  double map_tolerance_m = 3.0;          // a return this close to the a priori map is a known obstacle
-  // ... plus this much per metre of range: an attitude estimate off by a degree puts a return
-  // 400 m away 7 m from the wall it came from. Without it, far returns from mapped walls beside
-  // a street were taken for new obstacles, and even a flight that knew every building replanned.
-  double map_tolerance_per_m = 0.02;
+  // A return within map_tolerance_m plus map_tolerance_per_m times its range of the a priori
+  // map is a known obstacle. The fixed part is for the position estimate: the GPS error drifts
+  // (Beard and McLain's Gauss-Markov model, about 2 m a axis after 100 s), and moves every return
+  // alike, near or far; the part per metre is for the attitude's (0.2 degrees in the simulated
+  // AHRS, 0.0035 per metre). Measured (docs/reactive.md, "Known obstacles"): returns from the
+  // map lay up to 4.7 m off it at every range. With 3 m and 0.02 instead, near returns from mapped
+  // walls were taken for new obstacles and far pop-ups beside a wall for the wall.
+  double map_tolerance_m = 5.0;
+  double map_tolerance_per_m = 0.005;
   double below_margin_m = 10.0;          // a return this far below the commanded altitude is flown over
   double resume_margin_m = -1.0;         // negative: triangle_width / 2
   // A side is clear of the map when it keeps this far from its buildings (negative: the
