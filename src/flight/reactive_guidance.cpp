@@ -512,6 +512,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   // it takes to roll out of the present bank and more (Replanner).
   const double v = speed_over_ground_mps(pose);
   request.lead_m = v * (p_.replan.lead_s + std::abs(pose.roll_rad) / p_.replan.roll_rate_radps);
+  request.deep_allowed = t_s >= next_deep_replan_t_s_;
   replan_ = replanner_->replan(request, memory_, &kept_hits_);
   ++replans_run_;
   replan_tried_ = true;
@@ -527,8 +528,10 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   }
   if (!replan_.found()) {
     next_replan_t_s_ = t_s + p_.replan.retry_failed_s;
+    if (replan_.deep) next_deep_replan_t_s_ = t_s + p_.replan.deep_retry_failed_s;
     return false;
   }
+  next_deep_replan_t_s_ = -std::numeric_limits<double>::infinity();
   new_mission_ = true;
   stop_probing();  // its columns stood on the mission left
   avoiding_ = false;

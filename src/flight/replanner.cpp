@@ -37,6 +37,8 @@ std::string validate(const ReplanParams& p) {
     return fmt::format("reactive.replan_retry_s = {} is out of range [0, 60]", p.retry_interval_s);
   if (!std::isfinite(p.retry_failed_s) || p.retry_failed_s < 0.0 || p.retry_failed_s > 60.0)
     return fmt::format("reactive.replan_retry_failed_s = {} is out of range [0, 60]", p.retry_failed_s);
+  if (!std::isfinite(p.deep_retry_failed_s) || p.deep_retry_failed_s < 0.0 || p.deep_retry_failed_s > 60.0)
+    return fmt::format("reactive.replan_deep_retry_failed_s = {} is out of range [0, 60]", p.deep_retry_failed_s);
   if (!std::isfinite(p.step_turn_radii) || p.step_turn_radii < 0.05 || p.step_turn_radii > 10.0)
     return fmt::format("reactive.replan_step_turn_radii = {} is out of range [0.05, 10]", p.step_turn_radii);
   if (!std::isfinite(p.lead_s) || p.lead_s < 0.0 || p.lead_s > 10.0)
@@ -159,7 +161,7 @@ ReplanResult Replanner::replan(const ReplanRequest& rq, const reactive::PointMem
   plan_with_clearances(p_.max_iterations, p_.max_iterations_per_plan);
   // A start within the clearance is not a matter of depth.
   if (!out.found() && out.status != ReplanResult::Status::kStartBlocked &&
-      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > p_.max_iterations) {
+      out.status != ReplanResult::Status::kNoRejoin && p_.deep_iterations > p_.max_iterations && rq.deep_allowed) {
     out.clearance_m = rq.flight.clearance_m;
     out.status = ReplanResult::Status::kNoPath;
     out.message.clear();

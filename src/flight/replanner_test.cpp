@@ -397,6 +397,9 @@ TEST(Replanner, ParametersOutOfRangeAreNamed) {
   p.retry_failed_s = std::nan("");
   EXPECT_NE(validate(p).find("replan_retry_failed_s"), std::string::npos);
   p = {};
+  p.deep_retry_failed_s = -0.5;
+  EXPECT_NE(validate(p).find("replan_deep_retry_failed_s"), std::string::npos);
+  p = {};
   p.kept_hits = 10001;
   EXPECT_NE(validate(p).find("replan_kept_hits"), std::string::npos);
   p = {};

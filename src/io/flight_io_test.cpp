@@ -546,7 +546,8 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
                                    "           resume_margin_m: 10, climb_angle_deg: 6, max_climb_m: 30,\n"
                                    "           climb_over_popups: false, probe_depth_m: 20,\n"
                                    "           replan_bounds_margin_m: 150, replan_kept_hits: 32, replan_kept_hit_spacing_m: 8,\n"
-                                   "           replan_deep_iterations: 30000, replan_deep_iterations_per_plan: 6000}\n");
+                                   "           replan_deep_iterations: 30000, replan_deep_iterations_per_plan: 6000,\n"
+                                   "           replan_deep_retry_failed_s: 2.5}\n");
   ASSERT_TRUE(l.ok()) << l.error;
   const io::Scenario& sc = *l.scenario;
   ASSERT_EQ(sc.popups.size(), 2u);
@@ -587,6 +588,7 @@ TEST(Scenario, PopupsLaserAndReactiveReadBack) {
   EXPECT_EQ(sc.sim.reactive.replan.bounds_margin_m, 150.0);
   EXPECT_EQ(sc.sim.reactive.replan.kept_hits, 32u);
   EXPECT_EQ(sc.sim.reactive.replan.kept_hit_spacing_m, 8.0);
+  EXPECT_EQ(sc.sim.reactive.replan.deep_retry_failed_s, 2.5);
   // Left out, a replan stays within the map's bounds (they are the user's geofence).
   EXPECT_EQ(parse(kMinimal + "laser: {}\nreactive: {}\n").scenario->sim.reactive.replan.bounds_margin_m, 0.0);
   // Left out, the climb angle is the simulation's to set from the airframe (negative).
@@ -633,6 +635,8 @@ TEST(ScenarioErrors, PopupsLaserAndReactive) {
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations_per_plan: 50000}\n"),
             "test.yaml: reactive.replan_deep_iterations_per_plan = 50000 is out of range [1, replan_deep_iterations = "
             "40000]");
+  EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_retry_failed_s: 61}\n"),
+            "test.yaml: reactive.replan_deep_retry_failed_s = 61 is out of range [0, 60]");
   EXPECT_EQ(error_of(kMinimal + "laser: {}\nreactive: {replan_deep_iterations: -1}\n"),
             "test.yaml: reactive.replan_deep_iterations = -1 is out of range [0, 1000000]");
 }

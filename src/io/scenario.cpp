@@ -846,7 +846,7 @@ void read_reactive(const Section& top, Scenario& sc) {
                   {"enabled", "triangle_length_m", "triangle_width_m", "turn_radius_m", "point_capacity",
                    "map_tolerance_m", "map_tolerance_per_m", "map_clearance_m", "below_margin_m", "resume_margin_m", "replan",
                    "replan_iterations", "replan_iterations_per_plan", "replan_rejoins", "replan_obstacle_half_width_m", "replan_obstacle_depth_m",
-                   "replan_retry_s", "replan_retry_failed_s", "replan_bounds_margin_m", "replan_kept_hits",
+                   "replan_retry_s", "replan_retry_failed_s", "replan_deep_retry_failed_s", "replan_bounds_margin_m", "replan_kept_hits",
                    "replan_kept_hit_spacing_m", "replan_deep_iterations", "replan_deep_iterations_per_plan",
                    "scan_follows_path", "escape", "climb_angle_deg", "max_climb_m", "climb_over_popups", "probe_depth_m"});
   s.boolean("escape", &p.escape);
@@ -870,6 +870,7 @@ void read_reactive(const Section& top, Scenario& sc) {
   s.number("replan_obstacle_depth_m", &p.replan.obstacle_depth_m, open_closed(0.0, 500.0));
   s.number("replan_retry_s", &p.replan.retry_interval_s, closed(0.0, 60.0));
   s.number("replan_retry_failed_s", &p.replan.retry_failed_s, closed(0.0, 60.0));
+  s.number("replan_deep_retry_failed_s", &p.replan.deep_retry_failed_s, closed(0.0, 60.0));
   s.number("replan_bounds_margin_m", &p.replan.bounds_margin_m, closed(0.0, 10000.0));
   s.whole("replan_kept_hits", &p.replan.kept_hits, 0, 10000);
   s.number("replan_kept_hit_spacing_m", &p.replan.kept_hit_spacing_m, open_closed(0.0, 1000.0));

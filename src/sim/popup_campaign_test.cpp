@@ -3,6 +3,9 @@
 // flight takes the aircraft round the tower, as an oracle that knew it does.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "mavoid/sim/popup_campaign.hpp"
 
 namespace mavoid::sim {
@@ -151,6 +154,47 @@ TEST(PopupCampaign, AnAircraftThatKnowsEveryBuildingTakesNoneOfItsReturnsForANew
       EXPECT_LT(o.first_detection_m, 0.0) << "seed " << seed << " city " << city << " at " << fraction;
     }
   }
+}
+
+TEST(PopupCampaign, AfterADeepReplanThatFoundNothingTheNextDeepOneWaitsWhileTheFirstPassGoesOn) {
+  // City 0 of seed 1, a 20 m tower at 0.4: in its street no replan is found for seconds
+  // (the benchmark's last-resort flight). Deeper passes are spaced by deep_retry_failed_s; the
+  // first pass is still tried in between, and one of them, or a later deep one, finds the way.
+  PopupCampaignParams p;
+  p.judge_collisions = false;
+  PopupCityPlan plan = plan_popup_city(p, 0);
+  ASSERT_TRUE(plan.planned) << plan.message;
+  auto deep_gaps = [&](double spacing_s, std::size_t* first_pass_between, bool* found) {
+    plan.sim.reactive.replan.deep_retry_failed_s = spacing_s;
+    FlightResult r;
+    const PopupOutcome o = run_popup_case(p, plan, 0.4, 20.0, PopupCondition::kReplan, &r);
+    EXPECT_TRUE(o.flown) << o.message;
+    EXPECT_FALSE(o.collided) << spacing_s;
+    double least_gap_s = std::numeric_limits<double>::infinity();
+    double last_failed_deep_s = -std::numeric_limits<double>::infinity();
+    *first_pass_between = 0;
+    *found = false;
+    for (const DecisionRecord& d : r.decisions) {
+      const flight::ReactiveDecision& c = d.decision;
+      if (!c.replan_tried) continue;
+      const bool ok = c.replan_status == flight::ReplanResult::Status::kFound;
+      *found = *found || ok;
+      if (c.replan_deep) {
+        least_gap_s = std::min(least_gap_s, c.t_s - last_failed_deep_s);
+        if (!ok) last_failed_deep_s = c.t_s;
+      } else if (std::isfinite(last_failed_deep_s) && c.t_s - last_failed_deep_s < spacing_s) {
+        ++*first_pass_between;
+      }
+    }
+    return least_gap_s;
+  };
+  std::size_t between = 0;
+  bool found = false;
+  EXPECT_GE(deep_gaps(1.0, &between, &found), 1.0 - 1e-9);
+  EXPECT_GE(between, 2u);
+  EXPECT_TRUE(found);
+  // Without the spacing the deep passes follow each other at every laser shot.
+  EXPECT_LT(deep_gaps(0.0, &between, &found), 0.5);
 }
 
 }  // namespace

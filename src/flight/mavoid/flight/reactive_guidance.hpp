@@ -395,6 +395,7 @@ class ReactiveGuidance {
   bool replan_tried_ = false;        // in this decide(): a replan was run
   bool new_mission_ = false;
   double next_replan_t_s_ = -std::numeric_limits<double>::infinity();
+  double next_deep_replan_t_s_ = -std::numeric_limits<double>::infinity();  // ReplanParams::deep_retry_failed_s
   std::uint32_t replans_run_ = 0;
   double climb_altitude_m_ = std::numeric_limits<double>::quiet_NaN();  // the climb held (NaN: none)
   double over_altitude_m_ = std::numeric_limits<double>::quiet_NaN();   // ... when it is over a pop-up

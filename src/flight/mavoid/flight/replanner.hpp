@@ -75,6 +75,10 @@ struct ReplanParams {
   // failed try costs at most deep_iterations (max_iterations with no second pass;
   // docs/benchmarks.md).
   double retry_failed_s = 0.3;
+  // After a second pass that found nothing, the next is run no sooner than this (the first
+  // pass is still tried at retry_failed_s): a few metres on, with what the laser knew, the
+  // deeper trees rarely find what they did not, and each spends up to deep_iterations.
+  double deep_retry_failed_s = 1.0;
   // The new mission runs on for at least lead_s + |roll| / roll_rate_radps of flight
   // (ReactiveGuidance): the time to roll out of a turn.
   double lead_s = 1.0;
@@ -114,6 +118,7 @@ struct ReplanRequest {
   const PathManager* followed = nullptr;
   std::size_t next_waypoint = 1;          // the waypoint flown towards
   planning::FlightConstraints flight;     // the mission's (turn radius, clearance, altitude mode)
+  bool deep_allowed = true;               // false: no second pass, whatever the first finds
 };
 
 struct ReplanResult {
