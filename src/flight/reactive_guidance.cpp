@@ -520,6 +520,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   // Not again before the retry interval (ReplanParams: after a found one, and sooner after one
   // that found nothing).
   next_replan_t_s_ = t_s + p_.replan.retry_interval_s;
+  const bool deep_found_nothing = replan_.deep && !replan_.found();
   // The path manager must take it (it allocates here, at the replan, not in the loop).
   if (replan_.found() &&
       !spare_mission_.load(replan_.waypoints, request.flight.turn_radius_m, request.flight.kappa, course_rad).empty()) {
@@ -528,7 +529,7 @@ bool ReactiveGuidance::try_replan(const reactive::AircraftPose& pose, double cou
   }
   if (!replan_.found()) {
     next_replan_t_s_ = t_s + p_.replan.retry_failed_s;
-    if (replan_.deep) next_deep_replan_t_s_ = t_s + p_.replan.deep_retry_failed_s;
+    if (deep_found_nothing) next_deep_replan_t_s_ = t_s + p_.replan.deep_retry_failed_s;
     return false;
   }
   next_deep_replan_t_s_ = -std::numeric_limits<double>::infinity();

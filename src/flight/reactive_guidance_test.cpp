@@ -109,8 +109,8 @@ TEST(ReactiveGuidance, ReturnsFromTheMapAreKnownAndFromBelowAreFlownOver) {
 
 TEST(ReactiveGuidance, TheMapsToleranceCoversTheNavigationsDriftNearAndIsTightFar) {
   // A street 30 m wide between two mapped blocks. The GPS drift moves every return the same few
-  // metres whatever its range (Beard and McLain's Gauss-Markov error, about 5 m after a few
-  // minutes); the attitude's error adds a little per metre.
+  // metres whatever its range (Beard and McLain's Gauss-Markov error, about 2 m an axis after
+  // 100 s); the attitude's error adds a little per metre.
   const world::World map = field({box(0, 1000, -60, -15, 80), box(0, 1000, 15, 60, 80)});
   ReactiveGuidance g(ReactiveParams{}, 1, &map);
   const auto pose = pose_at(0, 0, 40);
@@ -119,10 +119,10 @@ TEST(ReactiveGuidance, TheMapsToleranceCoversTheNavigationsDriftNearAndIsTightFa
   // The west wall, near, 4.5 m off: the map's.
   for (const double north : {40.0, 60.0, 100.0})
     EXPECT_EQ(g.record(pose, return_at(pose, {north, -10.5, -40}, t += 0.3, ++shot), 40.0), ReturnKind::kKnown) << north;
-  // Far, 7 m from either wall: a pop-up in the street, however far (at 300 m, 2 % of the range
-  // took it for the wall).
+  // Far, 9 m from the nearer wall: a pop-up in the street, however far (at 300-390 m, 2 % of the
+  // range took it for the wall).
   for (const double north : {150.0, 300.0, 390.0})
-    EXPECT_EQ(g.record(pose, return_at(pose, {north, 8.0, -40}, t += 0.3, ++shot), 40.0), ReturnKind::kObstacle) << north;
+    EXPECT_EQ(g.record(pose, return_at(pose, {north, 6.0, -40}, t += 0.3, ++shot), 40.0), ReturnKind::kObstacle) << north;
 }
 
 TEST(ReactiveGuidance, AvoidsAPointOnThePathAndResumesOnceItIsBehind) {

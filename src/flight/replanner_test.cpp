@@ -178,6 +178,14 @@ TEST(Replanner, ADeeperSecondPassRunsOnlyWhenTheFirstFindsNothingOverManySeeds) 
     const ReplanResult r = escalating.replan(request_at(aircraft), hits);
     EXPECT_TRUE(r.deep) << "seed " << seed;
     EXPECT_LE(r.iterations, 20000u);
+    // Not allowed (a second pass found nothing a moment ago): the first pass alone.
+    Replanner held(shallow, map, seed);
+    ReplanRequest no_deep = request_at(aircraft);
+    no_deep.deep_allowed = false;
+    const ReplanResult first_only = held.replan(no_deep, hits);
+    EXPECT_FALSE(first_only.deep) << "seed " << seed;
+    EXPECT_FALSE(first_only.found()) << "seed " << seed;
+    EXPECT_LE(first_only.iterations, 2u * 5u) << "seed " << seed;  // both clearances tried at most
     if (r.found()) {
       ++rescued;
       EXPECT_GT(r.iterations, 5u);

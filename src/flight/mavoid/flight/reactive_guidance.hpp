@@ -3,8 +3,8 @@
 // the beam found, and the avoidance decision of §IV.B, turned into a path for the path manager.
 // It is the autopilot's: it sees the navigation estimate and the laser's ranges, never the
 // simulator. Our reading of what the paper leaves open (docs/reactive.md, "In the loop"):
-//  - A return that the a priori map explains (within map_tolerance_m of a mapped building or of
-//    the terrain) is a known obstacle, already planned round: it is stored as a free beam up to
+//  - A return that the a priori map explains (within map_tolerance_m plus map_tolerance_per_m
+//    times its range of a mapped building or of the terrain) is a known obstacle, already planned round: it is stored as a free beam up to
 //    the return, not as an obstacle point. So is one more than below_margin_m below the
 //    commanded altitude: the aircraft passes over it.
 //  - On every fresh return, while tracking the mission: if a stored obstacle point ahead (along

@@ -118,7 +118,8 @@ struct ReplanRequest {
   const PathManager* followed = nullptr;
   std::size_t next_waypoint = 1;          // the waypoint flown towards
   planning::FlightConstraints flight;     // the mission's (turn radius, clearance, altitude mode)
-  bool deep_allowed = true;               // false: no second pass, whatever the first finds
+  // False while a second pass found nothing a moment ago (ReplanParams::deep_retry_failed_s).
+  bool deep_allowed = true;
 };
 
 struct ReplanResult {
