@@ -4,9 +4,10 @@
 // It is the autopilot's: it sees the navigation estimate and the laser's ranges, never the
 // simulator. Our reading of what the paper leaves open (docs/reactive.md, "In the loop"):
 //  - A return that the a priori map explains (within map_tolerance_m plus map_tolerance_per_m
-//    times its range of a mapped building or of the terrain) is a known obstacle, already planned round: it is stored as a free beam up to
-//    the return, not as an obstacle point. So is one more than below_margin_m below the
-//    commanded altitude: the aircraft passes over it.
+//    times its range of a mapped building or of the terrain) is a known obstacle, already
+//    planned round: it is stored as a free beam up to the return, not as an obstacle point.
+//    So is one more than below_margin_m below the commanded altitude: the aircraft passes over
+//    it.
 //  - On every fresh return, while tracking the mission: if a stored obstacle point ahead (along
 //    the mission path's direction) lies within triangle_width/2 of the mission's path ahead, the six steps run with psi_d the
 //    course the path follower commands toward the mission path, and the chosen side is flown.
